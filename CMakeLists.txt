@@ -1,0 +1,47 @@
+cmake_minimum_required(VERSION 3.16)
+project(gso VERSION 0.1.0 LANGUAGES CXX)
+
+# Simbody 3.7 headers do not compile as C++20 (ambiguous operator== in ContactGeometry.h).
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(GSO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GSO_BUILD_BENCHMARKS "Build the benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Simbody REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(Threads REQUIRED)
+
+execute_process(COMMAND git describe --always --dirty --tags
+                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
+                OUTPUT_VARIABLE GSO_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+if(NOT GSO_GIT_DESCRIBE)
+  set(GSO_GIT_DESCRIBE "unknown")
+endif()
+
+add_subdirectory(src/core)
+add_subdirectory(src/scene)
+add_subdirectory(src/control)
+add_subdirectory(src/physics)
+add_subdirectory(src/experiment)
+add_subdirectory(src/app)
+
+if(GSO_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+if(GSO_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

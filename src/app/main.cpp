@@ -1,0 +1,105 @@
+// The gso command line. User errors (bad scene, flag or path) print one message and exit 2; a run
+// that diverged exits 3; internal invariant failures abort.
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+
+#include "core/error.h"
+#include "core/version.h"
+#include "experiment/run.h"
+#include "scene/scene_params.h"
+
+namespace {
+
+constexpr int kExitUserError = 2;
+constexpr int kExitDiverged = 3;
+
+struct SceneFlags {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::string seed, duration;
+};
+
+void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
+  cmd->add_option("scene", f.scene, "scene file (YAML)")->required();
+  cmd->add_option("--set", f.sets, "override a parameter: key.path=value (repeatable)");
+  cmd->add_option("--seed", f.seed, "seed of the run (overrides the scene's seed)");
+  cmd->add_option("--duration", f.duration, "simulated time, e.g. 90s, 60m, 1h (overrides the scene's)");
+}
+
+void load(gso::Scene& scene, const SceneFlags& f) {
+  gso::loadScene(scene, f.scene, f.sets);
+  if (!f.seed.empty()) scene.table.applyValue("seed", f.seed, "--seed");
+  if (!f.duration.empty()) scene.table.applyValue("duration", f.duration, "--duration");
+}
+
+int cmdRun(const SceneFlags& f, const std::string& out) {
+  gso::Scene scene;
+  load(scene, f);
+  gso::experiment::RunOptions opt;
+  opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
+  opt.progress = true;
+  const auto r = gso::experiment::runScene(scene, opt);
+  if (!r.ok) {
+    std::fprintf(stderr, "gso: %s (details in %s/error.json)\n", r.error.c_str(), opt.out_dir.c_str());
+    return kExitDiverged;
+  }
+  std::fprintf(stderr, "gso: %s: %.0f s simulated in %.2f s (%.0fx real time), mean speed %.3f m/s -> %s\n",
+               scene.params.name.c_str(), r.summary.simulated_time, r.summary.wall_time,
+               r.summary.real_time_factor, r.summary.mean_speed, opt.out_dir.c_str());
+  return 0;
+}
+
+int cmdParams(const SceneFlags& f, bool json) {
+  gso::Scene scene;
+  load(scene, f);
+  if (json) {
+    std::cout << scene.table.describeJson().dump(2) << "\n";
+  } else {
+    std::cout << scene.table.describe();
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"gso: guided self-organisation experiments, recorded"};
+  app.set_version_flag("--version", std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")");
+  app.require_subcommand(1);
+
+  SceneFlags run_flags, params_flags;
+  std::string run_out;
+  bool params_json = false;
+  CLI::App* run = app.add_subcommand("run", "simulate a scene and write trace.csv and meta.json");
+  addSceneFlags(run, run_flags);
+  run->add_option("--out", run_out, "run directory (default: outputs/<scene name>)");
+  CLI::App* params = app.add_subcommand("params", "list every parameter with the value in force");
+  addSceneFlags(params, params_flags);
+  params->add_flag("--json", params_json, "as JSON");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    return kExitUserError;
+  }
+
+  try {
+    if (*run) return cmdRun(run_flags, run_out);
+    if (*params) return cmdParams(params_flags, params_json);
+  } catch (const gso::UserError& e) {
+    std::fprintf(stderr, "gso: error: %s\n", e.what());
+    return kExitUserError;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "gso: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

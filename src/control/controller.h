@@ -1,0 +1,26 @@
+// The interface between a robot's sensorimotor loop and whatever closes it. A controller sees only
+// numbers: n sensor values x and a scalar reward r, and emits m motor values y in [-1, 1]. It never
+// includes physics, GL or OpenCV headers, so any robot with any n and m can use it unchanged.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gso::control {
+
+class Controller {
+ public:
+  virtual ~Controller() = default;
+  virtual int numSensors() const = 0;
+  virtual int numMotors() const = 0;
+
+  // One control step at simulated time t [s]: x holds numSensors() sensor values as the controller
+  // sees them (after noise), r the reward observed since the last step. Writes numMotors() values to y.
+  virtual void step(double t, const double* x, double r, double* y) = 0;
+
+  // Names and values of the internal state worth logging (one trace column each), in a fixed order.
+  virtual std::vector<std::string> internalNames() const { return {}; }
+  virtual void internals(double* out) const { (void)out; }
+};
+
+}  // namespace gso::control

@@ -1,0 +1,37 @@
+// Files are written under a temporary name in the destination directory and renamed into place
+// when complete, so a reader never sees a half-written file and a killed run leaves only *.tmp.
+#pragma once
+
+#include <fstream>
+#include <string>
+
+namespace gso {
+
+class AtomicFile {
+ public:
+  // Opens `path`.tmp for writing; throws UserError naming the path if that fails.
+  explicit AtomicFile(std::string path);
+  AtomicFile(const AtomicFile&) = delete;
+  AtomicFile& operator=(const AtomicFile&) = delete;
+  // Removes the temporary file unless commit() was called.
+  ~AtomicFile();
+
+  std::ofstream& stream() { return out_; }
+  // Flushes, closes and renames to the final path; throws UserError on any I/O failure.
+  void commit();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  std::string tmp_;
+  std::ofstream out_;
+  bool committed_ = false;
+};
+
+// Writes `content` to `path` atomically.
+void writeFileAtomically(const std::string& path, const std::string& content);
+
+// Creates a directory (and parents); throws UserError naming the path if it cannot be created or written.
+void ensureWritableDirectory(const std::string& dir);
+
+}  // namespace gso

@@ -1,0 +1,8 @@
+# The loop, recorders and outputs: the one module that sees physics, control and scene together.
+add_library(gso_experiment STATIC
+  progress.cpp
+  run.cpp
+)
+target_link_libraries(gso_experiment
+  PUBLIC gso_scene
+  PRIVATE gso_physics gso_control fmt::fmt nlohmann_json::nlohmann_json)

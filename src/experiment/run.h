@@ -1,0 +1,42 @@
+// One run of a scene: the sensorimotor loop between a robot and a controller, recorded to a run
+// directory (trace.csv, meta.json). This is the only module that sees both physics and control.
+#pragma once
+
+#include <functional>
+#include <string>
+
+#include "scene/scene_params.h"
+
+namespace gso::experiment {
+
+struct Summary {
+  double mean_speed = 0.0;        // [m/s] mean of |v| over control steps
+  double std_speed = 0.0;         // [m/s]
+  double mean_abs_omega_z = 0.0;  // [rad/s]
+  double distance = 0.0;          // [m] path length of the centre (integral of |v_xy| dt)
+  double displacement = 0.0;      // [m] straight line from start to end, horizontal
+  double simulated_time = 0.0;    // [s]
+  double wall_time = 0.0;         // [s] of the simulation loop
+  double real_time_factor = 0.0;  // simulated_time / wall_time
+  long long physics_steps = 0;
+  long long control_steps = 0;
+};
+
+struct RunOptions {
+  std::string out_dir;
+  bool progress = false;  // a progress bar on stderr
+};
+
+struct RunResult {
+  bool ok = false;
+  std::string error;  // why it failed (divergence)
+  Summary summary;
+};
+
+// Runs the scene and writes out_dir/trace.csv and out_dir/meta.json, each atomically; meta.json is
+// written last, so its presence marks a complete run. A diverging run writes no trace: it writes
+// out_dir/error.json with the time and quantity and returns ok = false. Bad parameters throw UserError
+// before anything is written.
+RunResult runScene(const Scene& scene, const RunOptions& options);
+
+}  // namespace gso::experiment

@@ -1,0 +1,38 @@
+// Velocity-level impulses for the contacts' tangential friction and for the sliders' joint stops,
+// solved together by projected block Gauss-Seidel (the approach of ODE, the original engine).
+// Pure linear algebra: the caller supplies the Delassus matrix W = J M^-1 J^T, the unconstrained
+// velocities v* = J u*, and the bounds; this returns the impulses lambda.
+#pragma once
+
+#include <Eigen/Dense>
+
+namespace gso::physics {
+
+constexpr int kMaxImpulseRows = 8;
+using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxImpulseRows, 1>;
+using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxImpulseRows, kMaxImpulseRows>;
+
+struct ImpulseBlock {
+  enum class Kind {
+    Friction,    // two rows (tangential x, y): want v = 0, |lambda| <= bound (= mu N dt)
+    UpperLimit,  // one row: want v <= target, lambda <= 0, lambda != 0 only where v = target
+    LowerLimit,  // one row: want v >= target, lambda >= 0
+  };
+  Kind kind;
+  int row;        // first row of the block
+  double bound;   // Friction: radius of the friction disc [N s]
+  double target;  // limits: velocity bound [m/s]
+};
+
+struct ImpulseProblem {
+  RowMatrix W;
+  RowVector v;  // unconstrained velocities of the rows
+  int num_blocks = 0;
+  ImpulseBlock blocks[kMaxImpulseRows];
+};
+
+// Returns the number of sweeps used. lambda is resized to the problem's rows.
+int solveImpulses(const ImpulseProblem& problem, RowVector& lambda, int max_sweeps = 50,
+                  double tolerance = 1e-12);
+
+}  // namespace gso::physics

@@ -1,0 +1,58 @@
+// Parameters of the robots and of the physics, as plain structs (SI units, radians). Defaults are the
+// values of the authors' April-2007 experiment code unless a comment says otherwise; every choice that
+// the paper leaves open, or where paper and code disagree, is a field here and a key in the scene file
+// (src/experiment/scene_params.cpp registers them with unit, range and description).
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gso::physics {
+
+// The servo that drives each internal mass toward its target (lpzrobots-facts §1.2).
+struct ServoParams {
+  // pid_2006:    I += 0.05 (KI e - I); D = -KD v;             F = KP (e + I + D), not clipped.
+  // pid_2007_04: I += 0.05 (KI e - I); D = KD (e_k - e_{k-1}); F = KP (e + I + D) clipped to +-KP.
+  // pid_2007_07: I = clip_0.5(I + dt KI e); D = clip_0.9(KD de/dt); F clipped to +-KP.
+  std::string variant = "pid_2007_04";
+  double kp = 150.0;  // [N/m] proportional gain (pendular mass 1 kg x motorpowerfactor 150)
+  double ki = 1.0;    // integral gain (dimension depends on the variant)
+  double kd = 10.0;   // derivative gain (pid_2007_04: per physics step)
+  bool enabled = true;
+};
+
+struct RobotParams {
+  std::string type = "sphere";   // sphere | barrel
+  double diameter = 1.0;         // [m] shell diameter; the barrel's length equals its diameter
+  double shell_mass = 0.3;       // [kg] (the barrel experiments used 1.0)
+  std::string shell_inertia = "solid";  // solid (as ODE's dMassSetSphere/Cylinder did) | thin (a real shell)
+  double mass = 1.0;             // [kg] each internal (pendular) mass
+  double mass_radius = 1.0 / 14.0;  // [m] radius of each internal mass (diameter/7 in the original)
+  double range = 0.15;           // travel of each mass as a fraction of the diameter (paper text: 0.25)
+  double stop_factor = 1.3;      // the joint stops sit at +-stop_factor*range*diameter
+  ServoParams servo;
+  std::string initial_orientation = "identity";  // identity | random (drawn from the run's seed)
+  std::vector<double> initial_position{0.0, 0.0};  // [m] x, y of the centre on the ground
+};
+
+struct ContactParams {
+  double stiffness = 2.0e4;      // [N/m] normal penalty spring per contact point
+  double damping = 100.0;        // [N s/m] normal damper per contact point
+  double friction = 1.6;         // Coulomb coefficient (April 2007: foam roughness 2 x plastic 0.8)
+  // [N m s] viscous torque -c_r w on the shell while it touches the ground. The 2007 code had none
+  // (energy went into soft-contact slip); later lpzrobots scenes use tau = -0.1 w ("rolling friction").
+  double rolling_friction = 0.1;
+  std::string rolling_axes = "horizontal";  // horizontal | all: which components of w it opposes
+  double spin_damping = 0.0;     // [N m s] tau_z = -c w_z when |w_z| > threshold (code from Aug 2007: 0.1)
+  double spin_damping_threshold = 0.2;  // [rad/s]
+};
+
+struct PhysicsParams {
+  double dt = 0.01;              // [s] physics step
+  long long control_interval = 2;  // physics steps per control step (original: 2, i.e. 50 Hz)
+  double gravity = 9.81;         // [m/s^2] along -z
+  double max_energy = 1.0e4;     // [J] a run whose mechanical energy exceeds this has diverged
+  ContactParams contact;
+};
+
+}  // namespace gso::physics

@@ -1,0 +1,498 @@
+#include "physics/robot.h"
+
+#include <Simbody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+#include "physics/impulse_solver.h"
+#include "physics/servo.h"
+
+namespace gso::physics {
+
+using namespace SimTK;
+
+namespace {
+
+constexpr int kMaxContacts = 2;
+constexpr int kMaxSliders = 3;
+
+// Rotations that map the slider frame's x axis onto body axis i (Simbody sliders move along x).
+Rotation sliderFrame(int i) {
+  if (i == 0) return Rotation();
+  if (i == 1) return Rotation(Pi / 2, ZAxis);
+  return Rotation(-Pi / 2, YAxis);
+}
+
+Rotation randomRotation(Rng& rng) {
+  // Shoemake's uniform random unit quaternion.
+  const double u1 = rng.uniform01(), u2 = rng.uniform01(), u3 = rng.uniform01();
+  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
+  return Rotation(Quaternion(a * std::sin(2 * Pi * u2), a * std::cos(2 * Pi * u2), b * std::sin(2 * Pi * u3),
+                             b * std::cos(2 * Pi * u3)));
+}
+
+void requirePositive(double v, const char* key) {
+  if (!(v > 0)) {
+    std::ostringstream s;
+    s << "parameter '" << key << "' must be positive, got " << v;
+    throw UserError(s.str());
+  }
+}
+
+}  // namespace
+
+struct ContactPoint {
+  Vec3 station;   // on the shell, body frame
+  Vec3 offset;    // from the shell origin to the point, ground frame
+  double normal;  // normal force [N] applied this step
+};
+
+struct Robot::Impl {
+  RobotParams rp;
+  PhysicsParams pp;
+  bool barrel = false;
+  int num_sliders = 3;
+  double radius = 0.5, half_length = 0.5, stop = 0.195, travel = 0.15;
+
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  MobilizedBody::Free shell;
+  std::vector<MobilizedBody::Slider> sliders;
+  std::vector<double> body_mass;  // by MobilizedBodyIndex
+  State state;
+
+  std::vector<Servo> servos;
+  std::array<double, kMaxSliders> targets{};
+  int first_quaternion_q = 0;
+  int shell_u = 0;  // the Free mobilizer's speeds: angular velocity, then linear velocity, both in ground
+  std::array<int, kMaxSliders> slider_u{};
+
+  // Work space, allocated once.
+  Vector mobility_forces, udot, u_star, qdot, generalized, column;
+  Vector_<SpatialVec> body_forces, body_accelerations;
+  std::vector<Vector> columns;  // M^-1 J^T for each impulse row
+  ImpulseProblem problem;
+  RowVector lambda;
+  std::array<ContactPoint, kMaxContacts> contacts{};
+  int num_contacts = 0;
+  int last_sweeps = 0;
+  long long step_count = 0;
+
+  void build(Rng& rng);
+  int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
+  void applyForces();
+  void solveImpulses();
+  void integratePositions();
+  void checkFinite() const;
+  double potentialEnergy() const;
+};
+
+Robot::Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng) : impl_(std::make_unique<Impl>()) {
+  impl_->rp = robot;
+  impl_->pp = physics;
+  impl_->build(rng);
+}
+
+Robot::~Robot() = default;
+
+void Robot::Impl::build(Rng& rng) {
+  if (rp.type != "sphere" && rp.type != "barrel") {
+    throw UserError("robot.type must be sphere or barrel, got '" + rp.type + "'");
+  }
+  requirePositive(rp.diameter, "robot.diameter");
+  requirePositive(rp.shell_mass, "robot.shell_mass");
+  requirePositive(rp.mass, "robot.mass");
+  requirePositive(pp.dt, "physics.dt");
+  barrel = rp.type == "barrel";
+  num_sliders = barrel ? 2 : 3;
+  radius = rp.diameter / 2;
+  half_length = rp.diameter / 2;
+  travel = rp.range * rp.diameter;
+  stop = rp.stop_factor * travel;
+  if (stop >= radius) {
+    throw UserError("robot.range x robot.stop_factor puts the stops outside the shell (" + std::to_string(stop) +
+                    " m >= radius " + std::to_string(radius) + " m)");
+  }
+
+  UnitInertia shell_unit;
+  if (!barrel) {
+    shell_unit = rp.shell_inertia == "thin" ? UnitInertia(2.0 / 3.0 * radius * radius) : UnitInertia::sphere(radius);
+  } else if (rp.shell_inertia == "thin") {
+    const double perp = radius * radius / 2 + (2 * half_length) * (2 * half_length) / 12;
+    shell_unit = UnitInertia(perp, perp, radius * radius);
+  } else {
+    shell_unit = UnitInertia::cylinderAlongZ(radius, half_length);
+  }
+  Body::Rigid shell_body(MassProperties(rp.shell_mass, Vec3(0), shell_unit));
+  shell = MobilizedBody::Free(matter.Ground(), Transform(), shell_body, Transform());
+  Body::Rigid mass_body(MassProperties(rp.mass, Vec3(0), UnitInertia::sphere(rp.mass_radius)));
+  for (int i = 0; i < num_sliders; ++i) {
+    sliders.emplace_back(shell, Transform(sliderFrame(i)), mass_body, Transform(sliderFrame(i)));
+  }
+  body_mass.assign(matter.getNumBodies(), 0.0);
+  body_mass[shell.getMobilizedBodyIndex()] = rp.shell_mass;
+  for (auto& s : sliders) body_mass[s.getMobilizedBodyIndex()] = rp.mass;
+
+  state = system.realizeTopology();
+  system.realizeModel(state);
+
+  // Initial pose: at rest on the ground at its static sinking depth, so that it starts in equilibrium.
+  Rotation R_GB;
+  if (barrel) {
+    const Rotation lying(Pi / 2, XAxis);  // cylinder axis (body z) along world -y, as in the original
+    R_GB = lying;
+    if (rp.initial_orientation == "random") {
+      const double yaw = rng.uniform(-Pi, Pi), roll = rng.uniform(-Pi, Pi);
+      R_GB = Rotation(yaw, ZAxis) * lying * Rotation(roll, ZAxis);
+    }
+  } else if (rp.initial_orientation == "random") {
+    R_GB = randomRotation(rng);
+  }
+  double total_mass = rp.shell_mass + num_sliders * rp.mass;
+  const int points_down = barrel ? 2 : 1;
+  const double sink = total_mass * pp.gravity / (points_down * pp.contact.stiffness);
+  const double x0 = rp.initial_position.size() > 0 ? rp.initial_position[0] : 0.0;
+  const double y0 = rp.initial_position.size() > 1 ? rp.initial_position[1] : 0.0;
+  shell.setQToFitTransform(state, Transform(R_GB, Vec3(x0, y0, radius - sink)));
+
+  first_quaternion_q = shell.getFirstQIndex(state);
+  shell_u = shell.getFirstUIndex(state);
+  for (int i = 0; i < num_sliders; ++i) slider_u[i] = sliders[i].getFirstUIndex(state);
+  for (int i = 0; i < num_sliders; ++i) servos.emplace_back(rp.servo, pp.dt);
+
+  const int nu = state.getNU();
+  mobility_forces.resize(nu);
+  udot.resize(nu);
+  u_star.resize(nu);
+  qdot.resize(state.getNQ());
+  generalized.resize(nu);
+  column.resize(nu);
+  body_forces.resize(matter.getNumBodies());
+  body_accelerations.resize(matter.getNumBodies());
+  columns.assign(kMaxImpulseRows, Vector(nu, 0.0));
+  system.realize(state, Stage::Velocity);
+}
+
+int Robot::Impl::contactCandidates(std::array<Vec3, kMaxContacts>& p) const {
+  const Transform& X = shell.getBodyTransform(state);
+  if (!barrel) {
+    p[0] = X.p() - Vec3(0, 0, radius);
+    return 1;
+  }
+  // The lowest point of each end rim: the downward direction projected onto the end plane.
+  const UnitVec3 a = X.R().z();
+  const Vec3 down(0, 0, -1);
+  Vec3 d = down - dot(down, a) * a;
+  const double n = d.norm();
+  d = n > 1e-9 ? Vec3(d / n) : Vec3(X.R().x());  // standing on an end cap: any rim point will do
+  p[0] = X.p() + half_length * a + radius * d;
+  p[1] = X.p() - half_length * a + radius * d;
+  return 2;
+}
+
+void Robot::Impl::applyForces() {
+  body_forces = SpatialVec(Vec3(0), Vec3(0));
+  mobility_forces = 0;
+  for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+    body_forces[b][1] = Vec3(0, 0, -body_mass[b] * pp.gravity);
+  }
+  for (int i = 0; i < num_sliders; ++i) {
+    const double f = servos[i].step(targets[i], sliders[i].getOneQ(state, 0), sliders[i].getOneU(state, 0));
+    mobility_forces[slider_u[i]] += f;
+  }
+
+  // Normal contact: a spring-damper per point that penetrates the ground.
+  std::array<Vec3, kMaxContacts> points;
+  const int candidates = contactCandidates(points);
+  const Transform& X = shell.getBodyTransform(state);
+  num_contacts = 0;
+  for (int c = 0; c < candidates; ++c) {
+    const double depth = -points[c][2];
+    if (depth <= 0) continue;
+    const Vec3 station = ~X * points[c];
+    const Vec3 v = shell.findStationVelocityInGround(state, station);
+    const double normal = pp.contact.stiffness * depth - pp.contact.damping * v[2];
+    if (normal <= 0) continue;
+    shell.applyForceToBodyPoint(state, station, Vec3(0, 0, normal), body_forces);
+    contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), normal};
+  }
+
+  // Rolling friction (a viscous torque while touching the ground) and the optional spin damping.
+  const Vec3 w = shell.getBodyAngularVelocity(state);
+  Vec3 torque(0);
+  if (num_contacts > 0 && pp.contact.rolling_friction > 0) {
+    const Vec3 opposed = pp.contact.rolling_axes == "all" ? w : Vec3(w[0], w[1], 0);
+    torque -= pp.contact.rolling_friction * opposed;
+  }
+  if (pp.contact.spin_damping > 0 && std::abs(w[2]) > pp.contact.spin_damping_threshold) {
+    torque[2] -= pp.contact.spin_damping * w[2];
+  }
+  body_forces[shell.getMobilizedBodyIndex()][0] += torque;
+}
+
+void Robot::Impl::solveImpulses() {
+  const double dt = pp.dt;
+  const int nu = u_star.size();
+  // Rows: tangential x, y of each contact point with friction, then the sliders near a stop.
+  for (int pass = 0; pass < 3; ++pass) {
+    int rows = 0;
+    problem.num_blocks = 0;
+    std::array<int, kMaxSliders> slider_row{-1, -1, -1};
+    if (pp.contact.friction > 0) {
+      for (int c = 0; c < num_contacts; ++c) {
+        problem.blocks[problem.num_blocks++] =
+            ImpulseBlock{ImpulseBlock::Kind::Friction, rows, pp.contact.friction * contacts[c].normal * dt, 0.0};
+        // The Jacobian of the point's velocity v + w x r is written out (it involves only the shell's
+        // speeds), which is several times cheaper than Simbody's general station-Jacobian operators:
+        // J^T e_axis = [r x e_axis; e_axis] in the shell's slots.
+        const Vec3& r = contacts[c].offset;
+        for (int axis = 0; axis < 2; ++axis) {
+          Vec3 direction(0);
+          direction[axis] = 1;
+          const Vec3 moment = cross(r, direction);
+          generalized = 0;
+          for (int k = 0; k < 3; ++k) {
+            generalized[shell_u + k] = moment[k];
+            generalized[shell_u + 3 + k] = direction[k];
+          }
+          matter.multiplyByMInv(state, generalized, columns[rows]);
+          ++rows;
+        }
+      }
+    }
+    for (int i = 0; i < num_sliders; ++i) {
+      const double qi = sliders[i].getOneQ(state, 0);
+      const double predicted = qi + dt * u_star[slider_u[i]];
+      const double margin = pass == 0 ? 1e-3 : 0.0;
+      if (std::abs(predicted) < stop - margin) continue;
+      const bool upper = predicted > 0;
+      const double target = ((upper ? stop : -stop) - qi) / dt;
+      problem.blocks[problem.num_blocks++] = ImpulseBlock{
+          upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
+      generalized = 0;
+      generalized[slider_u[i]] = 1;
+      matter.multiplyByMInv(state, generalized, columns[rows]);
+      slider_row[i] = rows;
+      ++rows;
+    }
+    if (rows == 0) return;
+
+    // W = J M^-1 J^T and v* = J u*, row by row.
+    problem.W.resize(rows, rows);
+    problem.v.resize(rows);
+    auto rowVelocities = [&](const Vector& u, RowVector& out) {
+      int r = 0;
+      if (pp.contact.friction > 0) {
+        for (int c = 0; c < num_contacts; ++c) {
+          const Vec3 w(u[shell_u], u[shell_u + 1], u[shell_u + 2]);
+          const Vec3 v(u[shell_u + 3], u[shell_u + 4], u[shell_u + 5]);
+          const Vec3 vel = v + cross(w, contacts[c].offset);
+          out[r++] = vel[0];
+          out[r++] = vel[1];
+        }
+      }
+      for (int i = 0; i < num_sliders; ++i) {
+        if (slider_row[i] >= 0) out[r++] = u[slider_u[i]];
+      }
+    };
+    RowVector tmp(rows);
+    rowVelocities(u_star, problem.v);
+    for (int b = 0; b < rows; ++b) {
+      rowVelocities(columns[b], tmp);
+      problem.W.col(b) = tmp;
+    }
+    problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
+    last_sweeps = gso::physics::solveImpulses(problem, lambda);
+    for (int b = 0; b < rows; ++b) {
+      const double l = lambda[b];
+      if (l == 0.0) continue;
+      const Vector& col = columns[b];
+      for (int k = 0; k < nu; ++k) u_star[k] += l * col[k];
+    }
+    // A stop that was not in the problem may have been pushed past by the other impulses: add it and redo.
+    bool violated = false;
+    for (int i = 0; i < num_sliders; ++i) {
+      if (slider_row[i] >= 0) continue;
+      const double predicted = sliders[i].getOneQ(state, 0) + dt * u_star[slider_u[i]];
+      if (std::abs(predicted) > stop) violated = true;
+    }
+    if (!violated) return;
+  }
+}
+
+void Robot::Impl::integratePositions() {
+  matter.multiplyByN(state, false, u_star, qdot);
+  state.updU() = u_star;
+  Vector& q = state.updQ();
+  const int nq = q.size();
+  for (int k = 0; k < nq; ++k) q[k] += pp.dt * qdot[k];
+  const int k0 = first_quaternion_q;
+  const double norm = std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
+  for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
+  state.updTime() += pp.dt;
+}
+
+void Robot::Impl::checkFinite() const {
+  const Vector& q = state.getQ();
+  const Vector& u = state.getU();
+  for (int k = 0; k < q.size(); ++k) {
+    if (!std::isfinite(q[k])) {
+      throw SimulationError(state.getTime(), "position", "simulation diverged at t = " +
+                                                             std::to_string(state.getTime()) +
+                                                             " s: generalized coordinate q[" + std::to_string(k) +
+                                                             "] is not finite");
+    }
+  }
+  for (int k = 0; k < u.size(); ++k) {
+    if (!std::isfinite(u[k])) {
+      throw SimulationError(state.getTime(), "velocity", "simulation diverged at t = " +
+                                                             std::to_string(state.getTime()) +
+                                                             " s: generalized speed u[" + std::to_string(k) +
+                                                             "] is not finite");
+    }
+  }
+}
+
+double Robot::Impl::potentialEnergy() const {
+  double e = 0.0;
+  for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
+    e += body_mass[b] * pp.gravity * matter.getMobilizedBody(b).getBodyOriginLocation(state)[2];
+  }
+  std::array<Vec3, kMaxContacts> points;
+  const int candidates = contactCandidates(points);
+  for (int c = 0; c < candidates; ++c) {
+    const double depth = -points[c][2];
+    if (depth > 0) e += 0.5 * pp.contact.stiffness * depth * depth;
+  }
+  return e;
+}
+
+int Robot::numSensors() const { return impl_->num_sliders; }
+int Robot::numMotors() const { return impl_->num_sliders; }
+double Robot::dt() const { return impl_->pp.dt; }
+double Robot::stopPosition() const { return impl_->stop; }
+int Robot::lastImpulseSweeps() const { return impl_->last_sweeps; }
+
+void Robot::setMotors(const double* y) {
+  for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = std::clamp(y[i], -1.0, 1.0) * impl_->travel;
+}
+
+void Robot::step() {
+  Impl& m = *impl_;
+  m.applyForces();
+  m.system.realize(m.state, Stage::Dynamics);
+  m.matter.calcAccelerationIgnoringConstraints(m.state, m.mobility_forces, m.body_forces, m.udot,
+                                               m.body_accelerations);
+  const Vector& u = m.state.getU();
+  for (int k = 0; k < u.size(); ++k) m.u_star[k] = u[k] + m.pp.dt * m.udot[k];
+  m.solveImpulses();
+  m.integratePositions();
+  m.checkFinite();
+  m.system.realize(m.state, Stage::Velocity);
+  if (++m.step_count % 16 == 0) {
+    const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
+    if (!(e < m.pp.max_energy)) {
+      throw SimulationError(m.state.getTime(), "energy",
+                            "simulation diverged at t = " + std::to_string(m.state.getTime()) +
+                                " s: mechanical energy " + std::to_string(e) + " J exceeds physics.max_energy = " +
+                                std::to_string(m.pp.max_energy) + " J");
+    }
+  }
+}
+
+void Robot::sensors(double* x) const {
+  const Rotation& R = impl_->shell.getBodyRotation(impl_->state);
+  for (int i = 0; i < impl_->num_sliders; ++i) x[i] = R[2][i];
+}
+
+Observation Robot::observe() const {
+  const Impl& m = *impl_;
+  Observation o;
+  o.time = m.state.getTime();
+  const Transform& X = m.shell.getBodyTransform(m.state);
+  const Quaternion quat = X.R().convertRotationToQuaternion();
+  const Vec3 v = m.shell.getBodyOriginVelocity(m.state);
+  const Vec3 w = m.shell.getBodyAngularVelocity(m.state);
+  for (int k = 0; k < 3; ++k) {
+    o.position[k] = X.p()[k];
+    o.velocity[k] = v[k];
+    o.omega[k] = w[k];
+  }
+  for (int k = 0; k < 4; ++k) o.quaternion[k] = quat[k];
+  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = m.sliders[i].getOneQ(m.state, 0);
+  o.kinetic_energy = m.system.calcKineticEnergy(m.state);
+  o.potential_energy = m.potentialEnergy();
+  return o;
+}
+
+void Robot::describe(SceneDescription& out) const {
+  const Impl& m = *impl_;
+  out.time = m.state.getTime();
+  out.primitives.clear();
+  auto pose = [](const Transform& X) {
+    Pose p;
+    const Quaternion q = X.R().convertRotationToQuaternion();
+    for (int k = 0; k < 3; ++k) p.p[k] = X.p()[k];
+    for (int k = 0; k < 4; ++k) p.q[k] = q[k];
+    return p;
+  };
+  const Transform& X = m.shell.getBodyTransform(m.state);
+  Primitive shell;
+  shell.shape = m.barrel ? Primitive::Shape::Cylinder : Primitive::Shape::Sphere;
+  shell.pose = pose(X);
+  shell.radius = m.radius;
+  shell.half_length = m.barrel ? m.half_length : 0.0;
+  shell.rgba = {0.55f, 0.75f, 0.95f, 0.30f};
+  shell.role = "shell";
+  out.primitives.push_back(shell);
+  const std::array<std::array<float, 4>, 3> colors{{{0.90f, 0.25f, 0.20f, 1.0f},
+                                                   {0.20f, 0.70f, 0.25f, 1.0f},
+                                                   {0.20f, 0.35f, 0.90f, 1.0f}}};
+  for (int i = 0; i < m.num_sliders; ++i) {
+    Primitive axis;
+    axis.shape = Primitive::Shape::Segment;
+    const Vec3 dir = X.R().col(i);
+    const Vec3 a = X.p() - m.stop * dir, b = X.p() + m.stop * dir;
+    for (int k = 0; k < 3; ++k) {
+      axis.a[k] = a[k];
+      axis.b[k] = b[k];
+    }
+    axis.radius = 0.008;
+    axis.rgba = {colors[i][0] * 0.7f, colors[i][1] * 0.7f, colors[i][2] * 0.7f, 1.0f};
+    axis.role = "axis";
+    out.primitives.push_back(axis);
+    Primitive mass;
+    mass.shape = Primitive::Shape::Sphere;
+    mass.pose = pose(m.sliders[i].getBodyTransform(m.state));
+    mass.radius = m.rp.mass_radius;
+    mass.rgba = colors[i];
+    mass.role = "mass";
+    out.primitives.push_back(mass);
+  }
+  out.focus = {X.p()[0], X.p()[1], X.p()[2]};
+}
+
+void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
+  Impl& m = *impl_;
+  m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
+  m.shell.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
+  m.system.realize(m.state, Stage::Velocity);
+}
+
+void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
+  Impl& m = *impl_;
+  for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, q[i]);
+  for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, u[i]);
+  m.system.realize(m.state, Stage::Velocity);
+}
+
+void Robot::setShellPosition(const std::array<double, 3>& p) {
+  Impl& m = *impl_;
+  m.shell.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
+  m.system.realize(m.state, Stage::Velocity);
+}
+
+}  // namespace gso::physics

@@ -1,0 +1,74 @@
+// The Sphere and the Barrel of the paper in Simbody: a shell on a free joint with two or three internal
+// masses on orthogonal sliders through its centre, servo-driven, on a flat ground (z = 0) with Coulomb
+// friction and rolling friction.
+//
+// Stepping. Simbody supplies the multibody model and its O(n) operators (forward dynamics, M^-1,
+// station Jacobians, N(q)); the time stepping is a fixed-step semi-implicit (symplectic) Euler scheme
+// written here, like ODE's, because the error-controlled integrators cost 6-30x more on this contact
+// problem (toolchain-facts §2; bench/ measures ours):
+//   1. explicit forces: gravity, servo (held over the step), normal contact springs, rolling friction;
+//   2. u* = u + dt M^-1 (f - c(q, u));
+//   3. tangential friction at the contact points and the sliders' stops as impulses (impulse_solver.h):
+//      no-slip unless the friction cone is exceeded, and a slider never passes its stop;
+//   4. q += dt N(q) u+, quaternion renormalised.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <vector>
+
+#include "core/rng.h"
+#include "core/scene_description.h"
+#include "physics/params.h"
+
+namespace gso::physics {
+
+// What the rest of the program may know about the robot after a step: world frame, SI units.
+struct Observation {
+  double time = 0.0;                   // [s]
+  std::array<double, 3> position{};    // shell centre [m]
+  std::array<double, 4> quaternion{};  // body to world (w, x, y, z)
+  std::array<double, 3> velocity{};    // shell centre [m/s]
+  std::array<double, 3> omega{};       // shell angular velocity [rad/s]
+  std::array<double, 3> sliders{};     // mass positions along their axes [m] (unused entries 0)
+  double kinetic_energy = 0.0;         // [J]
+  double potential_energy = 0.0;       // [J] gravity (relative to z = 0) and contact springs
+  double energy() const { return kinetic_energy + potential_energy; }
+};
+
+class Robot {
+ public:
+  // Throws UserError for inconsistent parameters. `rng` is used only for random initial conditions.
+  Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng);
+  ~Robot();
+  Robot(const Robot&) = delete;
+  Robot& operator=(const Robot&) = delete;
+
+  int numSensors() const;
+  int numMotors() const;
+  double dt() const;
+
+  // Motor values y in [-1, 1] (clipped) set the servo targets y * range * diameter.
+  void setMotors(const double* y);
+  // One physics step. Throws SimulationError if the state becomes non-finite or the energy runs away.
+  void step();
+
+  // The paper's sensors: the world z-component of each body axis (x, y, z for the Sphere; x, y for the Barrel).
+  void sensors(double* x) const;
+  Observation observe() const;
+  // Shapes and poses for the renderer.
+  void describe(SceneDescription& out) const;
+
+  // Tests and calibration: set the shell's velocities, the slider positions/velocities, the pose.
+  void setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega);
+  void setSliders(const std::vector<double>& q, const std::vector<double>& u);
+  void setShellPosition(const std::array<double, 3>& p);
+  double stopPosition() const;  // [m] |q| at the joint stops
+  int lastImpulseSweeps() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace gso::physics

@@ -1,0 +1,51 @@
+#include "physics/servo.h"
+
+#include <algorithm>
+
+#include "core/error.h"
+
+namespace gso::physics {
+
+Servo::Variant Servo::parseVariant(const std::string& name) {
+  if (name == "pid_2006") return Variant::Pid2006;
+  if (name == "pid_2007_04") return Variant::Pid2007April;
+  if (name == "pid_2007_07") return Variant::Pid2007July;
+  throw UserError("unknown servo variant '" + name + "' (pid_2006, pid_2007_04, pid_2007_07)");
+}
+
+Servo::Servo(const ServoParams& p, double dt)
+    : variant_(parseVariant(p.variant)), kp_(p.kp), ki_(p.ki), kd_(p.kd), dt_(dt), enabled_(p.enabled) {}
+
+void Servo::reset() {
+  integral_ = 0.0;
+  last_error_ = 0.0;
+  first_ = true;
+}
+
+double Servo::step(double target, double position, double velocity) {
+  if (!enabled_) return 0.0;
+  const double e = target - position;
+  // The derivative of the first step has no previous error; the original starts from e_{-1} = 0,
+  // which kicks the mass at t = 0. Starting from e_{-1} = e_0 avoids that kick.
+  const double de = first_ ? 0.0 : e - last_error_;
+  first_ = false;
+  last_error_ = e;
+  switch (variant_) {
+    case Variant::Pid2006: {
+      integral_ += 0.05 * (ki_ * e - integral_);
+      return kp_ * (e + integral_ - kd_ * velocity);
+    }
+    case Variant::Pid2007April: {
+      integral_ += 0.05 * (ki_ * e - integral_);
+      return std::clamp(kp_ * (e + integral_ + kd_ * de), -kp_, kp_);
+    }
+    case Variant::Pid2007July: {
+      integral_ = std::clamp(integral_ + dt_ * ki_ * e, -0.5, 0.5);
+      const double d = std::clamp(kd_ * de / dt_, -0.9, 0.9);
+      return std::clamp(kp_ * (e + integral_ + d), -kp_, kp_);
+    }
+  }
+  GSO_CHECK(false, "unhandled servo variant");
+}
+
+}  // namespace gso::physics

@@ -1,0 +1,124 @@
+// ParamTable: the single registry of every tunable of a run. Each parameter binds a dotted key (as written in
+// the scene file) to a field of a plain struct, together with its default, unit, valid range and a one-line
+// description. Scene files (YAML) and `--set key=value` overrides are mapped onto the registered fields with
+// strict validation; anything unknown, mistyped or out of range is refused with a message naming the source,
+// line, key and offending value, because researchers see these messages verbatim.
+//
+// Loading is transactional: a document or override is fully validated before any target is written, so after
+// a ParamError the targets still hold the values they had before the failed call.
+#pragma once
+
+#include <cstddef>
+#include <limits>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "core/error.h"
+
+namespace gso {
+
+class ParamError : public UserError {
+ public:
+  using UserError::UserError;
+};
+
+class ParamTable {
+ public:
+  static constexpr size_t kUnboundedLength = std::numeric_limits<size_t>::max();
+
+  ParamTable() = default;
+  // Targets are raw pointers into the caller's struct; a copy would silently write to the same fields.
+  ParamTable(const ParamTable&) = delete;
+  ParamTable& operator=(const ParamTable&) = delete;
+  ParamTable(ParamTable&&) = default;
+  ParamTable& operator=(ParamTable&&) = default;
+
+  // Registration. `path` is the dotted key as written in the scene file ("robot.type", "physics.dt").
+  // Each call writes the default into *target immediately. Registration mistakes (duplicate path, a path
+  // that is also a section of another path, default outside its range, null target) throw std::logic_error.
+  // Range bounds may be +-infinity for "unbounded"; values themselves must always be finite.
+  void addReal(const std::string& path, double* target, double def, double lo, double hi,
+               const std::string& unit, const std::string& description);
+  void addInt(const std::string& path, long long* target, long long def, long long lo, long long hi,
+              const std::string& unit, const std::string& description);
+  void addBool(const std::string& path, bool* target, bool def, const std::string& description);
+  void addChoice(const std::string& path, std::string* target, const std::string& def,
+                 const std::vector<std::string>& choices, const std::string& description);
+  void addString(const std::string& path, std::string* target, const std::string& def,
+                 const std::string& description);
+  // A list of reals, each within [lo, hi], with a length in [min_len, max_len] (kUnboundedLength: no limit).
+  void addRealList(const std::string& path, std::vector<double>* target, const std::vector<double>& def,
+                   double lo, double hi, size_t min_len, size_t max_len, const std::string& unit,
+                   const std::string& description);
+  // A duration in seconds. Accepts a plain number (seconds) or a string with a unit: "90s", "1.5m", "60min",
+  // "2h", "500ms". Range checked in seconds.
+  void addDuration(const std::string& path, double* target, double def, double lo, double hi,
+                   const std::string& description);
+
+  // Apply a YAML document. Every scalar leaf's full dotted path must be a registered key; nested maps give
+  // the dots ("physics: {dt: 0.01}" is physics.dt; a dotted key "physics.dt: 0.01" is accepted too). Lists
+  // are only accepted for list params. An empty document changes nothing.
+  void loadYamlFile(const std::string& file);  // file must exist: else ParamError naming it
+  void loadYamlString(const std::string& text, const std::string& source_name);
+  // "physics.dt=0.005"; the value text is parsed as YAML ("[0.1, 0.2]" for lists, "true", "sphere").
+  // Source name in messages is "--set".
+  void applyOverride(const std::string& assignment);
+  // Parse just a value for a key, as if from --set (used for dedicated flags like --seed, --duration).
+  // String params fall back to the verbatim text when it is not a single YAML scalar ("a: b", "#1"), since
+  // shell users should not need YAML quoting for free text. A section key takes a map: "physics={dt: 0.01}".
+  void applyValue(const std::string& path, const std::string& value_text, const std::string& source_name);
+
+  bool has(const std::string& path) const;
+  // Registered keys in registration order.
+  std::vector<std::string> keys() const;
+  // True if the value in force equals the registered default. Throws std::logic_error for an unknown path.
+  bool isDefault(const std::string& path) const;
+
+  // All values in force, nested as in the scene file: {"robot": {"type": "sphere", ...}, ...}.
+  // Durations are given in seconds. Loading toJson().dump() into a fresh table reproduces every value.
+  nlohmann::json toJson() const;
+  // Same but each leaf is {"type", "value", "default", "unit", "range", "description"}; "range" is [lo, hi]
+  // for numbers (null for an infinite bound), the list of choices for a choice, null otherwise; lists add
+  // "length": [min, max] (max null when unbounded).
+  nlohmann::json describeJson() const;
+  // Human-readable listing for `gso params SCENE`: a header, then one line per key in registration order
+  // with aligned columns key, value in force, unit, range/choices, default, description. Lines whose value
+  // differs from the default start with '*'.
+  std::string describe() const;
+  // Re-writes all defaults into targets.
+  void resetToDefaults();
+
+ private:
+  enum class Kind { Real, Int, Bool, Choice, String, RealList, Duration };
+  // Alternatives in the same order in both variants, so a value's index matches its target's index.
+  using Value = std::variant<double, long long, bool, std::string, std::vector<double>>;
+  using Target = std::variant<double*, long long*, bool*, std::string*, std::vector<double>*>;
+
+  struct Param {
+    std::string path;
+    Kind kind = Kind::Real;
+    Target target;
+    Value def;
+    double lo = 0, hi = 0;            // Real, RealList (per entry), Duration (seconds)
+    long long ilo = 0, ihi = 0;       // Int
+    size_t min_len = 0, max_len = 0;  // RealList
+    std::vector<std::string> choices;
+    std::string unit;
+    std::string description;
+  };
+  class Loader;  // walks YAML nodes; defined in the .cpp so the header does not depend on yaml-cpp
+
+  void add(Param p);
+  Value current(const Param& p) const;
+  void store(const Param& p, const Value& v) const;
+
+  std::vector<Param> params_;
+  std::map<std::string, size_t> index_;  // path -> position in params_
+  std::set<std::string> sections_;       // every proper prefix of a registered path ("physics")
+};
+
+}  // namespace gso

@@ -1,0 +1,181 @@
+// End-to-end tests of `gso run` and `gso params`, run as a user would run them.
+#include <gtest/gtest.h>
+#include <gmock/gmock.h>
+
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+struct Result {
+  int status;
+  std::string output;  // stdout and stderr
+};
+
+Result gso(const std::string& args) {
+  const std::string cmd = std::string(GSO_EXE) + " " + args + " 2>&1";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
+}
+
+std::string readFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path tempDir(const std::string& name) {
+  std::string safe = name;
+  std::replace(safe.begin(), safe.end(), '/', '_');
+  fs::path d = fs::path(::testing::TempDir()) / ("gso_cli_" + safe);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+std::string writeScene(const fs::path& dir, const std::string& text) {
+  const fs::path p = dir / "scene.yaml";
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
+
+TEST(Run, WritesTraceAndMetadata) {
+  const fs::path d = tempDir("run");
+  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 4s --seed 5 --out " + (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string trace = readFile(d / "out" / "trace.csv");
+  const std::string header = trace.substr(0, trace.find('\n'));
+  EXPECT_EQ(header,
+            "t,x0,x1,x2,y0,y1,y2,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
+            "omega_x,omega_y,omega_z,speed,slider0,slider1,slider2,energy");
+  // 4 s at 50 Hz control: 200 rows plus the header.
+  EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 201);
+  const auto meta = nlohmann::json::parse(readFile(d / "out" / "meta.json"));
+  EXPECT_EQ(meta["status"], "complete");
+  EXPECT_EQ(meta["seed"], 5);
+  EXPECT_EQ(meta["params"]["seed"], 5);
+  EXPECT_EQ(meta["params"]["duration"], 4.0);
+  EXPECT_EQ(meta["params"]["robot"]["type"], "sphere");
+  EXPECT_EQ(meta["params"]["physics"]["contact"]["friction"], 1.6);
+  for (const char* k : {"mean_speed", "mean_abs_omega_z", "distance", "real_time_factor"}) {
+    EXPECT_TRUE(meta["summary"].contains(k)) << k;
+  }
+  EXPECT_GT(meta["summary"]["mean_speed"].get<double>(), 0.05) << "the sine drive rolls it";
+  EXPECT_FALSE(fs::exists(d / "out" / "trace.csv.tmp"));
+}
+
+TEST(Run, SameSceneAndSeedGiveAByteIdenticalTrace) {
+  const fs::path d = tempDir("det");
+  for (const char* name : {"a", "b"}) {
+    const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 20s --seed 3 --set robot.initial.orientation=random --out " + (d / name).string());
+    ASSERT_EQ(r.status, 0) << r.output;
+  }
+  EXPECT_EQ(readFile(d / "a" / "trace.csv"), readFile(d / "b" / "trace.csv"));
+  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 20s --seed 4 --set robot.initial.orientation=random --out " + (d / "c").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_NE(readFile(d / "a" / "trace.csv"), readFile(d / "c" / "trace.csv")) << "the seed must matter";
+}
+
+struct BadInput {
+  std::string scene;  // YAML text; empty: use sphere_sine.yaml
+  std::string flags;
+  std::string message;
+};
+
+void PrintTo(const BadInput& b, std::ostream* os) { *os << "'" << b.flags << "' -> '" << b.message << "'"; }
+
+class BadInputTest : public ::testing::TestWithParam<BadInput> {};
+
+TEST_P(BadInputTest, IsRefusedWithExit2AndNothingWritten) {
+  const BadInput& b = GetParam();
+  // One directory per case: ctest runs the cases in parallel.
+  const fs::path d = tempDir(std::string("bad_") + ::testing::UnitTest::GetInstance()->current_test_info()->name());
+  const std::string scene = b.scene.empty() ? kScenes + "sphere_sine.yaml" : writeScene(d, b.scene);
+  const fs::path out = d / "out";
+  const Result r = gso("run " + scene + " --out " + out.string() + " " + b.flags);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(b.message));
+  EXPECT_FALSE(fs::exists(out)) << "nothing may be written for bad input";
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Cli, BadInputTest,
+    ::testing::Values(
+        BadInput{"robot:\n  type: sphere\nphysics:\n  dtt: 0.01\n", "", "scene.yaml:4: unknown key 'physics.dtt' (did you mean 'physics.dt'?)"},
+        BadInput{"robot:\n  type: cube\n", "", "scene.yaml:2: key 'robot.type' = 'cube' is not one of: sphere, barrel"},
+        BadInput{"physics:\n  dt: fast\n", "", "scene.yaml:2: key 'physics.dt' expects a real number [s], got 'fast'"},
+        BadInput{"physics:\n  dt: 5\n", "", "scene.yaml:2: key 'physics.dt' = 5 is out of range [1e-05, 0.05] s"},
+        BadInput{"controller:\n  type: constant\n  motors: [1, 0]\n", "", "controller.motors has 2 entries but the sphere has 3 motors"},
+        BadInput{"robot: [1, 2\n", "", "YAML syntax error"},
+        BadInput{"", "--set physics.dt=0", "--set: key 'physics.dt' = 0 is out of range"},
+        BadInput{"", "--set nope=1", "--set: unknown key 'nope'"},
+        BadInput{"", "--seed -1", "--seed: key 'seed' = -1 is out of range"},
+        BadInput{"", "--duration 5x", "--duration: key 'duration'"},
+        BadInput{"", "--bogus", "The following argument was not expected: --bogus"}),
+    [](const ::testing::TestParamInfo<BadInput>& info) { return "case" + std::to_string(info.index); });
+
+TEST(Run, MissingSceneFileIsNamed) {
+  const Result r = gso("run /nonexistent/scene.yaml");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("cannot read scene file '/nonexistent/scene.yaml'"));
+}
+
+TEST(Run, UnwritableOutputDirectoryIsNamed) {
+  const fs::path d = tempDir("unwritable");
+  std::ofstream(d / "file") << "x";
+  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "file" / "sub").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("cannot create directory '" + (d / "file" / "sub").string() + "'"));
+}
+
+TEST(Run, DivergenceIsReportedAndNotWrittenAsData) {
+  const fs::path d = tempDir("diverge");
+  // An energy limit below the resting energy (~16 J) trips the divergence check on the first test.
+  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 2s --set physics.max_energy=1 --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("mechanical energy"));
+  EXPECT_FALSE(fs::exists(d / "out" / "trace.csv"));
+  EXPECT_FALSE(fs::exists(d / "out" / "trace.csv.tmp"));
+  EXPECT_FALSE(fs::exists(d / "out" / "meta.json"));
+  const auto err = nlohmann::json::parse(readFile(d / "out" / "error.json"));
+  EXPECT_EQ(err["status"], "diverged");
+  EXPECT_EQ(err["quantity"], "energy");
+}
+
+TEST(Params, ListsEveryKeyWithUnitsAndOverrides) {
+  const Result r = gso("params " + kScenes + "sphere_sine.yaml --set physics.dt=0.005");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* k : {"robot.type", "controller.motors", "physics.contact.rolling_friction", "duration", "seed",
+                        "robot.servo.variant", "N m s"}) {
+    EXPECT_THAT(r.output, HasSubstr(k));
+  }
+  EXPECT_THAT(r.output, HasSubstr("* physics.dt"));
+}
+
+TEST(Scenes, EveryShippedSceneLoads) {
+  for (const auto& e : fs::directory_iterator(std::string(GSO_SOURCE_DIR) + "/scenes")) {
+    if (e.path().extension() != ".yaml") continue;
+    const Result r = gso("params " + e.path().string());
+    EXPECT_EQ(r.status, 0) << e.path() << "\n" << r.output;
+  }
+}
+
+}  // namespace

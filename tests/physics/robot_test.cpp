@@ -1,0 +1,240 @@
+#include "physics/robot.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "core/error.h"
+
+namespace gso::physics {
+namespace {
+
+struct Config {
+  RobotParams robot;
+  PhysicsParams physics;
+};
+
+double norm3(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
+
+void run(Robot& r, double seconds, const std::vector<double>& y) {
+  r.setMotors(y.data());
+  const int steps = static_cast<int>(std::lround(seconds / r.dt()));
+  for (int k = 0; k < steps; ++k) r.step();
+}
+
+TEST(Sphere, AtRestStaysAtRest) {
+  Config s;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  run(r, 10.0, {0, 0, 0});
+  const Observation o = r.observe();
+  const double sink = 3.3 * 9.81 / s.physics.contact.stiffness;
+  // It starts in static equilibrium; nothing drives it, so only round-off moves it.
+  EXPECT_NEAR(o.position[2], 0.5 - sink, 1e-9);
+  EXPECT_NEAR(o.position[0], 0.0, 1e-9);
+  EXPECT_NEAR(o.position[1], 0.0, 1e-9);
+  EXPECT_LT(norm3(o.velocity), 1e-9);
+  double x[3];
+  r.sensors(x);
+  EXPECT_NEAR(x[0], 0.0, 1e-12);
+  EXPECT_NEAR(x[1], 0.0, 1e-12);
+  EXPECT_NEAR(x[2], 1.0, 1e-12);
+}
+
+TEST(Sphere, OneMassHeldAtItsLimitRollsAQuarterTurn) {
+  Config s;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  run(r, 150.0, {1, 0, 0});
+  const Observation o = r.observe();
+  double x[3];
+  r.sensors(x);
+  // The displaced mass ends straight below the centre: body x points down. The servo holds the mass
+  // off-centre only along the axis, so the equilibrium is exact; 1e-3 allows the last of the rocking.
+  EXPECT_NEAR(x[0], -1.0, 1e-3);
+  EXPECT_NEAR(x[2], 0.0, 3e-2);
+  // Rolled a quarter of the circumference, pi/2 * R, without slip: within 1 % (the residual rocking).
+  const double distance = std::hypot(o.position[0], o.position[1]);
+  EXPECT_NEAR(distance, M_PI / 2 * 0.5, 0.01 * M_PI / 2 * 0.5);
+  // And it has come to rest: it rocks like a pendulum (omega_n ~ 1.4 rad/s) that rolling friction damps
+  // with a time constant of ~20 s, so 150 s leave e^-7 of the first swing.
+  EXPECT_LT(norm3(o.velocity), 1e-3);
+  EXPECT_LT(norm3(o.omega), 2e-3);
+}
+
+TEST(Sphere, RollsWithoutSlipOnHighFriction) {
+  Config s;
+  s.physics.contact.friction = 10.0;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  int rolling = 0, steps = 0;
+  double max_slip = 0.0, travelled = 0.0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 0.01;
+    const double y[3] = {std::sin(2 * M_PI * 0.25 * t), std::sin(2 * M_PI * 0.25 * t + 2.0), 0.5 * std::sin(t)};
+    r.setMotors(y);
+    r.step();
+    const Observation o = r.observe();
+    // Velocity of the shell's material point at the bottom: v + w x (-R z).
+    const std::array<double, 3> slip{o.velocity[0] - o.omega[1] * 0.5, o.velocity[1] + o.omega[0] * 0.5, 0.0};
+    ++steps;
+    if (norm3(o.velocity) > 0.05) {
+      ++rolling;
+      max_slip = std::max(max_slip, norm3(slip));
+    }
+    travelled += norm3(o.velocity) * 0.01;
+  }
+  EXPECT_GT(travelled, 2.0) << "the sine drive should make it roll";
+  EXPECT_GT(rolling, steps / 2);
+  // The friction impulse zeroes the bottom point's tangential velocity each step up to the solver's
+  // tolerance (1e-12 N s on the impulses); 1e-9 m/s leaves room for round-off.
+  EXPECT_LT(max_slip, 1e-9);
+}
+
+double energyDrift(double dt, double seconds) {
+  Config s;
+  s.physics.dt = dt;
+  s.physics.contact.friction = 0.0;
+  s.physics.contact.damping = 0.0;
+  s.physics.contact.rolling_friction = 0.0;
+  // The servo without integral action and damping is a conservative spring toward the targets (0 here);
+  // its potential energy 1/2 kp q^2 is added below.
+  s.robot.servo.variant = "pid_2006";
+  s.robot.servo.ki = 0.0;
+  s.robot.servo.kd = 0.0;
+  const double kp = s.robot.servo.kp;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  const double zero[3] = {0, 0, 0};
+  r.setMotors(zero);
+  // Pressed 1 mm below its resting depth (1.6 mm), tumbling slowly, masses off-centre: it oscillates on
+  // the undamped contact spring without leaving the ground (the spring law stays smooth) while the masses
+  // oscillate on their servo springs, without reaching the stops.
+  const double sink = 3.3 * 9.81 / s.physics.contact.stiffness;
+  r.setShellPosition({0.0, 0.0, 0.5 - sink - 0.001});
+  r.setShellVelocity({0.4, -0.2, 0.0}, {0.1, 0.05, 0.3});
+  r.setSliders({0.03, -0.02, 0.0}, {0.02, 0.0, 0.0});
+  auto energy = [&](const Observation& o) {
+    return o.energy() + 0.5 * kp * (o.sliders[0] * o.sliders[0] + o.sliders[1] * o.sliders[1] +
+                                    o.sliders[2] * o.sliders[2]);
+  };
+  const double e0 = energy(r.observe());
+  double worst = 0.0;
+  const int steps = static_cast<int>(std::lround(seconds / dt));
+  for (int k = 0; k < steps; ++k) {
+    r.step();
+    const Observation o = r.observe();
+    for (int i = 0; i < 3; ++i) {
+      // Beyond ~10 s the masses drift into the (inelastic) stops, which would end the conservative regime.
+      EXPECT_LT(std::abs(o.sliders[i]), r.stopPosition()) << "test left its regime";
+    }
+    worst = std::max(worst, std::abs(energy(o) - e0) / e0);
+  }
+  return worst;
+}
+
+TEST(Sphere, ConservesEnergyWithoutFrictionAndDamping) {
+  // Symplectic Euler keeps the energy error bounded (no drift) and shrinking with dt. The initial energy
+  // is ~16 J, mostly potential; errors are relative to it. Measured: 0.40 % over 5 s and 0.43 % over
+  // 10 s at dt = 0.01 (bounded, not drifting), 0.027 % at dt = 0.001. Bounds: about twice those.
+  const double coarse = energyDrift(0.01, 5.0);
+  const double coarse_long = energyDrift(0.01, 10.0);
+  const double fine = energyDrift(0.001, 5.0);
+  EXPECT_LT(coarse, 0.01);
+  EXPECT_LT(coarse_long, 0.01);
+  EXPECT_LT(fine, 0.001);
+  EXPECT_LT(fine, coarse / 5) << "the error should shrink at least linearly with dt";
+}
+
+TEST(Sphere, SlidersNeverPassTheirStops) {
+  Config s;
+  Rng rng(7);
+  Robot r(s.robot, s.physics, rng);
+  Rng commands(3);
+  double worst = 0.0;
+  int at_stop = 0;
+  for (int k = 0; k < 6000; ++k) {
+    if (k % 10 == 0) {
+      // Full-scale random commands, flipped often: the masses slam into the stops.
+      const double y[3] = {commands.uniform(-1, 1) > 0 ? 1.0 : -1.0, commands.uniform(-1, 1),
+                           commands.uniform(-1, 1) > 0 ? 1.0 : -1.0};
+      r.setMotors(y);
+    }
+    r.step();
+    const Observation o = r.observe();
+    for (int i = 0; i < 3; ++i) {
+      worst = std::max(worst, std::abs(o.sliders[i]));
+      if (std::abs(o.sliders[i]) > r.stopPosition() - 1e-9) ++at_stop;
+    }
+  }
+  EXPECT_GT(at_stop, 0) << "the test never drove a mass to its stop";
+  // The stop impulse makes q_{k+1} land exactly on the stop; only round-off can pass it.
+  EXPECT_LE(worst, r.stopPosition() + 1e-12);
+}
+
+TEST(Barrel, RollsAboutItsAxisWhichStaysHorizontal) {
+  Config s;
+  s.robot.type = "barrel";
+  s.robot.shell_mass = 1.0;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  EXPECT_EQ(r.numSensors(), 2);
+  double worst_tilt = 0.0, worst_off_axis = 0.0, travelled = 0.0;
+  for (int k = 0; k < 3000; ++k) {
+    const double t = k * 0.01;
+    // A rotating centre of mass: the two masses trace a circle, which rolls the barrel.
+    const double y[2] = {std::cos(2 * M_PI * 0.3 * t), std::sin(2 * M_PI * 0.3 * t)};
+    r.setMotors(y);
+    r.step();
+    const Observation o = r.observe();
+    // Body z (the cylinder axis) in world: third column of R(q).
+    const double w = o.quaternion[0], x = o.quaternion[1], y_ = o.quaternion[2], z = o.quaternion[3];
+    const std::array<double, 3> axis{2 * (x * z + w * y_), 2 * (y_ * z - w * x), 1 - 2 * (x * x + y_ * y_)};
+    worst_tilt = std::max(worst_tilt, std::abs(axis[2]));
+    const double wn = norm3(o.omega);
+    if (wn > 0.5) {
+      const double along = std::abs(axis[0] * o.omega[0] + axis[1] * o.omega[1] + axis[2] * o.omega[2]) / wn;
+      worst_off_axis = std::max(worst_off_axis, 1.0 - along);
+    }
+    travelled += norm3(o.velocity) * 0.01;
+  }
+  EXPECT_GT(travelled, 3.0);
+  // Both rims stay on the ground; the axis tilts only by the difference of their spring compressions.
+  EXPECT_LT(worst_tilt, 1e-3);
+  EXPECT_LT(worst_off_axis, 1e-3);
+}
+
+TEST(Robot, SameSeedSameTrajectory) {
+  Config s;
+  s.robot.initial_orientation = "random";
+  std::vector<double> a, b;
+  for (auto* out : {&a, &b}) {
+    Rng rng(42);
+    Robot r(s.robot, s.physics, rng);
+    for (int k = 0; k < 500; ++k) {
+      const double y[3] = {std::sin(k * 0.02), std::cos(k * 0.03), 0.3};
+      r.setMotors(y);
+      r.step();
+      const Observation o = r.observe();
+      out->insert(out->end(), o.position.begin(), o.position.end());
+      out->insert(out->end(), o.quaternion.begin(), o.quaternion.end());
+    }
+  }
+  EXPECT_EQ(a, b);  // bit for bit
+}
+
+TEST(Robot, RefusesStopsOutsideTheShell) {
+  Config s;
+  s.robot.range = 0.45;
+  Rng rng(1);
+  try {
+    Robot r(s.robot, s.physics, rng);
+    FAIL() << "expected UserError";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("robot.range"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace gso::physics
