@@ -1,0 +1,41 @@
+// Coloured sensor noise as lpzrobots' ColorUniformNoise adds it to the controller's sensor values
+// (facts sheet Sec. 6): per channel an AR(1) process driven by uniform white noise,
+//   m <- m + sqrt(tau) * U(-s, s) - tau * m,   returned value x + m.
+// With Var U(-s, s) = s^2 / 3 the stationary variance is
+//   Var m = tau s^2 / 3 / (1 - (1 - tau)^2) = s^2 / (3 (2 - tau)),  i.e. std = s / sqrt(3 (2 - tau)),
+// independent of tau to first order (the sqrt(tau) gain compensates the longer memory), and the lag-k
+// autocorrelation is (1 - tau)^k, a correlation time of about 1 / tau steps.
+// Sphere (s = 0.05, tau = 0.25): std 0.0218. Dec-2006 barrel (s = 0.03, tau = 0.05): std 0.0124.
+#pragma once
+
+#include <vector>
+
+#include "core/rng.h"
+
+namespace gso::control {
+
+class ColoredUniformNoise {
+ public:
+  // channels >= 1; strength s >= 0 (same unit as the sensor); tau in (0, 1] (1 = white noise).
+  // The generator owns its Rng, typically split from the run's. Throws UserError on bad values.
+  ColoredUniformNoise(int channels, double strength, double tau, Rng rng);
+
+  int channels() const { return static_cast<int>(state_.size()); }
+  double strength() const { return strength_; }
+  double tau() const { return tau_; }
+  // Advances every channel by one step and writes out[i] = x[i] + m_i; out may alias x. No heap use.
+  void apply(const double* x, double* out);
+  // The current noise values m_i.
+  const std::vector<double>& state() const { return state_; }
+  // The stationary standard deviation s / sqrt(3 (2 - tau)) of each channel.
+  double stationaryStd() const;
+
+ private:
+  double strength_;
+  double tau_;
+  double sqrt_tau_;
+  Rng rng_;
+  std::vector<double> state_;
+};
+
+}  // namespace gso::control

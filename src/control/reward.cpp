@@ -1,0 +1,49 @@
+#include "control/reward.h"
+
+#include <cmath>
+#include <string>
+
+#include "core/error.h"
+
+namespace gso::control {
+
+void validate(const RewardParams& p) {
+  if (!(p.scale > 0.0) || !std::isfinite(p.scale)) {
+    throw UserError("reward.scale = " + std::to_string(p.scale) + " is invalid: must be finite and > 0");
+  }
+  if (!std::isfinite(p.offset)) {
+    throw UserError("reward.offset = " + std::to_string(p.offset) + " is invalid: must be finite");
+  }
+}
+
+double reward(const RewardParams& p, const double v_world[3], const double omega_world[3]) {
+  double r = 0.0;
+  switch (p.type) {
+    case RewardParams::Type::None:
+      return 0.0;
+    case RewardParams::Type::Speed:
+      r = std::sqrt(v_world[0] * v_world[0] + v_world[1] * v_world[1] + v_world[2] * v_world[2]) / p.scale -
+          p.offset;
+      break;
+    case RewardParams::Type::Spin:
+      r = std::fabs(omega_world[2]) / p.scale - p.offset;
+      break;
+  }
+  return p.squash ? std::tanh(r) : r;
+}
+
+double rewardFactor(RewardFactor f, double r) {
+  switch (f) {
+    case RewardFactor::None:
+      return 1.0;
+    case RewardFactor::Paper:
+      return 1.0 - std::tanh(r);
+    case RewardFactor::Code099:
+      return 1.0 - 0.99 * std::tanh(r);
+    case RewardFactor::Code095Linear:
+      return 1.0 - 0.95 * r;
+  }
+  return 1.0;
+}
+
+}  // namespace gso::control
