@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "experiment/replay.h"
 #include "experiment/run.h"
 #include "scene/scene_params.h"
 
@@ -52,6 +53,16 @@ int cmdRun(const SceneFlags& f, const std::string& out) {
   return 0;
 }
 
+int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string& out) {
+  gso::Scene scene;
+  load(scene, f);
+  const std::string dir = out.empty() ? "outputs/replay-" + scene.params.name : out;
+  const auto r = gso::experiment::replaySensors(scene, sensors, dir);
+  std::fprintf(stderr, "gso: replayed %lld steps of %d sensors (columns %s*) -> %s\n", r.steps, r.sensors,
+               r.input_columns.c_str(), dir.c_str());
+  return 0;
+}
+
 int cmdParams(const SceneFlags& f, bool json) {
   gso::Scene scene;
   load(scene, f);
@@ -80,6 +91,16 @@ int main(int argc, char** argv) {
   addSceneFlags(params, params_flags);
   params->add_flag("--json", params_json, "as JSON");
 
+  SceneFlags replay_flags;
+  std::string replay_sensors, replay_out;
+  CLI::App* replay = app.add_subcommand("replay", "run a scene's controller open loop on a recorded sensor stream");
+  replay->add_option("sensors", replay_sensors, "CSV with columns x0..x(n-1) (or xn0..), optional t and r")
+      ->required();
+  replay->add_option("--scene", replay_flags.scene, "scene file giving the controller and seed")->required();
+  replay->add_option("--set", replay_flags.sets, "override a parameter: key.path=value (repeatable)");
+  replay->add_option("--seed", replay_flags.seed, "seed (overrides the scene's)");
+  replay->add_option("--out", replay_out, "output directory (default: outputs/replay-<scene name>)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -94,6 +115,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmdRun(run_flags, run_out);
     if (*params) return cmdParams(params_flags, params_json);
+    if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitUserError;

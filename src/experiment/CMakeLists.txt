@@ -1,6 +1,8 @@
 # The loop, recorders and outputs: the one module that sees physics, control and scene together.
 add_library(gso_experiment STATIC
+  loop.cpp
   progress.cpp
+  replay.cpp
   run.cpp
 )
 target_link_libraries(gso_experiment

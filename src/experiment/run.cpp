@@ -10,38 +10,19 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include "control/open_loop.h"
+#include "control/noise.h"
+#include "control/reward.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/rng.h"
 #include "core/version.h"
+#include "experiment/loop.h"
 #include "experiment/progress.h"
 #include "physics/robot.h"
 
 namespace gso::experiment {
 
 namespace {
-
-void requireOnePerMotor(const std::vector<double>& v, const char* key, int motors, const std::string& robot) {
-  if (static_cast<int>(v.size()) != motors) {
-    throw UserError(fmt::format("{} has {} entries but the {} has {} motors", key, v.size(), robot, motors));
-  }
-}
-
-std::unique_ptr<control::Controller> makeController(const SceneParams& p, int sensors, int motors) {
-  const ControllerParams& c = p.controller;
-  if (c.type == "constant") {
-    requireOnePerMotor(c.motors, "controller.motors", motors, p.robot.type);
-    return std::make_unique<control::ConstantController>(sensors, c.motors);
-  }
-  if (c.type == "sine") {
-    requireOnePerMotor(c.amplitude, "controller.amplitude", motors, p.robot.type);
-    requireOnePerMotor(c.frequency, "controller.frequency", motors, p.robot.type);
-    requireOnePerMotor(c.phase, "controller.phase", motors, p.robot.type);
-    return std::make_unique<control::SineController>(sensors, c.amplitude, c.frequency, c.phase);
-  }
-  throw UserError("controller.type '" + c.type + "' is not available");
-}
 
 std::string utcNow() {
   const std::time_t now = std::time(nullptr);
@@ -81,10 +62,15 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   namespace fs = std::filesystem;
 
   // Everything that can be refused is checked before the first byte is written.
-  Rng rng(static_cast<std::uint64_t>(p.seed));
-  physics::Robot robot(p.robot, p.physics, rng);
+  Streams streams(p.seed);
+  physics::Robot robot(p.robot, p.physics, streams.robot);
   const int n = robot.numSensors(), m = robot.numMotors();
-  std::unique_ptr<control::Controller> controller = makeController(p, n, m);
+  std::unique_ptr<control::Controller> controller = makeController(p, n, m, streams.controller);
+  control::ColoredUniformNoise noise(n, p.noise.strength, p.noise.tau, streams.noise);
+  const control::RewardParams reward_params = toControlReward(p);
+  control::validate(reward_params);
+  const std::vector<std::string> internal_names = controller->internalNames();
+  std::vector<double> internals(internal_names.size());
   ensureWritableDirectory(options.out_dir);
   const fs::path dir(options.out_dir);
   for (const char* stale : {"meta.json", "error.json"}) fs::remove(dir / stale);
@@ -94,7 +80,10 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   auto out = std::back_inserter(buf);
   fmt::format_to(out, "t");
   for (int i = 0; i < n; ++i) fmt::format_to(out, ",x{}", i);
+  for (int i = 0; i < n; ++i) fmt::format_to(out, ",xn{}", i);
   for (int i = 0; i < m; ++i) fmt::format_to(out, ",y{}", i);
+  fmt::format_to(out, ",reward");
+  for (const auto& name : internal_names) fmt::format_to(out, ",{}", name);
   fmt::format_to(out, ",pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
                       "omega_x,omega_y,omega_z,speed");
   for (int i = 0; i < m; ++i) fmt::format_to(out, ",slider{}", i);
@@ -103,7 +92,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   const double dt = p.physics.dt;
   const long long interval = p.physics.control_interval;
   const long long steps = std::llround(p.duration / dt);
-  std::vector<double> x(n), y(m, 0.0);
+  std::vector<double> x(n), xn(n), y(m, 0.0);
   Moments speed, omega_z;
   Summary s;
   const physics::Observation start = robot.observe();
@@ -117,11 +106,13 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
       if (k % interval == 0) {
         const physics::Observation o = robot.observe();
         robot.sensors(x.data());
-        controller->step(o.time, x.data(), 0.0, y.data());
+        noise.apply(x.data(), xn.data());
+        const double r = control::reward(reward_params, o.velocity.data(), o.omega.data());
+        controller->step(o.time, xn.data(), r, y.data());
         robot.setMotors(y.data());
-        const double v = std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] +
+        const double v_abs = std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] +
                                    o.velocity[2] * o.velocity[2]);
-        speed.add(v);
+        speed.add(v_abs);
         omega_z.add(std::abs(o.omega[2]));
         s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
         last_xy[0] = o.position[0];
@@ -129,12 +120,18 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         if (s.control_steps % p.output.trace_every == 0) {
           fmt::format_to(out, "{}", o.time);
           for (double xi : x) fmt::format_to(out, ",{}", xi);
+          for (double xi : xn) fmt::format_to(out, ",{}", xi);
           for (double yi : y) fmt::format_to(out, ",{}", yi);
+          fmt::format_to(out, ",{}", r);
+          if (!internals.empty()) {
+            controller->internals(internals.data());
+            for (double c : internals) fmt::format_to(out, ",{}", c);
+          }
           for (double c : o.position) fmt::format_to(out, ",{}", c);
           for (double c : o.quaternion) fmt::format_to(out, ",{}", c);
           for (double c : o.velocity) fmt::format_to(out, ",{}", c);
           for (double c : o.omega) fmt::format_to(out, ",{}", c);
-          fmt::format_to(out, ",{}", v);
+          fmt::format_to(out, ",{}", v_abs);
           for (int i = 0; i < m; ++i) fmt::format_to(out, ",{}", o.sliders[i]);
           fmt::format_to(out, ",{}\n", o.energy());
           if (buf.size() > (1 << 20)) {

@@ -332,7 +332,8 @@ void Robot::Impl::integratePositions() {
   const int k0 = first_quaternion_q;
   const double norm = std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
   for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
-  state.updTime() += pp.dt;
+  // Time as a multiple of the step, so that it does not accumulate round-off.
+  state.updTime() = static_cast<double>(step_count + 1) * pp.dt;
 }
 
 void Robot::Impl::checkFinite() const {

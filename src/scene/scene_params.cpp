@@ -61,7 +61,7 @@ void registerSceneParams(ParamTable& t, SceneParams& p) {
             "|w_z| above which spin damping acts");
 
   auto& k = p.controller;
-  t.addChoice("controller.type", &k.type, "sine", {"constant", "sine"}, "what closes the loop");
+  t.addChoice("controller.type", &k.type, "sine", {"constant", "sine", "homeokinetic"}, "what closes the loop");
   t.addRealList("controller.motors", &k.motors, {0.0, 0.0, 0.0}, -1.0, 1.0, 1, 3, "",
                 "constant: motor values y, one per motor");
   t.addRealList("controller.amplitude", &k.amplitude, {0.8, 0.8, 0.8}, 0.0, 1.0, 1, 3, "",
@@ -71,8 +71,81 @@ void registerSceneParams(ParamTable& t, SceneParams& p) {
   t.addRealList("controller.phase", &k.phase, {0.0, 1.0, 2.0}, -100.0, 100.0, 1, 3, "rad",
                 "sine: phase per motor");
 
+  auto& h = k.homeokinetic;
+  t.addReal("controller.eps_c", &h.epsC, 0.1, 0.0, 10.0, "", "controller learning rate epsilon (Eq. 11; barrel 2006: 0.03)");
+  t.addReal("controller.eps_a", &h.epsA, 0.1, 0.0, 10.0, "", "world-model learning rate epsilon_M (Eq. 6; barrel 2006: 0.05)");
+  t.addReal("controller.c_init", &h.cInit, 1.0, -10.0, 10.0, "", "initial C = c_init * I (paper: I; 2006 barrel code: 0.5)");
+  t.addInt("controller.buffer_size", &k.buffer_size, 50, 0, 100000, "control steps",
+           "warm-up: no learning during the first buffer_size steps (code: 50)");
+  t.addBool("controller.zero_first_factor", &h.zero_first_factor, true,
+            "the first learning step of an unguided run uses factor 0, as the code's reinforcefactor = 0 start");
+  t.addChoice("controller.model_s", &k.model_s, "code_sd", {"none", "paper_s", "code_sd"},
+              "world-model history term: none (barrel code), paper_s S(x_t - x_t-1) (Eq. 5), code_sd (sphere code)");
+  t.addReal("controller.factor_b", &h.factorB, 0.2, 0.0, 10.0, "", "extra factor for the model bias b learning (code 0.2)");
+  t.addReal("controller.noise_b", &h.noiseB, 0.001, 0.0, 1.0, "", "white noise U(-noise_b, noise_b) on the b update (code 0.001)");
+  t.addReal("controller.model_clip", &h.model_clip, 0.01, 0.0, 10.0, "", "clip of each model update entry (code 0.01)");
+  t.addReal("controller.outlier_factor", &h.outlier_factor, 5.0, 1.0, 1e6, "",
+            "skip the model update when xi^2 exceeds this times its running mean (code 5)");
+  t.addInt("controller.steps", &k.steps, 1, 1, 1000, "", "past steps summed in the C/h update (code 1; barrel 2006: 2)");
+  t.addBool("controller.tanh_eta", &h.tanh_eta, true, "squash eta with tanh in the C/h update (code)");
+  t.addBool("controller.clip_eta", &h.clip_eta, true, "clip eta to +-eta_clip (added to the code 18.10.2007)");
+  t.addReal("controller.eta_clip", &h.eta_clip, 0.5, 1e-6, 100.0, "", "eta clip (code 0.5)");
+  t.addBool("controller.clip_sigma", &h.clip_sigma, true, "clip sigma = tanh(eta) + v to +-1 (code)");
+  t.addBool("controller.mittelwertsatz", &h.mittelwertsatz, true, "evaluate g' at clip3(z) + clip1(sigma) (code)");
+  t.addReal("controller.regularisation", &h.regularisation, 0.001, 0.0, 1.0, "", "(R R^T + reg I)^-1 (code 0.001)");
+  t.addBool("controller.clip_v", &h.clip_v, true, "clip v to +-v_clip (code from Oct 2007)");
+  t.addReal("controller.v_clip", &h.v_clip, 1.0, 1e-6, 100.0, "", "v clip (code 1)");
+  t.addInt("controller.root_e", &k.root_e, 3, 0, 3, "", "bit 1: controller, bit 2: model use the root-E normalisation (code 3)");
+  t.addInt("controller.loga_e", &k.loga_e, 0, 0, 3, "", "bit 1: controller, bit 2: model use the log-E normalisation (code 0)");
+  t.addBool("controller.squash_updates", &h.squash_updates, true, "clip the C and h updates (code)");
+  t.addReal("controller.squashsize", &h.squashsize, 0.01, 1e-9, 10.0, "", "C update clip; h uses 10x (code 0.01)");
+  t.addChoice("controller.reward_factor", &k.reward_factor, "paper", {"paper", "code_099", "code_095_linear"},
+              "guidance (Eq. 12): paper 1 - tanh r; code_099 1 - 0.99 tanh r (HEAD); code_095_linear 1 - 0.95 r");
+
+  auto& w = p.reward;
+  t.addChoice("reward.type", &w.type, "none", {"none", "speed", "spin"},
+              "reward r: none; speed r = |v|/scale - offset (Sec. 5.1); spin r = |w_z|/scale - offset (Sec. 5.2)");
+  t.addReal("reward.scale", &w.scale, 3.0, 1e-6, 1e6, "m/s or rad/s", "reward scale (paper 3; April-2007 speed code 4)");
+  t.addReal("reward.offset", &w.offset, 1.0, -1e6, 1e6, "", "reward offset (paper and code 1)");
+  t.addBool("reward.squash", &w.squash, false, "extra tanh around r, as the April-2007 speed code (paper: no)");
+
+  t.addReal("noise.strength", &p.noise.strength, 0.05, 0.0, 10.0, "",
+            "coloured uniform sensor noise strength s (sphere experiment 0.05; barrel 2006: 0.03; 0 = off)");
+  t.addReal("noise.tau", &p.noise.tau, 0.25, 1e-6, 1.0, "", "noise colour tau (sphere 0.25; barrel 2006: 0.05; 1 = white)");
+
   t.addInt("output.trace_every", &p.output.trace_every, 1, 1, 1000000, "control steps",
            "write every k-th control step to trace.csv");
+}
+
+control::HomeokineticParams toControl(const SceneParams& p) {
+  control::HomeokineticParams h = p.controller.homeokinetic;
+  const ControllerParams& k = p.controller;
+  h.buffersize = static_cast<int>(k.buffer_size);
+  h.steps = static_cast<int>(k.steps);
+  h.rootE = static_cast<int>(k.root_e);
+  h.logaE = static_cast<int>(k.loga_e);
+  h.model_s = k.model_s == "none"      ? control::ModelSTerm::None
+              : k.model_s == "paper_s" ? control::ModelSTerm::PaperS
+                                       : control::ModelSTerm::CodeSD;
+  if (p.reward.type == "none") {
+    h.reward_factor = control::RewardFactor::None;
+  } else {
+    h.reward_factor = k.reward_factor == "paper"      ? control::RewardFactor::Paper
+                      : k.reward_factor == "code_099" ? control::RewardFactor::Code099
+                                                      : control::RewardFactor::Code095Linear;
+  }
+  return h;
+}
+
+control::RewardParams toControlReward(const SceneParams& p) {
+  control::RewardParams r;
+  r.type = p.reward.type == "speed"  ? control::RewardParams::Type::Speed
+           : p.reward.type == "spin" ? control::RewardParams::Type::Spin
+                                     : control::RewardParams::Type::None;
+  r.scale = p.reward.scale;
+  r.offset = p.reward.offset;
+  r.squash = p.reward.squash;
+  return r;
 }
 
 void loadScene(Scene& scene, const std::string& file, const std::vector<std::string>& overrides) {

@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -64,7 +65,7 @@ TEST(Run, WritesTraceAndMetadata) {
   const std::string trace = readFile(d / "out" / "trace.csv");
   const std::string header = trace.substr(0, trace.find('\n'));
   EXPECT_EQ(header,
-            "t,x0,x1,x2,y0,y1,y2,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
+            "t,x0,x1,x2,xn0,xn1,xn2,y0,y1,y2,reward,pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
             "omega_x,omega_y,omega_z,speed,slider0,slider1,slider2,energy");
   // 4 s at 50 Hz control: 200 rows plus the header.
   EXPECT_EQ(std::count(trace.begin(), trace.end(), '\n'), 201);
@@ -176,6 +177,67 @@ TEST(Scenes, EveryShippedSceneLoads) {
     const Result r = gso("params " + e.path().string());
     EXPECT_EQ(r.status, 0) << e.path() << "\n" << r.output;
   }
+}
+
+}  // namespace
+
+namespace {
+
+std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::ifstream f(p);
+  std::string line;
+  while (std::getline(f, line)) {
+    std::vector<std::string> cells;
+    std::string cell;
+    std::istringstream in(line);
+    while (std::getline(in, cell, ',')) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+TEST(Replay, ReproducesTheControllerColumnsOfTheRunThatRecordedIt) {
+  const fs::path d = tempDir("replay");
+  // 20 s: past the 1-s warm-up, so C, h, A, b and S have learned for 950 steps.
+  Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 20s --seed 11 --out " + (d / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = gso("replay " + (d / "run" / "trace.csv").string() + " --scene " + kScenes +
+          "sphere_homeokinetic.yaml --seed 11 --out " + (d / "replay").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto run = readCsv(d / "run" / "trace.csv");
+  const auto rep = readCsv(d / "replay" / "trace.csv");
+  ASSERT_EQ(run.size(), rep.size());
+  int compared = 0;
+  for (size_t c = 0; c < rep[0].size(); ++c) {
+    const auto it = std::find(run[0].begin(), run[0].end(), rep[0][c]);
+    ASSERT_NE(it, run[0].end()) << "replay column " << rep[0][c] << " is not in the run's trace";
+    const size_t rc = static_cast<size_t>(it - run[0].begin());
+    for (size_t k = 1; k < run.size(); ++k) {
+      ASSERT_EQ(rep[k][c], run[k][rc]) << "column " << rep[0][c] << " row " << k;  // exactly, as text
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 40) << "y, reward, C, h, A, b, S_D, xi, E, phi columns";
+}
+
+TEST(Replay, RefusesBadSensorFiles) {
+  const fs::path d = tempDir("replay_bad");
+  const std::string scene = " --scene " + kScenes + "sphere_homeokinetic.yaml --out " + (d / "out").string();
+  std::ofstream(d / "nocols.csv") << "t,a,b\n0,1,2\n";
+  Result r = gso("replay " + (d / "nocols.csv").string() + scene);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("nocols.csv:1: no sensor columns: expected x0, x1"));
+  std::ofstream(d / "nan.csv") << "x0,x1,x2\n0,0,1\n0,nan,1\n";
+  r = gso("replay " + (d / "nan.csv").string() + scene);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("nan.csv:3: column 'x1' value 'nan' is not a finite number"));
+  std::ofstream(d / "short.csv") << "x0,x1,x2\n0,0,1\n0,0\n";
+  r = gso("replay " + (d / "short.csv").string() + scene);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("short.csv:3: missing column 'x2'"));
+  EXPECT_FALSE(fs::exists(d / "out" / "trace.csv"));
+  EXPECT_FALSE(fs::exists(d / "out" / "meta.json"));
 }
 
 }  // namespace
