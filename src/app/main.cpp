@@ -8,6 +8,7 @@
 
 #include "core/error.h"
 #include "core/version.h"
+#include "experiment/batch.h"
 #include "experiment/replay.h"
 #include "experiment/run.h"
 #include "scene/scene_params.h"
@@ -63,6 +64,14 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
   return 0;
 }
 
+int cmdBatch(gso::experiment::BatchOptions opt) {
+  opt.progress = true;
+  const auto r = gso::experiment::runBatch(opt);
+  std::fprintf(stderr, "gso: batch %s: %lld complete (%lld kept from before), %lld failed -> %s/summary.csv\n",
+               opt.scene_file.c_str(), r.complete, r.skipped_existing, r.failed, opt.out_dir.c_str());
+  return r.failed > 0 ? kExitDiverged : 0;
+}
+
 int cmdParams(const SceneFlags& f, bool json) {
   gso::Scene scene;
   load(scene, f);
@@ -101,6 +110,15 @@ int main(int argc, char** argv) {
   replay->add_option("--seed", replay_flags.seed, "seed (overrides the scene's)");
   replay->add_option("--out", replay_out, "output directory (default: outputs/replay-<scene name>)");
 
+  gso::experiment::BatchOptions batch_opt;
+  CLI::App* batch = app.add_subcommand("batch", "run a scene for N seeds on a thread pool; resumable");
+  batch->add_option("scene", batch_opt.scene_file, "scene file (YAML)")->required();
+  batch->add_option("--runs", batch_opt.runs, "number of runs (seeds seed0 .. seed0+N-1)")->required();
+  batch->add_option("--seed0", batch_opt.seed0, "first seed (default 0)");
+  batch->add_option("--jobs", batch_opt.jobs, "worker threads (default: number of cores)");
+  batch->add_option("--out", batch_opt.out_dir, "batch directory: run-NNN/, summary.csv, summary.json")->required();
+  batch->add_option("--set", batch_opt.overrides, "override a parameter: key.path=value (repeatable)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -115,6 +133,7 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmdRun(run_flags, run_out);
     if (*params) return cmdParams(params_flags, params_json);
+    if (*batch) return cmdBatch(batch_opt);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());

@@ -1,5 +1,6 @@
 # The loop, recorders and outputs: the one module that sees physics, control and scene together.
 add_library(gso_experiment STATIC
+  batch.cpp
   loop.cpp
   progress.cpp
   replay.cpp

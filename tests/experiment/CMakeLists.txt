@@ -1,0 +1,1 @@
+gso_test(experiment_test SOURCES batch_test.cpp LIBS gso_experiment)
