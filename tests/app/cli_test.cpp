@@ -241,3 +241,32 @@ TEST(Replay, RefusesBadSensorFiles) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Behaviour, TheSphereStartsRollingByItself) {
+  // C = I, A = I, no reward, at rest: the homeokinetic controller amplifies the sensor noise into a
+  // rolling mode. With seed 1 the speed stays below 0.1 m/s on average in the first minute and a rolling
+  // mode takes over after ~13 simulated minutes (measured: mean 4.2 m/s in minute 15). 16 minutes
+  // simulate in ~3 s. Bounds: quiet start (< 0.2 m/s), rolling at the end (> 1 m/s).
+  const fs::path d = tempDir("behaviour");
+  const Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 16m --seed 1 --set output.trace_every=50 --out " +
+                       (d / "out").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const auto rows = readCsv(d / "out" / "trace.csv");
+  const size_t col = static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), "speed") - rows[0].begin());
+  ASSERT_LT(col, rows[0].size());
+  double first = 0, last = 0;
+  int n_first = 0, n_last = 0;
+  for (size_t k = 1; k < rows.size(); ++k) {
+    const double t = std::stod(rows[k][0]), v = std::stod(rows[k][col]);
+    if (t < 60) first += v, ++n_first;
+    if (t >= 15 * 60) last += v, ++n_last;
+  }
+  ASSERT_GT(n_first, 0);
+  ASSERT_GT(n_last, 0);
+  EXPECT_LT(first / n_first, 0.2);
+  EXPECT_GT(last / n_last, 1.0);
+}
+
+}  // namespace
