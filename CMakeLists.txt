@@ -22,6 +22,12 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(PkgConfig REQUIRED)
+option(GSO_WITH_OSMESA "Build the OSMesa (llvmpipe) frame renderer" ON)
+if(GSO_WITH_OSMESA)
+  pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
+endif()
 
 execute_process(COMMAND git describe --always --dirty --tags
                 WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
@@ -34,6 +40,7 @@ add_subdirectory(src/core)
 add_subdirectory(src/scene)
 add_subdirectory(src/control)
 add_subdirectory(src/physics)
+add_subdirectory(render)
 add_subdirectory(src/experiment)
 add_subdirectory(src/app)
 

@@ -2,6 +2,7 @@
 // that diverged exits 3; internal invariant failures abort.
 #include <CLI/CLI.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -11,6 +12,8 @@
 #include "experiment/batch.h"
 #include "experiment/replay.h"
 #include "experiment/run.h"
+#include "experiment/video.h"
+#include "render/golden.h"
 #include "scene/scene_params.h"
 
 namespace {
@@ -37,7 +40,13 @@ void load(gso::Scene& scene, const SceneFlags& f) {
   if (!f.duration.empty()) scene.table.applyValue("duration", f.duration, "--duration");
 }
 
-int cmdRun(const SceneFlags& f, const std::string& out) {
+void reportVideo(const gso::experiment::VideoResult& v) {
+  std::fprintf(stderr, "gso: %lld frames (%.1f s of %s video) in %.1f s (%.1f fps) with %s -> %s\n", v.frames,
+               v.video_seconds, v.codec.c_str(), v.wall_time, v.frames / std::max(v.wall_time, 1e-9),
+               v.renderer.c_str(), v.file.c_str());
+}
+
+int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   gso::Scene scene;
   load(scene, f);
   gso::experiment::RunOptions opt;
@@ -51,6 +60,33 @@ int cmdRun(const SceneFlags& f, const std::string& out) {
   std::fprintf(stderr, "gso: %s: %.0f s simulated in %.2f s (%.0fx real time), mean speed %.3f m/s -> %s\n",
                scene.params.name.c_str(), r.summary.simulated_time, r.summary.wall_time,
                r.summary.real_time_factor, r.summary.mean_speed, opt.out_dir.c_str());
+  if (video) {
+    // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
+    gso::experiment::VideoOptions vo;
+    vo.progress = true;
+    reportVideo(gso::experiment::renderRunVideo(opt.out_dir, vo));
+  }
+  return 0;
+}
+
+int cmdRender(const std::string& dir, const std::string& camera, const std::string& out,
+              const std::vector<std::string>& sets) {
+  gso::experiment::VideoOptions vo;
+  vo.out_file = out;
+  vo.overrides = sets;
+  if (!camera.empty()) vo.overrides.push_back("video.camera=" + camera);
+  vo.progress = true;
+  reportVideo(gso::experiment::renderRunVideo(dir, vo));
+  return 0;
+}
+
+int cmdGolden(bool update, const std::string& dir) {
+  if (!update) {
+    std::fprintf(stderr, "gso golden: the golden images are compared by ctest; regenerate them with --update\n");
+    return kExitUserError;
+  }
+  const int n = gso::render::updateGoldenImages(dir);
+  std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
   return 0;
 }
 
@@ -92,10 +128,12 @@ int main(int argc, char** argv) {
 
   SceneFlags run_flags, params_flags;
   std::string run_out;
+  bool run_video = false;
   bool params_json = false;
   CLI::App* run = app.add_subcommand("run", "simulate a scene and write trace.csv and meta.json");
   addSceneFlags(run, run_flags);
   run->add_option("--out", run_out, "run directory (default: outputs/<scene name>)");
+  run->add_flag("--video", run_video, "also write RUN_DIR/video.mp4 (settings: video.* keys)");
   CLI::App* params = app.add_subcommand("params", "list every parameter with the value in force");
   addSceneFlags(params, params_flags);
   params->add_flag("--json", params_json, "as JSON");
@@ -119,6 +157,20 @@ int main(int argc, char** argv) {
   batch->add_option("--out", batch_opt.out_dir, "batch directory: run-NNN/, summary.csv, summary.json")->required();
   batch->add_option("--set", batch_opt.overrides, "override a parameter: key.path=value (repeatable)");
 
+  std::string render_dir, render_camera, render_out;
+  std::vector<std::string> render_sets;
+  CLI::App* render = app.add_subcommand("render", "film a recorded run again without simulating it");
+  render->add_option("run_dir", render_dir, "a directory written by gso run")->required();
+  render->add_option("--camera", render_camera, "chase, fixed or top (video.camera)");
+  render->add_option("--out", render_out, "MP4 file (default: RUN_DIR/video.mp4)");
+  render->add_option("--set", render_sets, "override a video parameter: video.key=value (repeatable)");
+
+  bool golden_update = false;
+  std::string golden_dir = std::string(GSO_SOURCE_DIR) + "/tests/golden";
+  CLI::App* golden = app.add_subcommand("golden", "regenerate the renderer's golden images");
+  golden->add_flag("--update", golden_update, "write tests/golden/*.png and MESA_VERSION.txt");
+  golden->add_option("--dir", golden_dir, "golden directory (default: the source tree's tests/golden)");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -131,7 +183,9 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmdRun(run_flags, run_out);
+    if (*run) return cmdRun(run_flags, run_out, run_video);
+    if (*render) return cmdRender(render_dir, render_camera, render_out, render_sets);
+    if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
     if (*batch) return cmdBatch(batch_opt);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);

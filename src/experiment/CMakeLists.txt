@@ -5,7 +5,8 @@ add_library(gso_experiment STATIC
   progress.cpp
   replay.cpp
   run.cpp
+  video.cpp
 )
 target_link_libraries(gso_experiment
   PUBLIC gso_scene
-  PRIVATE gso_physics gso_control fmt::fmt nlohmann_json::nlohmann_json)
+  PRIVATE gso_physics gso_control gso_render fmt::fmt nlohmann_json::nlohmann_json)

@@ -429,53 +429,6 @@ Observation Robot::observe() const {
   return o;
 }
 
-void Robot::describe(SceneDescription& out) const {
-  const Impl& m = *impl_;
-  out.time = m.state.getTime();
-  out.primitives.clear();
-  auto pose = [](const Transform& X) {
-    Pose p;
-    const Quaternion q = X.R().convertRotationToQuaternion();
-    for (int k = 0; k < 3; ++k) p.p[k] = X.p()[k];
-    for (int k = 0; k < 4; ++k) p.q[k] = q[k];
-    return p;
-  };
-  const Transform& X = m.shell.getBodyTransform(m.state);
-  Primitive shell;
-  shell.shape = m.barrel ? Primitive::Shape::Cylinder : Primitive::Shape::Sphere;
-  shell.pose = pose(X);
-  shell.radius = m.radius;
-  shell.half_length = m.barrel ? m.half_length : 0.0;
-  shell.rgba = {0.55f, 0.75f, 0.95f, 0.30f};
-  shell.role = "shell";
-  out.primitives.push_back(shell);
-  const std::array<std::array<float, 4>, 3> colors{{{0.90f, 0.25f, 0.20f, 1.0f},
-                                                   {0.20f, 0.70f, 0.25f, 1.0f},
-                                                   {0.20f, 0.35f, 0.90f, 1.0f}}};
-  for (int i = 0; i < m.num_sliders; ++i) {
-    Primitive axis;
-    axis.shape = Primitive::Shape::Segment;
-    const Vec3 dir = X.R().col(i);
-    const Vec3 a = X.p() - m.stop * dir, b = X.p() + m.stop * dir;
-    for (int k = 0; k < 3; ++k) {
-      axis.a[k] = a[k];
-      axis.b[k] = b[k];
-    }
-    axis.radius = 0.008;
-    axis.rgba = {colors[i][0] * 0.7f, colors[i][1] * 0.7f, colors[i][2] * 0.7f, 1.0f};
-    axis.role = "axis";
-    out.primitives.push_back(axis);
-    Primitive mass;
-    mass.shape = Primitive::Shape::Sphere;
-    mass.pose = pose(m.sliders[i].getBodyTransform(m.state));
-    mass.radius = m.rp.mass_radius;
-    mass.rgba = colors[i];
-    mass.role = "mass";
-    out.primitives.push_back(mass);
-  }
-  out.focus = {X.p()[0], X.p()[1], X.p()[2]};
-}
-
 void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
   Impl& m = *impl_;
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));

@@ -18,7 +18,6 @@
 #include <vector>
 
 #include "core/rng.h"
-#include "core/scene_description.h"
 #include "physics/params.h"
 
 namespace gso::physics {
@@ -56,8 +55,6 @@ class Robot {
   // The paper's sensors: the world z-component of each body axis (x, y, z for the Sphere; x, y for the Barrel).
   void sensors(double* x) const;
   Observation observe() const;
-  // Shapes and poses for the renderer.
-  void describe(SceneDescription& out) const;
 
   // Tests and calibration: set the shell's velocities, the slider positions/velocities, the pose.
   void setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega);

@@ -113,6 +113,32 @@ void registerSceneParams(ParamTable& t, SceneParams& p) {
             "coloured uniform sensor noise strength s (sphere experiment 0.05; barrel 2006: 0.03; 0 = off)");
   t.addReal("noise.tau", &p.noise.tau, 0.25, 1e-6, 1.0, "", "noise colour tau (sphere 0.25; barrel 2006: 0.05; 1 = white)");
 
+  auto& v = p.video;
+  t.addInt("video.width", &v.width, 1280, 16, 7680, "px", "video width (even for H.264)");
+  t.addInt("video.height", &v.height, 720, 16, 4320, "px", "video height (even for H.264)");
+  t.addReal("video.fps", &v.fps, 30.0, 1.0, 240.0, "1/s", "video frames per second");
+  t.addReal("video.playback_speed", &v.playback_speed, 1.0, 0.01, 1000.0, "",
+            "simulated seconds per video second (e.g. 4 for a 60-minute run in 15 minutes)");
+  t.addReal("video.start", &v.start, 0.0, 0.0, 1e7, "s", "simulated time of the first frame");
+  t.addReal("video.end", &v.end, 0.0, 0.0, 1e7, "s", "simulated time of the last frame (0: the end of the run)");
+  t.addChoice("video.codec", &v.codec, "avc1", {"avc1", "mp4v"},
+              "avc1: H.264 (falls back to mp4v with a warning); mp4v: MPEG-4 part 2, faster to encode");
+  t.addBool("video.shadows", &v.shadows, true, "soft shadows from the sun");
+  t.addInt("video.msaa", &v.msaa, 4, 0, 8, "samples", "multisample anti-aliasing: 0 (off), 2, 4 or 8");
+  t.addBool("video.trail", &v.trail, true, "draw the recent path on the ground");
+  t.addReal("video.trail_seconds", &v.trail_seconds, 20.0, 0.0, 3600.0, "s", "length of the trail in time");
+  t.addBool("video.overlay", &v.overlay, true, "strip charts of sensors, phi and speed, and a header");
+  t.addReal("video.window", &v.window, 30.0, 1.0, 3600.0, "s", "time window of the strip charts");
+  t.addChoice("video.camera", &v.camera, "chase", {"chase", "fixed", "top"},
+              "chase: follows the robot; fixed: from camera_eye to camera_target; top: straight down");
+  t.addReal("video.camera_distance", &v.camera_distance, 4.0, 0.1, 1000.0, "m", "chase and top: eye distance");
+  t.addReal("video.camera_elevation", &v.camera_elevation, 25.0, -89.0, 89.0, "deg", "chase: elevation");
+  t.addReal("video.camera_azimuth", &v.camera_azimuth, -60.0, -360.0, 360.0, "deg", "chase: azimuth from +x");
+  t.addReal("video.camera_fov", &v.camera_fov, 45.0, 5.0, 150.0, "deg", "vertical field of view");
+  t.addRealList("video.camera_eye", &v.camera_eye, {4.0, -4.0, 2.5}, -1e6, 1e6, 3, 3, "m", "fixed camera position");
+  t.addRealList("video.camera_target", &v.camera_target, {0.0, 0.0, 0.5}, -1e6, 1e6, 3, 3, "m",
+                "fixed camera target");
+
   t.addInt("output.trace_every", &p.output.trace_every, 1, 1, 1000000, "control steps",
            "write every k-th control step to trace.csv");
 }

@@ -39,6 +39,29 @@ struct NoiseParams {
   double tau = 0.25;       // colour: m <- m + sqrt(tau) U(-s, s) - tau m (sphere 0.25)
 };
 
+// How a run is filmed (gso run --video, gso render). Mirrors render::RenderParams with scene-file types.
+struct VideoSettings {
+  long long width = 1280, height = 720;  // [px]
+  double fps = 30.0;                     // video frames per second
+  double playback_speed = 1.0;           // simulated seconds per video second
+  double start = 0.0;                    // [s] simulated time of the first frame
+  double end = 0.0;                      // [s] of the last frame; 0 = the end of the run
+  std::string codec = "avc1";            // avc1 (H.264) | mp4v
+  bool shadows = true;
+  long long msaa = 4;                    // 0, 2, 4, 8
+  bool trail = true;
+  double trail_seconds = 20.0;           // [s] of path drawn behind the robot
+  bool overlay = true;
+  double window = 30.0;                  // [s] time window of the strip charts
+  std::string camera = "chase";          // chase | fixed | top
+  double camera_distance = 4.0;          // [m]
+  double camera_elevation = 25.0;        // [deg]
+  double camera_azimuth = -60.0;         // [deg]
+  double camera_fov = 45.0;              // [deg]
+  std::vector<double> camera_eye{4.0, -4.0, 2.5};    // [m] fixed camera
+  std::vector<double> camera_target{0.0, 0.0, 0.5};  // [m] fixed camera
+};
+
 struct OutputParams {
   long long trace_every = 1;  // write every k-th control step to trace.csv
 };
@@ -53,6 +76,7 @@ struct SceneParams {
   double duration = 60.0;     // [s] simulated time
   long long seed = 0;
   OutputParams output;
+  VideoSettings video;
 };
 
 // The controller and reward parameters as src/control expects them.

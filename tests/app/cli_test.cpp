@@ -270,3 +270,73 @@ TEST(Behaviour, TheSphereStartsRollingByItself) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string ffprobe(const fs::path& file) {
+  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+                          "stream=codec_name,width,height,nb_read_frames,duration -of csv=p=0 " + file.string();
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[512];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  pclose(p);
+  return out;
+}
+
+const std::string kSmallVideo =
+    " --set video.width=320 --set video.height=240 --set video.fps=10 --set video.msaa=0";
+
+TEST(Video, RunWritesAnMp4ThatFfprobeReadsWhole) {
+  const fs::path d = tempDir("video");
+  const Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 3s --video --out " +
+                       (d / "run").string() + kSmallVideo);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // 3 s of trace (last row at 2.98 s) at 10 fps: frames at 0, 0.1, ..., 2.9 s = 30 frames, 3.0 s of video.
+  EXPECT_EQ(ffprobe(d / "run" / "video.mp4"), "h264,320,240,3.000000,30\n");
+  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+}
+
+TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
+  const fs::path d = tempDir("render");
+  Result r = gso("run " + kScenes + "barrel_homeokinetic.yaml --duration 4s --out " + (d / "run").string() +
+                 kSmallVideo);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = gso("render " + (d / "run").string() + " --camera top --set video.playback_speed=2 --set video.fps=10 "
+          "--set video.width=320 --set video.height=240 --set video.msaa=0 --out " + (d / "top.mp4").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Duration = simulated time / playback speed: 4 s / 2 = 2 s, 20 frames.
+  EXPECT_EQ(ffprobe(d / "top.mp4"), "h264,320,240,2.000000,20\n");
+}
+
+TEST(Video, BadInputIsRefused) {
+  const fs::path d = tempDir("video_bad");
+  fs::create_directories(d / "empty");
+  Result r = gso("render " + (d / "empty").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("holds no complete run (no meta.json"));
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.codec=xvid --out " + (d / "a").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'video.codec' = 'xvid' is not one of: avc1, mp4v"));
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.width=0 --out " + (d / "b").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'video.width' = 0 is out of range [16, 7680] px"));
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.height=100000 --out " + (d / "c").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'video.height' = 100000 is out of range"));
+  // The run directory without its trace.
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  fs::remove(d / "run" / "trace.csv");
+  r = gso("render " + (d / "run").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("has meta.json but no trace.csv"));
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run2").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = gso("render " + (d / "run2").string() + " --out /nonexistent/dir/v.mp4");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("video: cannot write '/nonexistent/dir/v.mp4'"));
+}
+
+}  // namespace

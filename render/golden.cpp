@@ -1,0 +1,200 @@
+#include "render/golden.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "core/atomic_file.h"
+#include "core/error.h"
+#include "render/robot_scene.h"
+
+namespace gso::render {
+namespace {
+
+constexpr double kShellRadius = 0.5;  // [m]
+
+std::array<double, 3> arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
+Pose pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
+  Pose r;
+  r.p = arr(p);
+  r.q = {q.w(), q.x(), q.y(), q.z()};
+  return r;
+}
+
+}  // namespace
+
+SceneDescription sphereRobotScene(const Pose& shell, const std::array<double, 3>& slider, double time) {
+  return robotScene(RobotGeometry{}, shell, slider.data(), time);
+}
+
+SceneDescription barrelRobotScene(const Pose& body, const std::array<double, 2>& slider, double time) {
+  RobotGeometry g;
+  g.barrel = true;
+  g.sliders = 2;
+  return robotScene(g, body, slider.data(), time);
+}
+
+SceneDescription goldenSphereScene() {
+  const Eigen::Quaterniond q(
+      Eigen::AngleAxisd(35.0 * M_PI / 180.0, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()));
+  return sphereRobotScene(pose({0.0, 0.0, kShellRadius}, q), {0.20, -0.14, 0.10}, 12.5);
+}
+
+SceneDescription goldenBarrelScene() {
+  // Body z (the barrel's axis) along world y, then rolled 30 degrees about that axis.
+  const Eigen::Quaterniond q = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
+                               Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX());
+  return barrelRobotScene(pose({0.0, 0.0, kShellRadius}, q), {0.22, -0.16}, 7.0);
+}
+
+TrailPoints goldenTrail() {
+  TrailPoints t;
+  for (int i = 0; i <= 80; ++i) {
+    const double s = i / 80.0;
+    t.push_back({-3.2 * (1.0 - s), 1.6 * (1.0 - s) * (1.0 - s) - 0.4 * std::sin(M_PI * s), 0.0});
+  }
+  return t;
+}
+
+OverlayData goldenOverlayData() {
+  OverlayData d;
+  d.header = "scene: sphere_speed   seed: 42\nt = 42.00 s   reward (speed): 0.873 m/s";
+  d.t_now = 42.0;
+  d.window_s = 30.0;
+  Chart sensors{"sensors", "x_i [m]", -0.25, 0.25, {}};
+  const std::array<std::array<uint8_t, 3>, 3> colors{{{235, 80, 60}, {90, 200, 100}, {90, 140, 245}}};
+  for (int i = 0; i < 3; ++i) sensors.series.push_back({"x_" + std::to_string(i + 1), colors[i], {}, {}});
+  Chart phi{"phi", "[rad]", 0.0, 0.0, {{"phi", {240, 200, 60}, {}, {}}}};
+  Chart speed{
+      "speed", "[m/s]", 0.0, 0.0, {{"|v|", {230, 230, 230}, {}, {}}, {"mean", {200, 120, 230}, {}, {}}}};
+  for (int k = 0; k <= 42 * 20; ++k) {
+    const double t = k / 20.0;
+    for (int i = 0; i < 3; ++i) {
+      sensors.series[i].t.push_back(t);
+      sensors.series[i].v.push_back(0.18 * std::sin(2 * M_PI * (0.11 + 0.05 * i) * t + i));
+    }
+    phi.series[0].t.push_back(t);
+    phi.series[0].v.push_back(std::fmod(0.35 * t, 2 * M_PI) - M_PI);
+    speed.series[0].t.push_back(t);
+    speed.series[0].v.push_back(0.8 + 0.3 * std::sin(0.7 * t) + 0.1 * std::sin(3.1 * t));
+    speed.series[1].t.push_back(t);
+    speed.series[1].v.push_back(0.8 * (1.0 - std::exp(-t / 8.0)));
+  }
+  d.charts = {sensors, phi, speed};
+  return d;
+}
+
+RenderParams goldenRenderParams() {
+  RenderParams p;
+  p.width = 320;
+  p.height = 240;
+  p.shadows = true;
+  p.msaa = 4;
+  p.trail = true;
+  return p;
+}
+
+Image goldenOverlayBackground() {
+  Image img(kGoldenOverlayWidth, kGoldenOverlayHeight);
+  for (int y = 0; y < img.height; ++y) {
+    for (int x = 0; x < img.width; ++x) {
+      uint8_t* px = img.pixel(x, y);
+      const bool tile = ((x / 40) + (y / 40)) % 2 == 0;
+      px[0] = static_cast<uint8_t>(120 + y * 100 / img.height + (tile ? 20 : 0));
+      px[1] = static_cast<uint8_t>(150 + y * 60 / img.height);
+      px[2] = static_cast<uint8_t>(200 - y * 80 / img.height);
+    }
+  }
+  return img;
+}
+
+ImageCompare compareImages(const Image& a, const Image& b, int channel_tolerance) {
+  ImageCompare c;
+  c.same_size = a.width == b.width && a.height == b.height && a.rgb.size() == b.rgb.size();
+  if (!c.same_size || a.rgb.empty()) return c;
+  size_t ok = 0;
+  for (size_t i = 0; i < a.rgb.size(); i += 3) {
+    int worst = 0;
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(a.rgb[i + k]) - int(b.rgb[i + k])));
+    c.max_diff = std::max(c.max_diff, worst);
+    if (worst <= channel_tolerance) ++ok;
+  }
+  c.fraction_ok = static_cast<double>(ok) / (a.rgb.size() / 3);
+  return c;
+}
+
+bool writePng(const std::string& path, const Image& image) {
+  if (image.rgb.empty()) return false;
+  cv::Mat rgb(image.height, image.width, CV_8UC3, const_cast<uint8_t*>(image.rgb.data()));
+  cv::Mat bgr;
+  cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+  try {
+    return cv::imwrite(path, bgr);
+  } catch (const cv::Exception&) {
+    return false;
+  }
+}
+
+Image readPng(const std::string& path) {
+  const cv::Mat bgr = cv::imread(path, cv::IMREAD_COLOR);
+  if (bgr.empty()) throw UserError("cannot read image '" + path + "'");
+  Image img(bgr.cols, bgr.rows);
+  cv::Mat rgb(img.height, img.width, CV_8UC3, img.rgb.data());
+  cv::cvtColor(bgr, rgb, cv::COLOR_BGR2RGB);
+  return img;
+}
+
+void writeDiffImage(const std::string& path, const Image& a, const Image& b, int channel_tolerance) {
+  const int w = std::max(a.width, b.width), h = std::max(a.height, b.height);
+  Image d(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      uint8_t* out = d.pixel(x, y);
+      if (x >= a.width || y >= a.height || x >= b.width || y >= b.height) {
+        out[0] = 255;  // outside one of the images: magenta
+        out[2] = 255;
+        continue;
+      }
+      int worst = 0;
+      for (int k = 0; k < 3; ++k)
+        worst = std::max(worst, std::abs(int(a.pixel(x, y)[k]) - int(b.pixel(x, y)[k])));
+      const uint8_t g = static_cast<uint8_t>(std::min(255, worst * 8));
+      if (worst > channel_tolerance) {
+        out[0] = 255;
+        out[1] = out[2] = static_cast<uint8_t>(255 - std::min(255, worst * 2));
+      } else {
+        out[0] = out[1] = out[2] = g;
+      }
+    }
+  }
+  writePng(path, d);
+}
+
+int updateGoldenImages(const std::string& golden_dir) {
+  ensureWritableDirectory(golden_dir);
+  auto renderer = makeRenderer(goldenRenderParams());
+  Image img;
+  int written = 0;
+  auto save = [&](const std::string& name, const Image& image) {
+    const std::string path = golden_dir + "/" + name;
+    if (!writePng(path, image)) throw UserError("cannot write golden image '" + path + "'");
+    ++written;
+  };
+  renderer->render(goldenSphereScene(), goldenTrail(), img);
+  save("sphere.png", img);
+  renderer->render(goldenBarrelScene(), {}, img);
+  save("barrel.png", img);
+  Image overlay = goldenOverlayBackground();
+  drawOverlay(overlay, goldenOverlayData());
+  save("overlay.png", overlay);
+  writeFileAtomically(golden_dir + "/MESA_VERSION.txt",
+                      renderer->description() +
+                          "\n# GL_RENDERER | GL_VERSION used for sphere.png and barrel.png; "
+                          "regenerate with `gso golden --update` after a Mesa or LLVM upgrade\n");
+  return written;
+}
+
+}  // namespace gso::render

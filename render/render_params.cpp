@@ -1,0 +1,59 @@
+#include "render/render_params.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace gso::render {
+namespace {
+
+template <typename T>
+void requireRange(const char* field, T value, T lo, T hi) {
+  if (!(value >= lo && value <= hi)) {
+    std::ostringstream s;
+    s << "render: " << field << " = " << value << " is out of range [" << lo << ", " << hi << "]";
+    throw UserError(s.str());
+  }
+}
+
+}  // namespace
+
+void validate(const CameraParams& p) {
+  if (p.mode != "chase" && p.mode != "fixed" && p.mode != "top") {
+    throw UserError("render: camera.mode = '" + p.mode + "' is unknown (expected chase, fixed or top)");
+  }
+  requireRange("camera.distance", p.distance, 1e-3, 1000.0);
+  requireRange("camera.elevation_deg", p.elevation_deg, -89.0, 89.0);
+  requireRange("camera.azimuth_deg", p.azimuth_deg, -360.0, 360.0);
+  requireRange("camera.fov_deg", p.fov_deg, 5.0, 150.0);
+  if (p.mode == "fixed") {
+    const double dx = p.eye[0] - p.target[0], dy = p.eye[1] - p.target[1], dz = p.eye[2] - p.target[2];
+    if (std::sqrt(dx * dx + dy * dy + dz * dz) < 1e-6) {
+      throw UserError("render: camera.eye equals camera.target in fixed mode");
+    }
+    if (std::abs(dz) > 0.9999 * std::sqrt(dx * dx + dy * dy + dz * dz)) {
+      throw UserError(
+          "render: camera.eye is straight above or below camera.target in fixed mode; "
+          "use mode 'top' for a view from above");
+    }
+  }
+}
+
+void validate(const RenderParams& p) {
+  requireRange("width", p.width, 16, 7680);
+  requireRange("height", p.height, 16, 4320);
+  if (p.msaa != 0 && p.msaa != 2 && p.msaa != 4 && p.msaa != 8) {
+    throw UserError("render: msaa = " + std::to_string(p.msaa) + " is not one of 0, 2, 4, 8");
+  }
+  if (p.supersample != 1 && p.supersample != 2) {
+    throw UserError("render: supersample = " + std::to_string(p.supersample) + " is not 1 or 2");
+  }
+  if (p.supersample > 1 && p.msaa > 0) {
+    throw UserError("render: supersample = 2 needs msaa = 0 (got msaa = " + std::to_string(p.msaa) +
+                    "): choose one anti-aliasing method");
+  }
+  validate(p.camera);
+}
+
+}  // namespace gso::render

@@ -1,0 +1,275 @@
+#include "experiment/video.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "experiment/progress.h"
+#include "render/frame_renderer.h"
+#include "render/overlay.h"
+#include "render/robot_scene.h"
+#include "render/video_encoder.h"
+#include "scene/scene_params.h"
+
+namespace gso::experiment {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The columns of trace.csv a video needs, as series over the rows.
+struct Recording {
+  std::vector<double> t, px, py, pz, qw, qx, qy, qz, speed, omega_z, reward, phi;
+  std::vector<std::vector<double>> x, slider;
+  bool has_phi = false;
+};
+
+Recording readTrace(const fs::path& file, int sensors, int sliders) {
+  std::ifstream in(file);
+  if (!in) throw UserError("cannot read '" + file.string() + "'");
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  {
+    std::stringstream ss(line);
+    std::string cell;
+    while (std::getline(ss, cell, ',')) header.push_back(cell);
+  }
+  auto column = [&](const std::string& name, bool required) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) {
+      if (required) throw UserError(file.string() + ":1: no column '" + name + "'");
+      return -1;
+    }
+    return static_cast<int>(it - header.begin());
+  };
+  Recording r;
+  const int ct = column("t", true), cpx = column("pos_x", true), cpy = column("pos_y", true),
+            cpz = column("pos_z", true), cqw = column("quat_w", true), cqx = column("quat_x", true),
+            cqy = column("quat_y", true), cqz = column("quat_z", true), cs = column("speed", true),
+            cwz = column("omega_z", true), cr = column("reward", false), cphi = column("phi", false);
+  std::vector<int> cx, csl;
+  for (int i = 0; i < sensors; ++i) cx.push_back(column("x" + std::to_string(i), true));
+  for (int i = 0; i < sliders; ++i) csl.push_back(column("slider" + std::to_string(i), true));
+  r.has_phi = cphi >= 0;
+  r.x.resize(sensors);
+  r.slider.resize(sliders);
+  std::vector<double> cells;
+  long long line_no = 1;
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (line.empty()) continue;
+    cells.clear();
+    const char* p = line.c_str();
+    while (*p) {
+      char* end = nullptr;
+      cells.push_back(std::strtod(p, &end));
+      if (end == p) throw UserError(fmt::format("{}:{}: not a number", file.string(), line_no));
+      p = *end == ',' ? end + 1 : end;
+    }
+    if (cells.size() != header.size()) {
+      throw UserError(fmt::format("{}:{}: {} cells, header has {}", file.string(), line_no, cells.size(),
+                                  header.size()));
+    }
+    r.t.push_back(cells[ct]);
+    r.px.push_back(cells[cpx]);
+    r.py.push_back(cells[cpy]);
+    r.pz.push_back(cells[cpz]);
+    r.qw.push_back(cells[cqw]);
+    r.qx.push_back(cells[cqx]);
+    r.qy.push_back(cells[cqy]);
+    r.qz.push_back(cells[cqz]);
+    r.speed.push_back(cells[cs]);
+    r.omega_z.push_back(cells[cwz]);
+    r.reward.push_back(cr >= 0 ? cells[cr] : 0.0);
+    r.phi.push_back(cphi >= 0 ? cells[cphi] : 0.0);
+    for (int i = 0; i < sensors; ++i) r.x[i].push_back(cells[cx[i]]);
+    for (int i = 0; i < sliders; ++i) r.slider[i].push_back(cells[csl[i]]);
+  }
+  if (r.t.empty()) throw UserError(file.string() + ": no rows");
+  return r;
+}
+
+render::RenderParams renderParams(const VideoSettings& v) {
+  render::RenderParams rp;
+  rp.width = static_cast<int>(v.width);
+  rp.height = static_cast<int>(v.height);
+  rp.shadows = v.shadows;
+  rp.msaa = static_cast<int>(v.msaa);
+  rp.trail = v.trail;
+  rp.camera.mode = v.camera == "top" ? "top" : v.camera;
+  rp.camera.distance = v.camera_distance;
+  rp.camera.elevation_deg = v.camera_elevation;
+  rp.camera.azimuth_deg = v.camera_azimuth;
+  rp.camera.fov_deg = v.camera_fov;
+  for (int k = 0; k < 3; ++k) {
+    rp.camera.eye[k] = v.camera_eye[k];
+    rp.camera.target[k] = v.camera_target[k];
+  }
+  return rp;
+}
+
+// The series of rows [first, last], thinned to at most `max_points` samples.
+void addSeries(render::Chart& chart, const std::string& name, std::array<uint8_t, 3> color,
+               const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last,
+               size_t max_points, bool absolute = false) {
+  render::Series s;
+  s.name = name;
+  s.color = color;
+  const size_t stride = std::max<size_t>(1, (last - first + 1) / max_points);
+  for (size_t i = first; i <= last; i += stride) {
+    s.t.push_back(t[i]);
+    s.v.push_back(absolute ? std::abs(v[i]) : v[i]);
+  }
+  chart.series.push_back(std::move(s));
+}
+
+}  // namespace
+
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options) {
+  const fs::path dir(run_dir);
+  const fs::path meta_file = dir / "meta.json";
+  if (!fs::exists(meta_file)) {
+    throw UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
+  }
+  if (!fs::exists(dir / "trace.csv")) throw UserError("'" + run_dir + "' has meta.json but no trace.csv");
+  nlohmann::json meta;
+  try {
+    std::ifstream(meta_file) >> meta;
+  } catch (const std::exception& e) {
+    throw UserError(meta_file.string() + ": not valid JSON: " + e.what());
+  }
+  if (!meta.contains("params") || meta.value("status", "") != "complete") {
+    throw UserError(meta_file.string() + ": not the metadata of a complete gso run");
+  }
+  Scene scene;
+  registerSceneParams(scene.table, scene.params);
+  scene.table.loadYamlString(meta["params"].dump(), meta_file.string());
+  for (const auto& o : options.overrides) scene.table.applyOverride(o);
+  const SceneParams& p = scene.params;
+  const VideoSettings& v = p.video;
+
+  const bool barrel = p.robot.type == "barrel";
+  const int sliders = barrel ? 2 : 3;
+  const Recording rec = readTrace(dir / "trace.csv", sliders, sliders);
+
+  render::RobotGeometry geometry;
+  geometry.barrel = barrel;
+  geometry.sliders = sliders;
+  geometry.radius = p.robot.diameter / 2;
+  geometry.half_length = p.robot.diameter / 2;
+  geometry.mass_radius = p.robot.mass_radius;
+  geometry.rail_half = 0.96 * geometry.radius;
+
+  const render::RenderParams rp = renderParams(v);
+  auto renderer = render::makeRenderer(rp, options.null_renderer);
+  VideoResult result;
+  result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
+  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, v.codec);
+  result.codec = encoder.codec();
+  result.renderer = renderer->description();
+
+  const double t_end = v.end > 0 ? std::min(v.end, rec.t.back()) : rec.t.back();
+  if (v.start > t_end) {
+    throw UserError(fmt::format("video.start = {} s is after the end of the recording ({} s)", v.start, t_end));
+  }
+  const long long frames =
+      static_cast<long long>(std::floor((t_end - v.start) * v.fps / v.playback_speed + 1e-9)) + 1;
+  const bool spin = p.reward.type == "spin";
+  ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), static_cast<double>(frames), "frames");
+  render::Image image;
+  render::TrailPoints trail;
+  const auto t0 = std::chrono::steady_clock::now();
+  size_t row = 0;
+  for (long long k = 0; k < frames; ++k) {
+    const double t = v.start + static_cast<double>(k) * v.playback_speed / v.fps;
+    while (row + 1 < rec.t.size() && rec.t[row + 1] <= t) ++row;
+    // Interpolate between the trace rows around t: linear in position, normalised linear in orientation.
+    const size_t next = std::min(row + 1, rec.t.size() - 1);
+    const double span = rec.t[next] - rec.t[row];
+    const double a = span > 0 ? std::clamp((t - rec.t[row]) / span, 0.0, 1.0) : 0.0;
+    auto lerp = [&](const std::vector<double>& s) { return (1 - a) * s[row] + a * s[next]; };
+    Pose pose;
+    pose.p = {lerp(rec.px), lerp(rec.py), lerp(rec.pz)};
+    const double dot = rec.qw[row] * rec.qw[next] + rec.qx[row] * rec.qx[next] + rec.qy[row] * rec.qy[next] +
+                       rec.qz[row] * rec.qz[next];
+    const double sign = dot < 0 ? -1.0 : 1.0;
+    std::array<double, 4> q{(1 - a) * rec.qw[row] + a * sign * rec.qw[next],
+                            (1 - a) * rec.qx[row] + a * sign * rec.qx[next],
+                            (1 - a) * rec.qy[row] + a * sign * rec.qy[next],
+                            (1 - a) * rec.qz[row] + a * sign * rec.qz[next]};
+    const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+    for (int i = 0; i < 4; ++i) pose.q[i] = q[i] / qn;
+    double slider[3] = {0, 0, 0};
+    for (int i = 0; i < sliders; ++i) slider[i] = lerp(rec.slider[i]);
+    const SceneDescription scene_now = render::robotScene(geometry, pose, slider, t);
+
+    trail.clear();
+    if (v.trail) {
+      const double dt_trail = 0.1;
+      for (double s = std::max(0.0, t - v.trail_seconds); s <= t; s += dt_trail) {
+        const size_t i = static_cast<size_t>(
+            std::upper_bound(rec.t.begin(), rec.t.begin() + static_cast<long>(row) + 1, s) - rec.t.begin());
+        const size_t j = i == 0 ? 0 : i - 1;
+        trail.push_back({rec.px[j], rec.py[j], 0.0});
+      }
+      trail.push_back({pose.p[0], pose.p[1], 0.0});
+    }
+    renderer->render(scene_now, trail, image);
+
+    if (v.overlay) {
+      render::OverlayData od;
+      od.t_now = t;
+      od.window_s = v.window;
+      const std::string reward_text =
+          p.reward.type == "none" ? "no reward" : fmt::format("reward ({}): r = {:.3f}", p.reward.type, lerp(rec.reward));
+      od.header = fmt::format("{}   seed {}   {}\nt = {:.2f} s   {}   |v| = {:.2f} m/s", p.name, p.seed,
+                              p.controller.type, t, reward_text, lerp(rec.speed));
+      const size_t first = static_cast<size_t>(
+          std::lower_bound(rec.t.begin(), rec.t.begin() + static_cast<long>(row) + 1, t - v.window) - rec.t.begin());
+      const size_t max_points = 400;
+      const std::array<std::array<uint8_t, 3>, 3> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
+      render::Chart sensors;
+      sensors.title = "sensors";
+      sensors.y_label = "x_i";
+      sensors.y_min = -1.0;
+      sensors.y_max = 1.0;
+      for (int i = 0; i < sliders; ++i) {
+        addSeries(sensors, fmt::format("x_{}", i + 1), colors[i], rec.t, rec.x[i], first, row, max_points);
+      }
+      od.charts.push_back(std::move(sensors));
+      if (rec.has_phi) {
+        render::Chart phi;
+        phi.title = "phi of C";
+        phi.y_label = "[rad]";
+        addSeries(phi, "phi", {240, 200, 60}, rec.t, rec.phi, first, row, max_points);
+        od.charts.push_back(std::move(phi));
+      }
+      render::Chart motion;
+      motion.title = spin ? "spin" : "speed";
+      motion.y_label = spin ? "|w_z| [rad/s]" : "|v| [m/s]";
+      addSeries(motion, spin ? "|w_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed, first, row,
+                max_points, spin);
+      od.charts.push_back(std::move(motion));
+      render::drawOverlay(image, od);
+    }
+    encoder.push(image);
+    if ((k & 7) == 0) bar.update(static_cast<double>(k));
+  }
+  encoder.finish();
+  bar.finish();
+  result.frames = frames;
+  result.video_seconds = static_cast<double>(frames) / v.fps;
+  result.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return result;
+}
+
+}  // namespace gso::experiment

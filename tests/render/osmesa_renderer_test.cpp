@@ -1,0 +1,178 @@
+#include "render/osmesa_renderer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "golden_test_util.h"
+#include "render/golden.h"
+
+namespace gso::render {
+namespace {
+namespace fs = std::filesystem;
+
+struct AaCase {
+  const char* name;
+  int msaa, supersample;
+};
+
+class Readback : public ::testing::TestWithParam<AaCase> {};
+
+// Exact: cleared pixels pass through resolve and readback unchanged, so every value is checked for equality.
+// An odd width (37 px = 111 bytes a row) catches a wrong GL_PACK_ALIGNMENT, the non-square odd size a
+// transposition, the coloured quadrants a swapped channel order and the marker pixel at image (1, 0) a
+// missing or doubled vertical flip.
+TEST_P(Readback, QuadrantsChannelOrderAndVerticalFlipAreExact) {
+  RenderParams p;
+  p.width = 37;
+  p.height = 23;
+  p.msaa = GetParam().msaa;
+  p.supersample = GetParam().supersample;
+  OsmesaRenderer r(p);
+  Image img;
+  r.renderTestPattern(img);
+  ASSERT_EQ(img.width, 37);
+  ASSERT_EQ(img.height, 23);
+  for (int y = 0; y < 23; ++y) {
+    for (int x = 0; x < 37; ++x) {
+      const int q = (y < 23 / 2 ? 0 : 2) + (x < 37 / 2 ? 0 : 1);
+      const bool marker = x == 1 && y == 0;
+      const unsigned char* want = marker ? OsmesaRenderer::kMarkerColor : OsmesaRenderer::kQuadrantColors[q];
+      const uint8_t* got = img.pixel(x, y);
+      ASSERT_EQ(got[0], want[0]) << "R at (" << x << ", " << y << ")";
+      ASSERT_EQ(got[1], want[1]) << "G at (" << x << ", " << y << ")";
+      ASSERT_EQ(got[2], want[2]) << "B at (" << x << ", " << y << ")";
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AntiAliasing, Readback,
+                         ::testing::Values(AaCase{"msaa4", 4, 1}, AaCase{"none", 0, 1}, AaCase{"ss2", 0, 2}),
+                         [](const auto& info) { return std::string(info.param.name); });
+
+// Golden tolerances: llvmpipe is bit-exact run to run and across thread counts (toolchain facts, section 3),
+// so on the recorded Mesa (tests/golden/MESA_VERSION.txt) these images match exactly. A channel tolerance of
+// 3 absorbs rounding differences a different LLVM code generator may make in pow/exp; 99.5 % matching pixels
+// allows ~380 of the 76,800 pixels (MSAA silhouette samples, shadow-map edge taps) to move further. A change
+// of a shader constant, the light or the camera shifts tens of thousands of pixels, far above that.
+constexpr int kGlTolerance = 3;
+constexpr double kGlFraction = 0.995;
+
+TEST(OsmesaRenderer, SphereMatchesGolden) {
+  OsmesaRenderer r(goldenRenderParams());
+  Image img;
+  r.render(goldenSphereScene(), goldenTrail(), img);
+  testing::expectMatchesGolden(img, "sphere.png", kGlTolerance, kGlFraction);
+}
+
+TEST(OsmesaRenderer, BarrelMatchesGolden) {
+  OsmesaRenderer r(goldenRenderParams());
+  Image img;
+  r.render(goldenBarrelScene(), {}, img);
+  testing::expectMatchesGolden(img, "barrel.png", kGlTolerance, kGlFraction);
+}
+
+TEST(OsmesaRenderer, IsDeterministicAndShadowsAndTrailShowUp) {
+  RenderParams p = goldenRenderParams();
+  OsmesaRenderer r(p);
+  Image a, b;
+  r.render(goldenSphereScene(), goldenTrail(), a);
+  r.render(goldenSphereScene(), goldenTrail(), b);
+  EXPECT_EQ(a.rgb, b.rgb);
+  r.render(goldenSphereScene(), {}, b);
+  EXPECT_LT(compareImages(a, b, 0).fraction_ok, 0.999) << "the trail changed nothing";
+  p.shadows = false;
+  OsmesaRenderer no_shadows(p);
+  no_shadows.render(goldenSphereScene(), goldenTrail(), b);
+  const ImageCompare c = compareImages(a, b, 8);
+  EXPECT_LT(c.fraction_ok, 0.99) << "shadows changed nothing";
+  EXPECT_GT(c.fraction_ok, 0.5) << "shadows changed too much";
+}
+
+TEST(OsmesaRenderer, MassesShowThroughTheShell) {
+  // Rendering the same scene without its masses must change the pixels where the masses are seen through
+  // the translucent shell.
+  RenderParams p = goldenRenderParams();
+  p.shadows = false;
+  OsmesaRenderer r(p);
+  SceneDescription with = goldenSphereScene(), without = with;
+  without.primitives.clear();
+  for (const auto& prim : with.primitives) {
+    if (prim.role != "mass") without.primitives.push_back(prim);
+  }
+  Image a, b;
+  r.render(with, {}, a);
+  r.render(without, {}, b);
+  // Each mass covers about 100 pixels at 320 x 240; at least 150 of the 76,800 must change clearly.
+  const ImageCompare c = compareImages(a, b, 20);
+  EXPECT_LT(c.fraction_ok, 1.0 - 150.0 / (320 * 240));
+}
+
+TEST(OsmesaRenderer, DescribesTheGlImplementation) {
+  OsmesaRenderer r(goldenRenderParams());
+  EXPECT_NE(r.description().find("Core Profile"), std::string::npos) << r.description();
+}
+
+// Shader overrides: copy shaders/ to a temp dir, break one file, point GSO_SHADER_DIR at it.
+class BrokenShader : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    // One directory per test: ctest runs tests as parallel processes.
+    dir_ = fs::path(GSO_BINARY_DIR) / "broken-shaders" /
+           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+    for (const auto& e : fs::directory_iterator(fs::path(GSO_SOURCE_DIR) / "shaders")) {
+      fs::copy_file(e.path(), dir_ / e.path().filename());
+    }
+    setenv("GSO_SHADER_DIR", dir_.c_str(), 1);
+  }
+  void TearDown() override { unsetenv("GSO_SHADER_DIR"); }
+  void replaceIn(const std::string& file, const std::string& from, const std::string& to) {
+    std::ifstream in(dir_ / file);
+    std::stringstream s;
+    s << in.rdbuf();
+    std::string text = s.str();
+    const size_t pos = text.find(from);
+    ASSERT_NE(pos, std::string::npos);
+    text.replace(pos, from.size(), to);
+    std::ofstream(dir_ / file) << text;
+  }
+  std::string errorOfConstruction() {
+    RenderParams p;
+    p.width = 32;
+    p.height = 32;
+    try {
+      OsmesaRenderer r(p);
+    } catch (const std::exception& e) {
+      return e.what();
+    }
+    return "";
+  }
+  fs::path dir_;
+};
+
+TEST_F(BrokenShader, UnusedRequiredUniformIsNamed) {
+  replaceIn("trail.frag.glsl", "u_color.a * v_age * v_age", "v_age");
+  replaceIn("trail.frag.glsl", "vec4(u_color.rgb,", "vec4(vec3(1.0),");
+  const std::string e = errorOfConstruction();
+  EXPECT_NE(e.find("program 'trail'"), std::string::npos) << e;
+  EXPECT_NE(e.find("uniform 'u_color'"), std::string::npos) << e;
+}
+
+TEST_F(BrokenShader, CompileErrorNamesFileAndCarriesLog) {
+  replaceIn("sky.frag.glsl", "float t =", "floot t =");
+  const std::string e = errorOfConstruction();
+  EXPECT_NE(e.find("GLSL compile error in shaders/sky.frag.glsl"), std::string::npos) << e;
+  EXPECT_NE(e.find("syntax error"), std::string::npos) << "the compiler log should be included: " << e;
+}
+
+TEST_F(BrokenShader, OverrideIsUsed) {
+  EXPECT_EQ(errorOfConstruction(), "");  // the unmodified copy works
+}
+
+}  // namespace
+}  // namespace gso::render

@@ -1,0 +1,147 @@
+#include "render/video_encoder.h"
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <sstream>
+
+#include "core/error.h"
+
+namespace gso::render {
+namespace {
+namespace fs = std::filesystem;
+
+std::string tempDir() {
+  const fs::path d = fs::path(GSO_BINARY_DIR) / "video-encoder-test";
+  fs::create_directories(d);
+  return d.string();
+}
+
+std::string run(const std::string& cmd) {
+  std::array<char, 512> buf{};
+  std::string out;
+  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
+  if (!pipe) return out;
+  while (fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return out;
+}
+
+Image testFrame(int w, int h, int k) {
+  Image img(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      uint8_t* p = img.pixel(x, y);
+      p[0] = static_cast<uint8_t>(x + 4 * k);
+      p[1] = static_cast<uint8_t>(y);
+      p[2] = static_cast<uint8_t>(((x / 16 + y / 16 + k) % 2) * 200);
+    }
+  }
+  return img;
+}
+
+std::string errorOf(const std::string& path, double fps, int w, int h, const std::string& codec) {
+  try {
+    VideoEncoder e(path, fps, w, h, codec);
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+class VideoEncoderCodec : public ::testing::TestWithParam<std::pair<const char*, const char*>> {};
+
+TEST_P(VideoEncoderCodec, AllFramesAndDurationReadBack) {
+  const auto [codec, ffprobe_name] = GetParam();
+  const int n = 45, w = 160, h = 96;
+  const double fps = 15.0;
+  const std::string path = tempDir() + "/frames_" + codec + ".mp4";
+  fs::remove(path);
+  {
+    VideoEncoder enc(path, fps, w, h, codec);
+    EXPECT_EQ(enc.codec(), codec);
+    for (int k = 0; k < n; ++k) enc.push(testFrame(w, h, k));
+    EXPECT_TRUE(fs::exists(enc.partialPath()));
+    EXPECT_FALSE(fs::exists(path)) << "the final name must not appear before finish()";
+    enc.finish();
+    EXPECT_EQ(enc.framesWritten(), n);
+    EXPECT_FALSE(fs::exists(enc.partialPath()));
+  }
+  ASSERT_TRUE(fs::exists(path));
+  const std::string stream =
+      run("ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+          "stream=nb_read_frames,codec_name -of csv=p=0 '" +
+          path + "'");
+  EXPECT_EQ(stream, std::string(ffprobe_name) + "," + std::to_string(n));
+  const double duration =
+      std::stod(run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + path + "'"));
+  // The container stores time in ticks and rounds the last frame's duration; one frame (1/fps) is the
+  // resolution we can claim.
+  EXPECT_NEAR(duration, n / fps, 1.0 / fps);
+}
+
+INSTANTIATE_TEST_SUITE_P(Codecs, VideoEncoderCodec,
+                         ::testing::Values(std::pair{"avc1", "h264"}, std::pair{"mp4v", "mpeg4"}),
+                         [](const auto& info) { return std::string(info.param.first); });
+
+TEST(VideoEncoder, DestroyedWithoutFinishLeavesNoFile) {
+  const std::string path = tempDir() + "/aborted.mp4";
+  fs::remove(path);
+  std::string partial;
+  {
+    VideoEncoder enc(path, 30, 64, 48);
+    partial = enc.partialPath();
+    for (int k = 0; k < 10; ++k) enc.push(testFrame(64, 48, k));
+  }
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(partial));
+  EXPECT_EQ(partial, tempDir() + "/aborted.partial.mp4");
+}
+
+TEST(VideoEncoder, FinishWithoutFramesFailsAndLeavesNoFile) {
+  const std::string path = tempDir() + "/empty.mp4";
+  fs::remove(path);
+  VideoEncoder enc(path, 30, 64, 48);
+  EXPECT_THROW(enc.finish(), UserError);
+  EXPECT_FALSE(fs::exists(path));
+  EXPECT_FALSE(fs::exists(enc.partialPath()));
+}
+
+TEST(VideoEncoder, BadInputNamesTheProblem) {
+  const std::string ok = tempDir() + "/bad.mp4";
+  EXPECT_EQ(errorOf(ok, 30, 64, 48, "h265x"), "video: codec = 'h265x' is unknown (expected avc1 or mp4v)");
+  EXPECT_EQ(errorOf(ok, 30, 0, 0, "avc1"), "video: resolution 0x0 is out of range [16, 7680] x [16, 4320]");
+  EXPECT_EQ(errorOf(ok, 30, 100000, 720, "avc1"),
+            "video: resolution 100000x720 is out of range [16, 7680] x [16, 4320]");
+  EXPECT_EQ(errorOf(ok, 30, 65, 48, "avc1"),
+            "video: resolution 65x48 must be even in both directions (4:2:0 chroma)");
+  EXPECT_EQ(errorOf(ok, 0, 64, 48, "avc1"), "video: fps = 0 is out of range (0, 240]");
+  EXPECT_EQ(
+      errorOf("/nonexistent-gso-dir/out.mp4", 30, 64, 48, "avc1"),
+      "video: cannot write '/nonexistent-gso-dir/out.mp4': directory '/nonexistent-gso-dir' does not exist");
+  const std::string file_as_dir = tempDir() + "/plain-file";
+  { std::ofstream(file_as_dir) << "x"; }
+  EXPECT_EQ(
+      errorOf(file_as_dir + "/out.mp4", 30, 64, 48, "avc1"),
+      "video: cannot write '" + file_as_dir + "/out.mp4': directory '" + file_as_dir + "' does not exist");
+  const std::string dir_mp4 = tempDir() + "/dir.mp4";
+  fs::create_directories(dir_mp4);
+  EXPECT_EQ(errorOf(dir_mp4, 30, 64, 48, "avc1"), "video: cannot write '" + dir_mp4 + "': it is a directory");
+  EXPECT_EQ(errorOf(tempDir() + "/noext", 30, 64, 48, "avc1"),
+            "video: path '" + tempDir() +
+                "/noext' needs a file name with an extension such as .mp4 "
+                "(the extension selects the container)");
+  EXPECT_FALSE(fs::exists(ok));
+}
+
+TEST(VideoEncoder, WrongFrameSizeIsRejected) {
+  VideoEncoder enc(tempDir() + "/size.mp4", 30, 64, 48);
+  EXPECT_THROW(enc.push(Image(32, 32)), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace gso::render
