@@ -11,6 +11,7 @@
 #include "core/version.h"
 #include "experiment/batch.h"
 #include "experiment/replay.h"
+#include "experiment/reproduce.h"
 #include "experiment/run.h"
 #include "experiment/video.h"
 #include "render/golden.h"
@@ -108,6 +109,13 @@ int cmdBatch(gso::experiment::BatchOptions opt) {
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
+int cmdReproduce(const gso::experiment::ReproduceOptions& o) {
+  const long long failed = gso::experiment::reproducePaper(o);
+  std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
+               o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");
+  return failed > 0 ? kExitDiverged : 0;
+}
+
 int cmdParams(const SceneFlags& f, bool json) {
   gso::Scene scene;
   load(scene, f);
@@ -165,6 +173,19 @@ int main(int argc, char** argv) {
   render->add_option("--out", render_out, "MP4 file (default: RUN_DIR/video.mp4)");
   render->add_option("--set", render_sets, "override a video parameter: video.key=value (repeatable)");
 
+  gso::experiment::ReproduceOptions repro;
+  repro.scenes_dir = std::string(GSO_SOURCE_DIR) + "/scenes";
+  bool repro_no_video = false;
+  CLI::App* reproduce = app.add_subcommand("reproduce", "rerun the paper's experiments; write figures and a report");
+  reproduce->add_flag("--quick", repro.quick, "4 + 4 runs of 10 minutes instead of 20 + 20 of 60");
+  reproduce->add_option("--jobs", repro.jobs, "worker threads (default: number of cores)");
+  reproduce->add_option("--out", repro.out_dir, "output directory (default: outputs/paper)");
+  reproduce->add_option("--runs", repro.runs, "runs per group (overrides the scale)");
+  reproduce->add_option("--duration", repro.duration, "simulated seconds per Sphere run (overrides the scale)");
+  reproduce->add_option("--barrel-duration", repro.barrel_duration, "simulated seconds of the Barrel run");
+  reproduce->add_option("--scenes", repro.scenes_dir, "directory of the scene files");
+  reproduce->add_flag("--no-video", repro_no_video, "skip the videos of typical runs");
+
   bool golden_update = false;
   std::string golden_dir = std::string(GSO_SOURCE_DIR) + "/tests/golden";
   CLI::App* golden = app.add_subcommand("golden", "regenerate the renderer's golden images");
@@ -185,6 +206,10 @@ int main(int argc, char** argv) {
   try {
     if (*run) return cmdRun(run_flags, run_out, run_video);
     if (*render) return cmdRender(render_dir, render_camera, render_out, render_sets);
+    if (*reproduce) {
+      repro.videos = !repro_no_video;
+      return cmdReproduce(repro);
+    }
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
     if (*batch) return cmdBatch(batch_opt);

@@ -1,10 +1,13 @@
 # The loop, recorders and outputs: the one module that sees physics, control and scene together.
 add_library(gso_experiment STATIC
   batch.cpp
+  figures.cpp
   loop.cpp
   progress.cpp
   replay.cpp
+  reproduce.cpp
   run.cpp
+  stats.cpp
   video.cpp
 )
 target_link_libraries(gso_experiment

@@ -176,6 +176,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   j["summary"] = {{"mean_speed", s.mean_speed},
                   {"std_speed", s.std_speed},
                   {"mean_abs_omega_z", s.mean_abs_omega_z},
+                  {"std_abs_omega_z", omega_z.stddev()},
                   {"distance", s.distance},
                   {"displacement", s.displacement},
                   {"simulated_time", s.simulated_time},

@@ -340,3 +340,48 @@ TEST(Video, BadInputIsRefused) {
 }
 
 }  // namespace
+
+namespace {
+
+std::string fixed(double v, int digits) {
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  return buf;
+}
+
+TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
+  const fs::path d = tempDir("reproduce");
+  const Result r = gso("reproduce --runs 2 --duration 20 --barrel-duration 30 --no-video --jobs 2 --out " +
+                       (d / "paper").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"fig2", "fig2_phi", "fig3", "fig4"}) {
+    for (const char* ext : {".png", ".svg", ".gp"}) {
+      const fs::path p = d / "paper" / "figures" / (std::string(f) + ext);
+      EXPECT_TRUE(fs::exists(p)) << p;
+      EXPECT_GT(fs::file_size(p), 1000u) << p;
+    }
+  }
+  const std::string md = readFile(d / "paper" / "report.md");
+  const std::string html = readFile(d / "paper" / "report.html");
+  EXPECT_THAT(html, HasSubstr("<img alt='Fig. 3' src='figures/fig3.png'>"));
+  const auto s = nlohmann::json::parse(readFile(d / "paper" / "summary.json"));
+  for (const char* fig : {"fig3", "fig4"}) {
+    const auto& f = s[fig];
+    EXPECT_EQ(f["guided"]["n"], 2);
+    EXPECT_EQ(f["unguided"]["n"], 2);
+    for (const std::string& number :
+         {fixed(f["guided"]["mean"].get<double>(), 3), fixed(f["unguided"]["mean"].get<double>(), 3),
+          "**" + fixed(f["ratio"].get<double>(), 2) + "**"}) {
+      EXPECT_THAT(md, HasSubstr(number)) << fig;
+      EXPECT_THAT(html, HasSubstr(number.substr(number.rfind('*') == std::string::npos ? 0 : 2, 4))) << fig;
+    }
+    // The run means in summary.json are the runs' own meta.json summaries.
+    const auto meta = nlohmann::json::parse(
+        readFile(d / "paper" / (std::string(fig) == "fig3" ? "fig3_speed" : "fig4_spin") / "run-001" / "meta.json"));
+    const char* key = std::string(fig) == "fig3" ? "mean_speed" : "mean_abs_omega_z";
+    EXPECT_EQ(f["guided"]["runs"][1].get<double>(), meta["summary"][key].get<double>());
+  }
+  EXPECT_THAT(md, HasSubstr(fixed(s["fig2"]["phi_range_first_10min_rad"].get<double>(), 2) + " rad"));
+}
+
+}  // namespace

@@ -1,0 +1,27 @@
+# Fig. 4: the Sphere guided by the spin reward r = |w_z|/3 - 1 (paper Sec. 5.2, as the code).
+# Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
+# set here is the default listed by `gso params`.
+name: fig4_spin
+robot:
+  type: sphere
+  range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
+  initial:
+    orientation: random        # random initial conditions: the orientation is drawn from the seed
+controller:
+  type: homeokinetic
+  c_init: 1.0                  # C = I
+  model_s: code_sd             # useSD = true
+  eps_c: 0.1
+  eps_a: 0.1
+  root_e: 3
+noise:
+  strength: 0.05               # global noise 0.05, ColorUniformNoise(tau = 0.25)
+  tau: 0.25
+reward:
+  type: spin
+  scale: 3.0                   # paper and code: |w_z|/3 - 1
+  offset: 1.0
+duration: 60m
+output:
+  trace_every: 25              # 2 Hz in trace.csv (the summary uses every control step); 3.6 MB per run
+seed: 0

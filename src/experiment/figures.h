@@ -1,0 +1,32 @@
+// Figures drawn with gnuplot from run data: each figure is a gnuplot script with the data inline, kept
+// beside the images (so anyone can restyle it), rendered to PNG (pngcairo) and SVG.
+#pragma once
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace gso::experiment {
+
+// Columns of a CSV file by name; throws UserError naming the file and the missing column.
+std::map<std::string, std::vector<double>> readColumns(const std::string& csv_file,
+                                                       const std::vector<std::string>& names);
+
+// A gnuplot datablock: "$name << EOD\n rows \nEOD\n".
+std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns);
+
+// Writes base.gp and renders base.png and base.svg (size in pixels); each output appears only when
+// complete. Throws UserError if gnuplot is missing or fails.
+void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height);
+
+// Per-run mean +- std of a metric, guided beside unguided, with the "all" point; and the traces of the
+// first two runs of each group (upper: run 0, lower: run 1), as in the paper's Figs. 3 and 4.
+struct RunsFigure {
+  std::string title, ylabel, trace_ylabel;
+  std::vector<double> guided_mean, guided_std, unguided_mean, unguided_std;
+  std::vector<std::vector<double>> guided_t, guided_v, unguided_t, unguided_v;  // 2 traces each [min], value
+  std::vector<int> trace_runs;  // run indices of the traces
+};
+void plotRunsFigure(const std::string& base, const RunsFigure& f);
+
+}  // namespace gso::experiment
