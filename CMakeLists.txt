@@ -1,4 +1,4 @@
-cmake_minimum_required(VERSION 3.16)
+cmake_minimum_required(VERSION 3.17)
 project(gso VERSION 0.1.0 LANGUAGES CXX)
 
 # Simbody 3.7 headers do not compile as C++20 (ambiguous operator== in ContactGeometry.h).

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 #include <gmock/gmock.h>
 
+#include "support/test_files.h"
+
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -34,27 +36,10 @@ Result gso(const std::string& args) {
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+using gso::testing_support::readFile;
+using gso::testing_support::writeScene;
 
-fs::path tempDir(const std::string& name) {
-  std::string safe = name;
-  std::replace(safe.begin(), safe.end(), '/', '_');
-  fs::path d = fs::path(::testing::TempDir()) / ("gso_cli_" + safe);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
-
-std::string writeScene(const fs::path& dir, const std::string& text) {
-  const fs::path p = dir / "scene.yaml";
-  std::ofstream(p) << text;
-  return p.string();
-}
+fs::path tempDir(const std::string& name) { return gso::testing_support::freshDir("gso_cli_", name); }
 
 const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
 

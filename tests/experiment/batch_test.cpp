@@ -16,6 +16,8 @@
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include "support/test_files.h"
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
@@ -31,25 +33,10 @@ const char* kShortScene = "robot: {type: sphere, initial: {orientation: random}}
                           "controller: {type: sine}\n"
                           "duration: 3s\n";
 
-fs::path tempDir(const std::string& name) {
-  const fs::path d = fs::path(::testing::TempDir()) / ("gso_batch_" + name);
-  fs::remove_all(d);
-  fs::create_directories(d);
-  return d;
-}
+using gso::testing_support::readFile;
+using gso::testing_support::writeScene;
 
-std::string writeScene(const fs::path& dir, const std::string& text) {
-  const fs::path p = dir / "scene.yaml";
-  std::ofstream(p) << text;
-  return p.string();
-}
-
-std::string readFile(const fs::path& p) {
-  std::ifstream f(p, std::ios::binary);
-  std::stringstream s;
-  s << f.rdbuf();
-  return s.str();
-}
+fs::path tempDir(const std::string& name) { return gso::testing_support::freshDir("gso_batch_", name); }
 
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }
 

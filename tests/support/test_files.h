@@ -1,0 +1,36 @@
+// File helpers shared by the tests that run whole programs and batches.
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+namespace gso::testing_support {
+
+// A fresh, empty directory under the test temp dir; '/' in the name (parameterised tests) becomes '_'.
+inline std::filesystem::path freshDir(const std::string& prefix, std::string name) {
+  std::replace(name.begin(), name.end(), '/', '_');
+  const std::filesystem::path d = std::filesystem::path(::testing::TempDir()) / (prefix + name);
+  std::filesystem::remove_all(d);
+  std::filesystem::create_directories(d);
+  return d;
+}
+
+inline std::string readFile(const std::filesystem::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+inline std::string writeScene(const std::filesystem::path& dir, const std::string& text) {
+  const std::filesystem::path p = dir / "scene.yaml";
+  std::ofstream(p) << text;
+  return p.string();
+}
+
+}  // namespace gso::testing_support
