@@ -52,6 +52,7 @@ struct PhysicsParams {
   long long control_interval = 2;  // physics steps per control step (original: 2, i.e. 50 Hz)
   double gravity = 9.81;         // [m/s^2] along -z
   double max_energy = 1.0e4;     // [J] a run whose mechanical energy exceeds this has diverged
+  double max_rotation_per_step = 0.05;  // [rad] a physics step is split so that no substep turns the shell more
   ContactParams contact;
 };
 

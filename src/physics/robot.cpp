@@ -66,6 +66,9 @@ struct Robot::Impl {
 
   std::vector<Servo> servos;
   std::array<double, kMaxSliders> targets{};
+  std::array<double, kMaxSliders> servo_force{};  // [N] held over the physics step
+  double h = 0.01;   // [s] the current substep
+  int last_substeps = 1;
   int first_quaternion_q = 0;
   int shell_u = 0;  // the Free mobilizer's speeds: angular velocity, then linear velocity, both in ground
   std::array<int, kMaxSliders> slider_u{};
@@ -86,6 +89,7 @@ struct Robot::Impl {
   void applyForces();
   void solveImpulses();
   void integratePositions();
+  void substep();
   void checkFinite() const;
   double potentialEnergy() const;
 };
@@ -199,10 +203,7 @@ void Robot::Impl::applyForces() {
   for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
     body_forces[b][1] = Vec3(0, 0, -body_mass[b] * pp.gravity);
   }
-  for (int i = 0; i < num_sliders; ++i) {
-    const double f = servos[i].step(targets[i], sliders[i].getOneQ(state, 0), sliders[i].getOneU(state, 0));
-    mobility_forces[slider_u[i]] += f;
-  }
+  for (int i = 0; i < num_sliders; ++i) mobility_forces[slider_u[i]] += servo_force[i];
 
   // Normal contact: a spring-damper per point that penetrates the ground.
   std::array<Vec3, kMaxContacts> points;
@@ -234,7 +235,7 @@ void Robot::Impl::applyForces() {
 }
 
 void Robot::Impl::solveImpulses() {
-  const double dt = pp.dt;
+  const double dt = h;
   const int nu = u_star.size();
   // Rows: tangential x, y of each contact point with friction, then the sliders near a stop.
   for (int pass = 0; pass < 3; ++pass) {
@@ -328,12 +329,10 @@ void Robot::Impl::integratePositions() {
   state.updU() = u_star;
   Vector& q = state.updQ();
   const int nq = q.size();
-  for (int k = 0; k < nq; ++k) q[k] += pp.dt * qdot[k];
+  for (int k = 0; k < nq; ++k) q[k] += h * qdot[k];
   const int k0 = first_quaternion_q;
   const double norm = std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
   for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
-  // Time as a multiple of the step, so that it does not accumulate round-off.
-  state.updTime() = static_cast<double>(step_count + 1) * pp.dt;
 }
 
 void Robot::Impl::checkFinite() const {
@@ -381,17 +380,36 @@ void Robot::setMotors(const double* y) {
   for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = std::clamp(y[i], -1.0, 1.0) * impl_->travel;
 }
 
+void Robot::Impl::substep() {
+  applyForces();
+  system.realize(state, Stage::Dynamics);
+  matter.calcAccelerationIgnoringConstraints(state, mobility_forces, body_forces, udot, body_accelerations);
+  const Vector& u = state.getU();
+  for (int k = 0; k < u.size(); ++k) u_star[k] = u[k] + h * udot[k];
+  solveImpulses();
+  integratePositions();
+  checkFinite();
+  system.realize(state, Stage::Velocity);
+}
+
 void Robot::step() {
   Impl& m = *impl_;
-  m.applyForces();
-  m.system.realize(m.state, Stage::Dynamics);
-  m.matter.calcAccelerationIgnoringConstraints(m.state, m.mobility_forces, m.body_forces, m.udot,
-                                               m.body_accelerations);
-  const Vector& u = m.state.getU();
-  for (int k = 0; k < u.size(); ++k) m.u_star[k] = u[k] + m.pp.dt * m.udot[k];
-  m.solveImpulses();
-  m.integratePositions();
-  m.checkFinite();
+  for (int i = 0; i < m.num_sliders; ++i) {
+    m.servo_force[i] =
+        m.servos[i].step(m.targets[i], m.sliders[i].getOneQ(m.state, 0), m.sliders[i].getOneU(m.state, 0));
+  }
+  // Explicit integration of the rotation loses stability when the shell turns by a sizeable angle per step
+  // (a fast pirouette pumped energy into a run at |w| ~ 40 rad/s, 0.4 rad per 0.01-s step). The step is
+  // therefore split so that no substep turns the shell by more than physics.max_rotation_per_step; the
+  // servo force is held over the whole physics step as before. The split depends only on the state, so
+  // runs stay deterministic.
+  const double w = m.shell.getBodyAngularVelocity(m.state).norm();
+  const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
+  m.h = m.pp.dt / substeps;
+  m.last_substeps = substeps;
+  for (int k = 0; k < substeps; ++k) m.substep();
+  // Time as a multiple of the step, so that it does not accumulate round-off.
+  m.state.updTime() = static_cast<double>(m.step_count + 1) * m.pp.dt;
   m.system.realize(m.state, Stage::Velocity);
   if (++m.step_count % 16 == 0) {
     const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();

@@ -45,6 +45,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p) {
   t.addReal("physics.gravity", &ph.gravity, 9.81, 0.0, 100.0, "m/s^2", "gravity along -z");
   t.addReal("physics.max_energy", &ph.max_energy, 1e4, 1.0, inf, "J",
             "a run whose mechanical energy exceeds this has diverged and stops with an error");
+  t.addReal("physics.max_rotation_per_step", &ph.max_rotation_per_step, 0.05, 1e-4, 10.0, "rad",
+            "a physics step is split into substeps that turn the shell by at most this (fast spins)");
   auto& c = ph.contact;
   t.addReal("physics.contact.stiffness", &c.stiffness, 2e4, 10.0, 1e6, "N/m",
             "normal penalty spring per contact point (1.6 mm static sinking for the sphere)");

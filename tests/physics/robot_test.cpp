@@ -238,3 +238,38 @@ TEST(Robot, RefusesStopsOutsideTheShell) {
 
 }  // namespace
 }  // namespace gso::physics
+
+namespace gso::physics {
+namespace {
+
+double spinEnergyGain(double max_rotation_per_step) {
+  Config s;
+  s.physics.max_rotation_per_step = max_rotation_per_step;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  // A pirouette: 40 rad/s about the vertical, all masses pressed against their stops by the servos.
+  r.setSliders({-0.19, -0.19, -0.19}, {0, 0, 0});
+  r.setShellVelocity({0, 0, 0}, {0.3, -0.2, 40.0});
+  const double e0 = r.observe().energy();
+  double worst = 0;
+  const double y[3] = {-1, -1, -1};
+  r.setMotors(y);
+  for (int k = 0; k < 500; ++k) {
+    r.step();
+    worst = std::max(worst, r.observe().energy() - e0);
+  }
+  return worst / e0;
+}
+
+TEST(Sphere, AFastPirouetteGainsNoEnergy) {
+  // Nothing drives the spin; contact, stops and servo can only take energy out. At 40 rad/s the shell
+  // turns 0.4 rad per 0.01-s step; unsplit, the explicit rotation update pumps energy in (measured:
+  // +93 % in 5 s); split at 0.05 rad per substep it does not (measured: no gain at all).
+  const double split = spinEnergyGain(0.05);
+  const double unsplit = spinEnergyGain(10.0);
+  EXPECT_LT(split, 0.01);
+  EXPECT_GT(unsplit, 0.05) << "the test no longer exercises the instability it guards against";
+}
+
+}  // namespace
+}  // namespace gso::physics
