@@ -1,4 +1,4 @@
-# Fig. 3: the Sphere guided by the speed reward r = |v|/3 - 1 (paper Sec. 5.1; the April-2007 code used tanh(|v|/4 - 1)).
+# Fig. 3: the Sphere guided by the speed reward r = |v|/scale - 1 (paper Sec. 5.1: scale 3; April-2007 code: tanh(|v|/4 - 1)).
 # Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
 # set here is the default listed by `gso params`.
 name: fig3_speed
@@ -19,7 +19,11 @@ noise:
   tau: 0.25
 reward:
   type: speed
-  scale: 3.0                   # paper: |v|/3 - 1
+  # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
+  # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
+  # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
+  # figure's 0..19) is 1.53 m/s, so scale = 1.5. With the paper's literal 3 the effect is smaller (see README).
+  scale: 1.5
   offset: 1.0
 duration: 60m
 output:

@@ -1,4 +1,4 @@
-# Fig. 4: the Sphere guided by the spin reward r = |w_z|/3 - 1 (paper Sec. 5.2, as the code).
+# Fig. 4: the Sphere guided by the spin reward r = |w_z|/scale - 1 (paper Sec. 5.2 and code: scale 3).
 # Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
 # set here is the default listed by `gso params`.
 name: fig4_spin
@@ -19,7 +19,11 @@ noise:
   tau: 0.25
 reward:
   type: spin
-  scale: 3.0                   # paper and code: |w_z|/3 - 1
+  # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
+  # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
+  # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
+  # figure's 0..19) is 0.46 rad/s, so scale = 0.5. With the paper's literal 3 the effect is smaller (see README).
+  scale: 0.5
   offset: 1.0
 duration: 60m
 output:

@@ -186,6 +186,12 @@ int main(int argc, char** argv) {
   reproduce->add_option("--scenes", repro.scenes_dir, "directory of the scene files");
   reproduce->add_flag("--no-video", repro_no_video, "skip the videos of typical runs");
 
+  std::string figure_name, figure_in = "outputs/paper", figure_out;
+  CLI::App* figure = app.add_subcommand("figure", "redraw one figure of the paper from existing runs");
+  figure->add_option("name", figure_name, "fig2, fig3 or fig4")->required();
+  figure->add_option("--in", figure_in, "the directory of an earlier gso reproduce (default: outputs/paper)");
+  figure->add_option("--out", figure_out, "output file base name: writes BASE.png, BASE.svg, BASE.gp")->required();
+
   bool golden_update = false;
   std::string golden_dir = std::string(GSO_SOURCE_DIR) + "/tests/golden";
   CLI::App* golden = app.add_subcommand("golden", "regenerate the renderer's golden images");
@@ -209,6 +215,15 @@ int main(int argc, char** argv) {
     if (*reproduce) {
       repro.videos = !repro_no_video;
       return cmdReproduce(repro);
+    }
+    if (*figure) {
+      std::string base = figure_out;
+      for (const char* ext : {".png", ".svg", ".pdf"}) {
+        if (base.size() > 4 && base.compare(base.size() - 4, 4, ext) == 0) base.resize(base.size() - 4);
+      }
+      gso::experiment::drawFigure(figure_name, figure_in, base);
+      std::fprintf(stderr, "gso: wrote %s.png and %s.svg\n", base.c_str(), base.c_str());
+      return 0;
     }
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);

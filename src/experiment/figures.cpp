@@ -116,7 +116,7 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
         "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel '{}'\nset key top right\n"
         "plot $tg{} using 1:2 with lines lw 1 lc rgb '#c0392b' title 'run {} with reward', "
         "$tu{} using 1:2 with lines lw 1 dt 2 lc rgb '#2c3e50' title 'run {} without reward'\n",
-        k == 0 ? 0.46 : 0.0, f.trace_ylabel, k, f.trace_runs[k], k, f.trace_runs[k]);
+        k == 0 ? 0.46 : 0.0, f.trace_ylabel, k, f.trace_runs[k] + 1, k, f.trace_runs[k] + 1);
   }
   plotFigure(base, data, body, 1400, 600);
 }

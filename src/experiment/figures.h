@@ -25,7 +25,7 @@ struct RunsFigure {
   std::string title, ylabel, trace_ylabel;
   std::vector<double> guided_mean, guided_std, unguided_mean, unguided_std;
   std::vector<std::vector<double>> guided_t, guided_v, unguided_t, unguided_v;  // 2 traces each [min], value
-  std::vector<int> trace_runs;  // run indices of the traces
+  std::vector<int> trace_runs;  // run indices (0-based, = seed) of the traces; drawn 1-based like the x axis
 };
 void plotRunsFigure(const std::string& base, const RunsFigure& f);
 

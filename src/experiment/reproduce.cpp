@@ -96,7 +96,7 @@ size_t medianIndex(const std::vector<double>& v) {
 }
 
 // Fig. 2: the Barrel's run. Returns the measures of the acceptance list.
-json barrelFigure(const fs::path& run_dir, const fs::path& fig_dir) {
+json barrelFigure(const fs::path& run_dir, const std::string& base) {
   auto c = readColumns((run_dir / "trace.csv").string(),
                        {"t", "x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", "phi", "phi_u", "phi_residual",
                         "omega_x", "omega_y", "omega_z", "quat_w", "quat_x", "quat_y", "quat_z"});
@@ -167,7 +167,7 @@ json barrelFigure(const fs::path& run_dir, const fs::path& fig_dir) {
       "$w using 1:6 with lines title 'C_{{21}}', $w using 1:7 with lines title 'C_{{22}}', "
       "$w using 1:8 axes x1y2 with lines lw 2 lc rgb 'black' title '{{/Symbol f}}'\n",
       w0, w1);
-  plotFigure((fig_dir / "fig2").string(),
+  plotFigure(base,
              dataBlock("w", {win[0], win[1], win[2], win[3], win[4], win[5], win[6], win[7], win[8]}), body, 1400,
              560);
   std::vector<double> tm, phi, rs;
@@ -176,7 +176,7 @@ json barrelFigure(const fs::path& run_dir, const fs::path& fig_dir) {
     phi.push_back(c["phi"][i]);
     rs.push_back(roll_smooth[i]);
   }
-  plotFigure((fig_dir / "fig2_phi").string(), dataBlock("p", {tm, phi, rs}),
+  plotFigure(base + "_phi", dataBlock("p", {tm, phi, rs}),
              "set title 'The Barrel: rotation angle {/Symbol f} of C (unwrapped) over the whole run'\n"
              "set xlabel 'time [min]'\nset ylabel '{/Symbol f} [rad]'\nset y2label 'roll rate [rad/s]'\n"
              "set y2tics\nset ytics nomirror\nset key top left\n"
@@ -319,7 +319,43 @@ std::string report(const json& s, bool html) {
   return h + "</body></html>\n";
 }
 
+// Figs. 3 and 4 from the batches in `out`: fig3_speed or fig4_spin beside unguided.
+void runsFigure(const fs::path& out, const std::string& base, bool use_spin) {
+  const RunData guided = collect(out / (use_spin ? "fig4_spin" : "fig3_speed")), unguided = collect(out / "unguided");
+  RunsFigure f;
+  f.title = use_spin ? "Fig. 4: mean |{/Symbol w}_z| per run, with and without spin reward"
+                     : "Fig. 3: mean speed per run, with and without speed reward";
+  f.ylabel = use_spin ? "|{/Symbol w}_z| [rad/s]" : "|v| [m/s]";
+  f.trace_ylabel = f.ylabel;
+  f.guided_mean = use_spin ? guided.mean_wz : guided.mean_speed;
+  f.guided_std = use_spin ? guided.std_wz : guided.std_speed;
+  f.unguided_mean = use_spin ? unguided.mean_wz : unguided.mean_speed;
+  f.unguided_std = use_spin ? unguided.std_wz : unguided.std_speed;
+  const fs::path gdir = out / (use_spin ? "fig4_spin" : "fig3_speed"), udir = out / "unguided";
+  for (int k = 0; k < 2; ++k) {
+    std::vector<double> t, v;
+    traceOf(gdir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
+    f.guided_t.push_back(t);
+    f.guided_v.push_back(v);
+    traceOf(udir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
+    f.unguided_t.push_back(t);
+    f.unguided_v.push_back(v);
+    f.trace_runs.push_back(k);
+  }
+  plotRunsFigure(base, f);
+}
+
 }  // namespace
+
+void drawFigure(const std::string& name, const std::string& in_dir, const std::string& out_base) {
+  if (name == "fig3" || name == "fig4") {
+    runsFigure(in_dir, out_base, name == "fig4");
+  } else if (name == "fig2") {
+    barrelFigure(fs::path(in_dir) / "fig2_barrel" / "run-000", out_base);
+  } else {
+    throw UserError("unknown figure '" + name + "' (fig2, fig3, fig4)");
+  }
+}
 
 long long reproducePaper(const ReproduceOptions& o) {
   const long long runs = o.runs > 0 ? o.runs : (o.quick ? 4 : 20);
@@ -386,32 +422,9 @@ long long reproducePaper(const ReproduceOptions& o) {
   s["fig4"]["paper_ratio"] = "\"tremendous\"";
   s["fig4"]["pass"] = c4.ratio >= 3.0 && c4.p < 0.01;
 
-  auto runsFigure = [&](const std::string& base, const RunData& guided, bool use_spin) {
-    RunsFigure f;
-    f.title = use_spin ? "Fig. 4: mean |{/Symbol w}_z| per run, with and without spin reward"
-                       : "Fig. 3: mean speed per run, with and without speed reward";
-    f.ylabel = use_spin ? "|{/Symbol w}_z| [rad/s]" : "|v| [m/s]";
-    f.trace_ylabel = f.ylabel;
-    f.guided_mean = use_spin ? guided.mean_wz : guided.mean_speed;
-    f.guided_std = use_spin ? guided.std_wz : guided.std_speed;
-    f.unguided_mean = use_spin ? unguided.mean_wz : unguided.mean_speed;
-    f.unguided_std = use_spin ? unguided.std_wz : unguided.std_speed;
-    const fs::path gdir = out / (use_spin ? "fig4_spin" : "fig3_speed"), udir = out / "unguided";
-    for (int k = 0; k < 2; ++k) {
-      std::vector<double> t, v;
-      traceOf(gdir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
-      f.guided_t.push_back(t);
-      f.guided_v.push_back(v);
-      traceOf(udir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
-      f.unguided_t.push_back(t);
-      f.unguided_v.push_back(v);
-      f.trace_runs.push_back(k);
-    }
-    plotRunsFigure((fig_dir / base).string(), f);
-  };
-  runsFigure("fig3", speed, false);
-  runsFigure("fig4", spin, true);
-  s["fig2"] = barrelFigure(out / "fig2_barrel" / "run-000", fig_dir);
+  runsFigure(out, (fig_dir / "fig3").string(), false);
+  runsFigure(out, (fig_dir / "fig4").string(), true);
+  s["fig2"] = barrelFigure(out / "fig2_barrel" / "run-000", (fig_dir / "fig2").string());
 
   s["videos"] = json::object();
   if (o.videos) {
@@ -434,13 +447,16 @@ long long reproducePaper(const ReproduceOptions& o) {
                 {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + 15), "output.trace_every=1"});
       RunOptions ro;
       ro.out_dir = run_dir.string();
-      if (!fs::exists(run_dir / "meta.json")) runScene(scene, ro);
+      // Kept from an earlier reproduce only if it ran with exactly these parameters.
+      const bool current = fs::exists(run_dir / "meta.json") &&
+                           readJson(run_dir / "meta.json")["params"] == scene.table.toJson();
+      if (!current) runScene(scene, ro);
       VideoOptions vo;
       vo.out_file = (vid_dir / (p.name + ".mp4")).string();
       vo.overrides = {fmt::format("video.start={}", std::max(0.0, t_mid - 15)), fmt::format("video.end={}", t_mid + 15),
                       "video.width=960", "video.height=540"};
       vo.progress = true;
-      if (!fs::exists(vo.out_file)) renderRunVideo(run_dir.string(), vo);
+      if (!current || !fs::exists(vo.out_file)) renderRunVideo(run_dir.string(), vo);
       s["videos"][p.name] = {{"file", fs::relative(vo.out_file, out).string()},
                              {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, run,
                                                   p.spin ? "mean |w_z|" : "mean speed", t_mid - 15, t_mid + 15)}};

@@ -17,6 +17,10 @@ struct ReproduceOptions {
   bool videos = true;          // render a typical guided and unguided run
 };
 
+// Redraws one figure (fig2, fig3, fig4) from the runs of an earlier reproduce in `in_dir`, as
+// out_base.png, .svg and .gp (fig2 also out_base_phi.*).
+void drawFigure(const std::string& name, const std::string& in_dir, const std::string& out_base);
+
 // Returns the number of failed runs. Throws UserError for bad options or missing tools (gnuplot).
 long long reproducePaper(const ReproduceOptions& options);
 

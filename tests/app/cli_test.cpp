@@ -367,6 +367,13 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
     EXPECT_EQ(f["guided"]["runs"][1].get<double>(), meta["summary"][key].get<double>());
   }
   EXPECT_THAT(md, HasSubstr(fixed(s["fig2"]["phi_range_first_10min_rad"].get<double>(), 2) + " rad"));
+
+  // gso figure redraws one figure from the same runs.
+  const Result f = gso("figure fig4 --in " + (d / "paper").string() + " --out " + (d / "again.png").string());
+  ASSERT_EQ(f.status, 0) << f.output;
+  EXPECT_GT(fs::file_size(d / "again.png"), 1000u);
+  EXPECT_GT(fs::file_size(d / "again.svg"), 1000u);
+  EXPECT_EQ(gso("figure fig9 --out " + (d / "x.png").string()).status, 2);
 }
 
 }  // namespace
