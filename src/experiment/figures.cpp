@@ -4,8 +4,6 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 
@@ -14,42 +12,6 @@
 #include "experiment/stats.h"
 
 namespace gso::experiment {
-
-std::map<std::string, std::vector<double>> readColumns(const std::string& file,
-                                                       const std::vector<std::string>& names) {
-  std::ifstream in(file);
-  if (!in) throw UserError("cannot read '" + file + "'");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
-  }
-  std::vector<int> index;
-  for (const auto& n : names) {
-    const auto it = std::find(header.begin(), header.end(), n);
-    if (it == header.end()) throw UserError(file + ":1: no column '" + n + "'");
-    index.push_back(static_cast<int>(it - header.begin()));
-  }
-  std::map<std::string, std::vector<double>> out;
-  std::vector<double> cells;
-  while (std::getline(in, line)) {
-    if (line.empty()) continue;
-    cells.clear();
-    const char* p = line.c_str();
-    while (*p) {
-      char* end = nullptr;
-      cells.push_back(std::strtod(p, &end));
-      if (end == p) throw UserError(file + ": malformed row");
-      p = *end == ',' ? end + 1 : end;
-    }
-    if (cells.size() != header.size()) throw UserError(file + ": a row has the wrong number of cells");
-    for (size_t k = 0; k < names.size(); ++k) out[names[k]].push_back(cells[index[k]]);
-  }
-  return out;
-}
 
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns) {
   std::string s = "$" + name + " << EOD\n";

@@ -2,15 +2,10 @@
 // beside the images (so anyone can restyle it), rendered to PNG (pngcairo) and SVG.
 #pragma once
 
-#include <map>
 #include <string>
 #include <vector>
 
 namespace gso::experiment {
-
-// Columns of a CSV file by name; throws UserError naming the file and the missing column.
-std::map<std::string, std::vector<double>> readColumns(const std::string& csv_file,
-                                                       const std::vector<std::string>& names);
 
 // A gnuplot datablock: "$name << EOD\n rows \nEOD\n".
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns);

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/version.h"
 #include "experiment/batch.h"
+#include "experiment/csv_columns.h"
 #include "experiment/figures.h"
 #include "experiment/run.h"
 #include "experiment/stats.h"

@@ -3,15 +3,14 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <sstream>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "experiment/csv_columns.h"
 #include "experiment/progress.h"
 #include "render/frame_renderer.h"
 #include "render/overlay.h"
@@ -33,68 +32,28 @@ struct Recording {
 };
 
 Recording readTrace(const fs::path& file, int sensors, int sliders) {
-  std::ifstream in(file);
-  if (!in) throw UserError("cannot read '" + file.string() + "'");
-  std::string line;
-  std::getline(in, line);
-  std::vector<std::string> header;
-  {
-    std::stringstream ss(line);
-    std::string cell;
-    while (std::getline(ss, cell, ',')) header.push_back(cell);
-  }
-  auto column = [&](const std::string& name, bool required) {
-    const auto it = std::find(header.begin(), header.end(), name);
-    if (it == header.end()) {
-      if (required) throw UserError(file.string() + ":1: no column '" + name + "'");
-      return -1;
-    }
-    return static_cast<int>(it - header.begin());
-  };
+  std::vector<std::string> names{"t", "pos_x", "pos_y", "pos_z", "quat_w", "quat_x", "quat_y", "quat_z", "speed",
+                                 "omega_z"};
+  for (int i = 0; i < sensors; ++i) names.push_back("x" + std::to_string(i));
+  for (int i = 0; i < sliders; ++i) names.push_back("slider" + std::to_string(i));
+  auto c = readColumns(file.string(), names, {"reward", "phi"});
   Recording r;
-  const int ct = column("t", true), cpx = column("pos_x", true), cpy = column("pos_y", true),
-            cpz = column("pos_z", true), cqw = column("quat_w", true), cqx = column("quat_x", true),
-            cqy = column("quat_y", true), cqz = column("quat_z", true), cs = column("speed", true),
-            cwz = column("omega_z", true), cr = column("reward", false), cphi = column("phi", false);
-  std::vector<int> cx, csl;
-  for (int i = 0; i < sensors; ++i) cx.push_back(column("x" + std::to_string(i), true));
-  for (int i = 0; i < sliders; ++i) csl.push_back(column("slider" + std::to_string(i), true));
-  r.has_phi = cphi >= 0;
-  r.x.resize(sensors);
-  r.slider.resize(sliders);
-  std::vector<double> cells;
-  long long line_no = 1;
-  while (std::getline(in, line)) {
-    ++line_no;
-    if (line.empty()) continue;
-    cells.clear();
-    const char* p = line.c_str();
-    while (*p) {
-      char* end = nullptr;
-      cells.push_back(std::strtod(p, &end));
-      if (end == p) throw UserError(fmt::format("{}:{}: not a number", file.string(), line_no));
-      p = *end == ',' ? end + 1 : end;
-    }
-    if (cells.size() != header.size()) {
-      throw UserError(fmt::format("{}:{}: {} cells, header has {}", file.string(), line_no, cells.size(),
-                                  header.size()));
-    }
-    r.t.push_back(cells[ct]);
-    r.px.push_back(cells[cpx]);
-    r.py.push_back(cells[cpy]);
-    r.pz.push_back(cells[cpz]);
-    r.qw.push_back(cells[cqw]);
-    r.qx.push_back(cells[cqx]);
-    r.qy.push_back(cells[cqy]);
-    r.qz.push_back(cells[cqz]);
-    r.speed.push_back(cells[cs]);
-    r.omega_z.push_back(cells[cwz]);
-    r.reward.push_back(cr >= 0 ? cells[cr] : 0.0);
-    r.phi.push_back(cphi >= 0 ? cells[cphi] : 0.0);
-    for (int i = 0; i < sensors; ++i) r.x[i].push_back(cells[cx[i]]);
-    for (int i = 0; i < sliders; ++i) r.slider[i].push_back(cells[csl[i]]);
-  }
+  r.t = c["t"];
   if (r.t.empty()) throw UserError(file.string() + ": no rows");
+  r.px = c["pos_x"];
+  r.py = c["pos_y"];
+  r.pz = c["pos_z"];
+  r.qw = c["quat_w"];
+  r.qx = c["quat_x"];
+  r.qy = c["quat_y"];
+  r.qz = c["quat_z"];
+  r.speed = c["speed"];
+  r.omega_z = c["omega_z"];
+  r.has_phi = c.count("phi") > 0;
+  r.reward = c.count("reward") ? c["reward"] : std::vector<double>(r.t.size(), 0.0);
+  r.phi = r.has_phi ? c["phi"] : std::vector<double>(r.t.size(), 0.0);
+  for (int i = 0; i < sensors; ++i) r.x.push_back(c["x" + std::to_string(i)]);
+  for (int i = 0; i < sliders; ++i) r.slider.push_back(c["slider" + std::to_string(i)]);
   return r;
 }
 
