@@ -1,6 +1,6 @@
 // Physics-only speed: the Sphere (or Barrel) driven by a sine pattern for 60 simulated minutes, physics
 // step 0.01 s, motors updated every second step as in the experiments. Prints the real-time factor of
-// each repeat and the median.   Usage: gso_bench_physics [sphere|barrel] [repeats]
+// each repeat and the median.   Usage: gso_bench_physics [sphere|barrel] [repeats] [max_rotation_per_step]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   gso::physics::PhysicsParams pp;
   rp.type = argc > 1 ? argv[1] : "sphere";
   const int repeats = argc > 2 ? std::atoi(argv[2]) : 3;
+  if (argc > 3) pp.max_rotation_per_step = std::atof(argv[3]);
   const double seconds = 3600.0;
   std::vector<double> rtf;
   for (int rep = 0; rep < repeats; ++rep) {

@@ -407,10 +407,10 @@ void Robot::step() {
   const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
   m.h = m.pp.dt / substeps;
   m.last_substeps = substeps;
-  for (int k = 0; k < substeps; ++k) m.substep();
-  // Time as a multiple of the step, so that it does not accumulate round-off.
+  // Time as a multiple of the step, so that it does not accumulate round-off. It is set before the
+  // substeps (no force depends on it) because changing it afterwards would invalidate every cached stage.
   m.state.updTime() = static_cast<double>(m.step_count + 1) * m.pp.dt;
-  m.system.realize(m.state, Stage::Velocity);
+  for (int k = 0; k < substeps; ++k) m.substep();
   if (++m.step_count % 16 == 0) {
     const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
     if (!(e < m.pp.max_energy)) {
