@@ -198,22 +198,19 @@ void OsmesaRenderer::Impl::createTargets() {
   const bool multisample = params.msaa > 0;
   glGenFramebuffers(1, &draw_fbo);
   glBindFramebuffer(GL_FRAMEBUFFER, draw_fbo);
-  glGenRenderbuffers(1, &draw_color);
-  glBindRenderbuffer(GL_RENDERBUFFER, draw_color);
-  if (multisample) {
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, params.msaa, GL_RGBA8, draw_w, draw_h);
-  } else {
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, draw_w, draw_h);
-  }
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, draw_color);
-  glGenRenderbuffers(1, &draw_depth);
-  glBindRenderbuffer(GL_RENDERBUFFER, draw_depth);
-  if (multisample) {
-    glRenderbufferStorageMultisample(GL_RENDERBUFFER, params.msaa, GL_DEPTH_COMPONENT24, draw_w, draw_h);
-  } else {
-    glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, draw_w, draw_h);
-  }
-  glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER, draw_depth);
+  // One renderbuffer per attachment, multisampled when MSAA is on.
+  auto attach = [&](GLuint& buffer, GLenum format, GLenum attachment) {
+    glGenRenderbuffers(1, &buffer);
+    glBindRenderbuffer(GL_RENDERBUFFER, buffer);
+    if (multisample) {
+      glRenderbufferStorageMultisample(GL_RENDERBUFFER, params.msaa, format, draw_w, draw_h);
+    } else {
+      glRenderbufferStorage(GL_RENDERBUFFER, format, draw_w, draw_h);
+    }
+    glFramebufferRenderbuffer(GL_FRAMEBUFFER, attachment, GL_RENDERBUFFER, buffer);
+  };
+  attach(draw_color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
+  attach(draw_depth, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
   checkFramebuffer("draw");
 
   if (multisample || params.supersample > 1) {
