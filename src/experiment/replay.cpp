@@ -74,10 +74,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   fmt::memory_buffer buf;
   auto out = std::back_inserter(buf);
   fmt::format_to(out, "t");
-  for (int i = 0; i < n; ++i) fmt::format_to(out, ",xn{}", i);
-  for (int i = 0; i < m; ++i) fmt::format_to(out, ",y{}", i);
-  fmt::format_to(out, ",reward");
-  for (const auto& name : names) fmt::format_to(out, ",{}", name);
+  appendControllerHeader(buf, n, m, names);
   fmt::format_to(out, "\n");
 
   const double control_dt = p.physics.dt * static_cast<double>(p.physics.control_interval);
@@ -107,11 +104,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
     const double r = rcol >= 0 ? number(cells, rcol) : 0.0;
     controller->step(t, x.data(), r, y.data());
     fmt::format_to(out, "{}", t);
-    for (double v : x) fmt::format_to(out, ",{}", v);
-    for (double v : y) fmt::format_to(out, ",{}", v);
-    fmt::format_to(out, ",{}", r);
-    if (!internals.empty()) controller->internals(internals.data());
-    for (double v : internals) fmt::format_to(out, ",{}", v);
+    appendControllerRow(buf, x, y, r, *controller, internals);
     fmt::format_to(out, "\n");
     if (buf.size() > (1 << 20)) {
       trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));

@@ -80,10 +80,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   auto out = std::back_inserter(buf);
   fmt::format_to(out, "t");
   for (int i = 0; i < n; ++i) fmt::format_to(out, ",x{}", i);
-  for (int i = 0; i < n; ++i) fmt::format_to(out, ",xn{}", i);
-  for (int i = 0; i < m; ++i) fmt::format_to(out, ",y{}", i);
-  fmt::format_to(out, ",reward");
-  for (const auto& name : internal_names) fmt::format_to(out, ",{}", name);
+  appendControllerHeader(buf, n, m, internal_names);
   fmt::format_to(out, ",pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
                       "omega_x,omega_y,omega_z,speed");
   for (int i = 0; i < m; ++i) fmt::format_to(out, ",slider{}", i);
@@ -120,13 +117,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         if (s.control_steps % p.output.trace_every == 0) {
           fmt::format_to(out, "{}", o.time);
           for (double xi : x) fmt::format_to(out, ",{}", xi);
-          for (double xi : xn) fmt::format_to(out, ",{}", xi);
-          for (double yi : y) fmt::format_to(out, ",{}", yi);
-          fmt::format_to(out, ",{}", r);
-          if (!internals.empty()) {
-            controller->internals(internals.data());
-            for (double c : internals) fmt::format_to(out, ",{}", c);
-          }
+          appendControllerRow(buf, xn, y, r, *controller, internals);
           for (double c : o.position) fmt::format_to(out, ",{}", c);
           for (double c : o.quaternion) fmt::format_to(out, ",{}", c);
           for (double c : o.velocity) fmt::format_to(out, ",{}", c);
