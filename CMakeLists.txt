@@ -36,6 +36,28 @@ if(NOT GSO_GIT_DESCRIBE)
   set(GSO_GIT_DESCRIBE "unknown")
 endif()
 
+# Each module exposes only its own headers: its include root is a directory under build/include holding one
+# link, named after the module, to the module's source directory. A target sees a module's headers only by
+# linking it, so the dependency table of GUIDE.md is what CMake allows; tests/include_rules.sh checks the
+# rest (the third-party libraries each module may include).
+set(GSO_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
+function(gso_module_headers target module dir)
+  set(root ${GSO_INCLUDE_ROOT}/${module})
+  file(MAKE_DIRECTORY ${root})
+  file(CREATE_LINK ${dir} ${root}/${module} SYMBOLIC)
+  target_include_directories(${target} PUBLIC ${root})
+endfunction()
+# An interface target that exposes one plain parameter header of a module, e.g. control/params.h to the
+# scene module, which may bind parameters but never sees the controller classes.
+function(gso_params_header target module header)
+  set(root ${GSO_INCLUDE_ROOT}/${module}_params)
+  file(MAKE_DIRECTORY ${root}/${module})
+  get_filename_component(name ${header} NAME)
+  file(CREATE_LINK ${header} ${root}/${module}/${name} SYMBOLIC)
+  add_library(${target} INTERFACE)
+  target_include_directories(${target} INTERFACE ${root})
+endfunction()
+
 add_subdirectory(src/core)
 add_subdirectory(src/scene)
 add_subdirectory(src/control)

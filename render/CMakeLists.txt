@@ -8,9 +8,9 @@ add_library(gso_render STATIC
   mesh.cpp
   overlay.cpp
   render_params.cpp
-  robot_scene.cpp
   video_encoder.cpp)
-target_include_directories(gso_render PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+gso_module_headers(gso_render render ${CMAKE_CURRENT_SOURCE_DIR})
+gso_params_header(gso_render_params render ${CMAKE_CURRENT_SOURCE_DIR}/render_params.h)
 target_link_libraries(gso_render PUBLIC gso_core ${OpenCV_LIBS} PRIVATE Threads::Threads)
 
 if(GSO_WITH_OSMESA)
@@ -39,9 +39,4 @@ if(GSO_WITH_OSMESA)
   target_sources(gso_render PRIVATE gl_program.cpp osmesa_renderer.cpp ${gso_embedded})
   target_compile_definitions(gso_render PUBLIC GSO_HAVE_OSMESA PRIVATE GL_GLEXT_PROTOTYPES=1)
   target_link_libraries(gso_render PRIVATE PkgConfig::OSMESA)
-endif()
-
-if(GSO_BUILD_BENCHMARKS)
-  add_executable(gso_bench_render bench_render.cpp)
-  target_link_libraries(gso_bench_render PRIVATE gso_render)
 endif()

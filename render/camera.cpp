@@ -50,11 +50,11 @@ Eigen::Matrix4d orthographic(double left, double right, double bottom, double to
 CameraView cameraFor(const CameraParams& p, const SceneDescription& scene, double aspect) {
   CameraView c;
   const Eigen::Vector3d focus = vec(scene.focus);
-  if (p.mode == "fixed") {
+  if (p.mode == CameraMode::Fixed) {
     c.eye = vec(p.eye);
     c.target = vec(p.target);
     c.up = Eigen::Vector3d::UnitZ();
-  } else if (p.mode == "top") {
+  } else if (p.mode == CameraMode::Top) {
     c.target = focus;
     c.eye = focus + Eigen::Vector3d(0, 0, p.distance);
     c.up = Eigen::Vector3d::UnitY();  // +y points up in the image, +x to the right: a map view

@@ -1,6 +1,5 @@
 #include "render/golden.h"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -9,47 +8,8 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "render/robot_scene.h"
 
 namespace gso::render {
-namespace {
-
-constexpr double kShellRadius = 0.5;  // [m]
-
-std::array<double, 3> arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
-Pose pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
-  Pose r;
-  r.p = arr(p);
-  r.q = {q.w(), q.x(), q.y(), q.z()};
-  return r;
-}
-
-}  // namespace
-
-SceneDescription sphereRobotScene(const Pose& shell, const std::array<double, 3>& slider, double time) {
-  return robotScene(RobotGeometry{}, shell, slider.data(), time);
-}
-
-SceneDescription barrelRobotScene(const Pose& body, const std::array<double, 2>& slider, double time) {
-  RobotGeometry g;
-  g.barrel = true;
-  g.sliders = 2;
-  return robotScene(g, body, slider.data(), time);
-}
-
-SceneDescription goldenSphereScene() {
-  const Eigen::Quaterniond q(
-      Eigen::AngleAxisd(35.0 * M_PI / 180.0, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()));
-  return sphereRobotScene(pose({0.0, 0.0, kShellRadius}, q), {0.20, -0.14, 0.10}, 12.5);
-}
-
-SceneDescription goldenBarrelScene() {
-  // Body z (the barrel's axis) along world y, then rolled 30 degrees about that axis.
-  const Eigen::Quaterniond q = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX());
-  return barrelRobotScene(pose({0.0, 0.0, kShellRadius}, q), {0.22, -0.16}, 7.0);
-}
-
 TrailPoints goldenTrail() {
   TrailPoints t;
   for (int i = 0; i <= 80; ++i) {
@@ -171,30 +131,6 @@ void writeDiffImage(const std::string& path, const Image& a, const Image& b, int
     }
   }
   writePng(path, d);
-}
-
-int updateGoldenImages(const std::string& golden_dir) {
-  ensureWritableDirectory(golden_dir);
-  auto renderer = makeRenderer(goldenRenderParams());
-  Image img;
-  int written = 0;
-  auto save = [&](const std::string& name, const Image& image) {
-    const std::string path = golden_dir + "/" + name;
-    if (!writePng(path, image)) throw UserError("cannot write golden image '" + path + "'");
-    ++written;
-  };
-  renderer->render(goldenSphereScene(), goldenTrail(), img);
-  save("sphere.png", img);
-  renderer->render(goldenBarrelScene(), {}, img);
-  save("barrel.png", img);
-  Image overlay = goldenOverlayBackground();
-  drawOverlay(overlay, goldenOverlayData());
-  save("overlay.png", overlay);
-  writeFileAtomically(golden_dir + "/MESA_VERSION.txt",
-                      renderer->description() +
-                          "\n# GL_RENDERER | GL_VERSION used for sphere.png and barrel.png; "
-                          "regenerate with `gso golden --update` after a Mesa or LLVM upgrade\n");
-  return written;
 }
 
 }  // namespace gso::render

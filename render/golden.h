@@ -1,5 +1,6 @@
-// Canonical scenes for golden images and benchmarks, image comparison and PNG I/O, and the explicit
-// regeneration of tests/golden/ (GUIDE.md habit 6; `gso golden --update` calls updateGoldenImages).
+// The renderer's side of the golden images (GUIDE.md habit 6): the canonical trail, overlay and render
+// parameters, image comparison and PNG I/O. The robots in the golden scenes come from the physics module's
+// robot descriptions (src/experiment/golden_scenes.h, which also regenerates tests/golden/).
 #pragma once
 
 #include <array>
@@ -13,15 +14,6 @@
 
 namespace gso::render {
 
-// The Sphere robot as the physics would describe it: translucent shell (r = 0.5 m), three 1 kg masses on
-// sliders along the body's x, y, z axes at `slider` [m] from the centre, and the three slider axes.
-SceneDescription sphereRobotScene(const Pose& shell, const std::array<double, 3>& slider, double time = 0.0);
-// The Barrel: translucent cylinder r = 0.5 m, length 1 m (axis = body z), two masses on sliders along body x
-// and y at `slider` [m], with their axes.
-SceneDescription barrelRobotScene(const Pose& body, const std::array<double, 2>& slider, double time = 0.0);
-
-SceneDescription goldenSphereScene();  // tilted Sphere, masses displaced
-SceneDescription goldenBarrelScene();  // Barrel lying on the ground, rolled by 30 degrees
 TrailPoints goldenTrail();             // an arc ending under the golden Sphere
 OverlayData goldenOverlayData();       // three charts of synthetic sine series
 RenderParams goldenRenderParams();     // 320 x 240, shadows, 4x MSAA, chase camera
@@ -41,9 +33,5 @@ bool writePng(const std::string& path, const Image& image);
 Image readPng(const std::string& path);
 // Amplified per-pixel difference (max channel difference times 8, clamped), red where above tolerance.
 void writeDiffImage(const std::string& path, const Image& a, const Image& b, int channel_tolerance);
-
-// Renders the goldens with the GL renderer and writes sphere.png, barrel.png, overlay.png and
-// MESA_VERSION.txt into golden_dir. Returns the number of images written. Throws UserError without OSMesa.
-int updateGoldenImages(const std::string& golden_dir);
 
 }  // namespace gso::render

@@ -19,15 +19,16 @@ void requireRange(const char* field, T value, T lo, T hi) {
 
 }  // namespace
 
+const char* codecName(Codec c) {
+  return c == Codec::Mp4v ? "mp4v" : "avc1";
+}
+
 void validate(const CameraParams& p) {
-  if (p.mode != "chase" && p.mode != "fixed" && p.mode != "top") {
-    throw UserError("render: camera.mode = '" + p.mode + "' is unknown (expected chase, fixed or top)");
-  }
   requireRange("camera.distance", p.distance, 1e-3, 1000.0);
   requireRange("camera.elevation_deg", p.elevation_deg, -89.0, 89.0);
   requireRange("camera.azimuth_deg", p.azimuth_deg, -360.0, 360.0);
   requireRange("camera.fov_deg", p.fov_deg, 5.0, 150.0);
-  if (p.mode == "fixed") {
+  if (p.mode == CameraMode::Fixed) {
     const double dx = p.eye[0] - p.target[0], dy = p.eye[1] - p.target[1], dz = p.eye[2] - p.target[2];
     if (std::sqrt(dx * dx + dy * dy + dz * dz) < 1e-6) {
       throw UserError("render: camera.eye equals camera.target in fixed mode");

@@ -1,5 +1,7 @@
-// Constant parameters of the frame renderer and its camera. Every field has its unit and valid range;
-// validate() throws UserError naming the field and the value.
+// Constant parameters of the frame renderer, its camera and the videos made with them, with their defaults:
+// the one place a default is written (src/scene registers every field as a `video.*` key with unit, range and
+// description). validate() throws UserError naming the field and the value. Standard library only, so the
+// scene module can bind these fields without seeing GL or OpenCV.
 #pragma once
 
 #include <array>
@@ -7,10 +9,14 @@
 
 namespace gso::render {
 
+enum class CameraMode {
+  Chase,  // a rigid offset from SceneDescription::focus (no yaw following: each frame is a function of the scene)
+  Fixed,  // from eye to target
+  Top,    // straight down onto the focus from `distance`
+};
+
 struct CameraParams {
-  // "chase": a rigid offset from SceneDescription::focus (no yaw following, so every frame is a pure function
-  // of the scene); "fixed": eye and target below; "top": straight down onto the focus from `distance`.
-  std::string mode = "chase";
+  CameraMode mode = CameraMode::Chase;
   double distance = 4.0;                    // [m] eye to target, chase and top, (0, 1000]
   double elevation_deg = 25.0;              // [deg] chase, [-89, 89]
   double azimuth_deg = -60.0;               // [deg] chase, angle of the eye about world z from +x
@@ -27,6 +33,32 @@ struct RenderParams {
   int supersample = 1;  // 1 (off) or 2: render at twice the size and box-filter down
   bool trail = true;
   CameraParams camera;
+};
+
+enum class Codec {
+  Avc1,  // H.264 (falls back to mp4v with a warning where the encoder lacks it)
+  Mp4v,  // MPEG-4 part 2: faster to encode
+};
+// The FourCC name of a codec as VideoEncoder takes it ("avc1", "mp4v").
+const char* codecName(Codec c);
+
+enum class RendererKind {
+  OSMesa,  // llvmpipe through OSMesa: the pictures
+  Null,    // a plain background, no GL: tests the rest of the video pipeline anywhere
+};
+
+// How a recorded run is filmed (gso run --video, gso render): the renderer's parameters and the video's.
+struct VideoParams {
+  RenderParams render;
+  RendererKind renderer = RendererKind::OSMesa;
+  double fps = 30.0;             // video frames per second
+  double playback_speed = 1.0;   // simulated seconds per video second
+  double start = 0.0;            // [s] simulated time of the first frame
+  double end = 0.0;              // [s] of the last frame; 0 = the end of the run
+  Codec codec = Codec::Avc1;
+  double trail_seconds = 20.0;   // [s] of path drawn behind the robot
+  bool overlay = true;           // strip charts and a header
+  double window = 30.0;          // [s] time window of the strip charts
 };
 
 void validate(const CameraParams& p);

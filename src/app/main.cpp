@@ -13,8 +13,9 @@
 #include "experiment/replay.h"
 #include "experiment/reproduce.h"
 #include "experiment/run.h"
+#include "experiment/scenes.h"
 #include "experiment/video.h"
-#include "render/golden.h"
+#include "experiment/golden_scenes.h"
 #include "scene/scene_params.h"
 
 namespace {
@@ -35,10 +36,11 @@ void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
   cmd->add_option("--duration", f.duration, "simulated time, e.g. 90s, 60m, 1h (overrides the scene's)");
 }
 
-void load(gso::Scene& scene, const SceneFlags& f) {
-  gso::loadScene(scene, f.scene, f.sets);
-  if (!f.seed.empty()) scene.table.applyValue("seed", f.seed, "--seed");
-  if (!f.duration.empty()) scene.table.applyValue("duration", f.duration, "--duration");
+std::unique_ptr<gso::Scene> load(const SceneFlags& f) {
+  auto scene = gso::experiment::openScene(f.scene, f.sets);
+  if (!f.seed.empty()) scene->table.applyValue("seed", f.seed, "--seed");
+  if (!f.duration.empty()) scene->table.applyValue("duration", f.duration, "--duration");
+  return scene;
 }
 
 void reportVideo(const gso::experiment::VideoResult& v) {
@@ -48,8 +50,8 @@ void reportVideo(const gso::experiment::VideoResult& v) {
 }
 
 int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
-  gso::Scene scene;
-  load(scene, f);
+  const auto scene_ptr = load(f);
+  const gso::Scene& scene = *scene_ptr;
   gso::experiment::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
@@ -86,14 +88,14 @@ int cmdGolden(bool update, const std::string& dir) {
     std::fprintf(stderr, "gso golden: the golden images are compared by ctest; regenerate them with --update\n");
     return kExitUserError;
   }
-  const int n = gso::render::updateGoldenImages(dir);
+  const int n = gso::experiment::updateGoldenImages(dir);
   std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
   return 0;
 }
 
 int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string& out) {
-  gso::Scene scene;
-  load(scene, f);
+  const auto scene_ptr = load(f);
+  const gso::Scene& scene = *scene_ptr;
   const std::string dir = out.empty() ? "outputs/replay-" + scene.params.name : out;
   const auto r = gso::experiment::replaySensors(scene, sensors, dir);
   std::fprintf(stderr, "gso: replayed %lld steps of %d sensors (columns %s*) -> %s\n", r.steps, r.sensors,
@@ -117,8 +119,8 @@ int cmdReproduce(const gso::experiment::ReproduceOptions& o) {
 }
 
 int cmdParams(const SceneFlags& f, bool json) {
-  gso::Scene scene;
-  load(scene, f);
+  const auto scene_ptr = load(f);
+  const gso::Scene& scene = *scene_ptr;
   if (json) {
     std::cout << scene.table.describeJson().dump(2) << "\n";
   } else {

@@ -6,4 +6,6 @@ add_library(gso_control STATIC
   reward.cpp
   rotation.cpp
 )
+gso_module_headers(gso_control control ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_control PUBLIC gso_core Eigen3::Eigen)
+gso_params_header(gso_control_params control ${CMAKE_CURRENT_SOURCE_DIR}/params.h)

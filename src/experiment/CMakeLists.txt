@@ -3,14 +3,17 @@ add_library(gso_experiment STATIC
   batch.cpp
   csv_columns.cpp
   figures.cpp
+  golden_scenes.cpp
   loop.cpp
   progress.cpp
   replay.cpp
   reproduce.cpp
   run.cpp
+  scenes.cpp
   stats.cpp
   video.cpp
 )
+gso_module_headers(gso_experiment experiment ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_experiment
   PUBLIC gso_scene
   PRIVATE gso_physics gso_control gso_render fmt::fmt nlohmann_json::nlohmann_json)

@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "experiment/progress.h"
 #include "experiment/run.h"
+#include "experiment/scenes.h"
 #include "scene/scene_params.h"
 
 namespace gso::experiment {
@@ -37,10 +38,10 @@ constexpr const char* kSeedSource = "batch seed";
 constexpr const char* kStatistics[] = {"mean_speed", "mean_abs_omega_z", "distance"};
 constexpr const char* kCsvColumns[] = {"mean_speed", "std_speed", "mean_abs_omega_z", "distance"};
 
-// Scene holds a ParamTable bound to its own fields, so it can be neither copied nor moved: callers own it.
-void loadRunScene(Scene& scene, const BatchOptions& o, long long seed) {
-  loadScene(scene, o.scene_file, o.overrides);
-  scene.table.applyValue("seed", std::to_string(seed), kSeedSource);
+std::unique_ptr<Scene> loadRunScene(const BatchOptions& o, long long seed) {
+  auto scene = openScene(o.scene_file, o.overrides);
+  scene->table.applyValue("seed", std::to_string(seed), kSeedSource);
+  return scene;
 }
 
 std::string runName(long long index, long long runs) {
@@ -101,8 +102,7 @@ struct RunReport {
 
 RunReport doRun(const BatchOptions& o, long long index) {
   const long long seed = o.seed0 + index;
-  auto scene = std::make_unique<Scene>();
-  loadRunScene(*scene, o, seed);
+  const auto scene = loadRunScene(o, seed);
   const fs::path dir = fs::path(o.out_dir) / runName(index, o.runs);
 
   RunReport report;
@@ -218,8 +218,7 @@ BatchResult runBatch(const BatchOptions& o) {
   if (o.seed0 >= 0 && o.runs - 1 > std::numeric_limits<long long>::max() - o.seed0) {
     throw UserError(fmt::format("seeds {} and {} more do not fit in a 64-bit seed", o.seed0, o.runs - 1));
   }
-  auto first = std::make_unique<Scene>();
-  loadScene(*first, o.scene_file, o.overrides);
+  const auto first = openScene(o.scene_file, o.overrides);
   first->table.applyValue("seed", std::to_string(o.seed0 + o.runs - 1), kSeedSource);
   first->table.applyValue("seed", std::to_string(o.seed0), kSeedSource);
 

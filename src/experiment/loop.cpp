@@ -30,21 +30,25 @@ Streams::Streams(long long seed) : robot(0), controller(0), noise(0) {
 }
 
 std::unique_ptr<control::Controller> makeController(const SceneParams& p, int sensors, int motors, Rng rng) {
-  const ControllerParams& c = p.controller;
-  if (c.type == "constant") {
-    requireOnePerMotor(c.motors, "controller.motors", motors, p.robot.type);
-    return std::make_unique<control::ConstantController>(sensors, c.motors);
+  const control::ControllerParams& c = p.controller;
+  switch (c.type) {
+    case control::ControllerType::Constant:
+      requireOnePerMotor(c.motors, "controller.motors", motors, p.robot.type);
+      return std::make_unique<control::ConstantController>(sensors, c.motors);
+    case control::ControllerType::Sine:
+      requireOnePerMotor(c.amplitude, "controller.amplitude", motors, p.robot.type);
+      requireOnePerMotor(c.frequency, "controller.frequency", motors, p.robot.type);
+      requireOnePerMotor(c.phase, "controller.phase", motors, p.robot.type);
+      return std::make_unique<control::SineController>(sensors, c.amplitude, c.frequency, c.phase);
+    case control::ControllerType::Homeokinetic: {
+      // The factor in force: the chosen form of guidance when there is a reward, none without one.
+      control::HomeokineticParams h = c.homeokinetic;
+      h.reward_factor = p.reward.type == control::RewardParams::Type::None ? control::RewardFactor::None
+                                                                           : c.reward_factor;
+      return std::make_unique<control::Homeokinetic>(sensors, motors, h, rng);
+    }
   }
-  if (c.type == "sine") {
-    requireOnePerMotor(c.amplitude, "controller.amplitude", motors, p.robot.type);
-    requireOnePerMotor(c.frequency, "controller.frequency", motors, p.robot.type);
-    requireOnePerMotor(c.phase, "controller.phase", motors, p.robot.type);
-    return std::make_unique<control::SineController>(sensors, c.amplitude, c.frequency, c.phase);
-  }
-  if (c.type == "homeokinetic") {
-    return std::make_unique<control::Homeokinetic>(sensors, motors, toControl(p), rng);
-  }
-  throw UserError("controller.type '" + c.type + "' is not available");
+  GSO_CHECK(false, "unhandled controller type");
 }
 
 void appendControllerHeader(fmt::memory_buffer& buf, int sensors, int motors,

@@ -16,6 +16,7 @@
 #include "experiment/csv_columns.h"
 #include "experiment/figures.h"
 #include "experiment/run.h"
+#include "experiment/scenes.h"
 #include "experiment/stats.h"
 #include "experiment/video.h"
 
@@ -443,9 +444,10 @@ long long reproducePaper(const ReproduceOptions& o) {
       const int run = p.data->index[medianIndex(metric)];
       const double t_mid = std::floor(duration / 2);
       const fs::path run_dir = vid_dir / fmt::format("{}-run-{:03d}", p.name, run);
-      Scene scene;
-      loadScene(scene, (scenes / p.scene).string(),
-                {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + 15), "output.trace_every=1"});
+      const auto scene_ptr = openScene((scenes / p.scene).string(), {fmt::format("seed={}", run),
+                                                                      fmt::format("duration={}", t_mid + 15),
+                                                                      "output.trace_every=1"});
+      const Scene& scene = *scene_ptr;
       RunOptions ro;
       ro.out_dir = run_dir.string();
       // Kept from an earlier reproduce only if it ran with exactly these parameters.

@@ -67,7 +67,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   const int n = robot.numSensors(), m = robot.numMotors();
   std::unique_ptr<control::Controller> controller = makeController(p, n, m, streams.controller);
   control::ColoredUniformNoise noise(n, p.noise.strength, p.noise.tau, streams.noise);
-  const control::RewardParams reward_params = toControlReward(p);
+  const control::RewardParams& reward_params = p.reward;
   control::validate(reward_params);
   const std::vector<std::string> internal_names = controller->internalNames();
   std::vector<double> internals(internal_names.size());

@@ -12,9 +12,10 @@
 #include "core/error.h"
 #include "experiment/csv_columns.h"
 #include "experiment/progress.h"
+#include "experiment/scenes.h"
+#include "physics/robot_definition.h"
 #include "render/frame_renderer.h"
 #include "render/overlay.h"
-#include "render/robot_scene.h"
 #include "render/video_encoder.h"
 #include "scene/scene_params.h"
 
@@ -57,25 +58,6 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
   return r;
 }
 
-render::RenderParams renderParams(const VideoSettings& v) {
-  render::RenderParams rp;
-  rp.width = static_cast<int>(v.width);
-  rp.height = static_cast<int>(v.height);
-  rp.shadows = v.shadows;
-  rp.msaa = static_cast<int>(v.msaa);
-  rp.trail = v.trail;
-  rp.camera.mode = v.camera == "top" ? "top" : v.camera;
-  rp.camera.distance = v.camera_distance;
-  rp.camera.elevation_deg = v.camera_elevation;
-  rp.camera.azimuth_deg = v.camera_azimuth;
-  rp.camera.fov_deg = v.camera_fov;
-  for (int k = 0; k < 3; ++k) {
-    rp.camera.eye[k] = v.camera_eye[k];
-    rp.camera.target[k] = v.camera_target[k];
-  }
-  return rp;
-}
-
 // The series of rows [first, last], thinned to at most `max_points` samples.
 void addSeries(render::Chart& chart, const std::string& name, std::array<uint8_t, 3> color,
                const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last,
@@ -109,30 +91,22 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   if (!meta.contains("params") || meta.value("status", "") != "complete") {
     throw UserError(meta_file.string() + ": not the metadata of a complete gso run");
   }
-  Scene scene;
-  registerSceneParams(scene.table, scene.params);
-  scene.table.loadYamlString(meta["params"].dump(), meta_file.string());
-  for (const auto& o : options.overrides) scene.table.applyOverride(o);
-  const SceneParams& p = scene.params;
-  const VideoSettings& v = p.video;
+  const auto scene = newScene();
+  scene->table.loadYamlString(meta["params"].dump(), meta_file.string());
+  for (const auto& o : options.overrides) scene->table.applyOverride(o);
+  const SceneParams& p = scene->params;
+  const render::VideoParams& v = p.video;
+  const nlohmann::json names = scene->table.toJson();
 
-  const bool barrel = p.robot.type == "barrel";
-  const int sliders = barrel ? 2 : 3;
-  const Recording rec = readTrace(dir / "trace.csv", sliders, sliders);
+  const physics::RobotDefinition robot = physics::defineRobot(p.robot);
+  const int sliders = robot.numSliders();
+  const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
-  render::RobotGeometry geometry;
-  geometry.barrel = barrel;
-  geometry.sliders = sliders;
-  geometry.radius = p.robot.diameter / 2;
-  geometry.half_length = p.robot.diameter / 2;
-  geometry.mass_radius = p.robot.mass_radius;
-  geometry.rail_half = 0.96 * geometry.radius;
-
-  const render::RenderParams rp = renderParams(v);
-  auto renderer = render::makeRenderer(rp, options.null_renderer);
+  const render::RenderParams& rp = v.render;
+  auto renderer = render::makeRenderer(rp, v.renderer == render::RendererKind::Null);
   VideoResult result;
   result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
-  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, v.codec);
+  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, render::codecName(v.codec));
   result.codec = encoder.codec();
   result.renderer = renderer->description();
 
@@ -142,7 +116,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   }
   const long long frames =
       static_cast<long long>(std::floor((t_end - v.start) * v.fps / v.playback_speed + 1e-9)) + 1;
-  const bool spin = p.reward.type == "spin";
+  const bool spin = p.reward.type == control::RewardParams::Type::Spin;
+  const std::string reward_name = names["reward"]["type"].get<std::string>();
+  const std::string controller_name = names["controller"]["type"].get<std::string>();
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), static_cast<double>(frames), "frames");
   render::Image image;
   render::TrailPoints trail;
@@ -169,10 +145,10 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     for (int i = 0; i < 4; ++i) pose.q[i] = q[i] / qn;
     double slider[3] = {0, 0, 0};
     for (int i = 0; i < sliders; ++i) slider[i] = lerp(rec.slider[i]);
-    const SceneDescription scene_now = render::robotScene(geometry, pose, slider, t);
+    const SceneDescription scene_now = physics::describe(robot, pose, slider, t);
 
     trail.clear();
-    if (v.trail) {
+    if (rp.trail) {
       const double dt_trail = 0.1;
       for (double s = std::max(0.0, t - v.trail_seconds); s <= t; s += dt_trail) {
         const size_t i = static_cast<size_t>(
@@ -189,9 +165,11 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       od.t_now = t;
       od.window_s = v.window;
       const std::string reward_text =
-          p.reward.type == "none" ? "no reward" : fmt::format("reward ({}): r = {:.3f}", p.reward.type, lerp(rec.reward));
+          p.reward.type == control::RewardParams::Type::None
+              ? "no reward"
+              : fmt::format("reward ({}): r = {:.3f}", reward_name, lerp(rec.reward));
       od.header = fmt::format("{}   seed {}   {}\nt = {:.2f} s   {}   |v| = {:.2f} m/s", p.name, p.seed,
-                              p.controller.type, t, reward_text, lerp(rec.speed));
+                              controller_name, t, reward_text, lerp(rec.speed));
       const size_t first = static_cast<size_t>(
           std::lower_bound(rec.t.begin(), rec.t.begin() + static_cast<long>(row) + 1, t - v.window) - rec.t.begin());
       const size_t max_points = 400;
@@ -201,7 +179,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       sensors.y_label = "x_i";
       sensors.y_min = -1.0;
       sensors.y_max = 1.0;
-      for (int i = 0; i < sliders; ++i) {
+      for (int i = 0; i < robot.numSensors(); ++i) {
         addSeries(sensors, fmt::format("x_{}", i + 1), colors[i], rec.t, rec.x[i], first, row, max_points);
       }
       od.charts.push_back(std::move(sensors));

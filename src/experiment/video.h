@@ -11,7 +11,6 @@ namespace gso::experiment {
 struct VideoOptions {
   std::string out_file;                 // default: RUN_DIR/video.mp4
   std::vector<std::string> overrides;   // "video.camera=top" etc., applied over the run's parameters
-  bool null_renderer = false;           // no pixels (tests of everything but the renderer)
   bool progress = false;
 };
 

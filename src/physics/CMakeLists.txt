@@ -2,9 +2,15 @@
 add_library(gso_physics STATIC
   impulse_solver.cpp
   robot.cpp
+  robot_definition.cpp
+  robots/barrel.cpp
+  robots/robots.cpp
+  robots/sphere.cpp
   servo.cpp
 )
+gso_module_headers(gso_physics physics ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_physics PUBLIC gso_core Eigen3::Eigen PRIVATE ${Simbody_LIBRARIES})
+gso_params_header(gso_physics_params physics ${CMAKE_CURRENT_SOURCE_DIR}/params.h)
 # Debian's libSimTK* is built without NDEBUG and some Simbody classes inline code that differs with it
 # (a Release build with -DNDEBUG crashed in realizeTopology). Translation units that include Simbody
 # headers must therefore see the same setting as the library. GCC 12 also reports -Warray-bounds false

@@ -1,7 +1,9 @@
-// Parameters of the robots and of the physics, as plain structs (SI units, radians). Defaults are the
-// values of the authors' April-2007 experiment code unless a comment says otherwise; every choice that
-// the paper leaves open, or where paper and code disagree, is a field here and a key in the scene file
-// (src/experiment/scene_params.cpp registers them with unit, range and description).
+// Parameters of the robots and of the physics, as plain structs (SI units, radians), with their defaults: the
+// one place a default is written (src/scene/scene_params.cpp registers every field with unit, range and
+// description and never repeats a value). Defaults are the values of the authors' April-2007 experiment code
+// unless a comment says otherwise; every choice that the paper leaves open, or where paper and code disagree,
+// is a field here and a key in the scene file (docs/model.md says where each value comes from).
+// Standard library only: the scene module binds these fields without seeing Simbody.
 #pragma once
 
 #include <string>
@@ -9,30 +11,49 @@
 
 namespace gso::physics {
 
-// The servo that drives each internal mass toward its target (lpzrobots-facts §1.2).
+// The servo that drives each internal mass toward its target (docs/model.md §2).
+enum class ServoVariant {
+  Pid2006,       // I += 0.05 (KI e - I); D = -KD v;             F = KP (e + I + D), not clipped.
+  Pid2007April,  // I += 0.05 (KI e - I); D = KD (e_k - e_{k-1}); F = KP (e + I + D) clipped to +-KP.
+  Pid2007July,   // I = clip_0.5(I + dt KI e); D = clip_0.9(KD de/dt); F clipped to +-KP.
+};
+
 struct ServoParams {
-  // pid_2006:    I += 0.05 (KI e - I); D = -KD v;             F = KP (e + I + D), not clipped.
-  // pid_2007_04: I += 0.05 (KI e - I); D = KD (e_k - e_{k-1}); F = KP (e + I + D) clipped to +-KP.
-  // pid_2007_07: I = clip_0.5(I + dt KI e); D = clip_0.9(KD de/dt); F clipped to +-KP.
-  std::string variant = "pid_2007_04";
+  ServoVariant variant = ServoVariant::Pid2007April;
   double kp = 150.0;  // [N/m] proportional gain (pendular mass 1 kg x motorpowerfactor 150)
   double ki = 1.0;    // integral gain (dimension depends on the variant)
-  double kd = 10.0;   // derivative gain (pid_2007_04: per physics step)
+  double kd = 10.0;   // derivative gain (Pid2007April: per physics step)
   bool enabled = true;
 };
 
+enum class ShellInertia {
+  Solid,  // a solid body's inertia, as ODE's dMassSetSphere / dMassSetCylinder gave the original
+  Thin,   // a thin shell (a sphere's surface; a cylinder's mantle), closer to a real shell
+};
+
+enum class InitialOrientation {
+  Identity,  // body axes on the robot's resting axes
+  Random,    // drawn from the run's seed, as the robot defines it (robot_definition.h)
+};
+
 struct RobotParams {
-  std::string type = "sphere";   // sphere | barrel
+  // The name of a registered robot (robot_definition.h: "sphere", "barrel", ...).
+  std::string type = "sphere";
   double diameter = 1.0;         // [m] shell diameter; the barrel's length equals its diameter
   double shell_mass = 0.3;       // [kg] (the barrel experiments used 1.0)
-  std::string shell_inertia = "solid";  // solid (as ODE's dMassSetSphere/Cylinder did) | thin (a real shell)
+  ShellInertia shell_inertia = ShellInertia::Solid;
   double mass = 1.0;             // [kg] each internal (pendular) mass
   double mass_radius = 1.0 / 14.0;  // [m] radius of each internal mass (diameter/7 in the original)
   double range = 0.15;           // travel of each mass as a fraction of the diameter (paper text: 0.25)
   double stop_factor = 1.3;      // the joint stops sit at +-stop_factor*range*diameter
   ServoParams servo;
-  std::string initial_orientation = "identity";  // identity | random (drawn from the run's seed)
+  InitialOrientation initial_orientation = InitialOrientation::Identity;
   std::vector<double> initial_position{0.0, 0.0};  // [m] x, y of the centre on the ground
+};
+
+enum class RollingAxes {
+  Horizontal,  // rolling friction opposes w_x and w_y
+  All,         // and w_z too
 };
 
 struct ContactParams {
@@ -42,7 +63,7 @@ struct ContactParams {
   // [N m s] viscous torque -c_r w on the shell while it touches the ground. The 2007 code had none
   // (energy went into soft-contact slip); later lpzrobots scenes use tau = -0.1 w ("rolling friction").
   double rolling_friction = 0.1;
-  std::string rolling_axes = "horizontal";  // horizontal | all: which components of w it opposes
+  RollingAxes rolling_axes = RollingAxes::Horizontal;
   double spin_damping = 0.0;     // [N m s] tau_z = -c w_z when |w_z| > threshold (code from Aug 2007: 0.1)
   double spin_damping_threshold = 0.2;  // [rad/s]
 };

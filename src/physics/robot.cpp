@@ -26,22 +26,6 @@ Rotation sliderFrame(int i) {
   return Rotation(-Pi / 2, YAxis);
 }
 
-Rotation randomRotation(Rng& rng) {
-  // Shoemake's uniform random unit quaternion.
-  const double u1 = rng.uniform01(), u2 = rng.uniform01(), u3 = rng.uniform01();
-  const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-  return Rotation(Quaternion(a * std::sin(2 * Pi * u2), a * std::cos(2 * Pi * u2), b * std::sin(2 * Pi * u3),
-                             b * std::cos(2 * Pi * u3)));
-}
-
-void requirePositive(double v, const char* key) {
-  if (!(v > 0)) {
-    std::ostringstream s;
-    s << "parameter '" << key << "' must be positive, got " << v;
-    throw UserError(s.str());
-  }
-}
-
 }  // namespace
 
 struct ContactPoint {
@@ -53,7 +37,8 @@ struct ContactPoint {
 struct Robot::Impl {
   RobotParams rp;
   PhysicsParams pp;
-  bool barrel = false;
+  RobotDefinition def;
+  bool cylinder = false;
   int num_sliders = 3;
   double radius = 0.5, half_length = 0.5, stop = 0.195, travel = 0.15;
 
@@ -103,60 +88,36 @@ Robot::Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng) :
 Robot::~Robot() = default;
 
 void Robot::Impl::build(Rng& rng) {
-  if (rp.type != "sphere" && rp.type != "barrel") {
-    throw UserError("robot.type must be sphere or barrel, got '" + rp.type + "'");
-  }
-  requirePositive(rp.diameter, "robot.diameter");
-  requirePositive(rp.shell_mass, "robot.shell_mass");
-  requirePositive(rp.mass, "robot.mass");
-  requirePositive(pp.dt, "physics.dt");
-  barrel = rp.type == "barrel";
-  num_sliders = barrel ? 2 : 3;
-  radius = rp.diameter / 2;
-  half_length = rp.diameter / 2;
-  travel = rp.range * rp.diameter;
-  stop = rp.stop_factor * travel;
-  if (stop >= radius) {
-    throw UserError("robot.range x robot.stop_factor puts the stops outside the shell (" + std::to_string(stop) +
-                    " m >= radius " + std::to_string(radius) + " m)");
-  }
+  def = defineRobot(rp);
+  if (!(pp.dt > 0)) throw UserError("parameter 'physics.dt' must be positive, got " + std::to_string(pp.dt));
+  cylinder = def.shape == ShellShape::Cylinder;
+  num_sliders = def.numSliders();
+  radius = def.radius;
+  half_length = def.half_length;
+  travel = def.travel;
+  stop = def.stop;
 
-  UnitInertia shell_unit;
-  if (!barrel) {
-    shell_unit = rp.shell_inertia == "thin" ? UnitInertia(2.0 / 3.0 * radius * radius) : UnitInertia::sphere(radius);
-  } else if (rp.shell_inertia == "thin") {
-    const double perp = radius * radius / 2 + (2 * half_length) * (2 * half_length) / 12;
-    shell_unit = UnitInertia(perp, perp, radius * radius);
-  } else {
-    shell_unit = UnitInertia::cylinderAlongZ(radius, half_length);
-  }
-  Body::Rigid shell_body(MassProperties(rp.shell_mass, Vec3(0), shell_unit));
+  const UnitInertia shell_unit(Vec3(def.shell_unit_inertia[0], def.shell_unit_inertia[1], def.shell_unit_inertia[2]));
+  Body::Rigid shell_body(MassProperties(def.shell_mass, Vec3(0), shell_unit));
   shell = MobilizedBody::Free(matter.Ground(), Transform(), shell_body, Transform());
-  Body::Rigid mass_body(MassProperties(rp.mass, Vec3(0), UnitInertia::sphere(rp.mass_radius)));
+  Body::Rigid mass_body(MassProperties(def.mass, Vec3(0), UnitInertia::sphere(def.mass_radius)));
   for (int i = 0; i < num_sliders; ++i) {
-    sliders.emplace_back(shell, Transform(sliderFrame(i)), mass_body, Transform(sliderFrame(i)));
+    const Rotation frame = sliderFrame(def.slider_axes[i]);
+    sliders.emplace_back(shell, Transform(frame), mass_body, Transform(frame));
   }
   body_mass.assign(matter.getNumBodies(), 0.0);
-  body_mass[shell.getMobilizedBodyIndex()] = rp.shell_mass;
-  for (auto& s : sliders) body_mass[s.getMobilizedBodyIndex()] = rp.mass;
+  body_mass[shell.getMobilizedBodyIndex()] = def.shell_mass;
+  for (auto& s : sliders) body_mass[s.getMobilizedBodyIndex()] = def.mass;
 
   state = system.realizeTopology();
   system.realizeModel(state);
 
   // Initial pose: at rest on the ground at its static sinking depth, so that it starts in equilibrium.
-  Rotation R_GB;
-  if (barrel) {
-    const Rotation lying(Pi / 2, XAxis);  // cylinder axis (body z) along world -y, as in the original
-    R_GB = lying;
-    if (rp.initial_orientation == "random") {
-      const double yaw = rng.uniform(-Pi, Pi), roll = rng.uniform(-Pi, Pi);
-      R_GB = Rotation(yaw, ZAxis) * lying * Rotation(roll, ZAxis);
-    }
-  } else if (rp.initial_orientation == "random") {
-    R_GB = randomRotation(rng);
-  }
-  double total_mass = rp.shell_mass + num_sliders * rp.mass;
-  const int points_down = barrel ? 2 : 1;
+  const Rotation3 R = rp.initial_orientation == InitialOrientation::Random ? def.random_orientation(rng)
+                                                                           : def.rest_orientation;
+  const Rotation R_GB(Mat33(R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]), true);
+  const double total_mass = def.shell_mass + num_sliders * def.mass;
+  const int points_down = cylinder ? 2 : 1;
   const double sink = total_mass * pp.gravity / (points_down * pp.contact.stiffness);
   const double x0 = rp.initial_position.size() > 0 ? rp.initial_position[0] : 0.0;
   const double y0 = rp.initial_position.size() > 1 ? rp.initial_position[1] : 0.0;
@@ -165,7 +126,7 @@ void Robot::Impl::build(Rng& rng) {
   first_quaternion_q = shell.getFirstQIndex(state);
   shell_u = shell.getFirstUIndex(state);
   for (int i = 0; i < num_sliders; ++i) slider_u[i] = sliders[i].getFirstUIndex(state);
-  for (int i = 0; i < num_sliders; ++i) servos.emplace_back(rp.servo, pp.dt);
+  for (int i = 0; i < num_sliders; ++i) servos.emplace_back(def.servo, pp.dt);
 
   const int nu = state.getNU();
   mobility_forces.resize(nu);
@@ -182,7 +143,7 @@ void Robot::Impl::build(Rng& rng) {
 
 int Robot::Impl::contactCandidates(std::array<Vec3, kMaxContacts>& p) const {
   const Transform& X = shell.getBodyTransform(state);
-  if (!barrel) {
+  if (!cylinder) {
     p[0] = X.p() - Vec3(0, 0, radius);
     return 1;
   }
@@ -225,7 +186,7 @@ void Robot::Impl::applyForces() {
   const Vec3 w = shell.getBodyAngularVelocity(state);
   Vec3 torque(0);
   if (num_contacts > 0 && pp.contact.rolling_friction > 0) {
-    const Vec3 opposed = pp.contact.rolling_axes == "all" ? w : Vec3(w[0], w[1], 0);
+    const Vec3 opposed = pp.contact.rolling_axes == RollingAxes::All ? w : Vec3(w[0], w[1], 0);
     torque -= pp.contact.rolling_friction * opposed;
   }
   if (pp.contact.spin_damping > 0 && std::abs(w[2]) > pp.contact.spin_damping_threshold) {
@@ -370,7 +331,8 @@ double Robot::Impl::potentialEnergy() const {
   return e;
 }
 
-int Robot::numSensors() const { return impl_->num_sliders; }
+int Robot::numSensors() const { return impl_->def.numSensors(); }
+const RobotDefinition& Robot::definition() const { return impl_->def; }
 int Robot::numMotors() const { return impl_->num_sliders; }
 double Robot::dt() const { return impl_->pp.dt; }
 double Robot::stopPosition() const { return impl_->stop; }
@@ -424,7 +386,8 @@ void Robot::step() {
 
 void Robot::sensors(double* x) const {
   const Rotation& R = impl_->shell.getBodyRotation(impl_->state);
-  for (int i = 0; i < impl_->num_sliders; ++i) x[i] = R[2][i];
+  const std::vector<int>& axes = impl_->def.sensor_axes;
+  for (size_t i = 0; i < axes.size(); ++i) x[i] = R[2][axes[i]];
 }
 
 Observation Robot::observe() const {

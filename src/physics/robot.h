@@ -19,6 +19,7 @@
 
 #include "core/rng.h"
 #include "physics/params.h"
+#include "physics/robot_definition.h"
 
 namespace gso::physics {
 
@@ -37,12 +38,14 @@ struct Observation {
 
 class Robot {
  public:
-  // Throws UserError for inconsistent parameters. `rng` is used only for random initial conditions.
+  // Builds the robot `robot.type` names (robot_definition.h). Throws UserError for an unknown type or
+  // inconsistent parameters. `rng` is used only for random initial conditions.
   Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng);
   ~Robot();
   Robot(const Robot&) = delete;
   Robot& operator=(const Robot&) = delete;
 
+  const RobotDefinition& definition() const;
   int numSensors() const;
   int numMotors() const;
   double dt() const;

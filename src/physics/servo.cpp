@@ -6,15 +6,9 @@
 
 namespace gso::physics {
 
-Servo::Variant Servo::parseVariant(const std::string& name) {
-  if (name == "pid_2006") return Variant::Pid2006;
-  if (name == "pid_2007_04") return Variant::Pid2007April;
-  if (name == "pid_2007_07") return Variant::Pid2007July;
-  throw UserError("unknown servo variant '" + name + "' (pid_2006, pid_2007_04, pid_2007_07)");
-}
 
 Servo::Servo(const ServoParams& p, double dt)
-    : variant_(parseVariant(p.variant)), kp_(p.kp), ki_(p.ki), kd_(p.kd), dt_(dt), enabled_(p.enabled) {}
+    : variant_(p.variant), kp_(p.kp), ki_(p.ki), kd_(p.kd), dt_(dt), enabled_(p.enabled) {}
 
 void Servo::reset() {
   integral_ = 0.0;
@@ -31,15 +25,15 @@ double Servo::step(double target, double position, double velocity) {
   first_ = false;
   last_error_ = e;
   switch (variant_) {
-    case Variant::Pid2006: {
+    case ServoVariant::Pid2006: {
       integral_ += 0.05 * (ki_ * e - integral_);
       return kp_ * (e + integral_ - kd_ * velocity);
     }
-    case Variant::Pid2007April: {
+    case ServoVariant::Pid2007April: {
       integral_ += 0.05 * (ki_ * e - integral_);
       return std::clamp(kp_ * (e + integral_ + kd_ * de), -kp_, kp_);
     }
-    case Variant::Pid2007July: {
+    case ServoVariant::Pid2007July: {
       integral_ = std::clamp(integral_ + dt_ * ki_ * e, -0.5, 0.5);
       const double d = std::clamp(kd_ * de / dt_, -0.9, 0.9);
       return std::clamp(kp_ * (e + integral_ + d), -kp_, kp_);

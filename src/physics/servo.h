@@ -8,17 +8,13 @@ namespace gso::physics {
 
 class Servo {
  public:
-  enum class Variant { Pid2006, Pid2007April, Pid2007July };
-  // Throws UserError for an unknown variant name.
-  static Variant parseVariant(const std::string& name);
-
   Servo(const ServoParams& params, double dt);
   // Force [N] along the slider for target and current position [m] and velocity [m/s].
   double step(double target, double position, double velocity);
   void reset();
 
  private:
-  Variant variant_;
+  ServoVariant variant_;
   double kp_, ki_, kd_, dt_;
   bool enabled_;
   double integral_ = 0.0;

@@ -356,26 +356,31 @@ void ParamTable::add(Param p) {
                         fmt::format("'{}' is already a key, so it cannot be a section", path.substr(0, dot)));
     }
   }
-  if (std::visit([](auto* target) { return target == nullptr; }, p.target)) {
-    registrationError(path, "null target");
-  }
-
   for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1)) {
     sections_.insert(path.substr(0, dot));
   }
   index_.emplace(path, params_.size());
   params_.push_back(std::move(p));
-  store(params_.back(), params_.back().def);
 }
 
-void ParamTable::addReal(const std::string& path, double* target, double def, double lo, double hi,
-                         const std::string& unit, const std::string& description) {
-  checkRealRange(path, def, lo, hi);
+namespace {
+
+template <typename T>
+T* requireTarget(const std::string& path, T* target) {
+  if (target == nullptr) registrationError(path, "null target");
+  return target;
+}
+
+}  // namespace
+
+void ParamTable::addReal(const std::string& path, double* target, double lo, double hi, const std::string& unit,
+                         const std::string& description) {
+  checkRealRange(path, *requireTarget(path, target), lo, hi);
   Param p;
   p.path = path;
   p.kind = Kind::Real;
   p.target = target;
-  p.def = def;
+  p.def = *target;
   p.lo = lo;
   p.hi = hi;
   p.unit = unit;
@@ -383,8 +388,9 @@ void ParamTable::addReal(const std::string& path, double* target, double def, do
   add(std::move(p));
 }
 
-void ParamTable::addInt(const std::string& path, long long* target, long long def, long long lo, long long hi,
+void ParamTable::addInt(const std::string& path, long long* target, long long lo, long long hi,
                         const std::string& unit, const std::string& description) {
+  const long long def = *requireTarget(path, target);
   if (lo > hi || def < lo || def > hi) {
     registrationError(path, fmt::format("default {} outside range [{}, {}]", def, lo, hi));
   }
@@ -400,19 +406,52 @@ void ParamTable::addInt(const std::string& path, long long* target, long long de
   add(std::move(p));
 }
 
-void ParamTable::addBool(const std::string& path, bool* target, bool def, const std::string& description) {
+void ParamTable::addInt(const std::string& path, int* target, int lo, int hi, const std::string& unit,
+                        const std::string& description) {
+  const long long def = *requireTarget(path, target);
+  if (lo > hi || def < lo || def > hi) {
+    registrationError(path, fmt::format("default {} outside range [{}, {}]", def, lo, hi));
+  }
   Param p;
   p.path = path;
-  p.kind = Kind::Bool;
+  p.kind = Kind::Int;
   p.target = target;
   p.def = def;
+  p.ilo = lo;
+  p.ihi = hi;
+  p.unit = unit;
   p.description = description;
   add(std::move(p));
 }
 
-void ParamTable::addChoice(const std::string& path, std::string* target, const std::string& def,
-                           const std::vector<std::string>& choices, const std::string& description) {
+void ParamTable::addBool(const std::string& path, bool* target, const std::string& description) {
+  Param p;
+  p.path = path;
+  p.kind = Kind::Bool;
+  p.target = target;
+  p.def = *requireTarget(path, target);
+  p.description = description;
+  add(std::move(p));
+}
+
+void ParamTable::addEnumChoice(const std::string& path, ChoiceTarget target, std::vector<std::string> names,
+                               const std::string& description) {
+  if (names.empty()) registrationError(path, "no choices");
+  const std::string def = target.get();
+  Param p;
+  p.path = path;
+  p.kind = Kind::Choice;
+  p.target = std::move(target);
+  p.def = def;
+  p.choices = std::move(names);
+  p.description = description;
+  add(std::move(p));
+}
+
+void ParamTable::addChoice(const std::string& path, std::string* target, const std::vector<std::string>& choices,
+                           const std::string& description) {
   if (choices.empty()) registrationError(path, "no choices");
+  const std::string def = *requireTarget(path, target);
   if (std::find(choices.begin(), choices.end(), def) == choices.end()) {
     registrationError(path, fmt::format("default '{}' is not one of the choices", def));
   }
@@ -426,20 +465,20 @@ void ParamTable::addChoice(const std::string& path, std::string* target, const s
   add(std::move(p));
 }
 
-void ParamTable::addString(const std::string& path, std::string* target, const std::string& def,
-                           const std::string& description) {
+void ParamTable::addString(const std::string& path, std::string* target, const std::string& description) {
   Param p;
   p.path = path;
   p.kind = Kind::String;
   p.target = target;
-  p.def = def;
+  p.def = *requireTarget(path, target);
   p.description = description;
   add(std::move(p));
 }
 
-void ParamTable::addRealList(const std::string& path, std::vector<double>* target,
-                             const std::vector<double>& def, double lo, double hi, size_t min_len,
-                             size_t max_len, const std::string& unit, const std::string& description) {
+void ParamTable::addRealList(const std::string& path, std::vector<double>* target, double lo, double hi,
+                             size_t min_len, size_t max_len, const std::string& unit,
+                             const std::string& description) {
+  const std::vector<double>& def = *requireTarget(path, target);
   if (min_len > max_len || def.size() < min_len || def.size() > max_len) {
     registrationError(
         path, fmt::format("default has {} entries, outside length {}..{}", def.size(), min_len, max_len));
@@ -460,14 +499,32 @@ void ParamTable::addRealList(const std::string& path, std::vector<double>* targe
   add(std::move(p));
 }
 
-void ParamTable::addDuration(const std::string& path, double* target, double def, double lo, double hi,
+void ParamTable::addRealList(const std::string& path, std::array<double, 3>* target, double lo, double hi,
+                             const std::string& unit, const std::string& description) {
+  const std::array<double, 3>& a = *requireTarget(path, target);
+  for (double d : a) checkRealRange(path, d, lo, hi);
+  Param p;
+  p.path = path;
+  p.kind = Kind::RealList;
+  p.target = target;
+  p.def = std::vector<double>(a.begin(), a.end());
+  p.lo = lo;
+  p.hi = hi;
+  p.min_len = 3;
+  p.max_len = 3;
+  p.unit = unit;
+  p.description = description;
+  add(std::move(p));
+}
+
+void ParamTable::addDuration(const std::string& path, double* target, double lo, double hi,
                              const std::string& description) {
-  checkRealRange(path, def, lo, hi);
+  checkRealRange(path, *requireTarget(path, target), lo, hi);
   Param p;
   p.path = path;
   p.kind = Kind::Duration;
   p.target = target;
-  p.def = def;
+  p.def = *target;
   p.lo = lo;
   p.hi = hi;
   p.unit = "s";
@@ -475,17 +532,37 @@ void ParamTable::addDuration(const std::string& path, double* target, double def
   add(std::move(p));
 }
 
+namespace {
+
+template <typename... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <typename... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+}  // namespace
+
 ParamTable::Value ParamTable::current(const Param& p) const {
-  return std::visit([](auto* target) -> Value { return *target; }, p.target);
+  return std::visit(Overloaded{[](const ChoiceTarget& c) -> Value { return c.get(); },
+                               [](int* t) -> Value { return static_cast<long long>(*t); },
+                               [](std::array<double, 3>* t) -> Value { return std::vector<double>(t->begin(), t->end()); },
+                               [](auto* t) -> Value { return *t; }},
+                    p.target);
 }
 
 void ParamTable::store(const Param& p, const Value& v) const {
-  std::visit(
-      [&v](auto* target) {
-        using T = std::remove_pointer_t<decltype(target)>;
-        *target = std::get<T>(v);
-      },
-      p.target);
+  std::visit(Overloaded{[&v](const ChoiceTarget& c) { c.set(std::get<std::string>(v)); },
+                        [&v](int* t) { *t = static_cast<int>(std::get<long long>(v)); },
+                        [&v](std::array<double, 3>* t) {
+                          const auto& list = std::get<std::vector<double>>(v);
+                          std::copy(list.begin(), list.end(), t->begin());
+                        },
+                        [&v](auto* t) {
+                          using T = std::remove_pointer_t<decltype(t)>;
+                          *t = std::get<T>(v);
+                        }},
+             p.target);
 }
 
 // ---- loading
@@ -708,6 +785,12 @@ std::string ParamTable::describe() const {
 
 void ParamTable::resetToDefaults() {
   for (const auto& p : params_) store(p, p.def);
+}
+
+nlohmann::json ParamTable::defaultsJson() const {
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& p : params_) j[pointerOf(p.path)] = valueJson(p.def);
+  return j;
 }
 
 }  // namespace gso

@@ -8,12 +8,16 @@
 // a ParamError the targets still hold the values they had before the failed call.
 #pragma once
 
+#include <array>
 #include <cstddef>
+#include <functional>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
+#include <stdexcept>
 #include <string>
+#include <utility>
 #include <variant>
 #include <vector>
 
@@ -38,26 +42,34 @@ class ParamTable {
   ParamTable& operator=(ParamTable&&) = default;
 
   // Registration. `path` is the dotted key as written in the scene file ("robot.type", "physics.dt").
-  // Each call writes the default into *target immediately. Registration mistakes (duplicate path, a path
-  // that is also a section of another path, default outside its range, null target) throw std::logic_error.
-  // Range bounds may be +-infinity for "unbounded"; values themselves must always be finite.
-  void addReal(const std::string& path, double* target, double def, double lo, double hi,
-               const std::string& unit, const std::string& description);
-  void addInt(const std::string& path, long long* target, long long def, long long lo, long long hi,
-              const std::string& unit, const std::string& description);
-  void addBool(const std::string& path, bool* target, bool def, const std::string& description);
-  void addChoice(const std::string& path, std::string* target, const std::string& def,
-                 const std::vector<std::string>& choices, const std::string& description);
-  void addString(const std::string& path, std::string* target, const std::string& def,
+  // The value *target holds when it is registered is the parameter's default: the struct's initialiser is
+  // the one place a default is written, and registration never writes to a target. Registration mistakes
+  // (duplicate path, a path that is also a section of another path, default outside its range, null target)
+  // throw std::logic_error. Range bounds may be +-infinity for "unbounded"; values must always be finite.
+  void addReal(const std::string& path, double* target, double lo, double hi, const std::string& unit,
+               const std::string& description);
+  void addInt(const std::string& path, long long* target, long long lo, long long hi, const std::string& unit,
+              const std::string& description);
+  void addInt(const std::string& path, int* target, int lo, int hi, const std::string& unit,
+              const std::string& description);
+  void addBool(const std::string& path, bool* target, const std::string& description);
+  // A choice parsed once into an enum: `choices` maps each name to its value.
+  template <typename E>
+  void addChoice(const std::string& path, E* target, const std::vector<std::pair<std::string, E>>& choices,
                  const std::string& description);
+  // A choice among names known only at run time (e.g. the registered robots); the target keeps the name.
+  void addChoice(const std::string& path, std::string* target, const std::vector<std::string>& choices,
+                 const std::string& description);
+  void addString(const std::string& path, std::string* target, const std::string& description);
   // A list of reals, each within [lo, hi], with a length in [min_len, max_len] (kUnboundedLength: no limit).
-  void addRealList(const std::string& path, std::vector<double>* target, const std::vector<double>& def,
-                   double lo, double hi, size_t min_len, size_t max_len, const std::string& unit,
-                   const std::string& description);
+  void addRealList(const std::string& path, std::vector<double>* target, double lo, double hi, size_t min_len,
+                   size_t max_len, const std::string& unit, const std::string& description);
+  // A fixed list of three reals (a point or a vector).
+  void addRealList(const std::string& path, std::array<double, 3>* target, double lo, double hi,
+                   const std::string& unit, const std::string& description);
   // A duration in seconds. Accepts a plain number (seconds) or a string with a unit: "90s", "1.5m", "60min",
   // "2h", "500ms". Range checked in seconds.
-  void addDuration(const std::string& path, double* target, double def, double lo, double hi,
-                   const std::string& description);
+  void addDuration(const std::string& path, double* target, double lo, double hi, const std::string& description);
 
   // Apply a YAML document. Every scalar leaf's full dotted path must be a registered key; nested maps give
   // the dots ("physics: {dt: 0.01}" is physics.dt; a dotted key "physics.dt: 0.01" is accepted too). Lists
@@ -91,12 +103,20 @@ class ParamTable {
   std::string describe() const;
   // Re-writes all defaults into targets.
   void resetToDefaults();
+  // Every registered key with its default, nested as in the scene file (what toJson() gives before loading).
+  nlohmann::json defaultsJson() const;
 
  private:
   enum class Kind { Real, Int, Bool, Choice, String, RealList, Duration };
   // Alternatives in the same order in both variants, so a value's index matches its target's index.
   using Value = std::variant<double, long long, bool, std::string, std::vector<double>>;
-  using Target = std::variant<double*, long long*, bool*, std::string*, std::vector<double>*>;
+  // An enum choice, reached through its names.
+  struct ChoiceTarget {
+    std::function<std::string()> get;
+    std::function<void(const std::string&)> set;
+  };
+  using Target = std::variant<double*, long long*, int*, bool*, std::string*, std::vector<double>*,
+                              std::array<double, 3>*, ChoiceTarget>;
 
   struct Param {
     std::string path;
@@ -113,6 +133,8 @@ class ParamTable {
   class Loader;  // walks YAML nodes; defined in the .cpp so the header does not depend on yaml-cpp
 
   void add(Param p);
+  void addEnumChoice(const std::string& path, ChoiceTarget target, std::vector<std::string> names,
+                     const std::string& description);
   Value current(const Param& p) const;
   void store(const Param& p, const Value& v) const;
 
@@ -120,5 +142,27 @@ class ParamTable {
   std::map<std::string, size_t> index_;  // path -> position in params_
   std::set<std::string> sections_;       // every proper prefix of a registered path ("physics")
 };
+
+template <typename E>
+void ParamTable::addChoice(const std::string& path, E* target,
+                           const std::vector<std::pair<std::string, E>>& choices,
+                           const std::string& description) {
+  if (target == nullptr) throw std::logic_error("ParamTable: key '" + path + "': null target");
+  std::vector<std::string> names;
+  for (const auto& c : choices) names.push_back(c.first);
+  ChoiceTarget t;
+  t.get = [target, choices, path]() -> std::string {
+    for (const auto& c : choices) {
+      if (c.second == *target) return c.first;
+    }
+    throw std::logic_error("ParamTable: key '" + path + "' holds a value without a name");
+  };
+  t.set = [target, choices](const std::string& name) {
+    for (const auto& c : choices) {
+      if (c.first == name) *target = c.second;
+    }
+  };
+  addEnumChoice(path, std::move(t), std::move(names), description);
+}
 
 }  // namespace gso

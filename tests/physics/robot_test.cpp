@@ -100,7 +100,7 @@ double energyDrift(double dt, double seconds) {
   s.physics.contact.rolling_friction = 0.0;
   // The servo without integral action and damping is a conservative spring toward the targets (0 here);
   // its potential energy 1/2 kp q^2 is added below.
-  s.robot.servo.variant = "pid_2006";
+  s.robot.servo.variant = ServoVariant::Pid2006;
   s.robot.servo.ki = 0.0;
   s.robot.servo.kd = 0.0;
   const double kp = s.robot.servo.kp;
@@ -207,7 +207,7 @@ TEST(Barrel, RollsAboutItsAxisWhichStaysHorizontal) {
 
 TEST(Robot, SameSeedSameTrajectory) {
   Config s;
-  s.robot.initial_orientation = "random";
+  s.robot.initial_orientation = InitialOrientation::Random;
   std::vector<double> a, b;
   for (auto* out : {&a, &b}) {
     Rng rng(42);

@@ -30,16 +30,5 @@ TEST(Servo, DisabledGivesNoForce) {
   EXPECT_EQ(s.step(0.1, 0.0, 1.0), 0.0);
 }
 
-TEST(Servo, UnknownVariantIsRefused) {
-  ServoParams p;
-  p.variant = "pid_1999";
-  try {
-    Servo s(p, 0.01);
-    FAIL() << "expected UserError";
-  } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("pid_1999"), std::string::npos);
-  }
-}
-
 }  // namespace
 }  // namespace gso::physics

@@ -46,7 +46,7 @@ TEST(Camera, ChaseIsARigidOffsetFromTheFocus) {
 
 TEST(Camera, TopLooksStraightDownWithYUp) {
   CameraParams c;
-  c.mode = "top";
+  c.mode = CameraMode::Top;
   c.distance = 7.0;
   SceneDescription s;
   s.focus = {1, 2, 0.5};
@@ -60,7 +60,7 @@ TEST(Camera, TopLooksStraightDownWithYUp) {
 
 TEST(Camera, FixedUsesEyeAndTarget) {
   CameraParams c;
-  c.mode = "fixed";
+  c.mode = CameraMode::Fixed;
   c.eye = {3, 0, 1};
   c.target = {0, 0, 1};
   const CameraView v = cameraFor(c, SceneDescription{}, 1.0);

@@ -3,10 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
+#include "experiment/golden_scenes.h"
 #include "render/golden.h"
 
 namespace gso::render {
 namespace {
+
+using experiment::goldenBarrelScene;
+using experiment::goldenSphereScene;
 
 TEST(NullRenderer, FillsBackgroundAndRecordsCalls) {
   RenderParams p;

@@ -8,10 +8,14 @@
 #include <sstream>
 
 #include "golden_test_util.h"
+#include "experiment/golden_scenes.h"
 #include "render/golden.h"
 
 namespace gso::render {
 namespace {
+
+using experiment::goldenBarrelScene;
+using experiment::goldenSphereScene;
 namespace fs = std::filesystem;
 
 struct AaCase {

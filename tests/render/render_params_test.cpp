@@ -40,13 +40,10 @@ TEST(RenderParams, AntiAliasingChoices) {
 
 TEST(RenderParams, CameraFields) {
   RenderParams p;
-  p.camera.mode = "orbit";
-  EXPECT_EQ(errorOf(p), "render: camera.mode = 'orbit' is unknown (expected chase, fixed or top)");
-  p.camera.mode = "chase";
   p.camera.fov_deg = 200;
   EXPECT_EQ(errorOf(p), "render: camera.fov_deg = 200 is out of range [5, 150]");
   p.camera.fov_deg = 45;
-  p.camera.mode = "fixed";
+  p.camera.mode = CameraMode::Fixed;
   p.camera.eye = p.camera.target;
   EXPECT_EQ(errorOf(p), "render: camera.eye equals camera.target in fixed mode");
 }

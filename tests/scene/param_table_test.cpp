@@ -16,26 +16,27 @@ namespace {
 using ::testing::HasSubstr;
 using ::testing::Not;
 
+// The struct holds the defaults; registration reads them from it.
 struct Config {
-  double dt = -1;
-  double gravity = -1;
-  long long seed = -1;
-  bool gui = true;
-  std::string type;
-  std::string name;
-  std::vector<double> amplitude;
-  double duration = -1;
+  double dt = 0.01;
+  double gravity = 9.81;
+  long long seed = 1;
+  bool gui = false;
+  std::string type = "sphere";
+  std::string name = "run";
+  std::vector<double> amplitude{0.5};
+  double duration = 60;
 };
 
 void registerAll(ParamTable& t, Config& c) {
-  t.addReal("physics.dt", &c.dt, 0.01, 1e-5, 0.1, "s", "Integration time step");
-  t.addReal("physics.gravity", &c.gravity, 9.81, 0, 100, "m/s^2", "Gravitational acceleration");
-  t.addInt("run.seed", &c.seed, 1, 0, 1000000, "", "Random seed");
-  t.addBool("run.gui", &c.gui, false, "Open a viewer window");
-  t.addChoice("robot.type", &c.type, "sphere", {"sphere", "barrel"}, "Robot model");
-  t.addString("run.name", &c.name, "run", "Free-text label");
-  t.addRealList("controller.amplitude", &c.amplitude, {0.5}, 0, 1, 1, 3, "rad", "Oscillator amplitudes");
-  t.addDuration("run.duration", &c.duration, 60, 0, 86400, "Simulated time");
+  t.addReal("physics.dt", &c.dt, 1e-5, 0.1, "s", "Integration time step");
+  t.addReal("physics.gravity", &c.gravity, 0, 100, "m/s^2", "Gravitational acceleration");
+  t.addInt("run.seed", &c.seed, 0, 1000000, "", "Random seed");
+  t.addBool("run.gui", &c.gui, "Open a viewer window");
+  t.addChoice("robot.type", &c.type, {"sphere", "barrel"}, "Robot model");
+  t.addString("run.name", &c.name, "Free-text label");
+  t.addRealList("controller.amplitude", &c.amplitude, 0, 1, 1, 3, "rad", "Oscillator amplitudes");
+  t.addDuration("run.duration", &c.duration, 0, 86400, "Simulated time");
 }
 
 // Runs `f` and returns the ParamError message, so each test can check the exact text users will see.
@@ -90,14 +91,20 @@ TEST_F(ParamTableTest, DefaultsWrittenAtRegistration) {
 
 TEST_F(ParamTableTest, RegistrationMistakesAreLogicErrors) {
   double x = 0;
-  EXPECT_THROW(t.addReal("physics.dt", &x, 0.01, 0, 1, "s", "again"), std::logic_error);
-  EXPECT_THROW(t.addReal("physics", &x, 0, 0, 1, "", "section used as key"), std::logic_error);
-  EXPECT_THROW(t.addReal("physics.dt.sub", &x, 0, 0, 1, "", "key used as section"), std::logic_error);
-  EXPECT_THROW(t.addReal("other.x", &x, 5, 0, 1, "", "default out of range"), std::logic_error);
-  EXPECT_THROW(t.addReal("other.y", nullptr, 0, 0, 1, "", "null target"), std::logic_error);
-  EXPECT_THROW(t.addReal("other..z", &x, 0, 0, 1, "", "empty component"), std::logic_error);
-  std::string s;
-  EXPECT_THROW(t.addChoice("other.c", &s, "cube", {"sphere"}, "default not a choice"), std::logic_error);
+  EXPECT_THROW(t.addReal("physics.dt", &x, 0, 1, "s", "again"), std::logic_error);
+  EXPECT_THROW(t.addReal("physics", &x, 0, 1, "", "section used as key"), std::logic_error);
+  EXPECT_THROW(t.addReal("physics.dt.sub", &x, 0, 1, "", "key used as section"), std::logic_error);
+  double five = 5;
+  EXPECT_THROW(t.addReal("other.x", &five, 0, 1, "", "default out of range"), std::logic_error);
+  EXPECT_THROW(t.addReal("other.y", nullptr, 0, 1, "", "null target"), std::logic_error);
+  EXPECT_THROW(t.addReal("other..z", &x, 0, 1, "", "empty component"), std::logic_error);
+  std::string s = "cube";
+  EXPECT_THROW(t.addChoice("other.c", &s, {"sphere"}, "default not a choice"), std::logic_error);
+  enum class Shape { Ball, Cube, Cone };
+  Shape unnamed = Shape::Cone;
+  EXPECT_THROW(t.addChoice("other.e", &unnamed, {{"ball", Shape::Ball}, {"cube", Shape::Cube}}, "default unnamed"),
+               std::logic_error);
+  EXPECT_EQ(x, 0) << "a refused registration must not write to its target";
 }
 
 TEST_F(ParamTableTest, ResetToDefaults) {

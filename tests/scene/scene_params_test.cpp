@@ -2,31 +2,129 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <regex>
+#include <string>
+
 namespace gso {
 namespace {
 
-TEST(SceneParams, RoundTripsThroughItsJson) {
-  Scene a;
-  loadScene(a, "", {"robot.type=barrel", "physics.contact.friction=0.7", "controller.phase=[0.5, 1.5]",
-                    "duration=2m", "seed=99"});
-  Scene b;
-  registerSceneParams(b.table, b.params);
-  b.table.loadYamlString(a.table.toJson().dump(), "json");
+const RobotTypes kRobots{"sphere", "barrel"};
+
+// A value of the same type as `v` that differs from it and lies in range, from its description.
+nlohmann::json otherValue(const nlohmann::json& leaf) {
+  const nlohmann::json& v = leaf["value"];
+  const std::string type = leaf["type"];
+  if (type == "bool") return !v.get<bool>();
+  if (type == "choice") {
+    for (const auto& c : leaf["range"]) {
+      if (c != v) return c;
+    }
+    return v;
+  }
+  if (type == "string") return v.get<std::string>() + "-x";
+  auto between = [&](double x) {
+    const double lo = leaf["range"][0].is_null() ? -1e9 : leaf["range"][0].get<double>();
+    const double hi = leaf["range"][1].is_null() ? 1e9 : leaf["range"][1].get<double>();
+    double y = x + 0.5 * (hi - x) * 0.01 + 1e-3;
+    if (y > hi) y = x - 0.5 * (x - lo) * 0.01 - 1e-3;
+    return std::max(lo, std::min(hi, y));
+  };
+  if (type == "int") {
+    const long long x = v.get<long long>();
+    const long long hi = leaf["range"][1].get<long long>();
+    return x < hi ? x + 1 : x - 1;
+  }
+  if (type == "real_list") {
+    nlohmann::json out = nlohmann::json::array();
+    for (const auto& x : v) out.push_back(between(x.get<double>()));
+    return out;
+  }
+  return between(v.get<double>());
+}
+
+// Every key's default is the value its struct holds when freshly constructed: registration reads it from there
+// and never writes it, so a second fresh struct, bound to a second table, holds the same values.
+TEST(SceneParams, EveryRegisteredDefaultIsTheStructsDefault) {
+  Scene loaded(kRobots);
+  loadScene(loaded, "", {"physics.dt=0.005", "robot.type=barrel", "controller.type=homeokinetic"});
+  Scene fresh(kRobots);
+  const nlohmann::json described = loaded.table.describeJson();
+  const nlohmann::json defaults = fresh.table.toJson();
+  EXPECT_EQ(loaded.table.defaultsJson(), defaults);
+  for (const std::string& key : loaded.table.keys()) {
+    const auto ptr = nlohmann::json::json_pointer("/" + std::regex_replace(key, std::regex("\\."), "/"));
+    EXPECT_EQ(described[ptr]["default"], defaults[ptr]) << key;
+  }
+  // And they are the structs' own initialisers, seen through the modules' types.
+  EXPECT_EQ(fresh.params.physics.dt, physics::PhysicsParams{}.dt);
+  EXPECT_EQ(fresh.params.controller.homeokinetic.xi2_avg_rate, control::HomeokineticParams{}.xi2_avg_rate);
+  EXPECT_EQ(fresh.params.video.render.width, render::RenderParams{}.width);
+  EXPECT_EQ(fresh.params.robot.servo.variant, physics::ServoParams{}.variant);
+}
+
+// scene -> struct -> meta.json (toJson) -> scene gives the same values, for a value of every key that differs
+// from its default.
+TEST(SceneParams, EveryKeyRoundTripsThroughTheMetadata) {
+  Scene a(kRobots);
+  const nlohmann::json described = a.table.describeJson();
+  nlohmann::json changed = nlohmann::json::object();
+  for (const std::string& key : a.table.keys()) {
+    const auto ptr = nlohmann::json::json_pointer("/" + std::regex_replace(key, std::regex("\\."), "/"));
+    changed[ptr] = otherValue(described[ptr]);
+  }
+  a.table.loadYamlString(changed.dump(), "changed");
+  for (const std::string& key : a.table.keys()) EXPECT_FALSE(a.table.isDefault(key)) << key;
+
+  Scene b(kRobots);
+  b.table.loadYamlString(a.table.toJson().dump(), "meta.json");
   EXPECT_EQ(a.table.toJson(), b.table.toJson());
   EXPECT_EQ(b.params.robot.type, "barrel");
-  EXPECT_EQ(b.params.physics.contact.friction, 0.7);
-  EXPECT_EQ(b.params.duration, 120.0);
-  EXPECT_EQ(b.params.seed, 99);
-  EXPECT_EQ(b.params.controller.phase, (std::vector<double>{0.5, 1.5}));
+  EXPECT_EQ(b.params.physics.dt, a.params.physics.dt);
+  EXPECT_EQ(b.params.controller.type, a.params.controller.type);
+  EXPECT_EQ(b.params.video.render.camera.eye, a.params.video.render.camera.eye);
+}
+
+TEST(SceneParams, ChoicesAreParsedIntoEnums) {
+  Scene s(kRobots);
+  loadScene(s, "", {"robot.servo.variant=pid_2006", "controller.model_s=paper_s", "video.camera=top",
+                    "reward.type=spin", "physics.contact.rolling_axes=all", "video.codec=mp4v"});
+  EXPECT_EQ(s.params.robot.servo.variant, physics::ServoVariant::Pid2006);
+  EXPECT_EQ(s.params.controller.homeokinetic.model_s, control::ModelSTerm::PaperS);
+  EXPECT_EQ(s.params.video.render.camera.mode, render::CameraMode::Top);
+  EXPECT_EQ(s.params.reward.type, control::RewardParams::Type::Spin);
+  EXPECT_EQ(s.params.physics.contact.rolling_axes, physics::RollingAxes::All);
+  EXPECT_EQ(s.params.video.codec, render::Codec::Mp4v);
+  EXPECT_EQ(s.table.toJson()["video"]["camera"], "top");
+}
+
+TEST(SceneParams, RobotTypesAreThoseGiven) {
+  Scene s(RobotTypes{"sphere", "tripod"});
+  EXPECT_NO_THROW(loadScene(s, "", {"robot.type=tripod"}));
+  Scene t(kRobots);
+  try {
+    loadScene(t, "", {"robot.type=tripod"});
+    FAIL() << "expected ParamError";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set: key 'robot.type' = 'tripod' is not one of: sphere, barrel");
+  }
+}
+
+TEST(SceneParams, ListsTheControllerFieldsThatWereMissing) {
+  Scene s(kRobots);
+  for (const char* key : {"controller.xi2_avg_rate", "controller.xi2_avg_init", "controller.pinv_regularisation",
+                          "video.supersample", "video.renderer"}) {
+    EXPECT_TRUE(s.table.has(key)) << key;
+  }
 }
 
 TEST(SceneParams, DefaultsAreTheOriginalExperiment) {
-  Scene s;
+  Scene s(kRobots);
   loadScene(s, "", {});
   EXPECT_EQ(s.params.physics.dt, 0.01);
   EXPECT_EQ(s.params.physics.control_interval, 2);
   EXPECT_EQ(s.params.robot.range, 0.15);
-  EXPECT_EQ(s.params.robot.servo.variant, "pid_2007_04");
+  EXPECT_EQ(s.table.toJson()["robot"]["servo"]["variant"], "pid_2007_04");
   EXPECT_EQ(s.params.robot.servo.kp, 150.0);
   EXPECT_GT(s.table.keys().size(), 30u);
 }

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "render/frame_renderer.h"
+#include "physics/robot_definition.h"
 #include "render/golden.h"
 #include "render/overlay.h"
 #include "render/video_encoder.h"
@@ -52,7 +53,7 @@ class RollingSphere {
     overlay_.charts[1].series[0].v.push_back(std::atan2(d.y(), d.x()));
     overlay_.charts[2].series[0].t.push_back(t_);
     overlay_.charts[2].series[0].v.push_back(speed);
-    return gso::render::sphereRobotScene(pose, slider_, t_);
+    return gso::physics::describe(robot_, pose, slider_.data(), t_);
   }
   const gso::render::TrailPoints& trail() const { return trail_; }
   const gso::render::OverlayData& overlay() const { return overlay_; }
@@ -68,6 +69,7 @@ class RollingSphere {
   }
 
  private:
+  gso::physics::RobotDefinition robot_ = gso::physics::defineRobot(gso::physics::RobotParams{});
   double t_ = 0.0;
   Eigen::Vector3d last_{0, 0, 0.5};
   Eigen::Quaterniond q_ = Eigen::Quaterniond::Identity();
