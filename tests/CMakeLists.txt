@@ -17,3 +17,11 @@ foreach(module core scene control physics experiment render)
   endif()
 endforeach()
 add_subdirectory(app)
+
+# The include rules of GUIDE.md on the real tree, and proof that the check catches a violation.
+add_test(NAME include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${PROJECT_SOURCE_DIR})
+add_test(NAME include_rules_catch_a_violation
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/fixture)
+set_tests_properties(include_rules_catch_a_violation PROPERTIES
+  PASS_REGULAR_EXPRESSION "src/control/violation.h:4:physics/robot.h: .*\nsrc/scene/violation.cpp:3:control/homeokinetic.h"
+  FAIL_REGULAR_EXPRESSION "violation.cpp:2:|violation.h:3:")

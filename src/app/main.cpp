@@ -118,6 +118,19 @@ int cmdReproduce(const gso::experiment::ReproduceOptions& o) {
   return failed > 0 ? kExitDiverged : 0;
 }
 
+int cmdColumns(const SceneFlags& f, bool markdown) {
+  const auto scene = load(f);
+  const auto schema = gso::experiment::traceSchema(*scene);
+  if (markdown) {
+    std::cout << schema.markdown();
+    return 0;
+  }
+  for (const auto& g : schema.groups()) {
+    if (g.size() > 0) std::cout << g.pattern() << "\t" << (g.unit.empty() ? "-" : g.unit) << "\t" << g.description << "\n";
+  }
+  return 0;
+}
+
 int cmdParams(const SceneFlags& f, bool json) {
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
@@ -147,6 +160,12 @@ int main(int argc, char** argv) {
   CLI::App* params = app.add_subcommand("params", "list every parameter with the value in force");
   addSceneFlags(params, params_flags);
   params->add_flag("--json", params_json, "as JSON");
+
+  SceneFlags columns_flags;
+  bool columns_markdown = false;
+  CLI::App* columns = app.add_subcommand("columns", "list the columns of the scene's trace.csv, with units");
+  addSceneFlags(columns, columns_flags);
+  columns->add_flag("--markdown", columns_markdown, "as a Markdown table (the README's table)");
 
   SceneFlags replay_flags;
   std::string replay_sensors, replay_out;
@@ -229,6 +248,7 @@ int main(int argc, char** argv) {
     }
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
+    if (*columns) return cmdColumns(columns_flags, columns_markdown);
     if (*batch) return cmdBatch(batch_opt);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
   } catch (const gso::UserError& e) {

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "core/columns.h"
+
 namespace gso::control {
 
 class Controller {
@@ -18,9 +20,11 @@ class Controller {
   // sees them (after noise), r the reward observed since the last step. Writes numMotors() values to y.
   virtual void step(double t, const double* x, double r, double* y) = 0;
 
-  // Names and values of the internal state worth logging (one trace column each), in a fixed order.
-  virtual std::vector<std::string> internalNames() const { return {}; }
+  // The internal state worth logging, as groups of trace columns with units and meanings, in a fixed order;
+  // internals() writes their values in the same order.
+  virtual std::vector<ColumnGroup> internalColumns() const { return {}; }
   virtual void internals(double* out) const { (void)out; }
+  std::vector<std::string> internalNames() const { return columnNames(internalColumns()); }
 };
 
 }  // namespace gso::control

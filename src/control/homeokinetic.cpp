@@ -350,33 +350,34 @@ int Homeokinetic::numInternals() const {
   return static_cast<int>(C_.size() + h_.size() + A_.size() + b_.size() + S_.size()) + 4 + phi_cols;
 }
 
-std::vector<std::string> Homeokinetic::internalNames() const {
-  std::vector<std::string> names;
-  names.reserve(static_cast<size_t>(numInternals()));
-  auto matrix = [&names](const std::string& prefix, const Eigen::MatrixXd& M) {
-    for (int i = 0; i < M.rows(); ++i) {
-      for (int j = 0; j < M.cols(); ++j) {
-        names.push_back(prefix + "_" + std::to_string(i) + "_" + std::to_string(j));
-      }
-    }
-  };
-  auto vector = [&names](const std::string& prefix, const Eigen::VectorXd& v) {
-    for (int i = 0; i < v.size(); ++i) names.push_back(prefix + "_" + std::to_string(i));
-  };
-  matrix("C", C_);
-  vector("h", h_);
-  matrix("A", A_);
-  vector("b", b_);
-  matrix(params_.model_s == ModelSTerm::CodeSD ? "SD" : "S", S_);
-  for (const char* s : {"xi_norm", "E", "r", "reward_factor"}) names.emplace_back(s);
-  if (n_ == m_ && (n_ == 2 || n_ == 3)) {
-    for (const char* s : {"phi", "phi_u", "phi_residual", "phi_det"}) names.emplace_back(s);
+std::vector<ColumnGroup> Homeokinetic::internalColumns() const {
+  using G = ColumnGroup;
+  std::vector<G> groups{
+      G::matrix("C", static_cast<int>(C_.rows()), static_cast<int>(C_.cols()), "", "controller matrix C (Eq. 1)"),
+      G::vector("h", static_cast<int>(h_.size()), "_", "", "controller bias h (Eq. 1)"),
+      G::matrix("A", static_cast<int>(A_.rows()), static_cast<int>(A_.cols()), "", "world model A (Eq. 5)"),
+      G::vector("b", static_cast<int>(b_.size()), "_", "", "world model bias b (Eq. 5)")};
+  if (S_.size() > 0) {
+    const bool sd = params_.model_s == ModelSTerm::CodeSD;
+    groups.push_back(G::matrix(sd ? "SD" : "S", static_cast<int>(S_.rows()), static_cast<int>(S_.cols()), "",
+                               sd ? "the code's history term S_D on the 1st and 2nd differences of x"
+                                  : "history term S (Eq. 5)"));
   }
-  return names;
+  groups.push_back(G::scalar("xi_norm", "", "|xi|, the world model's error on this step (Eq. 5)"));
+  groups.push_back(G::scalar("E", "", "time-loop error E = v^T v of the last C/h update (Eq. 9)"));
+  groups.push_back(G::scalar("r", "", "the reward this step's learning saw"));
+  groups.push_back(G::scalar("reward_factor", "", "the factor of Eq. 12 that scaled this step's C/h update"));
+  if (n_ == m_ && (n_ == 2 || n_ == 3)) {
+    groups.push_back(G::scalar("phi", "rad", "rotation angle phi of C (2 x 2: unwrapped over steps; 3 x 3: in [0, pi])"));
+    groups.push_back(G::scalar("phi_u", "", "scale u of the rotation fitted to C = u R + residual"));
+    groups.push_back(G::scalar("phi_residual", "", "size of the part of C that is not a scaled rotation, over |u R|"));
+    groups.push_back(G::scalar("phi_det", "", "sign of det C (+1 rotation, -1 reflection)"));
+  }
+  return groups;
 }
 
 void Homeokinetic::internals(double* out) const {
-  // Row-major, matching internalNames().
+  // Row-major, matching internalColumns().
   auto matrix = [&out](const Eigen::MatrixXd& M) {
     for (int i = 0; i < M.rows(); ++i) {
       for (int j = 0; j < M.cols(); ++j) *out++ = M(i, j);

@@ -45,7 +45,7 @@ class Homeokinetic final : public Controller {
 
   // C_i_j, h_i, A_i_j, b_i, S_i_j or SD_i_j (if any), xi_norm, E, r, reward_factor, and for n = m = 2 or 3
   // phi, phi_u, phi_residual, phi_det (see rotation.h; the 2x2 phi is unwrapped over steps).
-  std::vector<std::string> internalNames() const override;
+  std::vector<ColumnGroup> internalColumns() const override;
   void internals(double* out) const override;
   int numInternals() const;
 

@@ -6,6 +6,7 @@ add_library(gso_experiment STATIC
   golden_scenes.cpp
   loop.cpp
   progress.cpp
+  record.cpp
   replay.cpp
   reproduce.cpp
   run.cpp

@@ -1,7 +1,5 @@
 #include "experiment/loop.h"
 
-#include <iterator>
-
 #include <fmt/format.h>
 
 #include "control/homeokinetic.h"
@@ -49,25 +47,6 @@ std::unique_ptr<control::Controller> makeController(const SceneParams& p, int se
     }
   }
   GSO_CHECK(false, "unhandled controller type");
-}
-
-void appendControllerHeader(fmt::memory_buffer& buf, int sensors, int motors,
-                            const std::vector<std::string>& internal_names) {
-  auto out = std::back_inserter(buf);
-  for (int i = 0; i < sensors; ++i) fmt::format_to(out, ",xn{}", i);
-  for (int i = 0; i < motors; ++i) fmt::format_to(out, ",y{}", i);
-  fmt::format_to(out, ",reward");
-  for (const auto& name : internal_names) fmt::format_to(out, ",{}", name);
-}
-
-void appendControllerRow(fmt::memory_buffer& buf, const std::vector<double>& xn, const std::vector<double>& y,
-                         double reward, const control::Controller& controller, std::vector<double>& internals) {
-  auto out = std::back_inserter(buf);
-  for (double v : xn) fmt::format_to(out, ",{}", v);
-  for (double v : y) fmt::format_to(out, ",{}", v);
-  fmt::format_to(out, ",{}", reward);
-  if (!internals.empty()) controller.internals(internals.data());
-  for (double v : internals) fmt::format_to(out, ",{}", v);
 }
 
 }  // namespace gso::experiment

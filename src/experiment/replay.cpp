@@ -16,6 +16,7 @@
 #include "core/error.h"
 #include "core/version.h"
 #include "experiment/loop.h"
+#include "experiment/record.h"
 
 namespace gso::experiment {
 
@@ -66,19 +67,14 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
 
   Streams streams(p.seed);
   auto controller = makeController(p, n, m, streams.controller);
-  const std::vector<std::string> names = controller->internalNames();
+  const RecordSchema schema = RecordSchema::replay(n, m, controller->internalColumns());
   ensureWritableDirectory(out_dir);
   const std::filesystem::path dir(out_dir);
   std::filesystem::remove(dir / "meta.json");
-  AtomicFile trace((dir / "trace.csv").string());
-  fmt::memory_buffer buf;
-  auto out = std::back_inserter(buf);
-  fmt::format_to(out, "t");
-  appendControllerHeader(buf, n, m, names);
-  fmt::format_to(out, "\n");
+  CsvSink trace((dir / "trace.csv").string(), schema);
 
   const double control_dt = p.physics.dt * static_cast<double>(p.physics.control_interval);
-  std::vector<double> x(n), y(m), internals(names.size());
+  std::vector<double> x(n), y(m), internals(controller->internalNames().size()), row(schema.size());
   long long line_no = 1;
   auto number = [&](const std::vector<std::string>& cells, int col) {
     if (col >= static_cast<int>(cells.size())) {
@@ -103,17 +99,18 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
     const double t = tcol >= 0 ? number(cells, tcol) : static_cast<double>(result.steps) * control_dt;
     const double r = rcol >= 0 ? number(cells, rcol) : 0.0;
     controller->step(t, x.data(), r, y.data());
-    fmt::format_to(out, "{}", t);
-    appendControllerRow(buf, x, y, r, *controller, internals);
-    fmt::format_to(out, "\n");
-    if (buf.size() > (1 << 20)) {
-      trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
-      buf.clear();
-    }
+    if (!internals.empty()) controller->internals(internals.data());
+    StepRecord record;
+    record.t = t;
+    record.xn = x.data();
+    record.y = y.data();
+    record.reward = r;
+    record.internals = internals.data();
+    schema.flatten(record, row.data());
+    trace.write(row.data());
     ++result.steps;
   }
   if (result.steps == 0) throw UserError(file + ": no data rows after the header");
-  trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
   trace.commit();
 
   nlohmann::json j;

@@ -18,6 +18,7 @@
 #include "core/version.h"
 #include "experiment/loop.h"
 #include "experiment/progress.h"
+#include "experiment/record.h"
 #include "physics/robot.h"
 
 namespace gso::experiment {
@@ -57,6 +58,14 @@ struct Moments {
 
 }  // namespace
 
+RecordSchema traceSchema(const Scene& scene) {
+  const physics::RobotDefinition robot = physics::defineRobot(scene.params.robot);
+  Streams streams(scene.params.seed);
+  const auto controller =
+      makeController(scene.params, robot.numSensors(), robot.numSliders(), streams.controller);
+  return RecordSchema::run(robot.numSensors(), robot.numSliders(), robot.numSliders(), controller->internalColumns());
+}
+
 RunResult runScene(const Scene& scene, const RunOptions& options) {
   const SceneParams& p = scene.params;
   namespace fs = std::filesystem;
@@ -69,22 +78,14 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   control::ColoredUniformNoise noise(n, p.noise.strength, p.noise.tau, streams.noise);
   const control::RewardParams& reward_params = p.reward;
   control::validate(reward_params);
-  const std::vector<std::string> internal_names = controller->internalNames();
-  std::vector<double> internals(internal_names.size());
+  const RecordSchema schema =
+      RecordSchema::run(n, m, robot.definition().numSliders(), controller->internalColumns());
+  std::vector<double> internals(controller->internalNames().size()), row(schema.size());
   ensureWritableDirectory(options.out_dir);
   const fs::path dir(options.out_dir);
   for (const char* stale : {"meta.json", "error.json"}) fs::remove(dir / stale);
 
-  AtomicFile trace((dir / "trace.csv").string());
-  fmt::memory_buffer buf;
-  auto out = std::back_inserter(buf);
-  fmt::format_to(out, "t");
-  for (int i = 0; i < n; ++i) fmt::format_to(out, ",x{}", i);
-  appendControllerHeader(buf, n, m, internal_names);
-  fmt::format_to(out, ",pos_x,pos_y,pos_z,quat_w,quat_x,quat_y,quat_z,vel_x,vel_y,vel_z,"
-                      "omega_x,omega_y,omega_z,speed");
-  for (int i = 0; i < m; ++i) fmt::format_to(out, ",slider{}", i);
-  fmt::format_to(out, ",energy\n");
+  CsvSink trace((dir / "trace.csv").string(), schema);
 
   const double dt = p.physics.dt;
   const long long interval = p.physics.control_interval;
@@ -115,20 +116,9 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         last_xy[0] = o.position[0];
         last_xy[1] = o.position[1];
         if (s.control_steps % p.output.trace_every == 0) {
-          fmt::format_to(out, "{}", o.time);
-          for (double xi : x) fmt::format_to(out, ",{}", xi);
-          appendControllerRow(buf, xn, y, r, *controller, internals);
-          for (double c : o.position) fmt::format_to(out, ",{}", c);
-          for (double c : o.quaternion) fmt::format_to(out, ",{}", c);
-          for (double c : o.velocity) fmt::format_to(out, ",{}", c);
-          for (double c : o.omega) fmt::format_to(out, ",{}", c);
-          fmt::format_to(out, ",{}", v_abs);
-          for (int i = 0; i < m; ++i) fmt::format_to(out, ",{}", o.sliders[i]);
-          fmt::format_to(out, ",{}\n", o.energy());
-          if (buf.size() > (1 << 20)) {
-            trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
-            buf.clear();
-          }
+          if (!internals.empty()) controller->internals(internals.data());
+          schema.flatten(StepRecord{o.time, x.data(), xn.data(), y.data(), r, internals.data(), &o}, row.data());
+          trace.write(row.data());
         }
         ++s.control_steps;
         if ((s.control_steps & 1023) == 0) bar.update(o.time / 60.0);
@@ -158,7 +148,6 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   s.simulated_time = end.time;
   s.real_time_factor = s.wall_time > 0 ? s.simulated_time / s.wall_time : 0.0;
 
-  trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
   trace.commit();
 
   nlohmann::json j = provenance(scene);

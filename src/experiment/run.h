@@ -5,6 +5,7 @@
 #include <functional>
 #include <string>
 
+#include "experiment/record.h"
 #include "scene/scene_params.h"
 
 namespace gso::experiment {
@@ -32,6 +33,9 @@ struct RunResult {
   std::string error;  // why it failed (divergence)
   Summary summary;
 };
+
+// The columns trace.csv of this scene has: its robot's sensors, motors and sliders, its controller's internals.
+RecordSchema traceSchema(const Scene& scene);
 
 // Runs the scene and writes out_dir/trace.csv and out_dir/meta.json, each atomically; meta.json is
 // written last, so its presence marks a complete run. A diverging run writes no trace: it writes

@@ -145,8 +145,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("video.end", &v.end, 0.0, 1e7, "s", "simulated time of the last frame (0: the end of the run)");
   t.addChoice("video.codec", &v.codec, {{"avc1", Codec::Avc1}, {"mp4v", Codec::Mp4v}},
               "avc1: H.264 (falls back to mp4v with a warning); mp4v: MPEG-4 part 2, faster to encode");
-  t.addChoice("video.renderer", &v.renderer, {{"osmesa", RendererKind::OSMesa}, {"null", RendererKind::Null}},
-              "osmesa: the pictures (llvmpipe); null: plain frames without GL, to test the video pipeline");
+  t.addChoice("video.renderer", &v.renderer, {{"osmesa", RendererKind::OSMesa}, {"blank", RendererKind::Null}},
+              "osmesa: the pictures (llvmpipe); blank: plain frames without GL (the null renderer), to test the video pipeline");
   t.addBool("video.shadows", &v.render.shadows, "soft shadows from the sun");
   t.addInt("video.msaa", &v.render.msaa, 0, 8, "samples", "multisample anti-aliasing: 0 (off), 2, 4 or 8");
   t.addInt("video.supersample", &v.render.supersample, 1, 2, "",

@@ -1,0 +1,97 @@
+// The per-step record: one definition of the columns of trace.csv (names, units, meanings), of how a step
+// becomes a row, and of where rows go. `gso run` and `gso replay` write through it, the figure and video
+// readers name their columns with it, and `gso columns` prints it (the README's column table is that output).
+//
+// A record is a flat row of doubles in schema order. A RecordSink stores rows; CsvSink is the trace.csv of
+// today, and another format (compressed, columnar) is one more RecordSink.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "core/atomic_file.h"
+#include "core/columns.h"
+
+namespace gso::physics {
+struct Observation;
+}  // namespace gso::physics
+
+namespace gso::experiment {
+
+// Column names that readers look up (figures, video, analysis).
+namespace column {
+inline constexpr const char* kTime = "t";
+inline constexpr const char* kReward = "reward";
+inline constexpr const char* kSpeed = "speed";
+inline constexpr const char* kEnergy = "energy";
+inline constexpr const char* kPhi = "phi";
+inline constexpr const char* kPosition[3] = {"pos_x", "pos_y", "pos_z"};
+inline constexpr const char* kQuaternion[4] = {"quat_w", "quat_x", "quat_y", "quat_z"};
+inline constexpr const char* kVelocity[3] = {"vel_x", "vel_y", "vel_z"};
+inline constexpr const char* kOmega[3] = {"omega_x", "omega_y", "omega_z"};
+std::string sensor(int i);        // x<i>: the sensors x
+std::string seenSensor(int i);    // xn<i>: the sensors as the controller saw them
+std::string motor(int i);         // y<i>
+std::string slider(int i);        // slider<i>
+}  // namespace column
+
+// What one control step produced. Pointers reference the loop's buffers; `robot` is null in a replay.
+struct StepRecord {
+  double t = 0.0;
+  const double* x = nullptr;          // sensors (run only)
+  const double* xn = nullptr;         // sensors as the controller saw them
+  const double* y = nullptr;          // motors
+  double reward = 0.0;
+  const double* internals = nullptr;  // the controller's internals, in its internalColumns() order
+  const physics::Observation* robot = nullptr;
+};
+
+class RecordSchema {
+ public:
+  // The trace of `gso run`: t, x, xn, y, reward, controller internals, pose, velocities, speed, sliders, energy.
+  static RecordSchema run(int sensors, int motors, int sliders, const std::vector<ColumnGroup>& internals);
+  // The trace of `gso replay`: t, xn, y, reward, controller internals.
+  static RecordSchema replay(int sensors, int motors, const std::vector<ColumnGroup>& internals);
+
+  const std::vector<ColumnGroup>& groups() const { return groups_; }
+  std::vector<std::string> names() const { return columnNames(groups_); }
+  size_t size() const { return size_; }
+  // Writes the row of `step` (size() values) to `out`.
+  void flatten(const StepRecord& step, double* out) const;
+  // The schema as a Markdown table: column(s), unit, meaning.
+  std::string markdown() const;
+
+ private:
+  std::vector<ColumnGroup> groups_;
+  size_t size_ = 0;
+  int sensors_ = 0, motors_ = 0, sliders_ = 0, internals_ = 0;
+  bool with_robot_ = false;
+};
+
+class RecordSink {
+ public:
+  virtual ~RecordSink() = default;
+  virtual void write(const double* row) = 0;
+  // Makes the record complete and visible; a sink destroyed without commit() leaves nothing behind.
+  virtual void commit() = 0;
+};
+
+// trace.csv: a header row of column names, then one line per record, each number in the shortest form that
+// reads back to the same double. Written under a temporary name and renamed by commit().
+class CsvSink final : public RecordSink {
+ public:
+  CsvSink(const std::string& path, const RecordSchema& schema);
+  void write(const double* row) override;
+  void commit() override;
+
+ private:
+  void flush();
+  AtomicFile file_;
+  size_t columns_;
+  fmt::memory_buffer buf_;
+};
+
+}  // namespace gso::experiment

@@ -1,0 +1,43 @@
+// The README documents the columns of trace.csv with the output of `gso columns`; this keeps the two equal.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <string>
+
+#include "support/test_files.h"
+
+namespace {
+
+std::string stdoutOf(const std::string& args) {
+  const std::string cmd = std::string(GSO_EXE) + " " + args + " 2>/dev/null";
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  EXPECT_EQ(pclose(p), 0) << cmd;
+  return out;
+}
+
+TEST(Columns, TheReadmeTableIsTheSchema) {
+  const std::string scene = "scenes/sphere_homeokinetic.yaml";
+  const std::string readme = gso::testing_support::readFile(std::string(GSO_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- gso columns " + scene + " --markdown -->\n";
+  const std::string end = "<!-- end of gso columns -->";
+  const size_t a = readme.find(begin);
+  ASSERT_NE(a, std::string::npos) << "README.md has no " << begin;
+  const size_t b = readme.find(end, a);
+  ASSERT_NE(b, std::string::npos);
+  const std::string documented = readme.substr(a + begin.size(), b - a - begin.size());
+  EXPECT_EQ(documented, stdoutOf("columns " + std::string(GSO_SOURCE_DIR) + "/" + scene + " --markdown"))
+      << "regenerate the README table with: build/gso columns " << scene << " --markdown";
+}
+
+TEST(Columns, ListsTheBarrelsTwoSensors) {
+  const std::string out = stdoutOf("columns " + std::string(GSO_SOURCE_DIR) + "/scenes/barrel_sine.yaml");
+  EXPECT_NE(out.find("x0..x1\t-\t"), std::string::npos) << out;
+  EXPECT_NE(out.find("slider0..slider1\tm\t"), std::string::npos) << out;
+}
+
+}  // namespace

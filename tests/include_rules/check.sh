@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The include rules of GUIDE.md ("Modules and who may include whom"), checked on every #include of every
+# source file of a module. The build already hides the headers of modules a target does not link
+# (build/include/<module>); this adds the rules on third-party libraries and the params-only exceptions.
+#   tests/include_rules/check.sh [SOURCE_ROOT]     exit 0: no violation; 1: violations listed
+set -euo pipefail
+root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
+
+# module directory ; forbidden #include pattern (Perl regex on the included name) ; why
+rules=(
+  "src/core;^(control|physics|scene|experiment|render|app)/;core depends on nothing of gso"
+  "src/core;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK|yaml-cpp/|CLI/);core uses only Eigen and the standard library"
+  "src/control;^(physics|scene|experiment|render|app)/;the controller sees only numbers"
+  "src/control;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK);the controller never includes physics, GL or OpenCV"
+  "src/physics;^(control|scene|experiment|render|app)/;physics knows no controller, scene or renderer"
+  "src/physics;^(GL/|osmesa|opencv2/);physics never includes GL or OpenCV"
+  "src/scene;^(Simbody|simbody/|SimTK|GL/|osmesa|opencv2/);scene never includes Simbody, GL or OpenCV"
+  "src/scene;^(experiment|app)/;scene sits below the experiment"
+  "src/scene;^control/(?!params\.h);scene sees only control/params.h"
+  "src/scene;^physics/(?!params\.h);scene sees only physics/params.h"
+  "src/scene;^render/(?!render_params\.h);scene sees only render/render_params.h"
+  "render;^(control|physics|scene|experiment|app)/;the renderer draws SceneDescriptions only"
+  "render;^(Simbody|simbody/|SimTK);the renderer never includes Simbody"
+  "src/experiment;^(GL/|osmesa|GL\.h);the experiment talks to render/ through its interface, never to GL"
+  "src/experiment;^app/;the experiment sits below the command line"
+)
+
+status=0
+for rule in "${rules[@]}"; do
+  IFS=';' read -r dir pattern why <<<"$rule"
+  [ -d "$root/$dir" ] || continue
+  # file:line:included-name for every #include of the module, then the rule's pattern on the name.
+  includes=$(grep -rnE --include='*.h' --include='*.cpp' --include='*.hpp' \
+               '^[[:space:]]*#[[:space:]]*include[[:space:]]*[<"][^>"]+[>"]' "$root/$dir" |
+             sed -E 's/^([^:]+:[0-9]+):[[:space:]]*#[[:space:]]*include[[:space:]]*[<"]([^>"]+)[>"].*/\1:\2/' || true)
+  rc=0
+  hits=$(grep -P -- "^[^:]+:[0-9]+:${pattern#^}" <<<"$includes") || rc=$?
+  if [ $rc -eq 0 ]; then
+    while IFS= read -r hit; do
+      echo "${hit#"$root/"}: $why"
+    done <<<"$hits"
+    status=1
+  elif [ $rc -ne 1 ]; then
+    echo "include rules: bad pattern '$pattern'" >&2
+    exit 2
+  fi
+done
+if [ $status -eq 0 ]; then echo "include rules: no violation under $root"; fi
+exit $status
