@@ -1,5 +1,5 @@
 # Fig. 3: the Sphere guided by the speed reward r = |v|/scale - 1 (paper Sec. 5.1: scale 3; April-2007 code: tanh(|v|/4 - 1)).
-# Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
+# Settings from the April-2007 experiment code (reinforcement/main.cpp, docs/model.md §9); every key not
 # set here is the default listed by `gso params`.
 name: fig3_speed
 robot:

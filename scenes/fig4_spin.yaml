@@ -1,5 +1,5 @@
 # Fig. 4: the Sphere guided by the spin reward r = |w_z|/scale - 1 (paper Sec. 5.2 and code: scale 3).
-# Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
+# Settings from the April-2007 experiment code (reinforcement/main.cpp, docs/model.md §9); every key not
 # set here is the default listed by `gso params`.
 name: fig4_spin
 robot:

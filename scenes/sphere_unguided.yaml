@@ -1,5 +1,5 @@
 # The Sphere of Figs. 3 and 4 without reward: the unguided runs both figures compare against.
-# Settings from the April-2007 experiment code (reinforcement/main.cpp, lpzrobots-facts §3.1); every key not
+# Settings from the April-2007 experiment code (reinforcement/main.cpp, docs/model.md §9); every key not
 # set here is the default listed by `gso params`.
 name: sphere_unguided
 robot:

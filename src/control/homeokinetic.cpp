@@ -10,7 +10,7 @@ namespace gso::control {
 
 namespace {
 
-// The code's fixed constants of the C/h update (facts sheet Sec. 2.3): the Mittelwertsatz evaluates g' at
+// The code's fixed constants of the C/h update (docs/model.md §5): the Mittelwertsatz evaluates g' at
 // clip3(z) + clip1(sigma), and the error normalisers are 0.1 / sqrt(E + 1e-6) and 0.01 / (E + 1e-6).
 constexpr double kZClip = 3.0;
 constexpr double kShiftClip = 1.0;
@@ -272,7 +272,7 @@ void Homeokinetic::computeEta() {
 // g'' = -2 tanh(z) g', so d zeta = 2 tanh(z) .* zeta .* dz, and d(R R^T) = dC A R^T + R A^T dC^T:
 //   dE = 2 chi^T d zeta - chi^T d(R R^T) chi = 2 rho^T (dC x + dh) - 2 chi^T dC A v,
 //   rho = 2 tanh(z) .* chi .* zeta,
-// hence dE/dC = 2 (rho x^T - chi (A v)^T) and dE/dh = 2 rho. The code's update (facts Sec. 2.3)
+// hence dE/dC = 2 (rho x^T - chi (A v)^T) and dE/dh = 2 rho. The code's update (docs/model.md §5)
 //   dC = epsC (chi (A v)^T - rho x^T),  dh = -epsC rho
 // is therefore exactly -epsC dE'/dC, -epsC dE'/dh with E' = E / 2 (Eq. 11's epsilon is epsC / 2), when
 // every option of HomeokineticParams::exactGradient() is off. The g'' term rho is what pushes z out of

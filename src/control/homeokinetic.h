@@ -1,5 +1,5 @@
 // The homeokinetic controller of the paper (Sec. 3, guided by Eq. 12 of Sec. 5), written from the
-// equations of the paper and of the authors' InvertMotorNStep as the facts sheet (Sec. 2.3) describes it.
+// equations of the paper and of the authors' InvertMotorNStep as docs/model.md §5 describes it.
 // Notation follows the paper: n sensors x, m motors y, controller C (m x n) and h (m), world model
 // A (n x m), b (n) and S, model error xi (n), its image in motor space eta (m), time-loop error E.
 //
@@ -10,7 +10,7 @@
 //   Eq. 12     the C/h update multiplied by a reward factor
 //
 // Wherever the paper and the authors' code differ, HomeokineticParams has a named field. The defaults
-// are the HEAD code (the only controller code that survives, see the facts sheet Sec. 0) with the
+// are the HEAD code (the only controller code that survives, see docs/model.md §5) with the
 // April-2007 sphere experiment's settings (rootE 3, S_D model).
 #pragma once
 

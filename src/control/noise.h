@@ -1,5 +1,5 @@
 // Coloured sensor noise as lpzrobots' ColorUniformNoise adds it to the controller's sensor values
-// (facts sheet Sec. 6): per channel an AR(1) process driven by uniform white noise,
+// (docs/model.md §6): per channel an AR(1) process driven by uniform white noise,
 //   m <- m + sqrt(tau) * U(-s, s) - tau * m,   returned value x + m.
 // With Var U(-s, s) = s^2 / 3 the stationary variance is
 //   Var m = tau s^2 / 3 / (1 - (1 - tau)^2) = s^2 / (3 (2 - tau)),  i.e. std = s / sqrt(3 (2 - tau)),

@@ -50,7 +50,7 @@ enum class ModelSTerm {
 
 struct HomeokineticParams {
   // Each field: meaning, unit or range, and whose choice the default is ("code" = HEAD InvertMotorNStep and
-  // its 2007 experiment programs, facts sheet Secs. 2-3; "paper" = the ECAL 2007 text).
+  // its 2007 experiment programs, docs/model.md §5 and §7; "paper" = the ECAL 2007 text).
 
   // --- rates ---
   // Controller learning rate epsilon of Eq. 11 [per control step], >= 0. Code and sphere runs: 0.1;

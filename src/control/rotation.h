@@ -1,6 +1,6 @@
 // phi analysis of the controller matrix C (paper Sec. 4, Fig. 2): how close C is to a scaled rotation
 // u * Rot(phi), and the angle phi followed over time. No code for this exists in lpzrobots; the 2x2
-// formulas are the least-squares fit given in the facts sheet Sec. 4.
+// formulas are the least-squares fit given in docs/model.md §5 (phi of C).
 #pragma once
 
 #include <Eigen/Core>

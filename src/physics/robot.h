@@ -1,11 +1,11 @@
-// The Sphere and the Barrel of the paper in Simbody: a shell on a free joint with two or three internal
-// masses on orthogonal sliders through its centre, servo-driven, on a flat ground (z = 0) with Coulomb
-// friction and rolling friction.
+// A robot of robot_definition.h (the paper's Sphere and Barrel, or any other registered one) in Simbody: a
+// shell on a free joint with one to three internal masses on orthogonal sliders through its centre,
+// servo-driven, on a flat ground (z = 0) with Coulomb friction and rolling friction.
 //
 // Stepping. Simbody supplies the multibody model and its O(n) operators (forward dynamics, M^-1,
 // station Jacobians, N(q)); the time stepping is a fixed-step semi-implicit (symplectic) Euler scheme
-// written here, like ODE's, because the error-controlled integrators cost 6-30x more on this contact
-// problem (toolchain-facts §2; bench/ measures ours):
+// written here, like ODE's, because the error-controlled integrators cost 5-100x more on this contact
+// problem (docs/model.md §4; bench/ measures ours):
 //   1. explicit forces: gravity, servo (held over the step), normal contact springs, rolling friction;
 //   2. u* = u + dt M^-1 (f - c(q, u));
 //   3. tangential friction at the contact points and the sliders' stops as impulses (impulse_solver.h):

@@ -1,5 +1,5 @@
 // Discrete PID servo of one slider, stepped once per physics step with the force held over the step
-// (zero-order hold), as the original framework did (lpzrobots-facts §1.2).
+// (zero-order hold), as the original framework did (docs/model.md §2).
 #pragma once
 
 #include "physics/params.h"

@@ -16,7 +16,7 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
            "seed of the run's one random number generator");
 
   auto& r = p.robot;
-  t.addChoice("robot.type", &r.type, robot_types, "robot model (a registered robot: physics/robots.cpp)");
+  t.addChoice("robot.type", &r.type, robot_types, "robot model: a registered robot (src/physics/robots/)");
   t.addReal("robot.diameter", &r.diameter, 0.05, 10.0, "m", "shell diameter (the barrel's length equals it)");
   t.addReal("robot.shell_mass", &r.shell_mass, 1e-3, 100.0, "kg",
             "mass of the shell (original sphere 0.3, original barrel 1.0)");

@@ -53,7 +53,7 @@ TEST(ColoredUniformNoise, StationaryStdAndLag1CorrelationMatchFormulas) {
 }
 
 TEST(ColoredUniformNoise, StationaryStdOfPaperSettings) {
-  // Facts sheet Sec. 6: sphere s = 0.05, tau = 0.25 -> about 0.022; barrel s = 0.03, tau = 0.05 -> about
+  // docs/model.md §6: sphere s = 0.05, tau = 0.25 -> about 0.022; barrel s = 0.03, tau = 0.05 -> about
   // 0.012.
   EXPECT_NEAR(ColoredUniformNoise(3, 0.05, 0.25, Rng(1)).stationaryStd(), 0.0218, 1e-4);
   EXPECT_NEAR(ColoredUniformNoise(2, 0.03, 0.05, Rng(1)).stationaryStd(), 0.0124, 1e-4);

@@ -57,7 +57,7 @@ INSTANTIATE_TEST_SUITE_P(AntiAliasing, Readback,
                          ::testing::Values(AaCase{"msaa4", 4, 1}, AaCase{"none", 0, 1}, AaCase{"ss2", 0, 2}),
                          [](const auto& info) { return std::string(info.param.name); });
 
-// Golden tolerances: llvmpipe is bit-exact run to run and across thread counts (toolchain facts, section 3),
+// Golden tolerances: llvmpipe is bit-exact run to run and across thread counts (docs/model.md §11),
 // so on the recorded Mesa (tests/golden/MESA_VERSION.txt) these images match exactly. A channel tolerance of
 // 3 absorbs rounding differences a different LLVM code generator may make in pow/exp; 99.5 % matching pixels
 // allows ~380 of the 76,800 pixels (MSAA silhouette samples, shadow-map edge taps) to move further. A change

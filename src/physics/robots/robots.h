@@ -1,4 +1,5 @@
-// The robots built into gso. Each lives in its own file here; robots.cpp lists them.
+// The robots built into gso. Each lives in its own file here (sphere.cpp, barrel.cpp) and has one line in
+// robots.cpp.
 #pragma once
 
 #include <utility>
@@ -9,10 +10,6 @@
 namespace gso::physics {
 
 using RobotDefiner = RobotDefinition (*)(const RobotParams&);
-
-// The Sphere of the paper (sphere.cpp) and the Barrel (barrel.cpp).
-RobotDefinition defineSphere(const RobotParams& params);
-RobotDefinition defineBarrel(const RobotParams& params);
 
 // Name and definer of every built-in robot, in the order `gso params` lists them.
 const std::vector<std::pair<const char*, RobotDefiner>>& builtinRobots();
