@@ -388,34 +388,35 @@ void ParamTable::addReal(const std::string& path, double* target, double lo, dou
   add(std::move(p));
 }
 
-void ParamTable::addInt(const std::string& path, long long* target, long long lo, long long hi,
-                        const std::string& unit, const std::string& description) {
-  const long long def = *requireTarget(path, target);
+namespace {
+
+template <typename Int>
+void checkIntRange(const std::string& path, Int def, Int lo, Int hi) {
   if (lo > hi || def < lo || def > hi) {
     registrationError(path, fmt::format("default {} outside range [{}, {}]", def, lo, hi));
   }
-  Param p;
-  p.path = path;
-  p.kind = Kind::Int;
-  p.target = target;
-  p.def = def;
-  p.ilo = lo;
-  p.ihi = hi;
-  p.unit = unit;
-  p.description = description;
-  add(std::move(p));
+}
+
+}  // namespace
+
+void ParamTable::addInt(const std::string& path, long long* target, long long lo, long long hi,
+                        const std::string& unit, const std::string& description) {
+  checkIntRange(path, *requireTarget(path, target), lo, hi);
+  addIntParam(path, target, *target, lo, hi, unit, description);
 }
 
 void ParamTable::addInt(const std::string& path, int* target, int lo, int hi, const std::string& unit,
                         const std::string& description) {
-  const long long def = *requireTarget(path, target);
-  if (lo > hi || def < lo || def > hi) {
-    registrationError(path, fmt::format("default {} outside range [{}, {}]", def, lo, hi));
-  }
+  checkIntRange(path, *requireTarget(path, target), lo, hi);
+  addIntParam(path, target, *target, lo, hi, unit, description);
+}
+
+void ParamTable::addIntParam(const std::string& path, Target target, long long def, long long lo, long long hi,
+                             const std::string& unit, const std::string& description) {
   Param p;
   p.path = path;
   p.kind = Kind::Int;
-  p.target = target;
+  p.target = std::move(target);
   p.def = def;
   p.ilo = lo;
   p.ihi = hi;

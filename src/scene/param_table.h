@@ -133,6 +133,8 @@ class ParamTable {
   class Loader;  // walks YAML nodes; defined in the .cpp so the header does not depend on yaml-cpp
 
   void add(Param p);
+  void addIntParam(const std::string& path, Target target, long long def, long long lo, long long hi,
+                   const std::string& unit, const std::string& description);
   void addEnumChoice(const std::string& path, ChoiceTarget target, std::vector<std::string> names,
                      const std::string& description);
   Value current(const Param& p) const;

@@ -1,8 +1,6 @@
 // The README documents the columns of trace.csv with the output of `gso columns`; this keeps the two equal.
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <cstdio>
 #include <string>
 
 #include "support/test_files.h"
@@ -10,14 +8,9 @@
 namespace {
 
 std::string stdoutOf(const std::string& args) {
-  const std::string cmd = std::string(GSO_EXE) + " " + args + " 2>/dev/null";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  EXPECT_EQ(pclose(p), 0) << cmd;
-  return out;
+  const auto r = gso::testing_support::runCommand(std::string(GSO_EXE) + " " + args + " 2>/dev/null");
+  EXPECT_EQ(r.status, 0) << args;
+  return r.output;
 }
 
 TEST(Columns, TheReadmeTableIsTheSchema) {

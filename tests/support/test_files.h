@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+
 #include <algorithm>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -31,6 +34,22 @@ inline std::string writeScene(const std::filesystem::path& dir, const std::strin
   const std::filesystem::path p = dir / "scene.yaml";
   std::ofstream(p) << text;
   return p.string();
+}
+
+// Runs a shell command; returns its exit status (-1 if it did not exit) and what it printed on stdout
+// (and on stderr too when the command redirects it, e.g. "... 2>&1").
+struct CommandResult {
+  int status;
+  std::string output;
+};
+inline CommandResult runCommand(const std::string& cmd) {
+  FILE* p = popen(cmd.c_str(), "r");
+  std::string out;
+  char buf[4096];
+  size_t n;
+  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
+  const int st = pclose(p);
+  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
 
 }  // namespace gso::testing_support
