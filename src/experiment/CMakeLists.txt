@@ -1,7 +1,7 @@
 # The loop, recorders and outputs: the one module that sees physics, control and scene together.
 add_library(gso_experiment STATIC
   batch.cpp
-  csv_columns.cpp
+  csv.cpp
   figures.cpp
   loop.cpp
   progress.cpp

@@ -13,7 +13,7 @@
 #include "core/error.h"
 #include "core/version.h"
 #include "experiment/batch.h"
-#include "experiment/csv_columns.h"
+#include "experiment/csv.h"
 #include "experiment/figures.h"
 #include "experiment/run.h"
 #include "experiment/stats.h"
@@ -80,7 +80,7 @@ json comparisonJson(const Comparison& c, const std::vector<double>& a, const std
 // The trace of one run as (minutes, value) for a figure; value = |column| when `absolute`.
 void traceOf(const fs::path& run_dir, const std::string& column, bool absolute, std::vector<double>& t_min,
              std::vector<double>& v) {
-  auto cols = readColumns((run_dir / "trace.csv").string(), {"t", column});
+  auto cols = readColumns((run_dir / "trace.csv").string(), {"t", column}, {}, NonFinite::Reject);
   t_min.clear();
   v.clear();
   for (size_t i = 0; i < cols["t"].size(); ++i) {
@@ -100,7 +100,8 @@ size_t medianIndex(const std::vector<double>& v) {
 json barrelFigure(const fs::path& run_dir, const std::string& base) {
   auto c = readColumns((run_dir / "trace.csv").string(),
                        {"t", "x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", "phi", "phi_u", "phi_residual",
-                        "omega_x", "omega_y", "omega_z", "quat_w", "quat_x", "quat_y", "quat_z"});
+                        "omega_x", "omega_y", "omega_z", "quat_w", "quat_x", "quat_y", "quat_z"},
+                       {}, NonFinite::Accept);
   const auto& t = c["t"];
   const size_t n = t.size();
   // Roll rate about the barrel's own axis (body z in world): w . a.

@@ -10,7 +10,7 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
-#include "experiment/csv_columns.h"
+#include "experiment/csv.h"
 #include "experiment/progress.h"
 #include "render/frame_renderer.h"
 #include "render/overlay.h"
@@ -36,7 +36,7 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
                                  "omega_z"};
   for (int i = 0; i < sensors; ++i) names.push_back("x" + std::to_string(i));
   for (int i = 0; i < sliders; ++i) names.push_back("slider" + std::to_string(i));
-  auto c = readColumns(file.string(), names, {"reward", "phi"});
+  auto c = readColumns(file.string(), names, {"reward", "phi"}, NonFinite::Reject);
   Recording r;
   r.t = c["t"];
   if (r.t.empty()) throw UserError(file.string() + ": no rows");
