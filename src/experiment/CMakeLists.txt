@@ -8,6 +8,7 @@ add_library(gso_experiment STATIC
   replay.cpp
   reproduce.cpp
   run.cpp
+  run_dirs.cpp
   stats.cpp
   video.cpp
 )

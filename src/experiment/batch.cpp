@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
-#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -22,6 +21,8 @@
 #include "core/error.h"
 #include "experiment/progress.h"
 #include "experiment/run.h"
+#include "experiment/run_dirs.h"
+#include "experiment/stats.h"
 #include "scene/scene_params.h"
 
 namespace gso::experiment {
@@ -41,11 +42,6 @@ constexpr const char* kCsvColumns[] = {"mean_speed", "std_speed", "mean_abs_omeg
 void loadRunScene(Scene& scene, const BatchOptions& o, long long seed) {
   loadScene(scene, o.scene_file, o.overrides);
   scene.table.applyValue("seed", std::to_string(seed), kSeedSource);
-}
-
-std::string runName(long long index, long long runs) {
-  const int width = std::max<int>(3, static_cast<int>(std::to_string(runs - 1).size()));
-  return fmt::format("run-{:0{}}", index, width);
 }
 
 // A file that cannot be read or parsed counts as absent: run files are written atomically, so such a file
@@ -103,7 +99,7 @@ RunReport doRun(const BatchOptions& o, long long index) {
   const long long seed = o.seed0 + index;
   auto scene = std::make_unique<Scene>();
   loadRunScene(*scene, o, seed);
-  const fs::path dir = fs::path(o.out_dir) / runName(index, o.runs);
+  const fs::path dir = fs::path(o.out_dir) / runDirName(index, o.runs);
 
   RunReport report;
   if (const std::optional<json> meta = readJson(dir / "meta.json")) {
@@ -133,20 +129,10 @@ double number(const json& j, const char* key, const fs::path& file) {
   return j[key].get<double>();
 }
 
-// Mean and sample standard deviation in index order, so the digits do not depend on scheduling.
+// describe() sums in index order, so the digits do not depend on scheduling.
 json statistics(const std::vector<double>& v) {
-  json s = {{"n", v.size()}, {"mean", nullptr}, {"std", nullptr}};
-  if (v.empty()) return s;
-  double sum = 0.0;
-  for (double x : v) sum += x;
-  const double mean = sum / static_cast<double>(v.size());
-  s["mean"] = mean;
-  if (v.size() > 1) {
-    double ss = 0.0;
-    for (double x : v) ss += (x - mean) * (x - mean);
-    s["std"] = std::sqrt(ss / static_cast<double>(v.size() - 1));
-  }
-  return s;
+  const SampleStats s = describe(v);
+  return {{"n", s.n}, {"mean", s.n > 0 ? json(s.mean) : json()}, {"std", s.n > 1 ? json(s.std) : json()}};
 }
 
 // Reads every run's files back from disk, so a resumed batch is summarised exactly like one that ran through.
@@ -161,7 +147,7 @@ BatchResult writeSummaries(const BatchOptions& o, double batch_wall_time) {
 
   for (long long i = 0; i < o.runs; ++i) {
     const long long seed = o.seed0 + i;
-    const fs::path dir = fs::path(o.out_dir) / runName(i, o.runs);
+    const fs::path dir = fs::path(o.out_dir) / runDirName(i, o.runs);
     const std::optional<json> meta = readJson(dir / "meta.json");
     if (meta && meta->value("status", "") == "complete") {
       const fs::path file = dir / "meta.json";
@@ -261,7 +247,7 @@ BatchResult runBatch(const BatchOptions& o) {
         return;
       }
       std::lock_guard<std::mutex> lock(mu);
-      const std::string name = runName(i, o.runs);
+      const std::string name = runDirName(i, o.runs);
       if (!r.note.empty()) std::fprintf(stderr, "%s: %s\n", name.c_str(), r.note.c_str());
       ++done;
       if (r.outcome == Outcome::Kept) ++kept;

@@ -24,7 +24,7 @@ struct BatchResult {
   long long skipped_existing = 0;  // complete runs of an earlier invocation that were kept
 };
 
-// Runs out_dir/run-NNN/ for every seed (NNN zero-padded, at least 3 digits), then writes out_dir/summary.csv
+// Runs out_dir/run-NNN/ for every seed (named by runDirName in run_dirs.h), then writes out_dir/summary.csv
 // and out_dir/summary.json from the run files on disk. out_dir/batch.json records the scene file, overrides,
 // runs and seed0; a batch into a directory whose batch.json differs in any of them is refused.
 //

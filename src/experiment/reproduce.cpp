@@ -16,6 +16,7 @@
 #include "experiment/csv.h"
 #include "experiment/figures.h"
 #include "experiment/run.h"
+#include "experiment/run_dirs.h"
 #include "experiment/stats.h"
 #include "experiment/video.h"
 
@@ -43,6 +44,7 @@ json readJson(const fs::path& p) {
 struct RunData {
   std::vector<double> mean_speed, std_speed, mean_wz, std_wz;
   std::vector<int> index;
+  long long runs = 0;  // of the batch, which names its run directories
   json failures = json::array();
 };
 
@@ -50,9 +52,9 @@ RunData collect(const fs::path& batch_dir) {
   RunData d;
   const json summary = readJson(batch_dir / "summary.json");
   for (const auto& f : summary["failures"]) d.failures.push_back(f);
-  const long long runs = summary["runs"].get<long long>();
-  for (long long i = 0; i < runs; ++i) {
-    const fs::path meta = batch_dir / fmt::format("run-{:03d}", i) / "meta.json";
+  d.runs = summary["runs"].get<long long>();
+  for (long long i = 0; i < d.runs; ++i) {
+    const fs::path meta = batch_dir / runDirName(i, d.runs) / "meta.json";
     if (!fs::exists(meta)) continue;
     const json m = readJson(meta);
     if (m.value("status", "") != "complete") continue;
@@ -336,10 +338,10 @@ void runsFigure(const fs::path& out, const std::string& base, bool use_spin) {
   const fs::path gdir = out / (use_spin ? "fig4_spin" : "fig3_speed"), udir = out / "unguided";
   for (int k = 0; k < 2; ++k) {
     std::vector<double> t, v;
-    traceOf(gdir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
+    traceOf(gdir / runDirName(k, guided.runs), use_spin ? "omega_z" : "speed", use_spin, t, v);
     f.guided_t.push_back(t);
     f.guided_v.push_back(v);
-    traceOf(udir / fmt::format("run-{:03d}", k), use_spin ? "omega_z" : "speed", use_spin, t, v);
+    traceOf(udir / runDirName(k, unguided.runs), use_spin ? "omega_z" : "speed", use_spin, t, v);
     f.unguided_t.push_back(t);
     f.unguided_v.push_back(v);
     f.trace_runs.push_back(k);
@@ -353,7 +355,7 @@ void drawFigure(const std::string& name, const std::string& in_dir, const std::s
   if (name == "fig3" || name == "fig4") {
     runsFigure(in_dir, out_base, name == "fig4");
   } else if (name == "fig2") {
-    barrelFigure(fs::path(in_dir) / "fig2_barrel" / "run-000", out_base);
+    barrelFigure(fs::path(in_dir) / "fig2_barrel" / runDirName(0, 1), out_base);
   } else {
     throw UserError("unknown figure '" + name + "' (fig2, fig3, fig4)");
   }
@@ -426,7 +428,7 @@ long long reproducePaper(const ReproduceOptions& o) {
 
   runsFigure(out, (fig_dir / "fig3").string(), false);
   runsFigure(out, (fig_dir / "fig4").string(), true);
-  s["fig2"] = barrelFigure(out / "fig2_barrel" / "run-000", (fig_dir / "fig2").string());
+  s["fig2"] = barrelFigure(out / "fig2_barrel" / runDirName(0, 1), (fig_dir / "fig2").string());
 
   s["videos"] = json::object();
   if (o.videos) {
@@ -443,7 +445,7 @@ long long reproducePaper(const ReproduceOptions& o) {
       if (metric.empty()) continue;
       const int run = p.data->index[medianIndex(metric)];
       const double t_mid = std::floor(duration / 2);
-      const fs::path run_dir = vid_dir / fmt::format("{}-run-{:03d}", p.name, run);
+      const fs::path run_dir = vid_dir / (p.name + "-" + runDirName(run, runs));
       Scene scene;
       loadScene(scene, (scenes / p.scene).string(),
                 {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + 15), "output.trace_every=1"});
