@@ -3,15 +3,36 @@
 #include <algorithm>
 #include <cstdio>
 #include <cstdlib>
+#include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "experiment/csv.h"
+#include "experiment/run_dirs.h"
 #include "experiment/stats.h"
 
 namespace gso::experiment {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+// The trace of one run as (minutes, value); value = |column| when `absolute`.
+void traceOf(const fs::path& run_dir, const std::string& column, bool absolute, std::vector<double>& t_min,
+             std::vector<double>& v) {
+  auto cols = readColumns((run_dir / "trace.csv").string(), {"t", column}, {}, NonFinite::Reject);
+  t_min.clear();
+  v.clear();
+  for (size_t i = 0; i < cols["t"].size(); ++i) {
+    t_min.push_back(cols["t"][i] / 60.0);
+    v.push_back(absolute ? std::abs(cols[column][i]) : cols[column][i]);
+  }
+}
+
+}  // namespace
 
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns) {
   std::string s = "$" + name + " << EOD\n";
@@ -81,6 +102,77 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
         k == 0 ? 0.46 : 0.0, f.trace_ylabel, k, f.trace_runs[k] + 1, k, f.trace_runs[k] + 1);
   }
   plotFigure(base, data, body, 1400, 600);
+}
+
+void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided_dir, Metric metric,
+                      const std::string& base) {
+  const bool spin = metric == Metric::MeanAbsOmegaZ;
+  const GroupRuns guided = collectGroup(guided_dir), unguided = collectGroup(unguided_dir);
+  RunsFigure f;
+  f.title = spin ? "Fig. 4: mean |{/Symbol w}_z| per run, with and without spin reward"
+                 : "Fig. 3: mean speed per run, with and without speed reward";
+  f.ylabel = spin ? "|{/Symbol w}_z| [rad/s]" : "|v| [m/s]";
+  f.trace_ylabel = f.ylabel;
+  f.guided_mean = runMeans(guided, metric);
+  f.guided_std = runStds(guided, metric);
+  f.unguided_mean = runMeans(unguided, metric);
+  f.unguided_std = runStds(unguided, metric);
+  const char* column = spin ? "omega_z" : "speed";
+  for (int k = 0; k < 2; ++k) {
+    std::vector<double> t, v;
+    traceOf(fs::path(guided_dir) / runDirName(k, guided.runs), column, spin, t, v);
+    f.guided_t.push_back(t);
+    f.guided_v.push_back(v);
+    traceOf(fs::path(unguided_dir) / runDirName(k, unguided.runs), column, spin, t, v);
+    f.unguided_t.push_back(t);
+    f.unguided_v.push_back(v);
+    f.trace_runs.push_back(k);
+  }
+  plotRunsFigure(base, f);
+}
+
+void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const std::string& base) {
+  auto c = readColumns((fs::path(run_dir) / "trace.csv").string(),
+                       {"t", "x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", "phi"}, {}, NonFinite::Accept);
+  const std::vector<double>& t = c["t"];
+  const size_t n = t.size();
+  GSO_CHECK(a.roll_smooth.size() == n, "the Barrel's analysis is of another trace");
+  const double w0 = a.window_start_s, w1 = a.window_end_s;
+  std::vector<std::vector<double>> win(9);
+  for (size_t i = 0; i < n; ++i) {
+    if (t[i] < w0 || t[i] > w1) continue;
+    for (auto [k, name] : {std::pair{0, "t"}, {1, "x0"}, {2, "h_0"}, {3, "C_0_0"}, {4, "C_0_1"}, {5, "C_1_0"},
+                           {6, "C_1_1"}, {7, "phi"}}) {
+      win[k].push_back(c[name][i]);
+    }
+    win[8].push_back(a.roll_smooth[i]);
+  }
+  std::string body = fmt::format(
+      "set multiplot layout 1,2 title 'Fig. 2: the Barrel, {:.0f}-{:.0f} s'\nset xlabel 'time [s]'\n"
+      "set key top left\nset ylabel 'x_1, h_1'\nset y2label 'roll rate [rad/s]'\nset y2tics\nset ytics nomirror\n"
+      "plot $w using 1:2 with lines lc rgb '#2c3e50' title 'x_1', $w using 1:3 with lines lw 2 lc rgb '#c0392b' "
+      "title 'h_1', $w using 1:9 axes x1y2 with lines dt 2 lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n"
+      "set key below horizontal\nset ylabel 'C_{{ij}}'\nset y2label '{{/Symbol f}} [rad]'\n"
+      "plot $w using 1:4 with lines title 'C_{{11}}', $w using 1:5 with lines title 'C_{{12}}', "
+      "$w using 1:6 with lines title 'C_{{21}}', $w using 1:7 with lines title 'C_{{22}}', "
+      "$w using 1:8 axes x1y2 with lines lw 2 lc rgb 'black' title '{{/Symbol f}}'\n",
+      w0, w1);
+  plotFigure(base, dataBlock("w", win), body, 1400, 560);
+  // The whole run at about 10 rows per second is plenty for a 1400-pixel-wide plot.
+  const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / a.timing.rowInterval())));
+  std::vector<double> tm, phi, rs;
+  for (size_t i = 0; i < n; i += stride) {
+    tm.push_back(t[i] / 60.0);
+    phi.push_back(c["phi"][i]);
+    rs.push_back(a.roll_smooth[i]);
+  }
+  plotFigure(base + "_phi", dataBlock("p", {tm, phi, rs}),
+             "set title 'The Barrel: rotation angle {/Symbol f} of C (unwrapped) over the whole run'\n"
+             "set xlabel 'time [min]'\nset ylabel '{/Symbol f} [rad]'\nset y2label 'roll rate [rad/s]'\n"
+             "set y2tics\nset ytics nomirror\nset key top left\n"
+             "plot $p using 1:2 with lines lw 2 lc rgb 'black' title '{/Symbol f}', "
+             "$p using 1:3 axes x1y2 with lines lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n",
+             1400, 480);
 }
 
 }  // namespace gso::experiment

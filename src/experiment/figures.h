@@ -1,9 +1,12 @@
 // Figures drawn with gnuplot from run data: each figure is a gnuplot script with the data inline, kept
-// beside the images (so anyone can restyle it), rendered to PNG (pngcairo) and SVG.
+// beside the images (so anyone can restyle it), rendered to PNG (pngcairo) and SVG. All of gso's gnuplot
+// script text is here.
 #pragma once
 
 #include <string>
 #include <vector>
+
+#include "experiment/analysis.h"
 
 namespace gso::experiment {
 
@@ -23,5 +26,14 @@ struct RunsFigure {
   std::vector<int> trace_runs;  // run indices (0-based, = seed) of the traces; drawn 1-based like the x axis
 };
 void plotRunsFigure(const std::string& base, const RunsFigure& f);
+
+// Figs. 3 and 4 from two batch directories: the per-run means of `metric` with reward (guided_dir) and
+// without (unguided_dir), and the traces of runs 0 and 1 of each.
+void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided_dir, Metric metric,
+                      const std::string& base);
+
+// Fig. 2 from the Barrel's run directory and its analysis: x_1, h_1, C and phi in the analysis's window
+// (base.*), and phi with the smoothed roll rate over the whole run (base_phi.*).
+void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& analysis, const std::string& base);
 
 }  // namespace gso::experiment

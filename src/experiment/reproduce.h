@@ -1,5 +1,6 @@
-// `gso reproduce`: the paper's experiments (Figs. 2-4) through the resumable batch runner, the figures
-// drawn from the run data, and a report that sets the paper's claims beside the measurements.
+// `gso reproduce`: the paper's experiments (Figs. 2-4) through the resumable batch runner, then the measures
+// of analysis.h, the figures of figures.h (drawn from the run data), videos of typical runs, and report.h's
+// report that sets the paper's claims beside the measurements. This file only orchestrates them.
 #pragma once
 
 #include <string>

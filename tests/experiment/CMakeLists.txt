@@ -1,1 +1,3 @@
-gso_test(experiment_test SOURCES batch_test.cpp csv_test.cpp run_dirs_test.cpp stats_test.cpp LIBS gso_experiment)
+gso_test(experiment_test
+  SOURCES analysis_test.cpp batch_test.cpp csv_test.cpp report_test.cpp run_dirs_test.cpp stats_test.cpp
+  LIBS gso_experiment GTest::gmock)

@@ -1,0 +1,188 @@
+#include "experiment/analysis.h"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "core/error.h"
+#include "support/test_files.h"
+
+namespace gso::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+
+std::string errorOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const UserError& e) {
+    return e.what();
+  }
+  return "(no UserError)";
+}
+
+void writeMeta(const fs::path& dir, double dt, long long control_interval, long long trace_every) {
+  const nlohmann::json meta = {
+      {"status", "complete"},
+      {"params", {{"physics", {{"dt", dt}, {"control_interval", control_interval}}},
+                  {"output", {{"trace_every", trace_every}}}}}};
+  std::ofstream(dir / "meta.json") << meta.dump(2);
+}
+
+// A made-up Barrel run: upright (the identity orientation, so the roll rate is omega_z), rolling at 2 rad/s
+// in a direction that flips at each of `flips`; phi grows at 0.03 rad/s; phi_residual is 0.3, inf in the
+// first row (C = 0 before the controller's first step). Rows are `row_s` apart from t = 0 to `duration`.
+fs::path writeBarrelRun(const std::string& name, double dt, long long control_interval, long long trace_every,
+                        double duration, const std::vector<double>& flips) {
+  const fs::path dir = gso::testing_support::freshDir("gso_analysis_", name);
+  writeMeta(dir, dt, control_interval, trace_every);
+  const double row_s = dt * static_cast<double>(control_interval * trace_every);
+  std::ofstream csv(dir / "trace.csv");
+  csv << "t,omega_x,omega_y,omega_z,quat_w,quat_x,quat_y,quat_z,phi,phi_residual\n";
+  const long long rows = std::llround(duration / row_s) + 1;
+  for (long long k = 0; k < rows; ++k) {
+    const double t = static_cast<double>(k) * row_s;
+    double roll = 2.0;
+    for (const double f : flips) roll = t >= f ? -roll : roll;
+    csv << fmt::format("{},0,0,{},1,0,0,0,{},{}\n", t, roll, 0.03 * t, k == 0 ? "inf" : "0.3");
+  }
+  return dir;
+}
+
+struct Rate {
+  const char* name;
+  double dt;
+  long long control_interval, trace_every;
+  size_t half_rows;  // of the 1-s running mean
+};
+
+TEST(Analysis, FindsTheBarrelsReversalsAtTheirTimesAtAnyRowRate) {
+  const std::vector<double> flips{40.0, 100.3, 170.0};
+  for (const Rate& r : {Rate{"50_rows_per_s", 0.01, 2, 1, 25}, Rate{"5_rows_per_s", 0.01, 2, 10, 3},
+                        Rate{"2_rows_per_s", 0.005, 4, 25, 1}}) {
+    SCOPED_TRACE(r.name);
+    const fs::path dir = writeBarrelRun(r.name, r.dt, r.control_interval, r.trace_every, 240.0, flips);
+    const BarrelAnalysis a = analyseBarrelRun(dir.string());
+    EXPECT_EQ(a.smoothing_half_rows, r.half_rows);
+    ASSERT_EQ(a.reversal_times.size(), 3u);
+    for (size_t i = 0; i < flips.size(); ++i) {
+      // Detected once the 1-s mean has passed 1 rad/s with the new sign: within half the window plus one row
+      // after the flip. A window of 25 rows at any rate would be 2.5 s (5 rows/s) or 6 s (2 rows/s) late.
+      EXPECT_GE(a.reversal_times[i], flips[i]);
+      EXPECT_LE(a.reversal_times[i], flips[i] + 0.5 + a.timing.rowInterval());
+    }
+    EXPECT_EQ(a.reversals_counted, 3);
+    EXPECT_EQ(a.first_reversal_s, a.reversal_times[0]);
+    EXPECT_DOUBLE_EQ(a.window_start_s, a.first_reversal_s - 30.0);
+    EXPECT_DOUBLE_EQ(a.window_end_s, a.first_reversal_s + 30.0);
+    EXPECT_NEAR(a.phi_range, 0.03 * 240.0, 1e-9);
+    EXPECT_TRUE(a.phi_full_turn);
+    EXPECT_EQ(a.residual_median, 0.3) << "the inf of the first row is a value like any other";
+    ASSERT_EQ(a.roll_smooth.size(), static_cast<size_t>(std::llround(240.0 / a.timing.rowInterval())) + 1);
+  }
+}
+
+TEST(Analysis, CountsReversalsUpToTheCountingTimeAndDropsShortWobbles) {
+  const fs::path dir = writeBarrelRun("counting", 0.01, 2, 1, 240.0, {40.0, 100.3, 170.0});
+  BarrelRule rule;
+  rule.counting_s = 120.0;
+  EXPECT_EQ(analyseBarrelRun(dir.string(), rule).reversals_counted, 2);
+  // Two flips 0.2 s apart: the 1-s mean never leaves +2 rad/s by more than 0.8, so no reversal.
+  const fs::path wobble = writeBarrelRun("wobble", 0.01, 2, 1, 120.0, {50.0, 50.2});
+  EXPECT_TRUE(analyseBarrelRun(wobble.string()).reversal_times.empty());
+  const BarrelAnalysis a = analyseBarrelRun(wobble.string());
+  EXPECT_EQ(a.first_reversal_s, -1.0);
+  EXPECT_DOUBLE_EQ(a.window_start_s, 60.0) << "without a reversal: 100-160 s, moved inside the 120-s run";
+  EXPECT_DOUBLE_EQ(a.window_end_s, 120.0);
+}
+
+TEST(Analysis, RollRateIsAboutTheBarrelsOwnAxis) {
+  BarrelTrace b;
+  const double c = std::sqrt(0.5);
+  // Identity, then 90 degrees about world x: the body z axis then points along world -y.
+  b.t = {0.0, 1.0};
+  b.quat_w = {1.0, c};
+  b.quat_x = {0.0, c};
+  b.quat_y = {0.0, 0.0};
+  b.quat_z = {0.0, 0.0};
+  b.omega_x = {0.5, 0.5};
+  b.omega_y = {2.0, 2.0};
+  b.omega_z = {3.0, 3.0};
+  const std::vector<double> roll = barrelRollRate(b);
+  EXPECT_NEAR(roll[0], 3.0, 1e-12);
+  EXPECT_NEAR(roll[1], -2.0, 1e-12);
+}
+
+TEST(Analysis, RunningMeanShrinksAtTheEnds) {
+  EXPECT_EQ(runningMean({1, 2, 3, 4, 5}, 1), (std::vector<double>{1.5, 2, 3, 4, 4.5}));
+  EXPECT_EQ(runningMean({1, 2, 3}, 0), (std::vector<double>{1, 2, 3}));
+}
+
+TEST(Analysis, RefusesATraceThatDoesNotMatchItsMetadata) {
+  const fs::path dir = writeBarrelRun("mismatch", 0.01, 2, 5, 20.0, {});
+  writeMeta(dir, 0.01, 2, 1);
+  EXPECT_EQ(errorOf([&] { analyseBarrelRun(dir.string()); }),
+            (dir / "trace.csv").string() +
+                ": rows are 0.1 s apart, but meta.json's params give 0.02 s (physics.dt x physics.control_interval "
+                "x output.trace_every)");
+  std::ofstream(dir / "meta.json") << R"({"status": "complete", "params": {"physics": {"dt": 0.01}}})";
+  EXPECT_EQ(errorOf([&] { readTraceTiming(dir.string()); }),
+            (dir / "meta.json").string() + ": params has no number 'physics.control_interval'");
+}
+
+void writeRun(const fs::path& batch, const std::string& run, const nlohmann::json& summary) {
+  fs::create_directories(batch / run);
+  std::ofstream(batch / run / "meta.json") << nlohmann::json{{"status", "complete"}, {"summary", summary}}.dump();
+}
+
+nlohmann::json runSummary(double speed, double omega) {
+  return {{"mean_speed", speed}, {"std_speed", 0.1}, {"mean_abs_omega_z", omega}, {"std_abs_omega_z", 0.2}};
+}
+
+TEST(Analysis, CollectsAGroupAndComparesItWithAnother) {
+  const fs::path guided = gso::testing_support::freshDir("gso_analysis_", "guided");
+  std::ofstream(guided / "summary.json")
+      << R"({"runs": 3, "failures": [{"run": 1, "seed": 1, "error": "diverged at t = 3 s"}]})";
+  writeRun(guided, "run-000", runSummary(2.0, 1.0));
+  fs::create_directories(guided / "run-001");
+  writeRun(guided, "run-002", runSummary(4.0, 3.0));
+  const GroupRuns g = collectGroup(guided.string());
+  EXPECT_EQ(g.runs, 3);
+  EXPECT_EQ(g.index, (std::vector<long long>{0, 2}));
+  EXPECT_EQ(g.mean_speed, (std::vector<double>{2.0, 4.0}));
+  EXPECT_EQ(runMeans(g, Metric::MeanAbsOmegaZ), (std::vector<double>{1.0, 3.0}));
+  EXPECT_EQ(runStds(g, Metric::MeanAbsOmegaZ), (std::vector<double>{0.2, 0.2}));
+  ASSERT_EQ(g.failures.size(), 1u);
+  EXPECT_EQ(g.failures[0].run, 1);
+  EXPECT_EQ(g.failures[0].error, "diverged at t = 3 s");
+  EXPECT_EQ(typicalRun(g, Metric::MeanSpeed), 2) << "the upper median of two";
+
+  const fs::path unguided = gso::testing_support::freshDir("gso_analysis_", "unguided");
+  std::ofstream(unguided / "summary.json") << R"({"runs": 2, "failures": []})";
+  writeRun(unguided, "run-000", runSummary(1.0, 0.5));
+  writeRun(unguided, "run-001", runSummary(1.2, 0.5));
+  const GroupRuns u = collectGroup(unguided.string());
+  const GroupComparison c = compareGroups(g, u, Metric::MeanSpeed, 2.0, 1.0);
+  EXPECT_EQ(c.guided, g.mean_speed);
+  EXPECT_EQ(c.unguided, u.mean_speed);
+  EXPECT_DOUBLE_EQ(c.stats.ratio, 3.0 / 1.1);
+  EXPECT_TRUE(c.pass);
+  EXPECT_FALSE(compareGroups(g, u, Metric::MeanSpeed, 3.0, 1.0).pass) << "ratio 2.7 < 3";
+  EXPECT_FALSE(compareGroups(g, u, Metric::MeanSpeed, 2.0, 0.01).pass) << "two runs are not significant";
+
+  writeRun(unguided, "run-001", {{"mean_speed", 1.0}});
+  EXPECT_EQ(errorOf([&] { collectGroup(unguided.string()); }),
+            (unguided / "run-001" / "meta.json").string() + ": the summary has no number 'std_speed'");
+}
+
+}  // namespace
+}  // namespace gso::experiment

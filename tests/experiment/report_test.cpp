@@ -1,0 +1,99 @@
+#include "experiment/report.h"
+
+#include <cmath>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+namespace gso::experiment {
+namespace {
+
+using ::testing::HasSubstr;
+using ::testing::Not;
+using nlohmann::json;
+
+json comparison(double guided_mean, double unguided_mean, double ratio, double p, bool pass) {
+  return {{"guided", {{"n", 20}, {"mean", guided_mean}, {"std", 0.834}, {"runs", {guided_mean}}}},
+          {"unguided", {{"n", 20}, {"mean", unguided_mean}, {"std", 0.713}, {"runs", {unguided_mean}}}},
+          {"ratio", ratio},
+          {"welch_t", 7.73},
+          {"welch_df", 37.1},
+          {"p_value", p},
+          {"hedges_g", 2.4},
+          {"hedges_g_ci95", {1.58, 3.21}},
+          {"pass", pass},
+          {"paper_ratio", "about 2"}};
+}
+
+// A summary.json like gso reproduce writes, with a path, a failure and a video whose names hold markup.
+json summary() {
+  json s;
+  s["format"] = "gso-reproduce-1";
+  s["program"] = {{"version", "0.1.0"}, {"git", "abc1234"}};
+  s["command"] = "gso reproduce --out /tmp/a<b&c'd";
+  s["scale"] = {{"runs", 20}, {"duration_s", 3600.0}, {"barrel_duration_s", 1200.0}, {"quick", false}};
+  s["scenes"] = {"fig3_speed.yaml", "fig2_barrel.yaml"};
+  s["failures"] = {{{"run", 3}, {"seed", 3}, {"error", "diverged at <t> & 'x'"}}};
+  s["fig3"] = comparison(3.731, 1.834, 2.0343, 3.05e-9, true);
+  s["fig4"] = comparison(4.002, 0.646, 6.2, 1e-6, true);
+  s["fig2"] = {{"window_s", {11.72, 71.72}},
+               {"first_reversal_s", 41.72},
+               {"velocity_reversals_first_10min", 32},
+               {"phi_range_first_10min_rad", 12.735},
+               {"phi_full_turn_first_10min", true},
+               {"nonrotational_residual_median_first_10min", 0.3592}};
+  s["videos"] = {{"x<y", {{"file", "videos/a&b's.mp4"}, {"what", "run 'one' <&>"}}}};
+  return s;
+}
+
+TEST(Report, EscapesRunNamesAndPathsInTheHtml) {
+  const std::string h = reportHtml(summary());
+  EXPECT_THAT(h, HasSubstr("<code>gso reproduce --out /tmp/a&lt;b&amp;c&#39;d</code>"));
+  EXPECT_THAT(h, HasSubstr("<li>run 3 (seed 3): diverged at &lt;t&gt; &amp; &#39;x&#39;</li>"));
+  EXPECT_THAT(h,
+              HasSubstr("<li><a href='videos/a&amp;b&#39;s.mp4'>x&lt;y</a>: run &#39;one&#39; &lt;&amp;&gt;</li>"));
+  for (const char* raw : {"a<b", "<t>", "'one'", "x<y", "a&b"}) EXPECT_THAT(h, Not(HasSubstr(raw))) << raw;
+}
+
+TEST(Report, EscapesRunNamesAndPathsInTheMarkdown) {
+  const std::string md = reportMarkdown(summary());
+  EXPECT_THAT(md, HasSubstr("`gso reproduce --out /tmp/a<b&c'd`")) << "a code span is literal";
+  EXPECT_THAT(md, HasSubstr("- run 3 (seed 3): diverged at \\<t\\> & 'x'\n"));
+  EXPECT_THAT(md, HasSubstr("- [x\\<y](videos/a&b's.mp4): run 'one' <&\\>\n"));
+  EXPECT_THAT(md, HasSubstr("| guided: mean ± std of the run means of \\|v\\| | — | 3.731 ± 0.834 m/s (n = 20) |\n"))
+      << "a pipe in a cell is escaped, or it would split the cell";
+}
+
+TEST(Report, HasTheSameTablesImagesAndNumbersInBothFormats) {
+  const std::string md = reportMarkdown(summary());
+  const std::string h = reportHtml(summary());
+  EXPECT_THAT(md, HasSubstr("![Fig. 3](figures/fig3.png) ([SVG](figures/fig3.svg))\n"));
+  EXPECT_THAT(h, HasSubstr("<p><img alt='Fig. 3' src='figures/fig3.png'> (<a href='figures/fig3.svg'>SVG</a>)</p>"));
+  EXPECT_THAT(md, HasSubstr("| ratio guided / unguided | about 2 | **2.03** |\n"));
+  EXPECT_THAT(h, HasSubstr("<tr><td>ratio guided / unguided</td><td>about 2</td><td><strong>2.03</strong></td></tr>"));
+  EXPECT_THAT(md, HasSubstr("t = 7.73, df = 37.1, p = **3.05e-09**"));
+  EXPECT_THAT(md, HasSubstr("| velocity reverses | yes (100-160 s) | 32 reversals; figure window 12-72 s |\n"));
+  size_t tables = 0;
+  for (size_t at = h.find("<table>"); at != std::string::npos; at = h.find("<table>", at + 1)) ++tables;
+  EXPECT_EQ(tables, 3u);
+  EXPECT_EQ(h.rfind("</body>\n</html>\n"), h.size() - 16);
+  EXPECT_EQ(md.substr(md.size() - 2), ".\n") << "one newline at the end";
+}
+
+TEST(Report, AMissingOrNullNumberShowsAsNotAvailable) {
+  json s = summary();
+  s["fig4"]["p_value"] = nullptr;  // what a NaN becomes in summary.json
+  s["fig4"].erase("hedges_g");
+  s["videos"] = json::object();
+  s["failures"] = json::array();
+  const std::string md = reportMarkdown(s);
+  EXPECT_THAT(md, HasSubstr("p = **n/a**"));
+  EXPECT_THAT(md, HasSubstr("| — | n/a \\[1.58, 3.21\\] |"));
+  EXPECT_THAT(md, HasSubstr("## Failed runs\n\nNone.\n"));
+  EXPECT_THAT(md, HasSubstr("Not rendered (--no-video)."));
+}
+
+}  // namespace
+}  // namespace gso::experiment
