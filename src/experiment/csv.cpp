@@ -109,9 +109,7 @@ bool CsvReader::next() {
 }
 
 std::string_view CsvReader::cell(int column) const {
-  if (column < 0 || static_cast<size_t>(column) >= cells_.size()) {
-    throw std::out_of_range(fmt::format("CsvReader::cell({}) with {} cells in the row", column, cells_.size()));
-  }
+  GSO_CHECK(column >= 0 && static_cast<size_t>(column) < cells_.size(), "a CSV column outside the current row");
   return cells_[static_cast<size_t>(column)];
 }
 

@@ -199,7 +199,8 @@ Document buildReport(const json& s) {
 // --- Markdown (CommonMark with GitHub's pipe tables)
 
 // A backslash makes any ASCII punctuation literal. '&' and '<' are escaped only where they could start an
-// entity or a tag, which keeps "p < 0.01" and "Herrmann & Der" readable in the file.
+// entity or a tag, which keeps "p < 0.01" and "Herrmann & Der" readable in the file. Only the start of a
+// block could still be read as markup ("- ", "1. "), and every block here starts with gso's own words.
 std::string mdText(std::string_view s) {
   std::string o;
   for (size_t i = 0; i < s.size(); ++i) {
@@ -215,7 +216,8 @@ std::string mdText(std::string_view s) {
       escape = k > i + 1 && k < s.size() && s[k] == ';';
     }
     if (escape) o += '\\';
-    o += ch;
+    // A line break would end the paragraph, list item or table row.
+    o += ch == '\n' || ch == '\r' ? ' ' : ch;
   }
   return o;
 }

@@ -64,6 +64,9 @@ TEST(Report, EscapesRunNamesAndPathsInTheMarkdown) {
   EXPECT_THAT(md, HasSubstr("- [x\\<y](videos/a&b's.mp4): run 'one' <&\\>\n"));
   EXPECT_THAT(md, HasSubstr("| guided: mean ± std of the run means of \\|v\\| | — | 3.731 ± 0.834 m/s (n = 20) |\n"))
       << "a pipe in a cell is escaped, or it would split the cell";
+  json s = summary();
+  s["failures"][0]["error"] = "diverged\nat t = 3 s";
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("- run 3 (seed 3): diverged at t = 3 s\n")) << "one line per item";
 }
 
 TEST(Report, HasTheSameTablesImagesAndNumbersInBothFormats) {
