@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "experiment/csv.h"
+#include "experiment/record.h"
 #include "experiment/run_dirs.h"
 
 namespace gso::experiment {
@@ -69,21 +70,22 @@ TraceTiming readTraceTiming(const std::string& run_dir) {
 
 BarrelTrace readBarrelTrace(const std::string& trace_csv) {
   // phi_residual is inf while C is zero; nan is kept too and left out of the median.
-  auto c = readColumns(trace_csv,
-                       {"t", "omega_x", "omega_y", "omega_z", "quat_w", "quat_x", "quat_y", "quat_z", "phi",
-                        "phi_residual"},
-                       {}, NonFinite::Accept);
+  using namespace column;
+  std::vector<std::string> names{kTime, kPhi, kPhiResidual};
+  for (const char* n : kOmega) names.push_back(n);
+  for (const char* n : kQuaternion) names.push_back(n);
+  auto c = readColumns(trace_csv, names, {}, NonFinite::Accept);
   BarrelTrace b;
-  b.t = std::move(c["t"]);
-  b.omega_x = std::move(c["omega_x"]);
-  b.omega_y = std::move(c["omega_y"]);
-  b.omega_z = std::move(c["omega_z"]);
-  b.quat_w = std::move(c["quat_w"]);
-  b.quat_x = std::move(c["quat_x"]);
-  b.quat_y = std::move(c["quat_y"]);
-  b.quat_z = std::move(c["quat_z"]);
-  b.phi = std::move(c["phi"]);
-  b.phi_residual = std::move(c["phi_residual"]);
+  b.t = std::move(c[kTime]);
+  b.omega_x = std::move(c[kOmega[0]]);
+  b.omega_y = std::move(c[kOmega[1]]);
+  b.omega_z = std::move(c[kOmega[2]]);
+  b.quat_w = std::move(c[kQuaternion[0]]);
+  b.quat_x = std::move(c[kQuaternion[1]]);
+  b.quat_y = std::move(c[kQuaternion[2]]);
+  b.quat_z = std::move(c[kQuaternion[3]]);
+  b.phi = std::move(c[kPhi]);
+  b.phi_residual = std::move(c[kPhiResidual]);
   return b;
 }
 

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "experiment/csv.h"
 #include "experiment/run_dirs.h"
+#include "experiment/record.h"
 #include "experiment/stats.h"
 
 namespace gso::experiment {
@@ -20,15 +21,16 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// The trace of one run as (minutes, value); value = |column| when `absolute`.
-void traceOf(const fs::path& run_dir, const std::string& column, bool absolute, std::vector<double>& t_min,
+// The trace of one run as (minutes, value of column `name`); |value| when `absolute`.
+void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, std::vector<double>& t_min,
              std::vector<double>& v) {
-  auto cols = readColumns((run_dir / "trace.csv").string(), {"t", column}, {}, NonFinite::Reject);
+  auto cols = readColumns((run_dir / "trace.csv").string(), {column::kTime, name}, {}, NonFinite::Reject);
   t_min.clear();
   v.clear();
-  for (size_t i = 0; i < cols["t"].size(); ++i) {
-    t_min.push_back(cols["t"][i] / 60.0);
-    v.push_back(absolute ? std::abs(cols[column][i]) : cols[column][i]);
+  const std::vector<double>& t = cols[column::kTime];
+  for (size_t i = 0; i < t.size(); ++i) {
+    t_min.push_back(t[i] / 60.0);
+    v.push_back(absolute ? std::abs(cols[name][i]) : cols[name][i]);
   }
 }
 
@@ -117,13 +119,13 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
   f.guided_std = runStds(guided, metric);
   f.unguided_mean = runMeans(unguided, metric);
   f.unguided_std = runStds(unguided, metric);
-  const char* column = spin ? "omega_z" : "speed";
+  const char* trace_column = spin ? column::kOmega[2] : column::kSpeed;
   for (int k = 0; k < 2; ++k) {
     std::vector<double> t, v;
-    traceOf(fs::path(guided_dir) / runDirName(k, guided.runs), column, spin, t, v);
+    traceOf(fs::path(guided_dir) / runDirName(k, guided.runs), trace_column, spin, t, v);
     f.guided_t.push_back(t);
     f.guided_v.push_back(v);
-    traceOf(fs::path(unguided_dir) / runDirName(k, unguided.runs), column, spin, t, v);
+    traceOf(fs::path(unguided_dir) / runDirName(k, unguided.runs), trace_column, spin, t, v);
     f.unguided_t.push_back(t);
     f.unguided_v.push_back(v);
     f.trace_runs.push_back(k);

@@ -27,7 +27,9 @@ inline constexpr const char* kTime = "t";
 inline constexpr const char* kReward = "reward";
 inline constexpr const char* kSpeed = "speed";
 inline constexpr const char* kEnergy = "energy";
+// The homeokinetic controller's internals that figures and videos read (Homeokinetic::internalColumns).
 inline constexpr const char* kPhi = "phi";
+inline constexpr const char* kPhiResidual = "phi_residual";
 inline constexpr const char* kPosition[3] = {"pos_x", "pos_y", "pos_z"};
 inline constexpr const char* kQuaternion[4] = {"quat_w", "quat_x", "quat_y", "quat_z"};
 inline constexpr const char* kVelocity[3] = {"vel_x", "vel_y", "vel_z"};

@@ -12,6 +12,7 @@
 #include "core/error.h"
 #include "experiment/csv.h"
 #include "experiment/progress.h"
+#include "experiment/record.h"
 #include "experiment/scenes.h"
 #include "physics/robot_definition.h"
 #include "render/frame_renderer.h"
@@ -33,28 +34,30 @@ struct Recording {
 };
 
 Recording readTrace(const fs::path& file, int sensors, int sliders) {
-  std::vector<std::string> names{"t", "pos_x", "pos_y", "pos_z", "quat_w", "quat_x", "quat_y", "quat_z", "speed",
-                                 "omega_z"};
-  for (int i = 0; i < sensors; ++i) names.push_back("x" + std::to_string(i));
-  for (int i = 0; i < sliders; ++i) names.push_back("slider" + std::to_string(i));
-  auto c = readColumns(file.string(), names, {"reward", "phi"}, NonFinite::Reject);
+  using namespace column;
+  std::vector<std::string> names{kTime, kSpeed, kOmega[2]};
+  for (const char* n : kPosition) names.push_back(n);
+  for (const char* n : kQuaternion) names.push_back(n);
+  for (int i = 0; i < sensors; ++i) names.push_back(sensor(i));
+  for (int i = 0; i < sliders; ++i) names.push_back(slider(i));
+  auto c = readColumns(file.string(), names, {kReward, kPhi}, NonFinite::Reject);
   Recording r;
-  r.t = c["t"];
+  r.t = c[kTime];
   if (r.t.empty()) throw UserError(file.string() + ": no rows");
-  r.px = c["pos_x"];
-  r.py = c["pos_y"];
-  r.pz = c["pos_z"];
-  r.qw = c["quat_w"];
-  r.qx = c["quat_x"];
-  r.qy = c["quat_y"];
-  r.qz = c["quat_z"];
-  r.speed = c["speed"];
-  r.omega_z = c["omega_z"];
-  r.has_phi = c.count("phi") > 0;
-  r.reward = c.count("reward") ? c["reward"] : std::vector<double>(r.t.size(), 0.0);
-  r.phi = r.has_phi ? c["phi"] : std::vector<double>(r.t.size(), 0.0);
-  for (int i = 0; i < sensors; ++i) r.x.push_back(c["x" + std::to_string(i)]);
-  for (int i = 0; i < sliders; ++i) r.slider.push_back(c["slider" + std::to_string(i)]);
+  r.px = c[kPosition[0]];
+  r.py = c[kPosition[1]];
+  r.pz = c[kPosition[2]];
+  r.qw = c[kQuaternion[0]];
+  r.qx = c[kQuaternion[1]];
+  r.qy = c[kQuaternion[2]];
+  r.qz = c[kQuaternion[3]];
+  r.speed = c[kSpeed];
+  r.omega_z = c[kOmega[2]];
+  r.has_phi = c.count(kPhi) > 0;
+  r.reward = c.count(kReward) ? c[kReward] : std::vector<double>(r.t.size(), 0.0);
+  r.phi = r.has_phi ? c[kPhi] : std::vector<double>(r.t.size(), 0.0);
+  for (int i = 0; i < sensors; ++i) r.x.push_back(c[sensor(i)]);
+  for (int i = 0; i < sliders; ++i) r.slider.push_back(c[slider(i)]);
   return r;
 }
 

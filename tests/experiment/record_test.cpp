@@ -68,6 +68,22 @@ TEST(RecordSchema, FlattenFollowsTheGroups) {
   EXPECT_EQ(std::find(names.begin(), names.end(), "slider2"), names.end());
 }
 
+// The names readers use are the schema's names.
+TEST(RecordSchema, ReadersNameColumnsTheSchemaHas) {
+  const auto scene = openScene("", {"controller.type=homeokinetic"});
+  const std::vector<std::string> names = traceSchema(*scene).names();
+  auto has = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) != names.end(); };
+  using namespace column;
+  for (const char* n : {kTime, kReward, kSpeed, kEnergy, kPhi, kPhiResidual}) EXPECT_TRUE(has(n)) << n;
+  for (const char* n : kPosition) EXPECT_TRUE(has(n)) << n;
+  for (const char* n : kQuaternion) EXPECT_TRUE(has(n)) << n;
+  for (const char* n : kVelocity) EXPECT_TRUE(has(n)) << n;
+  for (const char* n : kOmega) EXPECT_TRUE(has(n)) << n;
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_TRUE(has(sensor(i)) && has(seenSensor(i)) && has(motor(i)) && has(slider(i))) << i;
+  }
+}
+
 TEST(CsvSink, WritesNothingUnlessCommitted) {
   const fs::path d = testing_support::freshDir("record", "sink");
   const RecordSchema s = RecordSchema::replay(1, 1, {});
