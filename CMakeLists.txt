@@ -14,6 +14,9 @@ option(GSO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GSO_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# __FILE__ (GSO_CHECK, assert) relative to the tree, so an installed gso holds no path of the machine that
+# built it. The build tree is listed last because GCC tries the last map first, and it lies inside the source.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/= -ffile-prefix-map=${PROJECT_BINARY_DIR}/=)
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
