@@ -3,6 +3,7 @@
 
 #include <array>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,14 @@
 namespace gso::render {
 
 using TrailPoints = std::vector<std::array<double, 3>>;  // world positions, oldest first [m]
+
+// The GL machinery failed: no context, a shader that does not compile or link, a GL error code, an incomplete
+// framebuffer. The message names the call or program and carries the GL code or the info log. Declared here,
+// GL-free, because callers of makeRenderer() catch it without including GL.
+class GlError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 class FrameRenderer {
  public:

@@ -14,12 +14,22 @@
 namespace gso::render {
 
 // Text of a shader file: from $GSO_SHADER_DIR when set (for editing shaders without a rebuild), otherwise the
-// copy embedded at build time. Lines `#include "file.glsl"` are replaced by that file's text.
+// copy embedded at build time. Lines `#include "file.glsl"` are replaced by that file's text. A file missing
+// from $GSO_SHADER_DIR is a UserError.
 std::string shaderSource(const std::string& file);
+// Where a shader file is read from, for messages: "<GSO_SHADER_DIR>/<file>" or "shaders/<file>" (embedded).
+std::string shaderOrigin(const std::string& file);
+
+// "GL_INVALID_OPERATION (0x0502)"; likewise for framebuffer status codes.
+std::string glCodeName(GLenum code);
+// Throws GlError "<what> raised <code>" if the GL error flag is set; `what` names the calls just made.
+void checkGlError(const std::string& what);
 
 class GlProgram {
  public:
-  // `defines` (e.g. "#define GSO_SHADOWS\n") goes right after each stage's #version line.
+  // `defines` (e.g. "#define GSO_SHADOWS\n") goes right after each stage's #version line. Throws GlError
+  // naming the shader file and carrying the compiler's log, or naming the program and its link log or the
+  // missing uniform.
   GlProgram(const std::string& name, const std::vector<std::string>& required_uniforms,
             const std::string& defines = "");
   ~GlProgram();
@@ -43,6 +53,8 @@ class GlProgram {
     glUniformMatrix4fv(loc(u), 1, GL_FALSE, column_major);
   }
   const std::string& name() const { return name_; }
+  // Forgets the GL name without deleting it, when its context cannot be made current: the context frees it.
+  void abandon() { id_ = 0; }
 
  private:
   std::string name_;

@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <stdexcept>
@@ -63,13 +64,53 @@ void destroy(GpuMesh& g) {
   glDeleteVertexArrays(1, &g.vao);
 }
 
-void checkFramebuffer(const char* what) {
+void checkFramebuffer(const std::string& what) {
+  checkGlError("OSMesa renderer: creating the " + what + " framebuffer");
   const GLenum status = glCheckFramebufferStatus(GL_FRAMEBUFFER);
   if (status != GL_FRAMEBUFFER_COMPLETE) {
-    throw std::runtime_error(std::string("OSMesa renderer: ") + what + " framebuffer incomplete (status 0x" +
-                             std::to_string(status) + ")");
+    throw GlError("OSMesa renderer: the " + what + " framebuffer is incomplete: glCheckFramebufferStatus gave " +
+                  glCodeName(status));
   }
 }
+
+std::atomic<int> live_contexts{0};
+
+// Owns the OSMesa context. Impl declares it first, so it is destroyed last, after the GL objects, and also
+// when Impl's constructor throws half way (a shader that does not build, too many MSAA samples).
+struct Context {
+  OSMesaContext ctx = nullptr;
+  Context() {
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_CORE_PROFILE,
+                           OSMESA_CONTEXT_MAJOR_VERSION,
+                           3,
+                           OSMESA_CONTEXT_MINOR_VERSION,
+                           3,
+                           0};
+    ctx = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (ctx == nullptr) ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
+    if (ctx == nullptr) {
+      throw GlError(
+          "OSMesa renderer: cannot create an OSMesa context (OSMesaCreateContextAttribs for GL 3.3 core and "
+          "OSMesaCreateContextExt both returned null)");
+    }
+    ++live_contexts;
+  }
+  ~Context() {
+    OSMesaDestroyContext(ctx);
+    --live_contexts;
+  }
+  Context(const Context&) = delete;
+  Context& operator=(const Context&) = delete;
+};
 
 Eigen::Matrix4f toFloat(const Eigen::Matrix4d& m) { return m.cast<float>(); }
 
@@ -78,8 +119,9 @@ bool isTranslucent(const Primitive& p) { return p.rgba[3] < 0.999f; }
 }  // namespace
 
 struct OsmesaRenderer::Impl {
+  Context context;
+  OSMesaContext ctx = context.ctx;
   RenderParams params;
-  OSMesaContext ctx = nullptr;
   // OSMesa needs a colour buffer to make the context current; all drawing goes to our own framebuffers,
   // so a tiny one does.
   std::vector<unsigned char> context_buffer = std::vector<unsigned char>(16 * 16 * 4);
@@ -114,24 +156,6 @@ struct OsmesaRenderer::Impl {
 };
 
 OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
-  const int attribs[] = {OSMESA_FORMAT,
-                         OSMESA_RGBA,
-                         OSMESA_DEPTH_BITS,
-                         24,
-                         OSMESA_STENCIL_BITS,
-                         0,
-                         OSMESA_ACCUM_BITS,
-                         0,
-                         OSMESA_PROFILE,
-                         OSMESA_CORE_PROFILE,
-                         OSMESA_CONTEXT_MAJOR_VERSION,
-                         3,
-                         OSMESA_CONTEXT_MINOR_VERSION,
-                         3,
-                         0};
-  ctx = OSMesaCreateContextAttribs(attribs, nullptr);
-  if (ctx == nullptr) ctx = OSMesaCreateContextExt(OSMESA_RGBA, 24, 0, 0, nullptr);
-  if (ctx == nullptr) throw std::runtime_error("OSMesa renderer: cannot create an OSMesa context");
   makeCurrent();
   const char* version = reinterpret_cast<const char*>(glGetString(GL_VERSION));
   const char* renderer = reinterpret_cast<const char*>(glGetString(GL_RENDERER));
@@ -139,14 +163,10 @@ OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
   GLint major = 0, minor = 0;
   glGetIntegerv(GL_MAJOR_VERSION, &major);
   glGetIntegerv(GL_MINOR_VERSION, &minor);
-  if (major * 10 + minor < 33) {
-    OSMesaDestroyContext(ctx);
-    throw std::runtime_error("OSMesa renderer: needs OpenGL 3.3 core, got " + description);
-  }
+  if (major * 10 + minor < 33) throw GlError("OSMesa renderer: needs OpenGL 3.3 core, got " + description);
   GLint max_samples = 0;
   glGetIntegerv(GL_MAX_SAMPLES, &max_samples);
   if (params.msaa > max_samples) {
-    OSMesaDestroyContext(ctx);
     throw UserError("render: msaa = " + std::to_string(params.msaa) +
                     " exceeds GL_MAX_SAMPLES = " + std::to_string(max_samples) + " of " + description);
   }
@@ -189,6 +209,7 @@ OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
   glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
                         reinterpret_cast<void*>(3 * sizeof(float)));
   glBindVertexArray(0);
+  checkGlError("OSMesa renderer: uploading the meshes and trail buffer");
   createTargets();
 }
 
@@ -211,7 +232,8 @@ void OsmesaRenderer::Impl::createTargets() {
   };
   attach(draw_color, GL_RGBA8, GL_COLOR_ATTACHMENT0);
   attach(draw_depth, GL_DEPTH_COMPONENT24, GL_DEPTH_ATTACHMENT);
-  checkFramebuffer("draw");
+  checkFramebuffer("draw (" + std::to_string(draw_w) + "x" + std::to_string(draw_h) + ", " +
+                   std::to_string(params.msaa) + " MSAA samples)");
 
   if (multisample || params.supersample > 1) {
     glGenFramebuffers(1, &resolve_fbo);
@@ -220,7 +242,7 @@ void OsmesaRenderer::Impl::createTargets() {
     glBindRenderbuffer(GL_RENDERBUFFER, resolve_color);
     glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, params.width, params.height);
     glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER, resolve_color);
-    checkFramebuffer("resolve");
+    checkFramebuffer("resolve (" + std::to_string(params.width) + "x" + std::to_string(params.height) + ")");
   } else {
     resolve_fbo = draw_fbo;
     resolve_color = draw_color;
@@ -244,7 +266,7 @@ void OsmesaRenderer::Impl::createTargets() {
     glFramebufferTexture2D(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_TEXTURE_2D, shadow_tex[i], 0);
     glDrawBuffer(GL_NONE);
     glReadBuffer(GL_NONE);
-    checkFramebuffer("shadow");
+    checkFramebuffer("shadow map (" + std::to_string(kShadowMapSize) + "^2)");
     // Until the first shadow pass a map reads as "lit everywhere".
     glClear(GL_DEPTH_BUFFER_BIT);
   }
@@ -253,7 +275,15 @@ void OsmesaRenderer::Impl::createTargets() {
 }
 
 OsmesaRenderer::Impl::~Impl() {
-  makeCurrent();
+  // The GL objects go with the context in any case; deleting them needs it current, or another renderer's
+  // objects with the same names would go instead.
+  if (OSMesaGetCurrentContext() != ctx &&
+      !OSMesaMakeCurrent(ctx, context_buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) {
+    for (auto* program : {&scene, &ground, &ground_plain, &sky, &shadow, &trail}) {
+      if (*program) (*program)->abandon();
+    }
+    return;
+  }
   destroy(sphere);
   destroy(cylinder);
   glDeleteVertexArrays(1, &empty_vao);
@@ -274,14 +304,13 @@ OsmesaRenderer::Impl::~Impl() {
   sky.reset();
   shadow.reset();
   trail.reset();
-  OSMesaDestroyContext(ctx);
 }
 
 void OsmesaRenderer::Impl::makeCurrent() {
   // Several renderers may live on one thread (tests, golden update), so each call re-binds its own context.
   if (OSMesaGetCurrentContext() == ctx) return;
   if (!OSMesaMakeCurrent(ctx, context_buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) {
-    throw std::runtime_error("OSMesa renderer: OSMesaMakeCurrent failed");
+    throw GlError("OSMesa renderer: OSMesaMakeCurrent failed for its 16x16 RGBA buffer");
   }
 }
 
@@ -339,6 +368,8 @@ void OsmesaRenderer::Impl::resolveAndRead(Image& out) {
   // RGBA matches the render target, so Mesa copies rows straight out; asking for GL_RGB makes llvmpipe run a
   // format-converting blit that cost ~50 ms a frame at 720p. Alpha is dropped and the rows flipped below.
   glReadPixels(0, 0, params.width, params.height, GL_RGBA, GL_UNSIGNED_BYTE, readback.data());
+  checkGlError("OSMesa renderer: drawing and reading back a " + std::to_string(params.width) + "x" +
+               std::to_string(params.height) + " frame");
   // GL's first row is the bottom one; Image's is the top one.
   out.resize(params.width, params.height);
   const size_t w = static_cast<size_t>(params.width);
@@ -359,6 +390,8 @@ OsmesaRenderer::OsmesaRenderer(const RenderParams& params) {
 }
 
 OsmesaRenderer::~OsmesaRenderer() = default;
+
+int OsmesaRenderer::liveContexts() { return live_contexts.load(); }
 
 std::string OsmesaRenderer::description() const { return impl_->description; }
 const RenderParams& OsmesaRenderer::params() const { return impl_->params; }

@@ -12,6 +12,8 @@ namespace gso::render {
 
 class OsmesaRenderer : public FrameRenderer {
  public:
+  // Throws GlError when GL fails (context, shaders, framebuffers), UserError for settings GL cannot meet
+  // (msaa above GL_MAX_SAMPLES). Nothing is left allocated when it throws.
   explicit OsmesaRenderer(const RenderParams& params);
   ~OsmesaRenderer() override;
   OsmesaRenderer(const OsmesaRenderer&) = delete;
@@ -20,6 +22,9 @@ class OsmesaRenderer : public FrameRenderer {
   void render(const SceneDescription& scene, const TrailPoints& trail, Image& out) override;
   std::string description() const override;
   const RenderParams& params() const override;
+  // OSMesa contexts created and not yet destroyed, over all renderers: lets tests see that every failure
+  // path frees its context.
+  static int liveContexts();
 
   // Clears the four quadrants of the render target to kQuadrantColors (top-left, top-right, bottom-left,
   // bottom-right as seen in the image) with scissored glClear, one pixel at image (1, 0) to kMarkerColor, and

@@ -3,6 +3,7 @@
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/imgproc.hpp>
@@ -27,11 +28,21 @@ std::unique_ptr<cv::VideoWriter> openWriter(const std::string& file, const std::
   return writer;
 }
 
+// Read here, on the caller's thread: getenv is not safe against a concurrent setenv.
+VideoEncoder::WriteHook faultFromEnvironment() {
+  const char* value = std::getenv("GSO_FAULT_ENCODER_FRAME");
+  if (value == nullptr || *value == '\0') return {};
+  const int frame = std::atoi(value);
+  return [frame, text = std::string(value)](int k) {
+    if (k == frame) throw std::runtime_error("fault injected by GSO_FAULT_ENCODER_FRAME=" + text);
+  };
+}
+
 }  // namespace
 
 VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height,
-                           const std::string& codec)
-    : path_(path), codec_(codec), width_(width), height_(height) {
+                           const std::string& codec, WriteHook hook)
+    : path_(path), codec_(codec), width_(width), height_(height), hook_(std::move(hook)) {
   if (codec != "avc1" && codec != "mp4v") {
     throw UserError("video: codec = '" + codec + "' is unknown (expected avc1 or mp4v)");
   }
@@ -77,6 +88,7 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
     std::remove(partial_.c_str());
     throw UserError("video: cannot open '" + path + "' for writing with codec " + codec_ + " through FFMPEG");
   }
+  if (!hook_) hook_ = faultFromEnvironment();
   thread_ = std::thread(&VideoEncoder::run, this);
 }
 
@@ -89,31 +101,50 @@ void VideoEncoder::push(const Image& frame) {
                                 std::to_string(width_) + "x" + std::to_string(height_));
   }
   std::unique_lock<std::mutex> lock(mutex_);
-  if (done_ || closing_) throw std::logic_error("VideoEncoder::push after finish() or abort()");
-  not_full_.wait(lock, [&] { return queue_.size() < kQueueDepth || closing_; });
+  const auto failed = [&] { return !thread_error_.empty(); };
+  if (!failed() && (done_ || closing_)) throw std::logic_error("VideoEncoder::push after finish() or abort()");
+  not_full_.wait(lock, [&] { return queue_.size() < kQueueDepth || closing_ || failed(); });
+  if (failed()) {
+    lock.unlock();
+    failWithThreadError();
+  }
   if (closing_) throw std::logic_error("VideoEncoder::push after finish() or abort()");
   queue_.push_back(frame);
   not_empty_.notify_one();
 }
 
 void VideoEncoder::run() {
-  cv::Mat bgr(height_, width_, CV_8UC3);
-  for (;;) {
-    Image frame;
-    {
-      std::unique_lock<std::mutex> lock(mutex_);
-      not_empty_.wait(lock, [&] { return !queue_.empty() || closing_; });
-      if (queue_.empty()) return;  // closing and drained
-      frame = std::move(queue_.front());
-      queue_.pop_front();
-      not_full_.notify_one();
+  // Every failure ends here rather than in std::terminate: the caller learns of it from push() or finish().
+  int index = 0;
+  std::string error;
+  try {
+    cv::Mat bgr(height_, width_, CV_8UC3);
+    for (;; ++index) {
+      Image frame;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        not_empty_.wait(lock, [&] { return !queue_.empty() || closing_; });
+        if (queue_.empty()) return;  // closing and drained
+        frame = std::move(queue_.front());
+        queue_.pop_front();
+        not_full_.notify_one();
+      }
+      if (hook_) hook_(index);
+      const cv::Mat rgb(height_, width_, CV_8UC3, frame.rgb.data());
+      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
+      writer_->write(bgr);
+      std::lock_guard<std::mutex> lock(mutex_);
+      ++written_;
     }
-    const cv::Mat rgb(height_, width_, CV_8UC3, frame.rgb.data());
-    cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-    writer_->write(bgr);
-    std::lock_guard<std::mutex> lock(mutex_);
-    ++written_;
+  } catch (const std::exception& e) {
+    error = e.what();
+  } catch (...) {
+    error = "unknown exception";
   }
+  std::lock_guard<std::mutex> lock(mutex_);
+  thread_error_ = "video: encoding frame " + std::to_string(index) + " into '" + path_ + "' failed: " + error;
+  queue_.clear();
+  not_full_.notify_all();
 }
 
 void VideoEncoder::stopThread() {
@@ -125,12 +156,39 @@ void VideoEncoder::stopThread() {
   if (thread_.joinable()) thread_.join();
 }
 
+void VideoEncoder::failWithThreadError() {
+  if (!done_) {
+    stopThread();
+    try {
+      if (writer_) writer_->release();
+    } catch (...) {
+      // The thread's error is the one to report; the writer was already broken.
+    }
+    writer_.reset();
+    done_ = true;
+    std::remove(partial_.c_str());
+  }
+  throw VideoEncoderError(thread_error_);
+}
+
 void VideoEncoder::finish() {
-  if (done_) return;
+  if (done_) {
+    if (!thread_error_.empty()) throw VideoEncoderError(thread_error_);
+    return;
+  }
   stopThread();
-  writer_->release();
+  if (!thread_error_.empty()) failWithThreadError();
+  try {
+    writer_->release();
+  } catch (const std::exception& e) {
+    thread_error_ = "video: closing '" + path_ + "' failed: " + e.what();
+  }
   writer_.reset();
   done_ = true;
+  if (!thread_error_.empty()) {
+    std::remove(partial_.c_str());
+    throw VideoEncoderError(thread_error_);
+  }
   std::error_code ec;
   if (written_ == 0 || fs::file_size(partial_, ec) == 0 || ec) {
     std::remove(partial_.c_str());
@@ -153,7 +211,11 @@ void VideoEncoder::abort() {
   }
   not_full_.notify_all();
   stopThread();
-  if (writer_) writer_->release();
+  try {
+    if (writer_) writer_->release();
+  } catch (...) {
+    // abort() runs in the destructor, possibly during unwinding: the file is discarded anyway.
+  }
   writer_.reset();
   done_ = true;
   std::remove(partial_.c_str());

@@ -1,5 +1,6 @@
 // The gso command line. User errors (bad scene, flag or path) print one message and exit 2; a run
-// that diverged exits 3; internal invariant failures abort.
+// that diverged exits 3; a failure of the renderer or the video encoder exits 4; internal invariant
+// failures abort.
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -14,13 +15,16 @@
 #include "experiment/reproduce.h"
 #include "experiment/run.h"
 #include "experiment/video.h"
+#include "render/frame_renderer.h"
 #include "render/golden.h"
+#include "render/video_encoder.h"
 #include "scene/scene_params.h"
 
 namespace {
 
 constexpr int kExitUserError = 2;
 constexpr int kExitDiverged = 3;
+constexpr int kExitRenderFailed = 4;
 
 struct SceneFlags {
   std::string scene;
@@ -232,6 +236,12 @@ int main(int argc, char** argv) {
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitUserError;
+  } catch (const gso::render::GlError& e) {
+    std::fprintf(stderr, "gso: error: %s\n", e.what());
+    return kExitRenderFailed;
+  } catch (const gso::render::VideoEncoderError& e) {
+    std::fprintf(stderr, "gso: error: %s\n", e.what());
+    return kExitRenderFailed;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gso: internal error: %s\n", e.what());
     return 1;

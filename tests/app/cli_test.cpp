@@ -25,8 +25,9 @@ struct Result {
   std::string output;  // stdout and stderr
 };
 
-Result gso(const std::string& args) {
-  const std::string cmd = std::string(GSO_EXE) + " " + args + " 2>&1";
+// Runs a shell command line, e.g. "cd / && VAR=1 gso ...".
+Result shell(const std::string& command) {
+  const std::string cmd = "{ " + command + "; } 2>&1";
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[4096];
@@ -35,6 +36,8 @@ Result gso(const std::string& args) {
   const int st = pclose(p);
   return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
 }
+
+Result gso(const std::string& args) { return shell(std::string(GSO_EXE) + " " + args); }
 
 using gso::testing_support::readFile;
 using gso::testing_support::writeScene;
@@ -293,6 +296,47 @@ TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
   ASSERT_EQ(r.status, 0) << r.output;
   // Duration = simulated time / playback speed: 4 s / 2 = 2 s, 20 frames.
   EXPECT_EQ(ffprobe(d / "top.mp4"), "h264,320,240,2.000000,20\n");
+}
+
+// GSO_FAULT_ENCODER_FRAME makes the encoder thread fail at that frame (render/video_encoder.h).
+TEST(Video, AnEncoderFailureExitsWithItsMessageAndLeavesNoFile) {
+  const fs::path d = tempDir("video_fails");
+  const fs::path video = d / "run" / "video.mp4";
+  const std::string message =
+      "gso: error: video: encoding frame 5 into '" + video.string() +
+      "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=5";
+  Result r = shell("GSO_FAULT_ENCODER_FRAME=5 " + std::string(GSO_EXE) + " run " + kScenes +
+                   "sphere_sine.yaml --duration 2s --video --out " + (d / "run").string() + kSmallVideo);
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(message));
+  EXPECT_TRUE(fs::exists(d / "run" / "meta.json")) << "the run itself completed";
+  EXPECT_FALSE(fs::exists(video));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  r = shell("GSO_FAULT_ENCODER_FRAME=5 " + std::string(GSO_EXE) + " render " + (d / "run").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr(message));
+  EXPECT_FALSE(fs::exists(video));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+}
+
+TEST(Video, AShaderThatDoesNotCompileExitsWithTheFileAndTheLog) {
+  const fs::path d = tempDir("video_shader");
+  fs::create_directories(d / "shaders");
+  for (const auto& e : fs::directory_iterator(std::string(GSO_SOURCE_DIR) + "/shaders")) {
+    fs::copy_file(e.path(), d / "shaders" / e.path().filename());
+  }
+  std::ofstream(d / "shaders" / "sky.frag.glsl") << "#version 330 core\nvoid main() { floot t; }\n";
+  Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = shell("GSO_SHADER_DIR=" + (d / "shaders").string() + " " + GSO_EXE + " render " + (d / "run").string() +
+            kSmallVideo);
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gso: error: GLSL compile error in " + (d / "shaders" / "sky.frag.glsl").string() +
+                                  " (program 'sky', fragment stage):"));
+  EXPECT_THAT(r.output, HasSubstr("syntax error"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("internal error")));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
 }
 
 TEST(Video, BadInputIsRefused) {

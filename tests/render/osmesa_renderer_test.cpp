@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "core/error.h"
 #include "golden_test_util.h"
 #include "render/golden.h"
 
@@ -141,14 +142,17 @@ class BrokenShader : public ::testing::Test {
     text.replace(pos, from.size(), to);
     std::ofstream(dir_ / file) << text;
   }
+  // A GL failure must come as GlError (main prints it as an error, not as an internal one).
   std::string errorOfConstruction() {
     RenderParams p;
     p.width = 32;
     p.height = 32;
     try {
       OsmesaRenderer r(p);
-    } catch (const std::exception& e) {
+    } catch (const GlError& e) {
       return e.what();
+    } catch (const std::exception& e) {
+      return std::string("not a GlError: ") + e.what();
     }
     return "";
   }
@@ -166,8 +170,53 @@ TEST_F(BrokenShader, UnusedRequiredUniformIsNamed) {
 TEST_F(BrokenShader, CompileErrorNamesFileAndCarriesLog) {
   replaceIn("sky.frag.glsl", "float t =", "floot t =");
   const std::string e = errorOfConstruction();
-  EXPECT_NE(e.find("GLSL compile error in shaders/sky.frag.glsl"), std::string::npos) << e;
+  const std::string file = (dir_ / "sky.frag.glsl").string();
+  EXPECT_NE(e.find("GLSL compile error in " + file + " (program 'sky', fragment stage):\n"), std::string::npos) << e;
   EXPECT_NE(e.find("syntax error"), std::string::npos) << "the compiler log should be included: " << e;
+}
+
+TEST_F(BrokenShader, MissingFileIsAUserErrorNamingThePath) {
+  fs::remove(dir_ / "shadow.vert.glsl");
+  RenderParams p;
+  p.width = 32;
+  p.height = 32;
+  try {
+    OsmesaRenderer r(p);
+    FAIL() << "constructed without shadow.vert.glsl";
+  } catch (const UserError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "cannot read shader '" + (dir_ / "shadow.vert.glsl").string() + "' (GSO_SHADER_DIR is set)");
+  }
+}
+
+// The context is created before the programs are built; a program that fails, first or last, must not leak it,
+// and must leave no context current that would confuse the next renderer.
+TEST_F(BrokenShader, FailedConstructionFreesTheContextAndTheNextRendererWorks) {
+  const int before = OsmesaRenderer::liveContexts();
+  replaceIn("scene.vert.glsl", "void main", "void mian");
+  EXPECT_NE(errorOfConstruction().find("GLSL link error in program 'scene'"), std::string::npos);
+  EXPECT_EQ(OsmesaRenderer::liveContexts(), before);
+  replaceIn("scene.vert.glsl", "void mian", "void main");
+  replaceIn("trail.vert.glsl", "gl_Position", "gl_Positio");
+  EXPECT_NE(errorOfConstruction().find("GLSL compile error in " + (dir_ / "trail.vert.glsl").string()),
+            std::string::npos);
+  EXPECT_EQ(OsmesaRenderer::liveContexts(), before);
+
+  unsetenv("GSO_SHADER_DIR");
+  {
+    RenderParams p;
+    p.width = 16;
+    p.height = 16;
+    OsmesaRenderer r(p);
+    EXPECT_EQ(OsmesaRenderer::liveContexts(), before + 1);
+    Image img;
+    r.renderTestPattern(img);
+    const uint8_t* px = img.pixel(15, 15);  // bottom right quadrant
+    EXPECT_EQ(px[0], OsmesaRenderer::kQuadrantColors[3][0]);
+    EXPECT_EQ(px[1], OsmesaRenderer::kQuadrantColors[3][1]);
+    EXPECT_EQ(px[2], OsmesaRenderer::kQuadrantColors[3][2]);
+  }
+  EXPECT_EQ(OsmesaRenderer::liveContexts(), before);
 }
 
 TEST_F(BrokenShader, OverrideIsUsed) {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -136,6 +137,76 @@ TEST(VideoEncoder, BadInputNamesTheProblem) {
                 "/noext' needs a file name with an extension such as .mp4 "
                 "(the extension selects the container)");
   EXPECT_FALSE(fs::exists(ok));
+}
+
+// A writer failing on the encoder thread (frame 3 of 40) must reach the caller as VideoEncoderError from push(),
+// promptly: frames 0-2 are written, frame 3 fails, at most kQueueDepth more can be queued before it is noticed.
+TEST(VideoEncoder, AFailureOnTheEncoderThreadReachesPushAndLeavesNoFile) {
+  const std::string path = tempDir() + "/thread_fails.mp4";
+  fs::remove(path);
+  VideoEncoder enc(path, 30, 64, 48, "mp4v", [](int k) {
+    if (k == 3) throw std::runtime_error("disk on fire");
+  });
+  const std::string partial = enc.partialPath();
+  const std::string expected = "video: encoding frame 3 into '" + path + "' failed: disk on fire";
+  int accepted = 0;
+  std::string message;
+  try {
+    for (; accepted < 40; ++accepted) enc.push(testFrame(64, 48, accepted));
+  } catch (const VideoEncoderError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, expected);
+  EXPECT_LE(accepted, 3 + 1 + static_cast<int>(VideoEncoder::kQueueDepth));
+  EXPECT_EQ(enc.framesWritten(), 3);
+  EXPECT_FALSE(fs::exists(partial));
+  EXPECT_FALSE(fs::exists(path));
+  // A caller that finishes anyway gets the same error, not a file.
+  try {
+    enc.finish();
+    ADD_FAILURE() << "finish() after a failed encode succeeded";
+  } catch (const VideoEncoderError& e) {
+    EXPECT_EQ(std::string(e.what()), expected);
+  }
+  EXPECT_FALSE(fs::exists(path));
+}
+
+// Failing on the last frame: every push has been accepted, so finish() reports it; a non-std exception too.
+TEST(VideoEncoder, AFailureOnTheLastFrameReachesFinishAndLeavesNoFile) {
+  const std::string path = tempDir() + "/last_fails.mp4";
+  fs::remove(path);
+  VideoEncoder enc(path, 30, 64, 48, "avc1", [](int k) {
+    if (k == 4) throw 42;
+  });
+  for (int k = 0; k < 5; ++k) enc.push(testFrame(64, 48, k));
+  try {
+    enc.finish();
+    ADD_FAILURE() << "finish() succeeded";
+  } catch (const VideoEncoderError& e) {
+    EXPECT_EQ(std::string(e.what()), "video: encoding frame 4 into '" + path + "' failed: unknown exception");
+  }
+  EXPECT_FALSE(fs::exists(enc.partialPath()));
+  EXPECT_FALSE(fs::exists(path));
+}
+
+// The environment hook the end-to-end tests of gso use (tests/app/cli_test.cpp) fails the same way.
+TEST(VideoEncoder, FaultInjectionFromTheEnvironment) {
+  const std::string path = tempDir() + "/env_fails.mp4";
+  fs::remove(path);
+  setenv("GSO_FAULT_ENCODER_FRAME", "1", 1);
+  VideoEncoder enc(path, 30, 64, 48, "mp4v");
+  unsetenv("GSO_FAULT_ENCODER_FRAME");
+  std::string message;
+  try {
+    for (int k = 0; k < 3; ++k) enc.push(testFrame(64, 48, k));
+    enc.finish();
+  } catch (const VideoEncoderError& e) {
+    message = e.what();
+  }
+  EXPECT_EQ(message, "video: encoding frame 1 into '" + path +
+                         "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=1");
+  EXPECT_FALSE(fs::exists(enc.partialPath()));
+  EXPECT_FALSE(fs::exists(path));
 }
 
 TEST(VideoEncoder, WrongFrameSizeIsRejected) {
