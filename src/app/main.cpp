@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "core/error.h"
@@ -22,9 +23,68 @@
 
 namespace {
 
+namespace fs = std::filesystem;
+
 constexpr int kExitUserError = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitRenderFailed = 4;
+
+// Where gso finds its data: relative to its own executable, so an installed tree can be moved. No source path
+// is compiled in; a gso in its build directory finds the source tree through a file CMake writes beside it.
+struct Locations {
+  fs::path exe_dir;
+  fs::path source_tree;  // empty unless this gso runs from its build directory
+  fs::path scenes;       // empty when neither layout has one
+  std::vector<fs::path> scenes_tried;
+
+  static Locations find() {
+    Locations l;
+    std::error_code ec;
+    const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+    if (ec) return l;
+    l.exe_dir = exe.parent_path();
+    std::ifstream recorded(l.exe_dir / "gso-source-tree");
+    std::string line;
+    if (std::getline(recorded, line) && !line.empty() && fs::is_directory(line, ec)) l.source_tree = line;
+    l.scenes_tried.push_back((l.exe_dir / GSO_INSTALLED_SCENES_FROM_BIN).lexically_normal());
+    if (!l.source_tree.empty()) l.scenes_tried.push_back(l.source_tree / "scenes");
+    for (const fs::path& d : l.scenes_tried) {
+      if (fs::is_directory(d, ec)) {
+        l.scenes = d;
+        break;
+      }
+    }
+    return l;
+  }
+
+  std::string triedList() const {
+    std::string s;
+    for (const fs::path& d : scenes_tried) s += (s.empty() ? "" : ", ") + ("'" + d.string() + "'");
+    return s.empty() ? "(the executable's path is unknown)" : s;
+  }
+};
+
+const Locations& locations() {
+  static const Locations l = Locations::find();
+  return l;
+}
+
+// A scene argument that is not an existing file but a bare name ("fig3_speed", "fig3_speed.yaml") names a
+// shipped scene. Paths with a directory part go to loadScene as given, which names them when missing.
+std::string resolveScene(const std::string& arg) {
+  std::error_code ec;
+  if (arg.empty() || arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
+  const std::string file = fs::path(arg).extension() == ".yaml" ? arg : arg + ".yaml";
+  const Locations& l = locations();
+  if (l.scenes.empty()) {
+    throw gso::UserError("scene '" + arg + "' is not a file, and no scenes directory was found (looked in " +
+                         l.triedList() + ")");
+  }
+  const fs::path shipped = l.scenes / file;
+  if (fs::is_regular_file(shipped, ec)) return shipped.string();
+  throw gso::UserError("scene '" + arg + "' not found: tried '" + (fs::current_path(ec) / arg).string() +
+                       "' and '" + shipped.string() + "'");
+}
 
 struct SceneFlags {
   std::string scene;
@@ -33,14 +93,15 @@ struct SceneFlags {
 };
 
 void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
-  cmd->add_option("scene", f.scene, "scene file (YAML)")->required();
+  cmd->add_option("scene", f.scene, "scene file (YAML), or the name of a shipped scene such as fig3_speed")
+      ->required();
   cmd->add_option("--set", f.sets, "override a parameter: key.path=value (repeatable)");
   cmd->add_option("--seed", f.seed, "seed of the run (overrides the scene's seed)");
   cmd->add_option("--duration", f.duration, "simulated time, e.g. 90s, 60m, 1h (overrides the scene's)");
 }
 
 void load(gso::Scene& scene, const SceneFlags& f) {
-  gso::loadScene(scene, f.scene, f.sets);
+  gso::loadScene(scene, resolveScene(f.scene), f.sets);
   if (!f.seed.empty()) scene.table.applyValue("seed", f.seed, "--seed");
   if (!f.duration.empty()) scene.table.applyValue("duration", f.duration, "--duration");
 }
@@ -85,10 +146,19 @@ int cmdRender(const std::string& dir, const std::string& camera, const std::stri
   return 0;
 }
 
-int cmdGolden(bool update, const std::string& dir) {
+int cmdGolden(bool update, std::string dir) {
   if (!update) {
     std::fprintf(stderr, "gso golden: the golden images are compared by ctest; regenerate them with --update\n");
     return kExitUserError;
+  }
+  if (dir.empty()) {
+    const fs::path source = locations().source_tree;
+    if (source.empty()) {
+      throw gso::UserError(
+          "gso golden --update: this gso does not run from a build directory, so it knows no source tree "
+          "to write tests/golden into; pass --dir DIR");
+    }
+    dir = (source / "tests" / "golden").string();
   }
   const int n = gso::render::updateGoldenImages(dir);
   std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
@@ -107,13 +177,21 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
 
 int cmdBatch(gso::experiment::BatchOptions opt) {
   opt.progress = true;
+  opt.scene_file = resolveScene(opt.scene_file);
   const auto r = gso::experiment::runBatch(opt);
   std::fprintf(stderr, "gso: batch %s: %lld complete (%lld kept from before), %lld failed -> %s/summary.csv\n",
                opt.scene_file.c_str(), r.complete, r.skipped_existing, r.failed, opt.out_dir.c_str());
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
-int cmdReproduce(const gso::experiment::ReproduceOptions& o) {
+int cmdReproduce(gso::experiment::ReproduceOptions o) {
+  if (o.scenes_dir.empty()) {
+    if (locations().scenes.empty()) {
+      throw gso::UserError("gso reproduce: no scenes directory found (looked in " + locations().triedList() +
+                           "); pass --scenes DIR");
+    }
+    o.scenes_dir = locations().scenes.string();
+  }
   const long long failed = gso::experiment::reproducePaper(o);
   std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
                o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");
@@ -162,7 +240,8 @@ int main(int argc, char** argv) {
 
   gso::experiment::BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand("batch", "run a scene for N seeds on a thread pool; resumable");
-  batch->add_option("scene", batch_opt.scene_file, "scene file (YAML)")->required();
+  batch->add_option("scene", batch_opt.scene_file, "scene file (YAML), or the name of a shipped scene")
+      ->required();
   batch->add_option("--runs", batch_opt.runs, "number of runs (seeds seed0 .. seed0+N-1)")->required();
   batch->add_option("--seed0", batch_opt.seed0, "first seed (default 0)");
   batch->add_option("--jobs", batch_opt.jobs, "worker threads (default: number of cores)");
@@ -178,7 +257,6 @@ int main(int argc, char** argv) {
   render->add_option("--set", render_sets, "override a video parameter: video.key=value (repeatable)");
 
   gso::experiment::ReproduceOptions repro;
-  repro.scenes_dir = std::string(GSO_SOURCE_DIR) + "/scenes";
   bool repro_no_video = false;
   CLI::App* reproduce = app.add_subcommand("reproduce", "rerun the paper's experiments; write figures and a report");
   reproduce->add_flag("--quick", repro.quick, "4 + 4 runs of 10 minutes instead of 20 + 20 of 60");
@@ -187,7 +265,9 @@ int main(int argc, char** argv) {
   reproduce->add_option("--runs", repro.runs, "runs per group (overrides the scale)");
   reproduce->add_option("--duration", repro.duration, "simulated seconds per Sphere run (overrides the scale)");
   reproduce->add_option("--barrel-duration", repro.barrel_duration, "simulated seconds of the Barrel run");
-  reproduce->add_option("--scenes", repro.scenes_dir, "directory of the scene files");
+  reproduce->add_option("--scenes", repro.scenes_dir,
+                        "directory of the scene files (default: the installed share/gso/scenes, or the source "
+                        "tree's scenes/ when run from the build directory)");
   reproduce->add_flag("--no-video", repro_no_video, "skip the videos of typical runs");
 
   std::string figure_name, figure_in = "outputs/paper", figure_out;
@@ -197,10 +277,11 @@ int main(int argc, char** argv) {
   figure->add_option("--out", figure_out, "output file base name: writes BASE.png, BASE.svg, BASE.gp")->required();
 
   bool golden_update = false;
-  std::string golden_dir = std::string(GSO_SOURCE_DIR) + "/tests/golden";
+  std::string golden_dir;
   CLI::App* golden = app.add_subcommand("golden", "regenerate the renderer's golden images");
   golden->add_flag("--update", golden_update, "write tests/golden/*.png and MESA_VERSION.txt");
-  golden->add_option("--dir", golden_dir, "golden directory (default: the source tree's tests/golden)");
+  golden->add_option("--dir", golden_dir,
+                     "golden directory (default: the source tree's tests/golden, when run from the build directory)");
 
   try {
     app.parse(argc, argv);

@@ -159,6 +159,47 @@ TEST(Params, ListsEveryKeyWithUnitsAndOverrides) {
   EXPECT_THAT(r.output, HasSubstr("* physics.dt"));
 }
 
+TEST(Scenes, ABareNameIsAShippedScene) {
+  const fs::path d = tempDir("by_name");
+  for (const char* name : {"sphere_sine", "fig3_speed.yaml"}) {
+    const Result r = shell("cd / && " + std::string(GSO_EXE) + " params " + name);
+    EXPECT_EQ(r.status, 0) << name << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr("robot.type"));
+  }
+  // A file in the working directory comes first; its name is its own.
+  std::ofstream(d / "sphere_sine.yaml") << "name: local_copy\nrobot:\n  type: barrel\n";
+  Result r = shell("cd " + d.string() + " && " + GSO_EXE + " params sphere_sine.yaml");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("barrel"));
+  r = shell("cd " + d.string() + " && " + GSO_EXE + " run no_such_scene --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scene 'no_such_scene' not found: tried '" + (d / "no_such_scene").string() +
+                                  "' and '" + kScenes + "no_such_scene.yaml'"));
+  EXPECT_FALSE(fs::exists(d / "out"));
+}
+
+// A gso copied out of its build directory has neither an installed share/gso nor the build tree's pointer to the
+// source: names and golden images are refused with what to do instead.
+TEST(Scenes, AMovedBinaryWithoutItsTreesSaysWhatItLookedFor) {
+  const fs::path d = tempDir("moved");
+  fs::create_directories(d / "bin");
+  fs::copy_file(GSO_EXE, d / "bin" / "gso");
+  const std::string moved = (d / "bin" / "gso").string();
+  Result r = shell(moved + " params sphere_sine");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("scene 'sphere_sine' is not a file, and no scenes directory was found "
+                                  "(looked in '" + (d / "share" / "gso" / "scenes").string() + "')"));
+  r = shell(moved + " params " + kScenes + "sphere_sine.yaml");
+  EXPECT_EQ(r.status, 0) << "a path still works: " << r.output;
+  r = shell(moved + " golden --update");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("knows no source tree to write tests/golden into; pass --dir DIR"));
+  r = shell(moved + " reproduce --quick --out " + (d / "paper").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("gso reproduce: no scenes directory found"));
+  EXPECT_FALSE(fs::exists(d / "paper"));
+}
+
 TEST(Scenes, EveryShippedSceneLoads) {
   for (const auto& e : fs::directory_iterator(std::string(GSO_SOURCE_DIR) + "/scenes")) {
     if (e.path().extension() != ".yaml") continue;

@@ -1,0 +1,41 @@
+#!/bin/sh
+# Installs the current build into a temporary prefix, moves the prefix elsewhere and runs the installed gso
+# from / : it must find its scenes relative to itself and hold no path of the source or build tree.
+#   install_test.sh CMAKE BUILD_DIR SOURCE_DIR
+set -eu
+cmake=$1 build=$2 source=$3
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/gso-install-test.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "install test: $*" >&2; exit 1; }
+
+"$cmake" --install "$build" --prefix "$tmp/first" > "$tmp/install.log"
+mv "$tmp/first" "$tmp/moved"
+p=$tmp/moved
+[ -x "$p/bin/gso" ] || fail "no $p/bin/gso"
+for scene in "$source"/scenes/*.yaml; do
+  [ -f "$p/share/gso/scenes/$(basename "$scene")" ] || fail "$(basename "$scene") is not installed"
+done
+for tree in "$source" "$build"; do
+  n=$(grep -c -a -F "$tree" "$p/bin/gso" || true)
+  [ "$n" = 0 ] || fail "bin/gso contains '$tree' ($n times)"
+done
+
+cd /
+"$p/bin/gso" run fig2_barrel --duration 2s --out "$tmp/run" 2> "$tmp/run.log" || { cat "$tmp/run.log"; fail "gso run fig2_barrel failed"; }
+[ -f "$tmp/run/meta.json" ] || fail "no meta.json"
+grep -q "\"file\": \"$p/share/gso/scenes/fig2_barrel.yaml\"" "$tmp/run/meta.json" || fail "meta.json does not name the installed scene"
+rows=$(wc -l < "$tmp/run/trace.csv")
+[ "$rows" = 101 ] || fail "trace.csv has $rows lines, expected 100 rows at 50 Hz and a header"
+"$p/bin/gso" params sphere_sine > "$tmp/params.txt" || fail "gso params sphere_sine failed"
+grep -q "robot.type" "$tmp/params.txt" || fail "gso params sphere_sine lists no robot.type"
+
+status=0
+"$p/bin/gso" run no_such_scene --out "$tmp/none" 2> "$tmp/missing.log" || status=$?
+[ "$status" = 2 ] || fail "a missing scene exited $status, expected 2"
+grep -qF "tried '/no_such_scene' and '$p/share/gso/scenes/no_such_scene.yaml'" "$tmp/missing.log" ||
+  { cat "$tmp/missing.log"; fail "the missing scene's message does not name the paths tried"; }
+status=0
+"$p/bin/gso" golden --update 2> "$tmp/golden.log" || status=$?
+[ "$status" = 2 ] || fail "gso golden --update exited $status, expected 2"
+grep -qF "pass --dir DIR" "$tmp/golden.log" || { cat "$tmp/golden.log"; fail "gso golden --update does not say what to do"; }
+echo "install test: the moved prefix runs from /"
