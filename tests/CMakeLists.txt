@@ -1,16 +1,29 @@
 # One test executable per module; each test file mirrors a source file (GUIDE.md habit 7).
+# Every test carries one ctest label: LABEL (unit, physics or render) for the executable's tests, and `slow`
+# for those matched by the gtest filter SLOW (patterns joined by ':'), so `ctest -L unit` stays under a
+# minute. tests/install adds the label `install`.
 include(GoogleTest)
 function(gso_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;SLOW" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL MATCHES "^(unit|physics|render)$")
+    message(FATAL_ERROR "gso_test(${name}): LABEL must be unit, physics or render (got '${T_LABEL}')")
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE GSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GSO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_SLOW)
+    gtest_discover_tests(${name} TEST_FILTER "-${T_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+    gtest_discover_tests(${name} TEST_FILTER "${T_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+  endif()
 endfunction()
 
-# A module's tests are built when the module is (render/ is optional: see GSO_WITH_RENDER).
+# A module's tests are built when the module is; the GL tests of render/ only with GSO_WITH_OSMESA.
 foreach(module core scene control physics experiment render)
   if(TARGET gso_${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})

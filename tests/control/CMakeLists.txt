@@ -1,3 +1,3 @@
 gso_test(control_test
   SOURCES homeokinetic_test.cpp noise_test.cpp reward_test.cpp rotation_test.cpp
-  LIBS gso_control)
+  LIBS gso_control LABEL unit)
