@@ -27,18 +27,20 @@ namespace {
 std::string utcNow() {
   const std::time_t now = std::time(nullptr);
   char buf[32];
-  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  std::tm utc{};
+  gmtime_r(&now, &utc);  // batch workers call this concurrently; std::gmtime shares one static buffer
+  std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return buf;
 }
 
-nlohmann::json provenance(const Scene& scene) {
+nlohmann::json provenance(const Scene& scene, const std::string& started_utc) {
   nlohmann::json j;
   j["format"] = "gso-run-1";
   j["scene"] = {{"name", scene.params.name}, {"file", scene.file}};
   j["seed"] = scene.params.seed;
   j["params"] = scene.table.toJson();
   j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}};
-  j["started_utc"] = utcNow();
+  j["started_utc"] = started_utc;
   return j;
 }
 
@@ -97,6 +99,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), p.duration / 60.0, "min");
 
   RunResult result;
+  const std::string started_utc = utcNow();
   const auto t0 = std::chrono::steady_clock::now();
   try {
     for (long long k = 0; k < steps; ++k) {
@@ -138,7 +141,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
     }
   } catch (const SimulationError& e) {
     bar.finish();
-    nlohmann::json j = provenance(scene);
+    nlohmann::json j = provenance(scene, started_utc);
     j["status"] = "diverged";
     j["error"] = e.what();
     j["time"] = e.time();
@@ -161,7 +164,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   trace.stream().write(buf.data(), static_cast<std::streamsize>(buf.size()));
   trace.commit();
 
-  nlohmann::json j = provenance(scene);
+  nlohmann::json j = provenance(scene, started_utc);
   j["status"] = "complete";
   j["wall_time_s"] = s.wall_time;
   j["summary"] = {{"mean_speed", s.mean_speed},
