@@ -18,6 +18,15 @@ add_compile_options(-Wall -Wextra -Wpedantic)
 # built it. The build tree is listed last because GCC tries the last map first, and it lies inside the source.
 add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/= -ffile-prefix-map=${PROJECT_BINARY_DIR}/=)
 
+set(GSO_SANITIZE "" CACHE STRING "Instrument every target with a sanitizer: 'thread' (ThreadSanitizer) or empty")
+set_property(CACHE GSO_SANITIZE PROPERTY STRINGS "" thread)
+if(GSO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+elseif(GSO_SANITIZE)
+  message(FATAL_ERROR "GSO_SANITIZE = '${GSO_SANITIZE}': expected 'thread' or empty")
+endif()
+
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)
 find_package(yaml-cpp REQUIRED)
