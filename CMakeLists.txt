@@ -14,6 +14,18 @@ option(GSO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(GSO_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# __FILE__ (GSO_CHECK, assert) relative to the tree, so an installed gso holds no path of the machine that
+# built it. The build tree is listed last because GCC tries the last map first, and it lies inside the source.
+add_compile_options(-ffile-prefix-map=${PROJECT_SOURCE_DIR}/= -ffile-prefix-map=${PROJECT_BINARY_DIR}/=)
+
+set(GSO_SANITIZE "" CACHE STRING "Instrument every target with a sanitizer: 'thread' (ThreadSanitizer) or empty")
+set_property(CACHE GSO_SANITIZE PROPERTY STRINGS "" thread)
+if(GSO_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread)
+  add_link_options(-fsanitize=thread)
+elseif(GSO_SANITIZE)
+  message(FATAL_ERROR "GSO_SANITIZE = '${GSO_SANITIZE}': expected 'thread' or empty")
+endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Simbody REQUIRED)

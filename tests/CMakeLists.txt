@@ -1,22 +1,36 @@
 # One test executable per module; each test file mirrors a source file (GUIDE.md habit 7).
+# Every test carries one ctest label: LABEL (unit, physics or render) for the executable's tests, and `slow`
+# for those matched by the gtest filter SLOW (patterns joined by ':'), so `ctest -L unit` stays under a
+# minute. tests/install adds the label `install`.
 include(GoogleTest)
 function(gso_test name)
-  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(T "" "LABEL;SLOW" "SOURCES;LIBS" ${ARGN})
+  if(NOT T_LABEL MATCHES "^(unit|physics|render)$")
+    message(FATAL_ERROR "gso_test(${name}): LABEL must be unit, physics or render (got '${T_LABEL}')")
+  endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_FUNCTION_LIST_DIR})
   target_compile_definitions(${name} PRIVATE GSO_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              GSO_BINARY_DIR="${PROJECT_BINARY_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+  if(T_SLOW)
+    gtest_discover_tests(${name} TEST_FILTER "-${T_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+    gtest_discover_tests(${name} TEST_FILTER "${T_SLOW}" DISCOVERY_TIMEOUT 60
+                         PROPERTIES TIMEOUT 600 LABELS slow)
+  else()
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+  endif()
 endfunction()
 
-# A module's tests are built when the module is (render/ is optional: see GSO_WITH_RENDER).
+# A module's tests are built when the module is; the GL tests of render/ only with GSO_WITH_OSMESA.
 foreach(module core scene control physics experiment render)
   if(TARGET gso_${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
 endforeach()
 add_subdirectory(app)
+add_subdirectory(install)
 
 # The include rules of GUIDE.md on the real tree, and proof that the check catches a violation.
 add_test(NAME include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${PROJECT_SOURCE_DIR})
@@ -25,3 +39,4 @@ add_test(NAME include_rules_catch_a_violation
 set_tests_properties(include_rules_catch_a_violation PROPERTIES
   PASS_REGULAR_EXPRESSION "src/control/violation.h:4:physics/robot.h: .*\nsrc/scene/violation.cpp:3:control/homeokinetic.h"
   FAIL_REGULAR_EXPRESSION "violation.cpp:2:|violation.h:3:")
+set_tests_properties(include_rules include_rules_catch_a_violation PROPERTIES LABELS unit)
