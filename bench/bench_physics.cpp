@@ -43,7 +43,7 @@ int main(int argc, char** argv) {
                 std::hypot(o.position[0], o.position[1]));
   }
   std::sort(rtf.begin(), rtf.end());
-  std::printf("SUMMARY %s physics-only RTF median %.0f (min %.0f, max %.0f)\n", rp.type.c_str(),
-              rtf[rtf.size() / 2], rtf.front(), rtf.back());
+  std::printf("SUMMARY %s physics-only RTF median %.0f (min %.0f, max %.0f)\n", rp.type.c_str(), rtf[rtf.size() / 2],
+              rtf.front(), rtf.back());
   return 0;
 }

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "render/frame_renderer.h"
 #include "physics/robot_definition.h"
+#include "render/frame_renderer.h"
 #include "render/golden.h"
 #include "render/overlay.h"
 #include "render/video_encoder.h"
@@ -98,8 +98,8 @@ double runOnce(const Options& o, bool shadows, int mode, std::string* codec_used
   std::unique_ptr<gso::render::VideoEncoder> enc;
   const auto start = std::chrono::steady_clock::now();
   if (mode == 2) {
-    enc = std::make_unique<gso::render::VideoEncoder>(o.out + "/gso_bench_render.mp4", 30.0, o.width,
-                                                      o.height, o.codec);
+    enc =
+        std::make_unique<gso::render::VideoEncoder>(o.out + "/gso_bench_render.mp4", 30.0, o.width, o.height, o.codec);
     *codec_used = enc->codec();
   }
   for (int i = 0; i < o.frames; ++i) {
@@ -143,8 +143,8 @@ int main(int argc, char** argv) {
   }
   try {
     const char* modes[] = {"render", "render+overlay", "render+overlay+encode"};
-    std::printf("%dx%d, msaa %d, supersample %d, %d frames after %d warm-up, median of %d\n", o.width,
-                o.height, o.msaa, o.supersample, o.frames, o.warmup, o.repeats);
+    std::printf("%dx%d, msaa %d, supersample %d, %d frames after %d warm-up, median of %d\n", o.width, o.height, o.msaa,
+                o.supersample, o.frames, o.warmup, o.repeats);
     for (int shadows = 0; shadows < 2; ++shadows) {
       for (int mode = 0; mode < 3; ++mode) {
         std::vector<double> fps;

@@ -35,8 +35,7 @@ Eigen::Matrix4d perspective(double fov_y_rad, double aspect, double z_near, doub
   return m;
 }
 
-Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double z_near,
-                             double z_far) {
+Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double z_near, double z_far) {
   Eigen::Matrix4d m = Eigen::Matrix4d::Identity();
   m(0, 0) = 2.0 / (right - left);
   m(1, 1) = 2.0 / (top - bottom);
@@ -61,8 +60,8 @@ CameraView cameraFor(const CameraParams& p, const SceneDescription& scene, doubl
   } else {
     const double el = p.elevation_deg * kDegToRad, az = p.azimuth_deg * kDegToRad;
     c.target = focus;
-    c.eye = focus + p.distance * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az),
-                                                 std::sin(el));
+    c.eye =
+        focus + p.distance * Eigen::Vector3d(std::cos(el) * std::cos(az), std::cos(el) * std::sin(az), std::sin(el));
     c.up = Eigen::Vector3d::UnitZ();
   }
   c.view = lookAt(c.eye, c.target, c.up);
@@ -77,9 +76,8 @@ Eigen::Matrix4d modelMatrix(const Primitive& prim) {
     const Eigen::Vector3d a = vec(prim.a), b = vec(prim.b);
     const Eigen::Vector3d d = b - a;
     const double len = d.norm();
-    const Eigen::Quaterniond r = len > 0
-                                     ? Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / len)
-                                     : Eigen::Quaterniond::Identity();
+    const Eigen::Quaterniond r = len > 0 ? Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), d / len)
+                                         : Eigen::Quaterniond::Identity();
     m.translate(0.5 * (a + b));
     m.rotate(r);
     m.scale(Eigen::Vector3d(prim.radius, prim.radius, 0.5 * len));

@@ -19,8 +19,7 @@ struct CameraView {
 
 Eigen::Matrix4d lookAt(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up);
 Eigen::Matrix4d perspective(double fov_y_rad, double aspect, double z_near, double z_far);
-Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double z_near,
-                             double z_far);
+Eigen::Matrix4d orthographic(double left, double right, double bottom, double top, double z_near, double z_far);
 
 // The camera for one frame: a pure function of the parameters and the scene's focus point.
 CameraView cameraFor(const CameraParams& p, const SceneDescription& scene, double aspect);

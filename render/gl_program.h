@@ -43,9 +43,7 @@ class GlProgram {
   void set(const std::string& u, float v) const { glUniform1f(loc(u), v); }
   void set(const std::string& u, float x, float y) const { glUniform2f(loc(u), x, y); }
   void set(const std::string& u, float x, float y, float z) const { glUniform3f(loc(u), x, y, z); }
-  void set(const std::string& u, float x, float y, float z, float w) const {
-    glUniform4f(loc(u), x, y, z, w);
-  }
+  void set(const std::string& u, float x, float y, float z, float w) const { glUniform4f(loc(u), x, y, z, w); }
   void setMat3(const std::string& u, const float* column_major) const {
     glUniformMatrix3fv(loc(u), 1, GL_FALSE, column_major);
   }

@@ -28,8 +28,7 @@ OverlayData goldenOverlayData() {
   const std::array<std::array<uint8_t, 3>, 3> colors{{{235, 80, 60}, {90, 200, 100}, {90, 140, 245}}};
   for (int i = 0; i < 3; ++i) sensors.series.push_back({"x_" + std::to_string(i + 1), colors[i], {}, {}});
   Chart phi{"phi", "[rad]", 0.0, 0.0, {{"phi", {240, 200, 60}, {}, {}}}};
-  Chart speed{
-      "speed", "[m/s]", 0.0, 0.0, {{"|v|", {230, 230, 230}, {}, {}}, {"mean", {200, 120, 230}, {}, {}}}};
+  Chart speed{"speed", "[m/s]", 0.0, 0.0, {{"|v|", {230, 230, 230}, {}, {}}, {"mean", {200, 120, 230}, {}, {}}}};
   for (int k = 0; k <= 42 * 20; ++k) {
     const double t = k / 20.0;
     for (int i = 0; i < 3; ++i) {
@@ -119,8 +118,7 @@ void writeDiffImage(const std::string& path, const Image& a, const Image& b, int
         continue;
       }
       int worst = 0;
-      for (int k = 0; k < 3; ++k)
-        worst = std::max(worst, std::abs(int(a.pixel(x, y)[k]) - int(b.pixel(x, y)[k])));
+      for (int k = 0; k < 3; ++k) worst = std::max(worst, std::abs(int(a.pixel(x, y)[k]) - int(b.pixel(x, y)[k])));
       const uint8_t g = static_cast<uint8_t>(std::min(255, worst * 8));
       if (worst > channel_tolerance) {
         out[0] = 255;

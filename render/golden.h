@@ -14,9 +14,9 @@
 
 namespace gso::render {
 
-TrailPoints goldenTrail();             // an arc ending under the golden Sphere
-OverlayData goldenOverlayData();       // three charts of synthetic sine series
-RenderParams goldenRenderParams();     // 320 x 240, shadows, 4x MSAA, chase camera
+TrailPoints goldenTrail();          // an arc ending under the golden Sphere
+OverlayData goldenOverlayData();    // three charts of synthetic sine series
+RenderParams goldenRenderParams();  // 320 x 240, shadows, 4x MSAA, chase camera
 constexpr int kGoldenOverlayWidth = 640, kGoldenOverlayHeight = 360;
 Image goldenOverlayBackground();  // a plain gradient the overlay golden is drawn onto
 

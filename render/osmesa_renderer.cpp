@@ -16,11 +16,11 @@
 namespace gso::render {
 namespace {
 
-constexpr int kShadowMapSize = 1024;         // [texels] over 2 * kShadowHalfExtent: about 4 mm per texel
-constexpr double kShadowHalfExtent = 2.0;    // [m] the light's box around the focus: robot plus its shadow
-constexpr double kLightDistance = 8.0;       // [m] light-box eye from the focus along the light direction
-constexpr float kTranslucentShadow = 0.45f;  // share of the light a translucent shell blocks
-constexpr float kGroundHalfSize = 80.0f;     // [m] ground square; fog is complete well inside it
+constexpr int kShadowMapSize = 1024;                 // [texels] over 2 * kShadowHalfExtent: about 4 mm per texel
+constexpr double kShadowHalfExtent = 2.0;            // [m] the light's box around the focus: robot plus its shadow
+constexpr double kLightDistance = 8.0;               // [m] light-box eye from the focus along the light direction
+constexpr float kTranslucentShadow = 0.45f;          // share of the light a translucent shell blocks
+constexpr float kGroundHalfSize = 80.0f;             // [m] ground square; fog is complete well inside it
 constexpr float kFogStart = 14.0f, kFogEnd = 55.0f;  // [m]
 constexpr float kTrailHalfWidth = 0.035f;            // [m]
 constexpr float kTrailHeight = 0.004f;               // [m] above the ground, clear of depth fighting
@@ -46,8 +46,7 @@ GpuMesh upload(const Mesh& m) {
   glBindBuffer(GL_ARRAY_BUFFER, g.vbo);
   glBufferData(GL_ARRAY_BUFFER, m.vertices.size() * sizeof(float), m.vertices.data(), GL_STATIC_DRAW);
   glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, g.ebo);
-  glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(uint32_t), m.indices.data(),
-               GL_STATIC_DRAW);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, m.indices.size() * sizeof(uint32_t), m.indices.data(), GL_STATIC_DRAW);
   const GLsizei stride = Mesh::kFloatsPerVertex * sizeof(float);
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, stride, nullptr);
@@ -147,9 +146,7 @@ struct OsmesaRenderer::Impl {
     glBindVertexArray(m.vao);
     glDrawElements(GL_TRIANGLES, m.count, GL_UNSIGNED_INT, nullptr);
   }
-  const GpuMesh& meshFor(const Primitive& p) const {
-    return p.shape == Primitive::Shape::Sphere ? sphere : cylinder;
-  }
+  const GpuMesh& meshFor(const Primitive& p) const { return p.shape == Primitive::Shape::Sphere ? sphere : cylinder; }
   void shadowPass(const std::vector<const Primitive*>& casters, int map, const Eigen::Matrix4f& light_vp);
   void drawTrail(const TrailPoints& points, const Eigen::Matrix4f& vp);
   void resolveAndRead(Image& out);
@@ -174,8 +171,7 @@ OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
   // Shadows on or off is fixed per renderer, so only that variant of the lit programs is compiled.
   std::vector<std::string> lit = {"u_light_dir", "u_eye", "u_fog_color", "u_fog_range", "u_view_proj"};
   if (params.shadows) {
-    lit.insert(lit.end(),
-               {"u_shadow_opaque", "u_shadow_translucent", "u_translucent_strength", "u_light_view_proj"});
+    lit.insert(lit.end(), {"u_shadow_opaque", "u_shadow_translucent", "u_translucent_strength", "u_light_view_proj"});
   }
   const std::string defines = params.shadows ? "#define GSO_SHADOWS 1\n" : "";
   std::vector<std::string> scene_uniforms = lit;
@@ -187,8 +183,8 @@ OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
   ground = std::make_unique<GlProgram>("ground", ground_uniforms, defines);
   if (params.shadows) {
     ground_plain = std::make_unique<GlProgram>(
-        "ground", std::vector<std::string>{"u_light_dir", "u_eye", "u_fog_color", "u_fog_range",
-                                           "u_view_proj", "u_rect"});
+        "ground",
+        std::vector<std::string>{"u_light_dir", "u_eye", "u_fog_color", "u_fog_range", "u_view_proj", "u_rect"});
   }
   sky = std::make_unique<GlProgram>(
       "sky", std::vector<std::string>{"u_inv_view_proj", "u_eye", "u_horizon_color", "u_zenith_color"});
@@ -206,8 +202,7 @@ OsmesaRenderer::Impl::Impl(const RenderParams& p) : params(p) {
   glEnableVertexAttribArray(0);
   glVertexAttribPointer(0, 3, GL_FLOAT, GL_FALSE, 4 * sizeof(float), nullptr);
   glEnableVertexAttribArray(1);
-  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float),
-                        reinterpret_cast<void*>(3 * sizeof(float)));
+  glVertexAttribPointer(1, 1, GL_FLOAT, GL_FALSE, 4 * sizeof(float), reinterpret_cast<void*>(3 * sizeof(float)));
   glBindVertexArray(0);
   checkGlError("OSMesa renderer: uploading the meshes and trail buffer");
   createTargets();
@@ -251,8 +246,8 @@ void OsmesaRenderer::Impl::createTargets() {
   for (int i = 0; i < 2; ++i) {
     glGenTextures(1, &shadow_tex[i]);
     glBindTexture(GL_TEXTURE_2D, shadow_tex[i]);
-    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0,
-                 GL_DEPTH_COMPONENT, GL_UNSIGNED_INT, nullptr);
+    glTexImage2D(GL_TEXTURE_2D, 0, GL_DEPTH_COMPONENT24, kShadowMapSize, kShadowMapSize, 0, GL_DEPTH_COMPONENT,
+                 GL_UNSIGNED_INT, nullptr);
     // Linear filtering of a compare texture returns the bilinearly weighted pass fraction of 4 texels:
     // each PCF tap is already a small soft step.
     glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR);
@@ -277,8 +272,7 @@ void OsmesaRenderer::Impl::createTargets() {
 OsmesaRenderer::Impl::~Impl() {
   // The GL objects go with the context in any case; deleting them needs it current, or another renderer's
   // objects with the same names would go instead.
-  if (OSMesaGetCurrentContext() != ctx &&
-      !OSMesaMakeCurrent(ctx, context_buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) {
+  if (OSMesaGetCurrentContext() != ctx && !OSMesaMakeCurrent(ctx, context_buffer.data(), GL_UNSIGNED_BYTE, 16, 16)) {
     for (auto* program : {&scene, &ground, &ground_plain, &sky, &shadow, &trail}) {
       if (*program) (*program)->abandon();
     }
@@ -420,8 +414,7 @@ void OsmesaRenderer::render(const SceneDescription& scene, const TrailPoints& tr
   const Eigen::Matrix4f light_vp = toFloat(light_proj * light_view);
 
   std::vector<const Primitive*> opaque, translucent;
-  for (const Primitive& prim : scene.primitives)
-    (isTranslucent(prim) ? translucent : opaque).push_back(&prim);
+  for (const Primitive& prim : scene.primitives) (isTranslucent(prim) ? translucent : opaque).push_back(&prim);
 
   glEnable(GL_DEPTH_TEST);
   glDepthFunc(GL_LEQUAL);

@@ -29,8 +29,7 @@ class OsmesaRenderer : public FrameRenderer {
   // Clears the four quadrants of the render target to kQuadrantColors (top-left, top-right, bottom-left,
   // bottom-right as seen in the image) with scissored glClear, one pixel at image (1, 0) to kMarkerColor, and
   // reads back through the same resolve and readback path as render(): the exact readback test uses it.
-  static constexpr unsigned char kQuadrantColors[4][3] = {
-      {200, 40, 10}, {20, 180, 60}, {30, 70, 220}, {250, 250, 5}};
+  static constexpr unsigned char kQuadrantColors[4][3] = {{200, 40, 10}, {20, 180, 60}, {30, 70, 220}, {250, 250, 5}};
   static constexpr unsigned char kMarkerColor[3] = {1, 2, 3};
   void renderTestPattern(Image& out);
 

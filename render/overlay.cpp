@@ -127,18 +127,17 @@ void visibleRange(const Chart& c, double t0, double t1, double& lo, double& hi) 
   hi += padding;
 }
 
-void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const OverlayData& data,
-               const Style& st, bool last) {
+void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const OverlayData& data, const Style& st,
+               bool last) {
   int base = 0;
   const cv::Size label_sz = textSize("Ag", kFont, st.label_font, st.thickness, &base);
   const cv::Size tick_sz = textSize("0", kFont, st.tick_font, 1);
   const int line_h = label_sz.height + base + st.pad / 2;
   int y = box.y + label_sz.height + st.pad / 2;
-  cv::putText(frame, chart.title, {box.x + st.pad, y}, kFont, st.label_font, kText, st.thickness,
-              cv::LINE_AA);
+  cv::putText(frame, chart.title, {box.x + st.pad, y}, kFont, st.label_font, kText, st.thickness, cv::LINE_AA);
   const int title_w = textSize(chart.title, kFont, st.label_font, st.thickness).width;
-  cv::putText(frame, chart.y_label, {box.x + st.pad + title_w + 2 * st.pad, y}, kFont, st.label_font,
-              kDimText, 1, cv::LINE_AA);
+  cv::putText(frame, chart.y_label, {box.x + st.pad + title_w + 2 * st.pad, y}, kFont, st.label_font, kDimText, 1,
+              cv::LINE_AA);
 
   // Legend: one row of coloured line samples with names, wrapped when the panel is narrow.
   y += line_h;
@@ -172,9 +171,7 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
   if (plot_w < 10 || plot_h < 10) return;
   const cv::Rect plot(plot_x, plot_y, plot_w, plot_h);
   auto px = [&](double t) { return plot.x + (t - t0) / (t1 - t0) * plot.width; };
-  auto py = [&](double v) {
-    return plot.y + plot.height - (std::clamp(v, lo, hi) - lo) / (hi - lo) * plot.height;
-  };
+  auto py = [&](double v) { return plot.y + plot.height - (std::clamp(v, lo, hi) - lo) / (hi - lo) * plot.height; };
 
   for (double v = std::ceil(lo / ystep) * ystep; v <= hi + 1e-9 * ystep; v += ystep) {
     const int yy = static_cast<int>(std::lround(py(v)));
@@ -182,16 +179,15 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
     cv::line(frame, {plot.x - st.pad / 2, yy}, {plot.x, yy}, kAxis, 1, cv::LINE_AA);
     const std::string label = formatTick(v, ystep);
     const int lw = textSize(label, kFont, st.tick_font, 1).width;
-    cv::putText(frame, label, {plot.x - st.pad - lw, yy + tick_sz.height / 2}, kFont, st.tick_font, kDimText,
-                1, cv::LINE_AA);
+    cv::putText(frame, label, {plot.x - st.pad - lw, yy + tick_sz.height / 2}, kFont, st.tick_font, kDimText, 1,
+                cv::LINE_AA);
   }
   const double tstep = niceStep(data.window_s, 5);
   for (double t = std::ceil(t0 / tstep) * tstep; t <= t1 + 1e-9 * tstep; t += tstep) {
     if (t < -1e-9 * tstep) continue;  // the run starts at 0: no ticks before it
     const int xx = static_cast<int>(std::lround(px(t)));
     cv::line(frame, {xx, plot.y}, {xx, plot.y + plot.height}, kGrid, 1, cv::LINE_AA);
-    cv::line(frame, {xx, plot.y + plot.height}, {xx, plot.y + plot.height + st.pad / 2}, kAxis, 1,
-             cv::LINE_AA);
+    cv::line(frame, {xx, plot.y + plot.height}, {xx, plot.y + plot.height + st.pad / 2}, kAxis, 1, cv::LINE_AA);
     const std::string label = formatTick(t, tstep);
     const int lw = textSize(label, kFont, st.tick_font, 1).width;
     cv::putText(frame, label, {xx - lw / 2, plot.y + plot.height + st.pad / 2 + tick_sz.height + 2}, kFont,
@@ -200,8 +196,8 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
   if (last) {
     const std::string unit = "t [s]";
     const int uw = textSize(unit, kFont, st.tick_font, 1).width;
-    cv::putText(frame, unit, {plot.x + plot.width - uw, plot.y - st.pad / 2}, kFont, st.tick_font, kDimText,
-                1, cv::LINE_AA);
+    cv::putText(frame, unit, {plot.x + plot.width - uw, plot.y - st.pad / 2}, kFont, st.tick_font, kDimText, 1,
+                cv::LINE_AA);
   }
   cv::rectangle(frame, plot, kAxis, 1, cv::LINE_AA);
 
@@ -219,8 +215,8 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
                        static_cast<int>(std::lround((py(s.v[i]) - plot.y) * k)));
     }
     if (pts.size() >= 2) {
-      cv::polylines(area, pts, false, cv::Scalar(s.color[0], s.color[1], s.color[2]), st.thickness + 1,
-                    cv::LINE_AA, kShift);
+      cv::polylines(area, pts, false, cv::Scalar(s.color[0], s.color[1], s.color[2]), st.thickness + 1, cv::LINE_AA,
+                    kShift);
     }
   }
 }
@@ -235,8 +231,7 @@ std::vector<PixelRect> overlayRegions(int width, int height, const OverlayData& 
 
 void drawOverlay(Image& image, const OverlayData& data) {
   GSO_CHECK(static_cast<size_t>(image.width) * image.height * 3 == image.rgb.size(), "image size mismatch");
-  if (!(data.window_s > 0.0))
-    throw UserError("overlay: window_s = " + std::to_string(data.window_s) + " must be > 0");
+  if (!(data.window_s > 0.0)) throw UserError("overlay: window_s = " + std::to_string(data.window_s) + " must be > 0");
   cv::Mat frame(image.height, image.width, CV_8UC3, image.rgb.data());
   const Style st(image.height);
 
@@ -248,8 +243,7 @@ void drawOverlay(Image& image, const OverlayData& data) {
       int base = 0;
       const cv::Size sz = textSize(line, kHeaderFont, st.header_font, st.thickness, &base);
       y += sz.height + st.pad / 2;
-      cv::putText(frame, line, {header.x + st.pad, y}, kHeaderFont, st.header_font, kText, st.thickness,
-                  cv::LINE_AA);
+      cv::putText(frame, line, {header.x + st.pad, y}, kHeaderFont, st.header_font, kText, st.thickness, cv::LINE_AA);
       y += base;
     }
   }

@@ -19,9 +19,7 @@ void requireRange(const char* field, T value, T lo, T hi) {
 
 }  // namespace
 
-const char* codecName(Codec c) {
-  return c == Codec::Mp4v ? "mp4v" : "avc1";
-}
+const char* codecName(Codec c) { return c == Codec::Mp4v ? "mp4v" : "avc1"; }
 
 void validate(const CameraParams& p) {
   requireRange("camera.distance", p.distance, 1e-3, 1000.0);

@@ -51,14 +51,14 @@ enum class RendererKind {
 struct VideoParams {
   RenderParams render;
   RendererKind renderer = RendererKind::OSMesa;
-  double fps = 30.0;             // video frames per second
-  double playback_speed = 1.0;   // simulated seconds per video second
-  double start = 0.0;            // [s] simulated time of the first frame
-  double end = 0.0;              // [s] of the last frame; 0 = the end of the run
+  double fps = 30.0;            // video frames per second
+  double playback_speed = 1.0;  // simulated seconds per video second
+  double start = 0.0;           // [s] simulated time of the first frame
+  double end = 0.0;             // [s] of the last frame; 0 = the end of the run
   Codec codec = Codec::Avc1;
-  double trail_seconds = 20.0;   // [s] of path drawn behind the robot
-  bool overlay = true;           // strip charts and a header
-  double window = 30.0;          // [s] time window of the strip charts
+  double trail_seconds = 20.0;  // [s] of path drawn behind the robot
+  bool overlay = true;          // strip charts and a header
+  double window = 30.0;         // [s] time window of the strip charts
 };
 
 void validate(const CameraParams& p);

@@ -16,12 +16,10 @@ namespace gso::render {
 namespace fs = std::filesystem;
 namespace {
 
-int fourcc(const std::string& codec) {
-  return cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]);
-}
+int fourcc(const std::string& codec) { return cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]); }
 
-std::unique_ptr<cv::VideoWriter> openWriter(const std::string& file, const std::string& codec, double fps,
-                                            int w, int h) {
+std::unique_ptr<cv::VideoWriter> openWriter(const std::string& file, const std::string& codec, double fps, int w,
+                                            int h) {
   auto writer = std::make_unique<cv::VideoWriter>();
   writer->open(file, cv::CAP_FFMPEG, fourcc(codec), fps, cv::Size(w, h), true);
   if (!writer->isOpened()) return nullptr;
@@ -40,8 +38,8 @@ VideoEncoder::WriteHook faultFromEnvironment() {
 
 }  // namespace
 
-VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height,
-                           const std::string& codec, WriteHook hook)
+VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const std::string& codec,
+                           WriteHook hook)
     : path_(path), codec_(codec), width_(width), height_(height), hook_(std::move(hook)) {
   if (codec != "avc1" && codec != "mp4v") {
     throw UserError("video: codec = '" + codec + "' is unknown (expected avc1 or mp4v)");
@@ -79,8 +77,8 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
 
   writer_ = openWriter(partial_, codec_, fps, width, height);
   if (!writer_ && codec_ == "avc1") {
-    std::cerr << "gso: warning: H.264 (avc1) encoder unavailable, falling back to MPEG-4 Part 2 (mp4v) for '"
-              << path << "'\n";
+    std::cerr << "gso: warning: H.264 (avc1) encoder unavailable, falling back to MPEG-4 Part 2 (mp4v) for '" << path
+              << "'\n";
     codec_ = "mp4v";
     writer_ = openWriter(partial_, codec_, fps, width, height);
   }
@@ -97,8 +95,8 @@ VideoEncoder::~VideoEncoder() { abort(); }
 void VideoEncoder::push(const Image& frame) {
   if (frame.width != width_ || frame.height != height_) {
     throw std::invalid_argument("VideoEncoder::push: frame is " + std::to_string(frame.width) + "x" +
-                                std::to_string(frame.height) + ", encoder was opened at " +
-                                std::to_string(width_) + "x" + std::to_string(height_));
+                                std::to_string(frame.height) + ", encoder was opened at " + std::to_string(width_) +
+                                "x" + std::to_string(height_));
   }
   std::unique_lock<std::mutex> lock(mutex_);
   const auto failed = [&] { return !thread_error_.empty(); };
@@ -192,8 +190,7 @@ void VideoEncoder::finish() {
   std::error_code ec;
   if (written_ == 0 || fs::file_size(partial_, ec) == 0 || ec) {
     std::remove(partial_.c_str());
-    throw UserError("video: nothing was encoded into '" + path_ + "' (" + std::to_string(written_) +
-                    " frames)");
+    throw UserError("video: nothing was encoded into '" + path_ + "' (" + std::to_string(written_) + " frames)");
   }
   fs::rename(partial_, path_, ec);
   if (ec) {

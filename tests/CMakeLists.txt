@@ -40,3 +40,7 @@ set_tests_properties(include_rules_catch_a_violation PROPERTIES
   PASS_REGULAR_EXPRESSION "src/control/violation.h:4:physics/robot.h: .*\nsrc/scene/violation.cpp:3:control/homeokinetic.h"
   FAIL_REGULAR_EXPRESSION "violation.cpp:2:|violation.h:3:")
 set_tests_properties(include_rules include_rules_catch_a_violation PROPERTIES LABELS unit)
+
+# The code follows .clang-format (scripts/format rewrites it).
+add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/format --check)
+set_tests_properties(format PROPERTIES LABELS unit)

@@ -12,12 +12,12 @@
 #include "core/error.h"
 #include "core/version.h"
 #include "experiment/batch.h"
+#include "experiment/golden_scenes.h"
 #include "experiment/replay.h"
 #include "experiment/reproduce.h"
 #include "experiment/run.h"
 #include "experiment/scenes.h"
 #include "experiment/video.h"
-#include "experiment/golden_scenes.h"
 #include "render/frame_renderer.h"
 #include "render/video_encoder.h"
 #include "scene/scene_params.h"
@@ -83,8 +83,8 @@ std::string resolveScene(const std::string& arg) {
   }
   const fs::path shipped = l.scenes / file;
   if (fs::is_regular_file(shipped, ec)) return shipped.string();
-  throw gso::UserError("scene '" + arg + "' not found: tried '" + (fs::current_path(ec) / arg).string() +
-                       "' and '" + shipped.string() + "'");
+  throw gso::UserError("scene '" + arg + "' not found: tried '" + (fs::current_path(ec) / arg).string() + "' and '" +
+                       shipped.string() + "'");
 }
 
 struct SceneFlags {
@@ -94,8 +94,7 @@ struct SceneFlags {
 };
 
 void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
-  cmd->add_option("scene", f.scene, "scene file (YAML), or the name of a shipped scene such as fig3_speed")
-      ->required();
+  cmd->add_option("scene", f.scene, "scene file (YAML), or the name of a shipped scene such as fig3_speed")->required();
   cmd->add_option("--set", f.sets, "override a parameter: key.path=value (repeatable)");
   cmd->add_option("--seed", f.seed, "seed of the run (overrides the scene's seed)");
   cmd->add_option("--duration", f.duration, "simulated time, e.g. 90s, 60m, 1h (overrides the scene's)");
@@ -126,8 +125,8 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
     return kExitDiverged;
   }
   std::fprintf(stderr, "gso: %s: %.0f s simulated in %.2f s (%.0fx real time), mean speed %.3f m/s -> %s\n",
-               scene.params.name.c_str(), r.summary.simulated_time, r.summary.wall_time,
-               r.summary.real_time_factor, r.summary.mean_speed, opt.out_dir.c_str());
+               scene.params.name.c_str(), r.summary.simulated_time, r.summary.wall_time, r.summary.real_time_factor,
+               r.summary.mean_speed, opt.out_dir.c_str());
   if (video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
     gso::experiment::VideoOptions vo;
@@ -208,7 +207,8 @@ int cmdColumns(const SceneFlags& f, bool markdown) {
     return 0;
   }
   for (const auto& g : schema.groups()) {
-    if (g.size() > 0) std::cout << g.pattern() << "\t" << (g.unit.empty() ? "-" : g.unit) << "\t" << g.description << "\n";
+    if (g.size() > 0)
+      std::cout << g.pattern() << "\t" << (g.unit.empty() ? "-" : g.unit) << "\t" << g.description << "\n";
   }
   return 0;
 }
@@ -252,8 +252,7 @@ int main(int argc, char** argv) {
   SceneFlags replay_flags;
   std::string replay_sensors, replay_out;
   CLI::App* replay = app.add_subcommand("replay", "run a scene's controller open loop on a recorded sensor stream");
-  replay->add_option("sensors", replay_sensors, "CSV with columns x0..x(n-1) (or xn0..), optional t and r")
-      ->required();
+  replay->add_option("sensors", replay_sensors, "CSV with columns x0..x(n-1) (or xn0..), optional t and r")->required();
   replay->add_option("--scene", replay_flags.scene, "scene file giving the controller and seed")->required();
   replay->add_option("--set", replay_flags.sets, "override a parameter: key.path=value (repeatable)");
   replay->add_option("--seed", replay_flags.seed, "seed (overrides the scene's)");
@@ -261,8 +260,7 @@ int main(int argc, char** argv) {
 
   gso::experiment::BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand("batch", "run a scene for N seeds on a thread pool; resumable");
-  batch->add_option("scene", batch_opt.scene_file, "scene file (YAML), or the name of a shipped scene")
-      ->required();
+  batch->add_option("scene", batch_opt.scene_file, "scene file (YAML), or the name of a shipped scene")->required();
   batch->add_option("--runs", batch_opt.runs, "number of runs (seeds seed0 .. seed0+N-1)")->required();
   batch->add_option("--seed0", batch_opt.seed0, "first seed (default 0)");
   batch->add_option("--jobs", batch_opt.jobs, "worker threads (default: number of cores)");

@@ -123,8 +123,8 @@ Homeokinetic::Homeokinetic(int num_sensors, int num_motors, const HomeokineticPa
       ring_(std::max(params.steps + 1, 4)),
       xi2_avg_(params.xi2_avg_init) {
   if (n_ < 1 || m_ < 1) {
-    throw UserError("homeokinetic controller needs >= 1 sensor and >= 1 motor, got n = " +
-                    std::to_string(n_) + ", m = " + std::to_string(m_));
+    throw UserError("homeokinetic controller needs >= 1 sensor and >= 1 motor, got n = " + std::to_string(n_) +
+                    ", m = " + std::to_string(m_));
   }
   if (n_ < m_ && (params_.pinv_regularisation <= 0.0 || params_.regularisation <= 0.0)) {
     throw UserError("homeokinetic controller with fewer sensors (n = " + std::to_string(n_) +
@@ -135,8 +135,7 @@ Homeokinetic::Homeokinetic(int num_sensors, int num_motors, const HomeokineticPa
   h_ = Eigen::VectorXd::Zero(m_);
   A_ = Eigen::MatrixXd::Identity(n_, m_);
   b_ = Eigen::VectorXd::Zero(n_);
-  const int s_cols =
-      params_.model_s == ModelSTerm::None ? 0 : (params_.model_s == ModelSTerm::PaperS ? n_ : 2 * n_);
+  const int s_cols = params_.model_s == ModelSTerm::None ? 0 : (params_.model_s == ModelSTerm::PaperS ? n_ : 2 * n_);
   S_ = Eigen::MatrixXd::Zero(n_, s_cols);
   d_ = Eigen::VectorXd::Zero(s_cols);
   dS_ = Eigen::MatrixXd::Zero(n_, s_cols);
@@ -146,8 +145,7 @@ Homeokinetic::Homeokinetic(int num_sensors, int num_motors, const HomeokineticPa
   eta_hist_ = Eigen::MatrixXd::Zero(m_, ring_);
 
   for (Eigen::VectorXd* vn : {&xi_, &pred_, &A_v_, &db_}) *vn = Eigen::VectorXd::Zero(n_);
-  for (Eigen::VectorXd* vm :
-       {&eta_, &z_, &shift_, &Z_, &tanh_Z_, &g1_, &zeta_, &chi_, &v_, &v_prev_, &rho_, &dh_}) {
+  for (Eigen::VectorXd* vm : {&eta_, &z_, &shift_, &Z_, &tanh_Z_, &g1_, &zeta_, &chi_, &v_, &v_prev_, &rho_, &dh_}) {
     *vm = Eigen::VectorXd::Zero(m_);
   }
   R_ = Eigen::MatrixXd::Zero(m_, m_);
@@ -171,13 +169,11 @@ void Homeokinetic::step(double, const double* x, double r, double* y) {
   r_ = r;
   factor_ = rewardFactor(params_.reward_factor, r);
   if (t_ > params_.buffersize) {
-    if (t_ == params_.buffersize + 1 && params_.zero_first_factor &&
-        params_.reward_factor == RewardFactor::None) {
+    if (t_ == params_.buffersize + 1 && params_.zero_first_factor && params_.reward_factor == RewardFactor::None) {
       factor_ = 0.0;
     }
     const int k1 = slot(t_ - 1);
-    computeXi(x_hist_.col(k), y_hist_.col(k1), x_hist_.col(k1), x_hist_.col(slot(t_ - 2)),
-              x_hist_.col(slot(t_ - 3)));
+    computeXi(x_hist_.col(k), y_hist_.col(k1), x_hist_.col(k1), x_hist_.col(slot(t_ - 2)), x_hist_.col(slot(t_ - 3)));
     computeEta();
     updateController(factor_);
     updateModel(y_hist_.col(k1));
@@ -240,8 +236,8 @@ bool Homeokinetic::updateModel(const ConstVec& y_prev) {
   return true;
 }
 
-bool Homeokinetic::learnModel(const double* x_t, const double* y_prev, const double* x_prev,
-                              const double* x_prev2, const double* x_prev3) {
+bool Homeokinetic::learnModel(const double* x_t, const double* y_prev, const double* x_prev, const double* x_prev2,
+                              const double* x_prev3) {
   using Map = Eigen::Map<const Eigen::VectorXd>;
   computeXi(Map(x_t, n_), Map(y_prev, m_), Map(x_prev, n_), Map(x_prev2, n_), Map(x_prev3, n_));
   return updateModel(Map(y_prev, m_));
@@ -359,16 +355,17 @@ std::vector<ColumnGroup> Homeokinetic::internalColumns() const {
       G::vector("b", static_cast<int>(b_.size()), "_", "", "world model bias b (Eq. 5)")};
   if (S_.size() > 0) {
     const bool sd = params_.model_s == ModelSTerm::CodeSD;
-    groups.push_back(G::matrix(sd ? "SD" : "S", static_cast<int>(S_.rows()), static_cast<int>(S_.cols()), "",
-                               sd ? "the code's history term S_D on the 1st and 2nd differences of x"
-                                  : "history term S (Eq. 5)"));
+    groups.push_back(
+        G::matrix(sd ? "SD" : "S", static_cast<int>(S_.rows()), static_cast<int>(S_.cols()), "",
+                  sd ? "the code's history term S_D on the 1st and 2nd differences of x" : "history term S (Eq. 5)"));
   }
   groups.push_back(G::scalar("xi_norm", "", "|xi|, the world model's error on this step (Eq. 5)"));
   groups.push_back(G::scalar("E", "", "time-loop error E = v^T v of the last C/h update (Eq. 9)"));
   groups.push_back(G::scalar("r", "", "the reward this step's learning saw"));
   groups.push_back(G::scalar("reward_factor", "", "the factor of Eq. 12 that scaled this step's C/h update"));
   if (n_ == m_ && (n_ == 2 || n_ == 3)) {
-    groups.push_back(G::scalar("phi", "rad", "rotation angle phi of C (2 x 2: unwrapped over steps; 3 x 3: in [0, pi])"));
+    groups.push_back(
+        G::scalar("phi", "rad", "rotation angle phi of C (2 x 2: unwrapped over steps; 3 x 3: in [0, pi])"));
     groups.push_back(G::scalar("phi_u", "", "scale u of the rotation fitted to C = u R + residual"));
     groups.push_back(G::scalar("phi_residual", "", "size of the part of C that is not a scaled rotation, over |u R|"));
     groups.push_back(G::scalar("phi_det", "", "sign of det C (+1 rotation, -1 reflection)"));
@@ -429,8 +426,7 @@ void Homeokinetic::setB(const Eigen::VectorXd& b) {
 }
 
 void Homeokinetic::setS(const Eigen::MatrixXd& S) {
-  GSO_CHECK(S.rows() == S_.rows() && S.cols() == S_.cols(),
-            "S must match the model's S term (n x n or n x 2n)");
+  GSO_CHECK(S.rows() == S_.rows() && S.cols() == S_.cols(), "S must match the model's S term (n x n or n x 2n)");
   S_ = S;
 }
 

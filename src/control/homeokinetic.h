@@ -80,10 +80,8 @@ class Homeokinetic final : public Controller {
   void setS(const Eigen::MatrixXd& S);
 
  private:
-  void computeXi(const Eigen::Ref<const Eigen::VectorXd>& x_t,
-                 const Eigen::Ref<const Eigen::VectorXd>& y_prev,
-                 const Eigen::Ref<const Eigen::VectorXd>& x_prev,
-                 const Eigen::Ref<const Eigen::VectorXd>& x_prev2,
+  void computeXi(const Eigen::Ref<const Eigen::VectorXd>& x_t, const Eigen::Ref<const Eigen::VectorXd>& y_prev,
+                 const Eigen::Ref<const Eigen::VectorXd>& x_prev, const Eigen::Ref<const Eigen::VectorXd>& x_prev2,
                  const Eigen::Ref<const Eigen::VectorXd>& x_prev3);
   bool updateModel(const Eigen::Ref<const Eigen::VectorXd>& y_prev);
   void computeEta();
@@ -101,8 +99,7 @@ class Homeokinetic final : public Controller {
   Eigen::MatrixXd x_hist_, y_hist_, eta_hist_;  // one column per step, column slot(t)
 
   // Preallocated work space, so that step() never touches the heap.
-  Eigen::VectorXd xi_, pred_, d_, eta_, z_, shift_, Z_, tanh_Z_, g1_, zeta_, chi_, v_, v_prev_, rho_, A_v_,
-      dh_, db_;
+  Eigen::VectorXd xi_, pred_, d_, eta_, z_, shift_, Z_, tanh_Z_, g1_, zeta_, chi_, v_, v_prev_, rho_, A_v_, dh_, db_;
   Eigen::MatrixXd R_, RRt_, AtA_, dC_, dA_, dS_;  // RRt_ and AtA_ hold their L D L^T factors after use
 
   long t_ = 0;

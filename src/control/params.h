@@ -137,10 +137,10 @@ enum class ControllerType { Constant, Sine, Homeokinetic };
 
 struct ControllerParams {
   ControllerType type = ControllerType::Sine;
-  std::vector<double> motors{0.0, 0.0, 0.0};        // constant: the motor values y, one per motor
-  std::vector<double> amplitude{0.8, 0.8, 0.8};     // sine: per motor
-  std::vector<double> frequency{0.25, 0.15, 0.2};   // sine: [Hz] per motor
-  std::vector<double> phase{0.0, 1.0, 2.0};         // sine: [rad] per motor
+  std::vector<double> motors{0.0, 0.0, 0.0};       // constant: the motor values y, one per motor
+  std::vector<double> amplitude{0.8, 0.8, 0.8};    // sine: per motor
+  std::vector<double> frequency{0.25, 0.15, 0.2};  // sine: [Hz] per motor
+  std::vector<double> phase{0.0, 1.0, 2.0};        // sine: [rad] per motor
   HomeokineticParams homeokinetic;
   // The form of guidance (Eq. 12) a guided run uses; homeokinetic.reward_factor, the factor in force, is
   // derived from it and from the reward (None without a reward) when the controller is built.

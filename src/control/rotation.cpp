@@ -29,8 +29,7 @@ RotationFit fitRotation3(const Eigen::Matrix3d& C) {
   RotationFit f;
   // Fixed-size two-sided Jacobi SVD: no heap use, converged to machine precision. A square matrix needs no
   // QR preconditioner.
-  Eigen::JacobiSVD<Eigen::Matrix3d, Eigen::NoQRPreconditioner> svd(C,
-                                                                   Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::JacobiSVD<Eigen::Matrix3d, Eigen::NoQRPreconditioner> svd(C, Eigen::ComputeFullU | Eigen::ComputeFullV);
   Eigen::Matrix3d U = svd.matrixU();
   const Eigen::Matrix3d& V = svd.matrixV();
   f.det_sign = C.determinant() < 0.0 ? -1 : 1;

@@ -12,7 +12,7 @@ namespace gso {
 
 struct ColumnGroup {
   enum class Shape { Scalar, Vector, Matrix };
-  std::string name;             // "speed", "x", "C"
+  std::string name;  // "speed", "x", "C"
   Shape shape = Shape::Scalar;
   int rows = 1, cols = 1;       // Vector: rows entries; Matrix: rows x cols, row-major
   std::string separator = "_";  // between the name and an index: "" gives x0, "_" gives h_0 and C_0_1
@@ -23,8 +23,7 @@ struct ColumnGroup {
   static ColumnGroup scalar(std::string name, std::string unit, std::string description) {
     return {std::move(name), Shape::Scalar, 1, 1, "_", std::move(unit), std::move(description), {}};
   }
-  static ColumnGroup vector(std::string name, int n, std::string separator, std::string unit,
-                            std::string description) {
+  static ColumnGroup vector(std::string name, int n, std::string separator, std::string unit, std::string description) {
     return {std::move(name), Shape::Vector, n, 1, std::move(separator), std::move(unit), std::move(description), {}};
   }
   static ColumnGroup matrix(std::string name, int rows, int cols, std::string unit, std::string description) {
@@ -63,7 +62,8 @@ struct ColumnGroup {
       return list;
     }
     if (shape == Shape::Vector) {
-      return rows == 1 ? name + separator + "0" : name + separator + "0.." + name + separator + std::to_string(rows - 1);
+      return rows == 1 ? name + separator + "0"
+                       : name + separator + "0.." + name + separator + std::to_string(rows - 1);
     }
     return name + "_i_j (" + std::to_string(rows) + " x " + std::to_string(cols) + ")";
   }

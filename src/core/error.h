@@ -36,5 +36,4 @@ class SimulationError : public std::runtime_error {
 
 }  // namespace gso
 
-#define GSO_CHECK(cond, msg) \
-  ((cond) ? static_cast<void>(0) : ::gso::checkFailed(#cond, __FILE__, __LINE__, msg))
+#define GSO_CHECK(cond, msg) ((cond) ? static_cast<void>(0) : ::gso::checkFailed(#cond, __FILE__, __LINE__, msg))

@@ -167,9 +167,10 @@ BarrelAnalysis analyseBarrelRun(const std::string& run_dir, const BarrelRule& ru
   if (trace.t.size() >= 2) {
     const double spacing = trace.t[1] - trace.t[0], expected = timing.rowInterval();
     if (std::abs(spacing - expected) > 1e-6 * expected) {
-      throw UserError(fmt::format("{}: rows are {} s apart, but meta.json's params give {} s (physics.dt x "
-                                  "physics.control_interval x output.trace_every)",
-                                  file, spacing, expected));
+      throw UserError(
+          fmt::format("{}: rows are {} s apart, but meta.json's params give {} s (physics.dt x "
+                      "physics.control_interval x output.trace_every)",
+                      file, spacing, expected));
     }
   }
   return analyseBarrel(trace, timing, rule);

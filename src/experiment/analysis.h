@@ -47,15 +47,15 @@ std::vector<double> velocityReversals(const std::vector<double>& t, const std::v
 
 struct BarrelAnalysis {
   TraceTiming timing;
-  size_t smoothing_half_rows = 0;      // the running mean's half width in rows, from smoothing_s
-  std::vector<double> roll_smooth;     // [rad/s] per trace row
-  std::vector<double> reversal_times;  // [s] all reversals of the run
-  int reversals_counted = 0;           // reversals up to counting_s
-  double first_reversal_s = -1.0;      // the first reversal after lead_s; -1: none
+  size_t smoothing_half_rows = 0;                   // the running mean's half width in rows, from smoothing_s
+  std::vector<double> roll_smooth;                  // [rad/s] per trace row
+  std::vector<double> reversal_times;               // [s] all reversals of the run
+  int reversals_counted = 0;                        // reversals up to counting_s
+  double first_reversal_s = -1.0;                   // the first reversal after lead_s; -1: none
   double window_start_s = 0.0, window_end_s = 0.0;  // of the figure
-  double phi_range = 0.0;              // [rad] max - min of the unwrapped phi up to counting_s
-  bool phi_full_turn = false;          // phi_range >= 2 pi
-  double residual_median = 0.0;        // median of phi_residual up to counting_s (nan values left out)
+  double phi_range = 0.0;                           // [rad] max - min of the unwrapped phi up to counting_s
+  bool phi_full_turn = false;                       // phi_range >= 2 pi
+  double residual_median = 0.0;                     // median of phi_residual up to counting_s (nan values left out)
 };
 // Throws UserError for a trace without rows.
 BarrelAnalysis analyseBarrel(const BarrelTrace& trace, const TraceTiming& timing, const BarrelRule& rule = {});
@@ -69,8 +69,8 @@ struct RunFailure {
 
 // The meta.json summaries of a finished batch's complete runs, in run order; failed runs are listed apart.
 struct GroupRuns {
-  long long runs = 0;             // of the batch (names its run directories)
-  std::vector<long long> index;   // run index of each complete run
+  long long runs = 0;            // of the batch (names its run directories)
+  std::vector<long long> index;  // run index of each complete run
   std::vector<double> mean_speed, std_speed, mean_abs_omega_z, std_abs_omega_z;
   std::vector<RunFailure> failures;
 };

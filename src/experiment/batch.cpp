@@ -70,8 +70,10 @@ void checkSameBatch(const fs::path& file, const json& wanted) {
   if (!in) return;
   const json old = json::parse(in, nullptr, false);
   if (old.is_discarded() || !old.is_object()) {
-    throw UserError(fmt::format("'{}' is not a batch record (unreadable JSON); remove it or use another "
-                                "output directory", file.string()));
+    throw UserError(
+        fmt::format("'{}' is not a batch record (unreadable JSON); remove it or use another "
+                    "output directory",
+                    file.string()));
   }
   std::vector<std::string> diffs;
   for (const char* key : {"scene_file", "overrides", "runs", "seed0"}) {
@@ -81,9 +83,10 @@ void checkSameBatch(const fs::path& file, const json& wanted) {
     }
   }
   if (!diffs.empty()) {
-    throw UserError(fmt::format("'{}' holds a different batch ({}: {}); use another output directory or "
-                                "remove it", file.parent_path().string(), file.filename().string(),
-                                fmt::join(diffs, "; ")));
+    throw UserError(
+        fmt::format("'{}' holds a different batch ({}: {}); use another output directory or "
+                    "remove it",
+                    file.parent_path().string(), file.filename().string(), fmt::join(diffs, "; ")));
   }
 }
 
@@ -253,11 +256,11 @@ BatchResult runBatch(const BatchOptions& o) {
       if (r.outcome != Outcome::Kept) ++ran;
       if (r.outcome == Outcome::Failed) ++failed;
       if (lines_on && r.outcome == Outcome::Complete) {
-        std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), o.seed0 + i,
-                     r.wall_time, done, o.runs);
+        std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), o.seed0 + i, r.wall_time,
+                     done, o.runs);
       } else if (lines_on && r.outcome == Outcome::Failed) {
-        std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), o.seed0 + i,
-                     r.error.c_str(), done, o.runs);
+        std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), o.seed0 + i, r.error.c_str(),
+                     done, o.runs);
       }
       bar.update(static_cast<double>(done), failed > 0 ? fmt::format("{} failed", failed) : "");
     }

@@ -99,8 +99,8 @@ bool CsvReader::next() {
                                   columnLabel(header_, cells_.size()), cells_.size(), header_.size()));
     }
     if (cells_.size() > header_.size()) {
-      throw UserError(fmt::format("{}:{}: {} cells, the header has {} columns", file_, line_, cells_.size(),
-                                  header_.size()));
+      throw UserError(
+          fmt::format("{}:{}: {} cells, the header has {} columns", file_, line_, cells_.size(), header_.size()));
     }
     return true;
   }
@@ -137,10 +137,8 @@ double CsvReader::number(int column, NonFinite non_finite) const {
   return v;
 }
 
-std::map<std::string, std::vector<double>> readColumns(const std::string& file,
-                                                       const std::vector<std::string>& names,
-                                                       const std::vector<std::string>& optional,
-                                                       NonFinite non_finite) {
+std::map<std::string, std::vector<double>> readColumns(const std::string& file, const std::vector<std::string>& names,
+                                                       const std::vector<std::string>& optional, NonFinite non_finite) {
   CsvReader csv(file);
   std::map<std::string, std::vector<double>> out;
   std::vector<std::pair<int, std::vector<double>*>> wanted;

@@ -45,15 +45,13 @@ class CsvReader {
   std::string file_;
   std::ifstream in_;
   std::vector<std::string> header_;
-  std::string text_;                    // the current line
+  std::string text_;                     // the current line
   std::vector<std::string_view> cells_;  // views into text_
   long long line_ = 0;
 };
 
 // The columns `names` (required) and those of `optional` that exist, by name, over all rows.
-std::map<std::string, std::vector<double>> readColumns(const std::string& file,
-                                                       const std::vector<std::string>& names,
-                                                       const std::vector<std::string>& optional,
-                                                       NonFinite non_finite);
+std::map<std::string, std::vector<double>> readColumns(const std::string& file, const std::vector<std::string>& names,
+                                                       const std::vector<std::string>& optional, NonFinite non_finite);
 
 }  // namespace gso::experiment

@@ -1,9 +1,9 @@
 #include "experiment/figures.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cmath>
 #include <filesystem>
 
 #include <fmt/format.h>
@@ -11,8 +11,8 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "experiment/csv.h"
-#include "experiment/run_dirs.h"
 #include "experiment/record.h"
+#include "experiment/run_dirs.h"
 #include "experiment/stats.h"
 
 namespace gso::experiment {
@@ -49,21 +49,24 @@ std::string dataBlock(const std::string& name, const std::vector<std::vector<dou
 void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height) {
   const std::string png = base + ".png", svg = base + ".svg";
   const std::string script = data +
-                             fmt::format("set terminal pngcairo size {},{} font 'sans,11' enhanced\n"
-                                         "set output '{}.partial'\n",
-                                         width, height, png) +
+                             fmt::format(
+                                 "set terminal pngcairo size {},{} font 'sans,11' enhanced\n"
+                                 "set output '{}.partial'\n",
+                                 width, height, png) +
                              body + "unset multiplot\nset output\n" +
-                             fmt::format("set terminal svg size {},{} font 'sans,11' enhanced dynamic\n"
-                                         "set output '{}.partial'\n",
-                                         width, height, svg) +
+                             fmt::format(
+                                 "set terminal svg size {},{} font 'sans,11' enhanced dynamic\n"
+                                 "set output '{}.partial'\n",
+                                 width, height, svg) +
                              body + "unset multiplot\nset output\n";
   writeFileAtomically(base + ".gp", script);
   const std::string cmd = "gnuplot '" + base + ".gp' 2>'" + base + ".gnuplot.log'";
   const int status = std::system(cmd.c_str());
   if (status != 0) {
-    throw UserError(fmt::format("gnuplot failed on '{}.gp' (status {}; see {}.gnuplot.log; scripts/setup installs "
-                                "gnuplot-nox)",
-                                base, status, base));
+    throw UserError(
+        fmt::format("gnuplot failed on '{}.gp' (status {}; see {}.gnuplot.log; scripts/setup installs "
+                    "gnuplot-nox)",
+                    base, status, base));
   }
   for (const auto& f : {png, svg}) std::filesystem::rename(f + ".partial", f);
   std::filesystem::remove(base + ".gnuplot.log");
@@ -143,8 +146,14 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
   std::vector<std::vector<double>> win(9);
   for (size_t i = 0; i < n; ++i) {
     if (t[i] < w0 || t[i] > w1) continue;
-    for (auto [k, name] : {std::pair{0, "t"}, {1, "x0"}, {2, "h_0"}, {3, "C_0_0"}, {4, "C_0_1"}, {5, "C_1_0"},
-                           {6, "C_1_1"}, {7, "phi"}}) {
+    for (auto [k, name] : {std::pair{0, "t"},
+                           {1, "x0"},
+                           {2, "h_0"},
+                           {3, "C_0_0"},
+                           {4, "C_0_1"},
+                           {5, "C_1_0"},
+                           {6, "C_1_1"},
+                           {7, "phi"}}) {
       win[k].push_back(c[name][i]);
     }
     win[8].push_back(a.roll_smooth[i]);

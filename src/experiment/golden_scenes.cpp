@@ -21,8 +21,7 @@ Pose pose(const Eigen::Vector3d& p, const Eigen::Quaterniond& q) {
   return r;
 }
 
-SceneDescription robotAt(const std::string& type, const Pose& body, const std::vector<double>& sliders,
-                         double time) {
+SceneDescription robotAt(const std::string& type, const Pose& body, const std::vector<double>& sliders, double time) {
   physics::RobotParams params;
   params.type = type;
   const physics::RobotDefinition robot = physics::defineRobot(params);

@@ -41,8 +41,8 @@ std::unique_ptr<control::Controller> makeController(const SceneParams& p, int se
     case control::ControllerType::Homeokinetic: {
       // The factor in force: the chosen form of guidance when there is a reward, none without one.
       control::HomeokineticParams h = c.homeokinetic;
-      h.reward_factor = p.reward.type == control::RewardParams::Type::None ? control::RewardFactor::None
-                                                                           : c.reward_factor;
+      h.reward_factor =
+          p.reward.type == control::RewardParams::Type::None ? control::RewardFactor::None : c.reward_factor;
       return std::make_unique<control::Homeokinetic>(sensors, motors, h, rng);
     }
   }

@@ -11,8 +11,11 @@ namespace gso::experiment {
 bool ProgressBar::stderrIsTerminal() { return ::isatty(STDERR_FILENO) == 1; }
 
 ProgressBar::ProgressBar(bool enabled, double total, std::string unit_label)
-    : enabled_(enabled), total_(total), label_(std::move(unit_label)),
-      start_(std::chrono::steady_clock::now()), last_(start_) {}
+    : enabled_(enabled),
+      total_(total),
+      label_(std::move(unit_label)),
+      start_(std::chrono::steady_clock::now()),
+      last_(start_) {}
 
 void ProgressBar::update(double done, const std::string& extra) {
   if (!enabled_) return;

@@ -46,7 +46,8 @@ RecordSchema RecordSchema::run(int sensors, int motors, int sliders, const std::
   s.groups_.push_back(G::vector("x", sensors, "", "", "sensors: world z-component of each sensed body axis"));
   addController(s.groups_, sensors, motors, internals);
   s.groups_.push_back(G::labelled("pos", {"x", "y", "z"}, "m", "shell centre, world frame"));
-  s.groups_.push_back(G::labelled("quat", {"w", "x", "y", "z"}, "", "shell orientation as a unit quaternion, body to world"));
+  s.groups_.push_back(
+      G::labelled("quat", {"w", "x", "y", "z"}, "", "shell orientation as a unit quaternion, body to world"));
   s.groups_.push_back(G::labelled("vel", {"x", "y", "z"}, "m/s", "velocity of the shell centre, world frame"));
   s.groups_.push_back(G::labelled("omega", {"x", "y", "z"}, "rad/s", "angular velocity of the shell, world frame"));
   s.groups_.push_back(G::scalar(column::kSpeed, "m/s", "|v| of the shell centre"));

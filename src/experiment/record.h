@@ -34,18 +34,18 @@ inline constexpr const char* kPosition[3] = {"pos_x", "pos_y", "pos_z"};
 inline constexpr const char* kQuaternion[4] = {"quat_w", "quat_x", "quat_y", "quat_z"};
 inline constexpr const char* kVelocity[3] = {"vel_x", "vel_y", "vel_z"};
 inline constexpr const char* kOmega[3] = {"omega_x", "omega_y", "omega_z"};
-std::string sensor(int i);        // x<i>: the sensors x
-std::string seenSensor(int i);    // xn<i>: the sensors as the controller saw them
-std::string motor(int i);         // y<i>
-std::string slider(int i);        // slider<i>
+std::string sensor(int i);      // x<i>: the sensors x
+std::string seenSensor(int i);  // xn<i>: the sensors as the controller saw them
+std::string motor(int i);       // y<i>
+std::string slider(int i);      // slider<i>
 }  // namespace column
 
 // What one control step produced. Pointers reference the loop's buffers; `robot` is null in a replay.
 struct StepRecord {
   double t = 0.0;
-  const double* x = nullptr;          // sensors (run only)
-  const double* xn = nullptr;         // sensors as the controller saw them
-  const double* y = nullptr;          // motors
+  const double* x = nullptr;   // sensors (run only)
+  const double* xn = nullptr;  // sensors as the controller saw them
+  const double* y = nullptr;   // motors
   double reward = 0.0;
   const double* internals = nullptr;  // the controller's internals, in its internalColumns() order
   const physics::Observation* robot = nullptr;

@@ -34,8 +34,8 @@ Span image(std::string alt, std::string src) { return {Span::Kind::Image, std::m
 struct Block {
   enum class Kind { Title, Section, Paragraph, List, Table };
   Kind kind = Kind::Paragraph;
-  std::vector<Spans> items;               // one for a title, section or paragraph; one per list item
-  std::vector<std::vector<Spans>> rows;   // a table's rows of cells; the first is the header
+  std::vector<Spans> items;              // one for a title, section or paragraph; one per list item
+  std::vector<std::vector<Spans>> rows;  // a table's rows of cells; the first is the header
 };
 using Document = std::vector<Block>;
 
@@ -125,8 +125,8 @@ Document buildReport(const json& s) {
 
   d.push_back(section({text("Fig. 3: speed reward")}));
   d.push_back(paragraph(figureLine("Fig. 3", "fig3")));
-  d.push_back(table(comparisonTable(at(s, "fig3"), "|v|", "m/s", "guided runs about twice as fast",
-                                    "ratio ≥ 1.8 and p < 0.01")));
+  d.push_back(table(
+      comparisonTable(at(s, "fig3"), "|v|", "m/s", "guided runs about twice as fast", "ratio ≥ 1.8 and p < 0.01")));
   d.push_back(section({text("Fig. 4: spin reward")}));
   d.push_back(paragraph(figureLine("Fig. 4", "fig4")));
   d.push_back(table(comparisonTable(at(s, "fig4"), "|ω_z|", "rad/s",
@@ -162,8 +162,8 @@ Document buildReport(const json& s) {
   } else {
     std::vector<Spans> items;
     for (const json& f : failures) {
-      items.push_back({text(fmt::format("run {} (seed {}): {}", count(at(f, "run")), count(at(f, "seed")),
-                                        str(at(f, "error"))))});
+      items.push_back(
+          {text(fmt::format("run {} (seed {}): {}", count(at(f, "run")), count(at(f, "seed")), str(at(f, "error"))))});
     }
     d.push_back(list(std::move(items)));
   }
@@ -257,11 +257,21 @@ std::string markdown(const Spans& spans, bool in_table) {
   std::string o;
   for (const Span& s : spans) {
     switch (s.kind) {
-      case Span::Kind::Text: o += mdText(s.text); break;
-      case Span::Kind::Strong: o += "**" + mdText(s.text) + "**"; break;
-      case Span::Kind::Code: o += mdCode(s.text, in_table); break;
-      case Span::Kind::Link: o += "[" + mdText(s.text) + "](" + mdTarget(s.target) + ")"; break;
-      case Span::Kind::Image: o += "![" + mdText(s.text) + "](" + mdTarget(s.target) + ")"; break;
+      case Span::Kind::Text:
+        o += mdText(s.text);
+        break;
+      case Span::Kind::Strong:
+        o += "**" + mdText(s.text) + "**";
+        break;
+      case Span::Kind::Code:
+        o += mdCode(s.text, in_table);
+        break;
+      case Span::Kind::Link:
+        o += "[" + mdText(s.text) + "](" + mdTarget(s.target) + ")";
+        break;
+      case Span::Kind::Image:
+        o += "![" + mdText(s.text) + "](" + mdTarget(s.target) + ")";
+        break;
     }
   }
   return o;
@@ -271,9 +281,15 @@ std::string markdown(const Document& doc) {
   std::string o;
   for (const Block& b : doc) {
     switch (b.kind) {
-      case Block::Kind::Title: o += "# " + markdown(b.items[0], false) + "\n\n"; break;
-      case Block::Kind::Section: o += "## " + markdown(b.items[0], false) + "\n\n"; break;
-      case Block::Kind::Paragraph: o += markdown(b.items[0], false) + "\n\n"; break;
+      case Block::Kind::Title:
+        o += "# " + markdown(b.items[0], false) + "\n\n";
+        break;
+      case Block::Kind::Section:
+        o += "## " + markdown(b.items[0], false) + "\n\n";
+        break;
+      case Block::Kind::Paragraph:
+        o += markdown(b.items[0], false) + "\n\n";
+        break;
       case Block::Kind::List:
         for (const Spans& item : b.items) o += "- " + markdown(item, false) + "\n";
         o += "\n";
@@ -307,12 +323,23 @@ std::string html(std::string_view s) {
   std::string o;
   for (const char ch : s) {
     switch (ch) {
-      case '&': o += "&amp;"; break;
-      case '<': o += "&lt;"; break;
-      case '>': o += "&gt;"; break;
-      case '"': o += "&quot;"; break;
-      case '\'': o += "&#39;"; break;
-      default: o += ch;
+      case '&':
+        o += "&amp;";
+        break;
+      case '<':
+        o += "&lt;";
+        break;
+      case '>':
+        o += "&gt;";
+        break;
+      case '"':
+        o += "&quot;";
+        break;
+      case '\'':
+        o += "&#39;";
+        break;
+      default:
+        o += ch;
     }
   }
   return o;
@@ -322,11 +349,21 @@ std::string html(const Spans& spans) {
   std::string o;
   for (const Span& s : spans) {
     switch (s.kind) {
-      case Span::Kind::Text: o += html(s.text); break;
-      case Span::Kind::Strong: o += "<strong>" + html(s.text) + "</strong>"; break;
-      case Span::Kind::Code: o += "<code>" + html(s.text) + "</code>"; break;
-      case Span::Kind::Link: o += "<a href='" + html(s.target) + "'>" + html(s.text) + "</a>"; break;
-      case Span::Kind::Image: o += "<img alt='" + html(s.text) + "' src='" + html(s.target) + "'>"; break;
+      case Span::Kind::Text:
+        o += html(s.text);
+        break;
+      case Span::Kind::Strong:
+        o += "<strong>" + html(s.text) + "</strong>";
+        break;
+      case Span::Kind::Code:
+        o += "<code>" + html(s.text) + "</code>";
+        break;
+      case Span::Kind::Link:
+        o += "<a href='" + html(s.target) + "'>" + html(s.text) + "</a>";
+        break;
+      case Span::Kind::Image:
+        o += "<img alt='" + html(s.text) + "' src='" + html(s.target) + "'>";
+        break;
     }
   }
   return o;
@@ -339,9 +376,15 @@ std::string html(const Document& doc) {
       "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}img{max-width:100%}</style>\n</head>\n<body>\n";
   for (const Block& b : doc) {
     switch (b.kind) {
-      case Block::Kind::Title: o += "<h1>" + html(b.items[0]) + "</h1>\n"; break;
-      case Block::Kind::Section: o += "<h2>" + html(b.items[0]) + "</h2>\n"; break;
-      case Block::Kind::Paragraph: o += "<p>" + html(b.items[0]) + "</p>\n"; break;
+      case Block::Kind::Title:
+        o += "<h1>" + html(b.items[0]) + "</h1>\n";
+        break;
+      case Block::Kind::Section:
+        o += "<h2>" + html(b.items[0]) + "</h2>\n";
+        break;
+      case Block::Kind::Paragraph:
+        o += "<p>" + html(b.items[0]) + "</p>\n";
+        break;
       case Block::Kind::List:
         o += "<ul>\n";
         for (const Spans& item : b.items) o += "<li>" + html(item) + "</li>\n";

@@ -98,9 +98,8 @@ long long reproducePaper(const ReproduceOptions& o) {
   fs::remove(out / "summary.json");
   const auto t0 = std::chrono::steady_clock::now();
 
-  const std::vector<Group> groups{{kSpeedDir, "fig3_speed.yaml"},
-                                  {kSpinDir, "fig4_spin.yaml"},
-                                  {kUnguidedDir, "sphere_unguided.yaml"}};
+  const std::vector<Group> groups{
+      {kSpeedDir, "fig3_speed.yaml"}, {kSpinDir, "fig4_spin.yaml"}, {kUnguidedDir, "sphere_unguided.yaml"}};
   long long failed = 0;
   for (const auto& g : groups) {
     BatchOptions b;
@@ -176,15 +175,15 @@ long long reproducePaper(const ReproduceOptions& o) {
       if (run < 0) continue;
       const double t_mid = std::floor(duration / 2);
       const fs::path run_dir = vid_dir / (p.name + "-" + runDirName(run, runs));
-      const auto scene_ptr = openScene((scenes / p.scene).string(), {fmt::format("seed={}", run),
-                                                                      fmt::format("duration={}", t_mid + 15),
-                                                                      "output.trace_every=1"});
+      const auto scene_ptr =
+          openScene((scenes / p.scene).string(),
+                    {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + 15), "output.trace_every=1"});
       const Scene& scene = *scene_ptr;
       RunOptions ro;
       ro.out_dir = run_dir.string();
       // Kept from an earlier reproduce only if it ran with exactly these parameters.
-      const bool current = fs::exists(run_dir / "meta.json") &&
-                           readJson(run_dir / "meta.json")["params"] == scene.table.toJson();
+      const bool current =
+          fs::exists(run_dir / "meta.json") && readJson(run_dir / "meta.json")["params"] == scene.table.toJson();
       if (!current) runScene(scene, ro);
       VideoOptions vo;
       vo.out_file = (vid_dir / (p.name + ".mp4")).string();

@@ -14,8 +14,8 @@ struct ReproduceOptions {
   double barrel_duration = 0;  // [s]; 0: 1200 (quick: 600)
   int jobs = 0;                // worker threads; 0: all cores
   std::string out_dir = "outputs/paper";
-  std::string scenes_dir;      // where fig3_speed.yaml etc. live
-  bool videos = true;          // render a typical guided and unguided run
+  std::string scenes_dir;  // where fig3_speed.yaml etc. live
+  bool videos = true;      // render a typical guided and unguided run
 };
 
 // Redraws one figure (fig2, fig3, fig4) from the runs of an earlier reproduce in `in_dir`, as

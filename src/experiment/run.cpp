@@ -63,8 +63,7 @@ struct Moments {
 RecordSchema traceSchema(const Scene& scene) {
   const physics::RobotDefinition robot = physics::defineRobot(scene.params.robot);
   Streams streams(scene.params.seed);
-  const auto controller =
-      makeController(scene.params, robot.numSensors(), robot.numSliders(), streams.controller);
+  const auto controller = makeController(scene.params, robot.numSensors(), robot.numSliders(), streams.controller);
   return RecordSchema::run(robot.numSensors(), robot.numSliders(), robot.numSliders(), controller->internalColumns());
 }
 
@@ -80,8 +79,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   control::ColoredUniformNoise noise(n, p.noise.strength, p.noise.tau, streams.noise);
   const control::RewardParams& reward_params = p.reward;
   control::validate(reward_params);
-  const RecordSchema schema =
-      RecordSchema::run(n, m, robot.definition().numSliders(), controller->internalColumns());
+  const RecordSchema schema = RecordSchema::run(n, m, robot.definition().numSliders(), controller->internalColumns());
   std::vector<double> internals(controller->internalNames().size()), row(schema.size());
   ensureWritableDirectory(options.out_dir);
   const fs::path dir(options.out_dir);
@@ -111,8 +109,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         const double r = control::reward(reward_params, o.velocity.data(), o.omega.data());
         controller->step(o.time, xn.data(), r, y.data());
         robot.setMotors(y.data());
-        const double v_abs = std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] +
-                                   o.velocity[2] * o.velocity[2]);
+        const double v_abs =
+            std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] + o.velocity[2] * o.velocity[2]);
         speed.add(v_abs);
         omega_z.add(std::abs(o.omega[2]));
         s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);

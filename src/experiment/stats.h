@@ -13,12 +13,12 @@ struct SampleStats {
 SampleStats describe(const std::vector<double>& x);
 
 struct Comparison {
-  SampleStats a, b;       // a: guided, b: unguided
-  double ratio = 0.0;     // mean(a) / mean(b)
-  double t = 0.0;         // Welch's t statistic
-  double df = 0.0;        // Welch-Satterthwaite degrees of freedom
-  double p = 1.0;         // two-sided p-value
-  double hedges_g = 0.0;  // standardised mean difference with small-sample correction
+  SampleStats a, b;                  // a: guided, b: unguided
+  double ratio = 0.0;                // mean(a) / mean(b)
+  double t = 0.0;                    // Welch's t statistic
+  double df = 0.0;                   // Welch-Satterthwaite degrees of freedom
+  double p = 1.0;                    // two-sided p-value
+  double hedges_g = 0.0;             // standardised mean difference with small-sample correction
   double g_low = 0.0, g_high = 0.0;  // 95 % confidence interval of g (normal approximation of its SE)
 };
 // Requires at least two samples in each group (else t, p and g are NaN).

@@ -63,8 +63,8 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
 
 // The series of rows [first, last], thinned to at most `max_points` samples.
 void addSeries(render::Chart& chart, const std::string& name, std::array<uint8_t, 3> color,
-               const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last,
-               size_t max_points, bool absolute = false) {
+               const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last, size_t max_points,
+               bool absolute = false) {
   render::Series s;
   s.name = name;
   s.color = color;
@@ -117,8 +117,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   if (v.start > t_end) {
     throw UserError(fmt::format("video.start = {} s is after the end of the recording ({} s)", v.start, t_end));
   }
-  const long long frames =
-      static_cast<long long>(std::floor((t_end - v.start) * v.fps / v.playback_speed + 1e-9)) + 1;
+  const long long frames = static_cast<long long>(std::floor((t_end - v.start) * v.fps / v.playback_speed + 1e-9)) + 1;
   const bool spin = p.reward.type == control::RewardParams::Type::Spin;
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();
@@ -140,10 +139,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     const double dot = rec.qw[row] * rec.qw[next] + rec.qx[row] * rec.qx[next] + rec.qy[row] * rec.qy[next] +
                        rec.qz[row] * rec.qz[next];
     const double sign = dot < 0 ? -1.0 : 1.0;
-    std::array<double, 4> q{(1 - a) * rec.qw[row] + a * sign * rec.qw[next],
-                            (1 - a) * rec.qx[row] + a * sign * rec.qx[next],
-                            (1 - a) * rec.qy[row] + a * sign * rec.qy[next],
-                            (1 - a) * rec.qz[row] + a * sign * rec.qz[next]};
+    std::array<double, 4> q{
+        (1 - a) * rec.qw[row] + a * sign * rec.qw[next], (1 - a) * rec.qx[row] + a * sign * rec.qx[next],
+        (1 - a) * rec.qy[row] + a * sign * rec.qy[next], (1 - a) * rec.qz[row] + a * sign * rec.qz[next]};
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (int i = 0; i < 4; ++i) pose.q[i] = q[i] / qn;
     double slider[3] = {0, 0, 0};
@@ -167,10 +165,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       render::OverlayData od;
       od.t_now = t;
       od.window_s = v.window;
-      const std::string reward_text =
-          p.reward.type == control::RewardParams::Type::None
-              ? "no reward"
-              : fmt::format("reward ({}): r = {:.3f}", reward_name, lerp(rec.reward));
+      const std::string reward_text = p.reward.type == control::RewardParams::Type::None
+                                          ? "no reward"
+                                          : fmt::format("reward ({}): r = {:.3f}", reward_name, lerp(rec.reward));
       od.header = fmt::format("{}   seed {}   {}\nt = {:.2f} s   {}   |v| = {:.2f} m/s", p.name, p.seed,
                               controller_name, t, reward_text, lerp(rec.speed));
       const size_t first = static_cast<size_t>(

@@ -9,8 +9,8 @@
 namespace gso::experiment {
 
 struct VideoOptions {
-  std::string out_file;                 // default: RUN_DIR/video.mp4
-  std::vector<std::string> overrides;   // "video.camera=top" etc., applied over the run's parameters
+  std::string out_file;                // default: RUN_DIR/video.mp4
+  std::vector<std::string> overrides;  // "video.camera=top" etc., applied over the run's parameters
   bool progress = false;
 };
 

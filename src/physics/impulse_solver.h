@@ -32,7 +32,6 @@ struct ImpulseProblem {
 };
 
 // Returns the number of sweeps used. lambda is resized to the problem's rows.
-int solveImpulses(const ImpulseProblem& problem, RowVector& lambda, int max_sweeps = 50,
-                  double tolerance = 1e-12);
+int solveImpulses(const ImpulseProblem& problem, RowVector& lambda, int max_sweeps = 50, double tolerance = 1e-12);
 
 }  // namespace gso::physics

@@ -39,13 +39,13 @@ enum class InitialOrientation {
 struct RobotParams {
   // The name of a registered robot (robot_definition.h: "sphere", "barrel", ...).
   std::string type = "sphere";
-  double diameter = 1.0;         // [m] shell diameter; the barrel's length equals its diameter
-  double shell_mass = 0.3;       // [kg] (the barrel experiments used 1.0)
+  double diameter = 1.0;    // [m] shell diameter; the barrel's length equals its diameter
+  double shell_mass = 0.3;  // [kg] (the barrel experiments used 1.0)
   ShellInertia shell_inertia = ShellInertia::Solid;
-  double mass = 1.0;             // [kg] each internal (pendular) mass
+  double mass = 1.0;                // [kg] each internal (pendular) mass
   double mass_radius = 1.0 / 14.0;  // [m] radius of each internal mass (diameter/7 in the original)
-  double range = 0.15;           // travel of each mass as a fraction of the diameter (paper text: 0.25)
-  double stop_factor = 1.3;      // the joint stops sit at +-stop_factor*range*diameter
+  double range = 0.15;              // travel of each mass as a fraction of the diameter (paper text: 0.25)
+  double stop_factor = 1.3;         // the joint stops sit at +-stop_factor*range*diameter
   ServoParams servo;
   InitialOrientation initial_orientation = InitialOrientation::Identity;
   std::vector<double> initial_position{0.0, 0.0};  // [m] x, y of the centre on the ground
@@ -57,22 +57,22 @@ enum class RollingAxes {
 };
 
 struct ContactParams {
-  double stiffness = 2.0e4;      // [N/m] normal penalty spring per contact point
-  double damping = 100.0;        // [N s/m] normal damper per contact point
-  double friction = 1.6;         // Coulomb coefficient (April 2007: foam roughness 2 x plastic 0.8)
+  double stiffness = 2.0e4;  // [N/m] normal penalty spring per contact point
+  double damping = 100.0;    // [N s/m] normal damper per contact point
+  double friction = 1.6;     // Coulomb coefficient (April 2007: foam roughness 2 x plastic 0.8)
   // [N m s] viscous torque -c_r w on the shell while it touches the ground. The 2007 code had none
   // (energy went into soft-contact slip); later lpzrobots scenes use tau = -0.1 w ("rolling friction").
   double rolling_friction = 0.1;
   RollingAxes rolling_axes = RollingAxes::Horizontal;
-  double spin_damping = 0.0;     // [N m s] tau_z = -c w_z when |w_z| > threshold (code from Aug 2007: 0.1)
+  double spin_damping = 0.0;            // [N m s] tau_z = -c w_z when |w_z| > threshold (code from Aug 2007: 0.1)
   double spin_damping_threshold = 0.2;  // [rad/s]
 };
 
 struct PhysicsParams {
-  double dt = 0.01;              // [s] physics step
-  long long control_interval = 2;  // physics steps per control step (original: 2, i.e. 50 Hz)
-  double gravity = 9.81;         // [m/s^2] along -z
-  double max_energy = 1.0e4;     // [J] a run whose mechanical energy exceeds this has diverged
+  double dt = 0.01;                     // [s] physics step
+  long long control_interval = 2;       // physics steps per control step (original: 2, i.e. 50 Hz)
+  double gravity = 9.81;                // [m/s^2] along -z
+  double max_energy = 1.0e4;            // [J] a run whose mechanical energy exceeds this has diverged
   double max_rotation_per_step = 0.05;  // [rad] a physics step is split so that no substep turns the shell more
   ContactParams contact;
 };

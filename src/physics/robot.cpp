@@ -52,7 +52,7 @@ struct Robot::Impl {
   std::vector<Servo> servos;
   std::array<double, kMaxSliders> targets{};
   std::array<double, kMaxSliders> servo_force{};  // [N] held over the physics step
-  double h = 0.01;   // [s] the current substep
+  double h = 0.01;                                // [s] the current substep
   int last_substeps = 1;
   int first_quaternion_q = 0;
   int shell_u = 0;  // the Free mobilizer's speeds: angular velocity, then linear velocity, both in ground
@@ -113,8 +113,8 @@ void Robot::Impl::build(Rng& rng) {
   system.realizeModel(state);
 
   // Initial pose: at rest on the ground at its static sinking depth, so that it starts in equilibrium.
-  const Rotation3 R = rp.initial_orientation == InitialOrientation::Random ? def.random_orientation(rng)
-                                                                           : def.rest_orientation;
+  const Rotation3 R =
+      rp.initial_orientation == InitialOrientation::Random ? def.random_orientation(rng) : def.rest_orientation;
   const Rotation R_GB(Mat33(R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]), true);
   const double total_mass = def.shell_mass + num_sliders * def.mass;
   const int points_down = cylinder ? 2 : 1;
@@ -232,8 +232,8 @@ void Robot::Impl::solveImpulses() {
       if (std::abs(predicted) < stop - margin) continue;
       const bool upper = predicted > 0;
       const double target = ((upper ? stop : -stop) - qi) / dt;
-      problem.blocks[problem.num_blocks++] = ImpulseBlock{
-          upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
+      problem.blocks[problem.num_blocks++] =
+          ImpulseBlock{upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
       generalized = 0;
       generalized[slider_u[i]] = 1;
       matter.multiplyByMInv(state, generalized, columns[rows]);
@@ -301,18 +301,16 @@ void Robot::Impl::checkFinite() const {
   const Vector& u = state.getU();
   for (int k = 0; k < q.size(); ++k) {
     if (!std::isfinite(q[k])) {
-      throw SimulationError(state.getTime(), "position", "simulation diverged at t = " +
-                                                             std::to_string(state.getTime()) +
-                                                             " s: generalized coordinate q[" + std::to_string(k) +
-                                                             "] is not finite");
+      throw SimulationError(state.getTime(), "position",
+                            "simulation diverged at t = " + std::to_string(state.getTime()) +
+                                " s: generalized coordinate q[" + std::to_string(k) + "] is not finite");
     }
   }
   for (int k = 0; k < u.size(); ++k) {
     if (!std::isfinite(u[k])) {
-      throw SimulationError(state.getTime(), "velocity", "simulation diverged at t = " +
-                                                             std::to_string(state.getTime()) +
-                                                             " s: generalized speed u[" + std::to_string(k) +
-                                                             "] is not finite");
+      throw SimulationError(state.getTime(), "velocity",
+                            "simulation diverged at t = " + std::to_string(state.getTime()) +
+                                " s: generalized speed u[" + std::to_string(k) + "] is not finite");
     }
   }
 }
@@ -378,8 +376,8 @@ void Robot::step() {
     if (!(e < m.pp.max_energy)) {
       throw SimulationError(m.state.getTime(), "energy",
                             "simulation diverged at t = " + std::to_string(m.state.getTime()) +
-                                " s: mechanical energy " + std::to_string(e) + " J exceeds physics.max_energy = " +
-                                std::to_string(m.pp.max_energy) + " J");
+                                " s: mechanical energy " + std::to_string(e) +
+                                " J exceeds physics.max_energy = " + std::to_string(m.pp.max_energy) + " J");
     }
   }
 }

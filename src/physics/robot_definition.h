@@ -34,8 +34,8 @@ struct RobotDefinition {
   double shell_mass = 0.3;   // [kg]
   // Principal moments of the shell per unit mass about its body axes [m^2] (Simbody's UnitInertia).
   std::array<double, 3> shell_unit_inertia{0, 0, 0};
-  double mass = 1.0;         // [kg] each internal mass
-  double mass_radius = 0.07; // [m] each internal mass (inertia and drawing)
+  double mass = 1.0;          // [kg] each internal mass
+  double mass_radius = 0.07;  // [m] each internal mass (inertia and drawing)
   // One slider per entry: the body axis (0 = x, 1 = y, 2 = z) its mass moves along. Motor i drives slider i.
   std::vector<int> slider_axes;
   double travel = 0.15;  // [m] the servo target is y * travel for motor value y in [-1, 1]

@@ -6,7 +6,6 @@
 
 namespace gso::physics {
 
-
 Servo::Servo(const ServoParams& p, double dt)
     : variant_(p.variant), kp_(p.kp), ki_(p.ki), kd_(p.kd), dt_(dt), enabled_(p.enabled) {}
 

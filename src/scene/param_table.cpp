@@ -42,8 +42,8 @@ std::string lower(std::string s) {
 
 // Columns are aligned by code points, not bytes, so units such as "°" or "µm" do not skew the table.
 size_t displayWidth(const std::string& s) {
-  return static_cast<size_t>(std::count_if(
-      s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
+  return static_cast<size_t>(
+      std::count_if(s.begin(), s.end(), [](char c) { return (static_cast<unsigned char>(c) & 0xC0) != 0x80; }));
 }
 
 size_t editDistance(const std::string& a, const std::string& b) {
@@ -86,9 +86,7 @@ RealParse parseReal(const std::string& text, double* out) {
   return RealParse::Ok;
 }
 
-std::string unitSuffix(const std::string& unit) {
-  return unit.empty() ? "" : fmt::format(" [{}]", unit);
-}
+std::string unitSuffix(const std::string& unit) { return unit.empty() ? "" : fmt::format(" [{}]", unit); }
 
 std::string rangeText(double lo, double hi, const std::string& unit) {
   return fmt::format("[{}, {}]{}", lo, hi, unit.empty() ? "" : " " + unit);
@@ -102,9 +100,7 @@ std::string nodeText(const YAML::Node& n) {
   return fmt::format("'{}'", n.Scalar());
 }
 
-nlohmann::json boundJson(double b) {
-  return std::isfinite(b) ? nlohmann::json(b) : nlohmann::json(nullptr);
-}
+nlohmann::json boundJson(double b) { return std::isfinite(b) ? nlohmann::json(b) : nlohmann::json(nullptr); }
 
 [[noreturn]] void registrationError(const std::string& path, const std::string& what) {
   throw std::logic_error(fmt::format("ParamTable: key '{}': {}", path, what));
@@ -143,8 +139,7 @@ class ParamTable::Loader {
     if (n.IsNull()) return;
     if (!n.IsMap()) {
       if (path.empty()) fail(lineOf(n), fmt::format("a scene must be a map of keys, got {}", nodeText(n)));
-      fail(lineOf(n),
-           fmt::format("key '{}' is a section and expects a map of keys, got {}", path, nodeText(n)));
+      fail(lineOf(n), fmt::format("key '{}' is a section and expects a map of keys, got {}", path, nodeText(n)));
     }
     // yaml-cpp keeps both entries of a repeated key, and lookups would silently pick one of them.
     std::map<std::string, int> seen;
@@ -188,9 +183,7 @@ class ParamTable::Loader {
     return msg;
   }
 
-  [[noreturn]] void fail(int line, const std::string& what) const {
-    throw ParamError(where(source_, line) + what);
-  }
+  [[noreturn]] void fail(int line, const std::string& what) const { throw ParamError(where(source_, line) + what); }
 
  private:
   // yaml-cpp marks an empty value ("dt:") at the following token, often the next line, so an empty value is
@@ -205,8 +198,7 @@ class ParamTable::Loader {
     return fmt::format("duplicate key '{}'", path);
   }
 
-  [[noreturn]] void typeError(const YAML::Node& n, const std::string& who,
-                              const std::string& expected) const {
+  [[noreturn]] void typeError(const YAML::Node& n, const std::string& who, const std::string& expected) const {
     fail(lineOf(n), fmt::format("{} expects {}, got {}", who, expected, nodeText(n)));
   }
 
@@ -271,8 +263,7 @@ class ParamTable::Loader {
     const double v = number * factor;
     if (ec == std::errc::result_out_of_range || !std::isfinite(v)) typeError(n, who, "a finite duration");
     if (v < p.lo || v > p.hi) {
-      const std::string given =
-          unit.empty() ? fmt::format("{}", v) : fmt::format("'{}' ({} s)", n.Scalar(), v);
+      const std::string given = unit.empty() ? fmt::format("{}", v) : fmt::format("'{}' ({} s)", n.Scalar(), v);
       fail(lineOf(n), fmt::format("{} = {} is out of range {}", who, given, rangeText(p.lo, p.hi, "s")));
     }
     return v;
@@ -313,8 +304,8 @@ class ParamTable::Loader {
           } else {
             expected = fmt::format("{} to {}", p.min_len, p.max_len);
           }
-          fail(lineOf(n), fmt::format("{} has {} {}, expects {}", who, n.size(),
-                                      n.size() == 1 ? "entry" : "entries", expected));
+          fail(lineOf(n),
+               fmt::format("{} has {} {}, expects {}", who, n.size(), n.size() == 1 ? "entry" : "entries", expected));
         }
         std::vector<double> values;
         for (size_t i = 0; i < n.size(); ++i) {
@@ -352,8 +343,7 @@ void ParamTable::add(Param p) {
   if (sections_.count(path) != 0) registrationError(path, "already a section of other keys");
   for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1)) {
     if (index_.count(path.substr(0, dot)) != 0) {
-      registrationError(path,
-                        fmt::format("'{}' is already a key, so it cannot be a section", path.substr(0, dot)));
+      registrationError(path, fmt::format("'{}' is already a key, so it cannot be a section", path.substr(0, dot)));
     }
   }
   for (size_t dot = path.find('.'); dot != std::string::npos; dot = path.find('.', dot + 1)) {
@@ -399,8 +389,8 @@ void checkIntRange(const std::string& path, Int def, Int lo, Int hi) {
 
 }  // namespace
 
-void ParamTable::addInt(const std::string& path, long long* target, long long lo, long long hi,
-                        const std::string& unit, const std::string& description) {
+void ParamTable::addInt(const std::string& path, long long* target, long long lo, long long hi, const std::string& unit,
+                        const std::string& description) {
   checkIntRange(path, *requireTarget(path, target), lo, hi);
   addIntParam(path, target, *target, lo, hi, unit, description);
 }
@@ -476,13 +466,11 @@ void ParamTable::addString(const std::string& path, std::string* target, const s
   add(std::move(p));
 }
 
-void ParamTable::addRealList(const std::string& path, std::vector<double>* target, double lo, double hi,
-                             size_t min_len, size_t max_len, const std::string& unit,
-                             const std::string& description) {
+void ParamTable::addRealList(const std::string& path, std::vector<double>* target, double lo, double hi, size_t min_len,
+                             size_t max_len, const std::string& unit, const std::string& description) {
   const std::vector<double>& def = *requireTarget(path, target);
   if (min_len > max_len || def.size() < min_len || def.size() > max_len) {
-    registrationError(
-        path, fmt::format("default has {} entries, outside length {}..{}", def.size(), min_len, max_len));
+    registrationError(path, fmt::format("default has {} entries, outside length {}..{}", def.size(), min_len, max_len));
   }
   for (double d : def) checkRealRange(path, d, lo, hi);
   if (def.empty()) checkRealRange(path, lo, lo, hi);
@@ -545,11 +533,12 @@ Overloaded(F...) -> Overloaded<F...>;
 }  // namespace
 
 ParamTable::Value ParamTable::current(const Param& p) const {
-  return std::visit(Overloaded{[](const ChoiceTarget& c) -> Value { return c.get(); },
-                               [](int* t) -> Value { return static_cast<long long>(*t); },
-                               [](std::array<double, 3>* t) -> Value { return std::vector<double>(t->begin(), t->end()); },
-                               [](auto* t) -> Value { return *t; }},
-                    p.target);
+  return std::visit(
+      Overloaded{[](const ChoiceTarget& c) -> Value { return c.get(); },
+                 [](int* t) -> Value { return static_cast<long long>(*t); },
+                 [](std::array<double, 3>* t) -> Value { return std::vector<double>(t->begin(), t->end()); },
+                 [](auto* t) -> Value { return *t; }},
+      p.target);
 }
 
 void ParamTable::store(const Param& p, const Value& v) const {
@@ -613,8 +602,7 @@ void ParamTable::applyOverride(const std::string& assignment) {
   applyValue(key, assignment.substr(eq + 1), "--set");
 }
 
-void ParamTable::applyValue(const std::string& path, const std::string& value_text,
-                            const std::string& source_name) {
+void ParamTable::applyValue(const std::string& path, const std::string& value_text, const std::string& source_name) {
   Loader loader(*this, source_name, false);
   if (path.empty()) loader.fail(0, fmt::format("missing key for value '{}'", value_text));
   const auto it = index_.find(path);
@@ -640,9 +628,7 @@ void ParamTable::applyValue(const std::string& path, const std::string& value_te
 // ---- queries
 // -----------------------------------------------------------------------------------------------
 
-bool ParamTable::has(const std::string& path) const {
-  return index_.count(path) != 0;
-}
+bool ParamTable::has(const std::string& path) const { return index_.count(path) != 0; }
 
 std::vector<std::string> ParamTable::keys() const {
   std::vector<std::string> out;
@@ -680,8 +666,7 @@ nlohmann::json ParamTable::toJson() const {
 }
 
 nlohmann::json ParamTable::describeJson() const {
-  static const char* const kTypeNames[] = {"real",   "int",       "bool",    "choice",
-                                           "string", "real_list", "duration"};
+  static const char* const kTypeNames[] = {"real", "int", "bool", "choice", "string", "real_list", "duration"};
   nlohmann::json j = nlohmann::json::object();
   for (const auto& p : params_) {
     nlohmann::json leaf;
@@ -707,8 +692,7 @@ nlohmann::json ParamTable::describeJson() const {
         break;
     }
     if (p.kind == Kind::RealList) {
-      leaf["length"] = {p.min_len,
-                        p.max_len == kUnboundedLength ? nlohmann::json(nullptr) : nlohmann::json(p.max_len)};
+      leaf["length"] = {p.min_len, p.max_len == kUnboundedLength ? nlohmann::json(nullptr) : nlohmann::json(p.max_len)};
     }
     leaf["description"] = p.description;
     j[pointerOf(p.path)] = leaf;
@@ -764,8 +748,8 @@ std::string ParamTable::describe() const {
   rows.push_back({false, Row{"key", "value", "unit", "range", "default", "description"}});
   for (const auto& p : params_) {
     const Value v = current(p);
-    rows.push_back({!(v == p.def), Row{p.path, show(p, v), p.unit.empty() ? "-" : p.unit, range(p),
-                                       show(p, p.def), p.description}});
+    rows.push_back({!(v == p.def),
+                    Row{p.path, show(p, v), p.unit.empty() ? "-" : p.unit, range(p), show(p, p.def), p.description}});
   }
   std::array<size_t, kColumns> width{};
   for (const auto& row : rows) {

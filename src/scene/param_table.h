@@ -146,8 +146,7 @@ class ParamTable {
 };
 
 template <typename E>
-void ParamTable::addChoice(const std::string& path, E* target,
-                           const std::vector<std::pair<std::string, E>>& choices,
+void ParamTable::addChoice(const std::string& path, E* target, const std::vector<std::pair<std::string, E>>& choices,
                            const std::string& description) {
   if (target == nullptr) throw std::logic_error("ParamTable: key '" + path + "': null target");
   std::vector<std::string> names;

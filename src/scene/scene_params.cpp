@@ -23,14 +23,14 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addChoice("robot.shell_inertia", &r.shell_inertia, {{"solid", ShellInertia::Solid}, {"thin", ShellInertia::Thin}},
               "inertia of the shell: solid body as in the original ODE model, or a thin shell");
   t.addReal("robot.mass", &r.mass, 1e-3, 100.0, "kg", "mass of each internal (pendular) mass");
-  t.addReal("robot.mass_radius", &r.mass_radius, 1e-3, 1.0, "m",
-            "radius of each internal mass (drawing and inertia)");
+  t.addReal("robot.mass_radius", &r.mass_radius, 1e-3, 1.0, "m", "radius of each internal mass (drawing and inertia)");
   t.addReal("robot.range", &r.range, 0.0, 0.45, "",
             "mass travel as a fraction of the diameter: targets are y*range*diameter (code 0.15, paper text 0.25)");
   t.addReal("robot.stop_factor", &r.stop_factor, 1.0, 3.0, "",
             "joint stops at +-stop_factor*range*diameter (the original servo set 1.3)");
   t.addChoice("robot.servo.variant", &r.servo.variant,
-              {{"pid_2006", ServoVariant::Pid2006}, {"pid_2007_04", ServoVariant::Pid2007April},
+              {{"pid_2006", ServoVariant::Pid2006},
+               {"pid_2007_04", ServoVariant::Pid2007April},
                {"pid_2007_07", ServoVariant::Pid2007July}},
               "servo law: Dec-2006 SliderServo, April-2007 OneAxisServo (the paper's), or July-2007 PID");
   t.addReal("robot.servo.kp", &r.servo.kp, 0.0, 1e5, "N/m", "servo proportional gain; also the force clip");
@@ -41,8 +41,7 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addChoice("robot.initial.orientation", &r.initial_orientation,
               {{"identity", InitialOrientation::Identity}, {"random", InitialOrientation::Random}},
               "initial orientation: body axes on the resting axes, or random as the robot defines it (from the seed)");
-  t.addRealList("robot.initial.position", &r.initial_position, -1e6, 1e6, 2, 2, "m",
-                "initial x, y of the centre");
+  t.addRealList("robot.initial.position", &r.initial_position, -1e6, 1e6, 2, 2, "m", "initial x, y of the centre");
 
   auto& ph = p.physics;
   t.addReal("physics.dt", &ph.dt, 1e-5, 0.05, "s", "physics step (original 0.01)");
@@ -71,21 +70,19 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
 
   auto& k = p.controller;
   t.addChoice("controller.type", &k.type,
-              {{"constant", ControllerType::Constant}, {"sine", ControllerType::Sine},
+              {{"constant", ControllerType::Constant},
+               {"sine", ControllerType::Sine},
                {"homeokinetic", ControllerType::Homeokinetic}},
               "what closes the loop");
-  t.addRealList("controller.motors", &k.motors, -1.0, 1.0, 1, 3, "",
-                "constant: motor values y, one per motor");
-  t.addRealList("controller.amplitude", &k.amplitude, 0.0, 1.0, 1, 3, "",
-                "sine: amplitude per motor");
-  t.addRealList("controller.frequency", &k.frequency, 0.0, 100.0, 1, 3, "Hz",
-                "sine: frequency per motor");
-  t.addRealList("controller.phase", &k.phase, -100.0, 100.0, 1, 3, "rad",
-                "sine: phase per motor");
+  t.addRealList("controller.motors", &k.motors, -1.0, 1.0, 1, 3, "", "constant: motor values y, one per motor");
+  t.addRealList("controller.amplitude", &k.amplitude, 0.0, 1.0, 1, 3, "", "sine: amplitude per motor");
+  t.addRealList("controller.frequency", &k.frequency, 0.0, 100.0, 1, 3, "Hz", "sine: frequency per motor");
+  t.addRealList("controller.phase", &k.phase, -100.0, 100.0, 1, 3, "rad", "sine: phase per motor");
 
   auto& h = k.homeokinetic;
   t.addReal("controller.eps_c", &h.epsC, 0.0, 10.0, "", "controller learning rate epsilon (Eq. 11; barrel 2006: 0.03)");
-  t.addReal("controller.eps_a", &h.epsA, 0.0, 10.0, "", "world-model learning rate epsilon_M (Eq. 6; barrel 2006: 0.05)");
+  t.addReal("controller.eps_a", &h.epsA, 0.0, 10.0, "",
+            "world-model learning rate epsilon_M (Eq. 6; barrel 2006: 0.05)");
   t.addReal("controller.c_init", &h.cInit, -10.0, 10.0, "", "initial C = c_init * I (paper: I; 2006 barrel code: 0.5)");
   t.addInt("controller.buffer_size", &h.buffersize, 0, 100000, "control steps",
            "warm-up: no learning during the first buffer_size steps (code: 50)");
@@ -95,7 +92,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
               {{"none", ModelSTerm::None}, {"paper_s", ModelSTerm::PaperS}, {"code_sd", ModelSTerm::CodeSD}},
               "world-model history term: none (barrel code), paper_s S(x_t - x_t-1) (Eq. 5), code_sd (sphere code)");
   t.addReal("controller.factor_b", &h.factorB, 0.0, 10.0, "", "extra factor for the model bias b learning (code 0.2)");
-  t.addReal("controller.noise_b", &h.noiseB, 0.0, 1.0, "", "white noise U(-noise_b, noise_b) on the b update (code 0.001)");
+  t.addReal("controller.noise_b", &h.noiseB, 0.0, 1.0, "",
+            "white noise U(-noise_b, noise_b) on the b update (code 0.001)");
   t.addReal("controller.xi2_avg_rate", &h.xi2_avg_rate, 1e-9, 1.0, "",
             "rate of the running mean <xi^2> used by the outlier test (code 0.001)");
   t.addReal("controller.xi2_avg_init", &h.xi2_avg_init, 0.0, 1e6, "", "initial <xi^2> (code 0.2)");
@@ -111,22 +109,25 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("controller.regularisation", &h.regularisation, 0.0, 1.0, "", "(R R^T + reg I)^-1 (code 0.001)");
   t.addBool("controller.clip_v", &h.clip_v, "clip v to +-v_clip (code from Oct 2007)");
   t.addReal("controller.v_clip", &h.v_clip, 1e-6, 100.0, "", "v clip (code 1)");
-  t.addInt("controller.root_e", &h.rootE, 0, 3, "", "bit 1: controller, bit 2: model use the root-E normalisation (code 3)");
-  t.addInt("controller.loga_e", &h.logaE, 0, 3, "", "bit 1: controller, bit 2: model use the log-E normalisation (code 0)");
+  t.addInt("controller.root_e", &h.rootE, 0, 3, "",
+           "bit 1: controller, bit 2: model use the root-E normalisation (code 3)");
+  t.addInt("controller.loga_e", &h.logaE, 0, 3, "",
+           "bit 1: controller, bit 2: model use the log-E normalisation (code 0)");
   t.addReal("controller.pinv_regularisation", &h.pinv_regularisation, 0.0, 1.0, "",
             "eta = (A^T A + reg I)^-1 A^T xi (code 0; must be > 0 when there are fewer sensors than motors)");
   t.addBool("controller.squash_updates", &h.squash_updates, "clip the C and h updates (code)");
   t.addReal("controller.squashsize", &h.squashsize, 1e-9, 10.0, "", "C update clip; h uses 10x (code 0.01)");
   t.addChoice("controller.reward_factor", &k.reward_factor,
-              {{"paper", RewardFactor::Paper}, {"code_099", RewardFactor::Code099},
+              {{"paper", RewardFactor::Paper},
+               {"code_099", RewardFactor::Code099},
                {"code_095_linear", RewardFactor::Code095Linear}},
               "guidance (Eq. 12): paper 1 - tanh r; code_099 1 - 0.99 tanh r (HEAD); code_095_linear 1 - 0.95 r");
 
   auto& w = p.reward;
-  t.addChoice("reward.type", &w.type,
-              {{"none", RewardParams::Type::None}, {"speed", RewardParams::Type::Speed},
-               {"spin", RewardParams::Type::Spin}},
-              "reward r: none; speed r = |v|/scale - offset (Sec. 5.1); spin r = |w_z|/scale - offset (Sec. 5.2)");
+  t.addChoice(
+      "reward.type", &w.type,
+      {{"none", RewardParams::Type::None}, {"speed", RewardParams::Type::Speed}, {"spin", RewardParams::Type::Spin}},
+      "reward r: none; speed r = |v|/scale - offset (Sec. 5.1); spin r = |w_z|/scale - offset (Sec. 5.2)");
   t.addReal("reward.scale", &w.scale, 1e-6, 1e6, "m/s or rad/s", "reward scale (paper 3; April-2007 speed code 4)");
   t.addReal("reward.offset", &w.offset, -1e6, 1e6, "", "reward offset (paper and code 1)");
   t.addBool("reward.squash", &w.squash, "extra tanh around r, as the April-2007 speed code (paper: no)");
@@ -146,7 +147,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addChoice("video.codec", &v.codec, {{"avc1", Codec::Avc1}, {"mp4v", Codec::Mp4v}},
               "avc1: H.264 (falls back to mp4v with a warning); mp4v: MPEG-4 part 2, faster to encode");
   t.addChoice("video.renderer", &v.renderer, {{"osmesa", RendererKind::OSMesa}, {"blank", RendererKind::Null}},
-              "osmesa: the pictures (llvmpipe); blank: plain frames without GL (the null renderer), to test the video pipeline");
+              "osmesa: the pictures (llvmpipe); blank: plain frames without GL (the null renderer), to test the video "
+              "pipeline");
   t.addBool("video.shadows", &v.render.shadows, "soft shadows from the sun");
   t.addInt("video.msaa", &v.render.msaa, 0, 8, "samples", "multisample anti-aliasing: 0 (off), 2, 4 or 8");
   t.addInt("video.supersample", &v.render.supersample, 1, 2, "",
@@ -163,8 +165,7 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("video.camera_azimuth", &v.render.camera.azimuth_deg, -360.0, 360.0, "deg", "chase: azimuth from +x");
   t.addReal("video.camera_fov", &v.render.camera.fov_deg, 5.0, 150.0, "deg", "vertical field of view");
   t.addRealList("video.camera_eye", &v.render.camera.eye, -1e6, 1e6, "m", "fixed camera position");
-  t.addRealList("video.camera_target", &v.render.camera.target, -1e6, 1e6, "m",
-                "fixed camera target");
+  t.addRealList("video.camera_target", &v.render.camera.target, -1e6, 1e6, "m", "fixed camera target");
 
   t.addInt("output.trace_every", &p.output.trace_every, 1, 1000000, "control steps",
            "write every k-th control step to trace.csv");

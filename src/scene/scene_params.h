@@ -18,13 +18,13 @@ struct OutputParams {
 };
 
 struct SceneParams {
-  std::string name;           // from the file name unless set
+  std::string name;  // from the file name unless set
   physics::RobotParams robot;
   physics::PhysicsParams physics;
   control::ControllerParams controller;
   control::RewardParams reward;
   control::NoiseParams noise;
-  double duration = 60.0;     // [s] simulated time
+  double duration = 60.0;  // [s] simulated time
   long long seed = 0;
   OutputParams output;
   render::VideoParams video;

@@ -1,6 +1,6 @@
 // End-to-end tests of `gso run` and `gso params`, run as a user would run them.
-#include <gtest/gtest.h>
 #include <gmock/gmock.h>
+#include <gtest/gtest.h>
 
 #include "support/test_files.h"
 
@@ -74,11 +74,15 @@ TEST(Run, WritesTraceAndMetadata) {
 TEST(Run, SameSceneAndSeedGiveAByteIdenticalTrace) {
   const fs::path d = tempDir("det");
   for (const char* name : {"a", "b"}) {
-    const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 20s --seed 3 --set robot.initial.orientation=random --out " + (d / name).string());
+    const Result r = gso("run " + kScenes +
+                         "sphere_sine.yaml --duration 20s --seed 3 --set robot.initial.orientation=random --out " +
+                         (d / name).string());
     ASSERT_EQ(r.status, 0) << r.output;
   }
   EXPECT_EQ(readFile(d / "a" / "trace.csv"), readFile(d / "b" / "trace.csv"));
-  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 20s --seed 4 --set robot.initial.orientation=random --out " + (d / "c").string());
+  const Result r =
+      gso("run " + kScenes + "sphere_sine.yaml --duration 20s --seed 4 --set robot.initial.orientation=random --out " +
+          (d / "c").string());
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(readFile(d / "a" / "trace.csv"), readFile(d / "c" / "trace.csv")) << "the seed must matter";
 }
@@ -108,11 +112,13 @@ TEST_P(BadInputTest, IsRefusedWithExit2AndNothingWritten) {
 INSTANTIATE_TEST_SUITE_P(
     Cli, BadInputTest,
     ::testing::Values(
-        BadInput{"robot:\n  type: sphere\nphysics:\n  dtt: 0.01\n", "", "scene.yaml:4: unknown key 'physics.dtt' (did you mean 'physics.dt'?)"},
+        BadInput{"robot:\n  type: sphere\nphysics:\n  dtt: 0.01\n", "",
+                 "scene.yaml:4: unknown key 'physics.dtt' (did you mean 'physics.dt'?)"},
         BadInput{"robot:\n  type: cube\n", "", "scene.yaml:2: key 'robot.type' = 'cube' is not one of: sphere, barrel"},
         BadInput{"physics:\n  dt: fast\n", "", "scene.yaml:2: key 'physics.dt' expects a real number [s], got 'fast'"},
         BadInput{"physics:\n  dt: 5\n", "", "scene.yaml:2: key 'physics.dt' = 5 is out of range [1e-05, 0.05] s"},
-        BadInput{"controller:\n  type: constant\n  motors: [1, 0]\n", "", "controller.motors has 2 entries but the sphere has 3 motors"},
+        BadInput{"controller:\n  type: constant\n  motors: [1, 0]\n", "",
+                 "controller.motors has 2 entries but the sphere has 3 motors"},
         BadInput{"robot: [1, 2\n", "", "YAML syntax error"},
         BadInput{"", "--set physics.dt=0", "--set: key 'physics.dt' = 0 is out of range"},
         BadInput{"", "--set nope=1", "--set: unknown key 'nope'"},
@@ -138,7 +144,8 @@ TEST(Run, UnwritableOutputDirectoryIsNamed) {
 TEST(Run, DivergenceIsReportedAndNotWrittenAsData) {
   const fs::path d = tempDir("diverge");
   // An energy limit below the resting energy (~16 J) trips the divergence check on the first test.
-  const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 2s --set physics.max_energy=1 --out " + (d / "out").string());
+  const Result r =
+      gso("run " + kScenes + "sphere_sine.yaml --duration 2s --set physics.max_energy=1 --out " + (d / "out").string());
   EXPECT_EQ(r.status, 3) << r.output;
   EXPECT_THAT(r.output, HasSubstr("mechanical energy"));
   EXPECT_FALSE(fs::exists(d / "out" / "trace.csv"));
@@ -188,7 +195,8 @@ TEST(Scenes, AMovedBinaryWithoutItsTreesSaysWhatItLookedFor) {
   Result r = shell(moved + " params sphere_sine");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("scene 'sphere_sine' is not a file, and no scenes directory was found "
-                                  "(looked in '" + (d / "share" / "gso" / "scenes").string() + "')"));
+                                  "(looked in '" +
+                                  (d / "share" / "gso" / "scenes").string() + "')"));
   r = shell(moved + " params " + kScenes + "sphere_sine.yaml");
   EXPECT_EQ(r.status, 0) << "a path still works: " << r.output;
   r = shell(moved + " golden --update");
@@ -279,8 +287,9 @@ TEST(Behaviour, TheSphereStartsRollingByItself) {
   // mode takes over after ~13 simulated minutes (measured: mean 4.2 m/s in minute 15). 16 minutes
   // simulate in ~3 s. Bounds: quiet start (< 0.2 m/s), rolling at the end (> 1 m/s).
   const fs::path d = tempDir("behaviour");
-  const Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 16m --seed 1 --set output.trace_every=50 --out " +
-                       (d / "out").string());
+  const Result r =
+      gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 16m --seed 1 --set output.trace_every=50 --out " +
+          (d / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto rows = readCsv(d / "out" / "trace.csv");
   const size_t col = static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), "speed") - rows[0].begin());
@@ -303,8 +312,10 @@ TEST(Behaviour, TheSphereStartsRollingByItself) {
 namespace {
 
 std::string ffprobe(const fs::path& file) {
-  const std::string cmd = "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-                          "stream=codec_name,width,height,nb_read_frames,duration -of csv=p=0 " + file.string();
+  const std::string cmd =
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+      "stream=codec_name,width,height,nb_read_frames,duration -of csv=p=0 " +
+      file.string();
   FILE* p = popen(cmd.c_str(), "r");
   std::string out;
   char buf[512];
@@ -314,8 +325,7 @@ std::string ffprobe(const fs::path& file) {
   return out;
 }
 
-const std::string kSmallVideo =
-    " --set video.width=320 --set video.height=240 --set video.fps=10 --set video.msaa=0";
+const std::string kSmallVideo = " --set video.width=320 --set video.height=240 --set video.fps=10 --set video.msaa=0";
 
 TEST(Video, RunWritesAnMp4ThatFfprobeReadsWhole) {
   const fs::path d = tempDir("video");
@@ -329,11 +339,13 @@ TEST(Video, RunWritesAnMp4ThatFfprobeReadsWhole) {
 
 TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
   const fs::path d = tempDir("render");
-  Result r = gso("run " + kScenes + "barrel_homeokinetic.yaml --duration 4s --out " + (d / "run").string() +
-                 kSmallVideo);
+  Result r =
+      gso("run " + kScenes + "barrel_homeokinetic.yaml --duration 4s --out " + (d / "run").string() + kSmallVideo);
   ASSERT_EQ(r.status, 0) << r.output;
-  r = gso("render " + (d / "run").string() + " --camera top --set video.playback_speed=2 --set video.fps=10 "
-          "--set video.width=320 --set video.height=240 --set video.msaa=0 --out " + (d / "top.mp4").string());
+  r = gso("render " + (d / "run").string() +
+          " --camera top --set video.playback_speed=2 --set video.fps=10 "
+          "--set video.width=320 --set video.height=240 --set video.msaa=0 --out " +
+          (d / "top.mp4").string());
   ASSERT_EQ(r.status, 0) << r.output;
   // Duration = simulated time / playback speed: 4 s / 2 = 2 s, 20 frames.
   EXPECT_EQ(ffprobe(d / "top.mp4"), "h264,320,240,2.000000,20\n");
@@ -343,9 +355,8 @@ TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
 TEST(Video, AnEncoderFailureExitsWithItsMessageAndLeavesNoFile) {
   const fs::path d = tempDir("video_fails");
   const fs::path video = d / "run" / "video.mp4";
-  const std::string message =
-      "gso: error: video: encoding frame 5 into '" + video.string() +
-      "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=5";
+  const std::string message = "gso: error: video: encoding frame 5 into '" + video.string() +
+                              "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=5";
   Result r = shell("GSO_FAULT_ENCODER_FRAME=5 " + std::string(GSO_EXE) + " run " + kScenes +
                    "sphere_sine.yaml --duration 2s --video --out " + (d / "run").string() + kSmallVideo);
   EXPECT_EQ(r.status, 4) << r.output;
@@ -386,13 +397,15 @@ TEST(Video, BadInputIsRefused) {
   Result r = gso("render " + (d / "empty").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("holds no complete run (no meta.json"));
-  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.codec=xvid --out " + (d / "a").string());
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.codec=xvid --out " +
+          (d / "a").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("key 'video.codec' = 'xvid' is not one of: avc1, mp4v"));
   r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.width=0 --out " + (d / "b").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("key 'video.width' = 0 is out of range [16, 7680] px"));
-  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.height=100000 --out " + (d / "c").string());
+  r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.height=100000 --out " +
+          (d / "c").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("key 'video.height' = 100000 is out of range"));
   // The run directory without its trace.
@@ -421,8 +434,8 @@ std::string fixed(double v, int digits) {
 
 TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
   const fs::path d = tempDir("reproduce");
-  const Result r = gso("reproduce --runs 2 --duration 20 --barrel-duration 30 --no-video --jobs 2 --out " +
-                       (d / "paper").string());
+  const Result r =
+      gso("reproduce --runs 2 --duration 20 --barrel-duration 30 --no-video --jobs 2 --out " + (d / "paper").string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"fig2", "fig2_phi", "fig3", "fig4"}) {
     for (const char* ext : {".png", ".svg", ".gp"}) {

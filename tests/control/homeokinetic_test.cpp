@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
+#include <Eigen/Dense>
 
 #include "control/noise.h"
 #include "core/error.h"
@@ -86,8 +86,7 @@ HomeokineticParams exactModelParams() {
 
 // --- world model (Eqs. 5-6) --------------------------------------------------------------------------------
 
-void learnLinearSystem(int n, int m, const HomeokineticParams& p, int transitions, double* a_err,
-                       double* b_err) {
+void learnLinearSystem(int n, int m, const HomeokineticParams& p, int transitions, double* a_err, double* b_err) {
   Rng rng(42);
   const MatrixXd A_star = nearIdentity(rng, n, m, 0.5);
   const VectorXd b_star = randomMatrix(rng, n, 1, -0.3, 0.3);
@@ -184,8 +183,7 @@ TEST(HomeokineticModel, SkipsUpdateOnOutlier) {
 
 // E' = E / 2 = 0.5 zeta^T (R R^T)^{-1} zeta with zeta = eta ./ g'(C x + h), R = C A; eta, x, A fixed
 // (homeokinetic.cpp derives the update from this). Computed here independently of the controller's code path.
-double halfE(const MatrixXd& C, const VectorXd& h, const MatrixXd& A, const VectorXd& x,
-             const VectorXd& eta) {
+double halfE(const MatrixXd& C, const VectorXd& h, const MatrixXd& A, const VectorXd& x, const VectorXd& eta) {
   const VectorXd z = C * x + h;
   const VectorXd g1 = (1.0 - z.array().tanh().square()).matrix();
   const VectorXd zeta = eta.cwiseQuotient(g1);
@@ -204,10 +202,8 @@ struct FdCase {
 // O(1e-12 * E''') and rounding O(1e-16 * E / 1e-6) = O(1e-10) relative to gradients of order 1; the relative
 // tolerance 1e-6 (on the largest entry) leaves four orders of margin yet catches any missing term or factor.
 TEST(HomeokineticGradient, UpdateEqualsMinusEpsTimesFiniteDifferenceGradient) {
-  for (const FdCase c :
-       {FdCase{3, 3, 0}, FdCase{4, 2, 0}, FdCase{2, 2, 0}, FdCase{3, 3, 1}, FdCase{2, 3, 0}}) {
-    SCOPED_TRACE("n=" + std::to_string(c.n) + " m=" + std::to_string(c.m) +
-                 " rootE=" + std::to_string(c.rootE));
+  for (const FdCase c : {FdCase{3, 3, 0}, FdCase{4, 2, 0}, FdCase{2, 2, 0}, FdCase{3, 3, 1}, FdCase{2, 3, 0}}) {
+    SCOPED_TRACE("n=" + std::to_string(c.n) + " m=" + std::to_string(c.m) + " rootE=" + std::to_string(c.rootE));
     Rng rng(100 + 10 * c.n + c.m + c.rootE);
     HomeokineticParams p = HomeokineticParams::exactGradient();
     p.buffersize = 0;  // learn at the second step, right after y_0 exists
@@ -462,8 +458,8 @@ TEST(HomeokineticHeap, StepAllocatesNothing) {
     ModelSTerm s;
     int steps;
   };
-  for (const Case c : {Case{3, 3, ModelSTerm::CodeSD, 1}, Case{2, 2, ModelSTerm::None, 2},
-                       Case{4, 2, ModelSTerm::PaperS, 3}}) {
+  for (const Case c :
+       {Case{3, 3, ModelSTerm::CodeSD, 1}, Case{2, 2, ModelSTerm::None, 2}, Case{4, 2, ModelSTerm::PaperS, 3}}) {
     HomeokineticParams p;
     p.model_s = c.s;
     p.steps = c.steps;

@@ -31,10 +31,10 @@ std::string errorOf(const std::function<void()>& f) {
 }
 
 void writeMeta(const fs::path& dir, double dt, long long control_interval, long long trace_every) {
-  const nlohmann::json meta = {
-      {"status", "complete"},
-      {"params", {{"physics", {{"dt", dt}, {"control_interval", control_interval}}},
-                  {"output", {{"trace_every", trace_every}}}}}};
+  const nlohmann::json meta = {{"status", "complete"},
+                               {"params",
+                                {{"physics", {{"dt", dt}, {"control_interval", control_interval}}},
+                                 {"output", {{"trace_every", trace_every}}}}}};
   std::ofstream(dir / "meta.json") << meta.dump(2);
 }
 

@@ -17,8 +17,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
-#include "support/test_files.h"
 #include <nlohmann/json.hpp>
+#include "support/test_files.h"
 
 #include "core/error.h"
 
@@ -29,9 +29,10 @@ namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
 // A random initial orientation makes every seed a different run, so a wrong seed shows in the traces.
-const char* kShortScene = "robot: {type: sphere, initial: {orientation: random}}\n"
-                          "controller: {type: sine}\n"
-                          "duration: 3s\n";
+const char* kShortScene =
+    "robot: {type: sphere, initial: {orientation: random}}\n"
+    "controller: {type: sine}\n"
+    "duration: 3s\n";
 
 using gso::testing_support::readFile;
 using gso::testing_support::writeScene;
@@ -167,16 +168,16 @@ TEST(Batch, ChangedSceneFileRerunsEveryRun) {
   EXPECT_EQ(r.skipped_existing, 0);
   EXPECT_EQ(r.complete, 2);
   EXPECT_TRUE(readFile(d / "out" / "run-000" / "trace.csv") != before);
-  EXPECT_EQ(readJson(d / "out" / "run-000" / "meta.json")["params"]["physics"]["contact"]["rolling_friction"],
-            0.3);
+  EXPECT_EQ(readJson(d / "out" / "run-000" / "meta.json")["params"]["physics"]["contact"]["rolling_friction"], 0.3);
 }
 
 TEST(Batch, SigkillLosesOnlyTheRunsInFlight) {
   const fs::path d = tempDir("sigkill");
   // 60 s runs write more than one trace buffer (1 MB), so a run in flight has a partial trace.csv.tmp.
   const std::string scene =
-      writeScene(d, "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
-                    "duration: 60s\n");
+      writeScene(d,
+                 "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
+                 "duration: 60s\n");
   const BatchOptions o = options(scene, d / "killed", 6, 2);
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -263,11 +264,9 @@ TEST(Batch, BadInputIsRefusedBeforeAnythingIsWritten) {
   const fs::path d = tempDir("bad");
   const std::string scene = writeScene(d, kShortScene);
 
-  EXPECT_EQ(userErrorOf([&] { runBatch(options(scene, d / "zero", 0, 1)); }),
-            "--runs must be at least 1, got 0");
+  EXPECT_EQ(userErrorOf([&] { runBatch(options(scene, d / "zero", 0, 1)); }), "--runs must be at least 1, got 0");
   EXPECT_FALSE(fs::exists(d / "zero"));
-  EXPECT_THAT(userErrorOf([&] { runBatch(options(scene, d / "neg", 2, -1)); }),
-              HasSubstr("--jobs must be at least 0"));
+  EXPECT_THAT(userErrorOf([&] { runBatch(options(scene, d / "neg", 2, -1)); }), HasSubstr("--jobs must be at least 0"));
   EXPECT_FALSE(fs::exists(d / "neg"));
   EXPECT_THAT(userErrorOf([&] { runBatch(options((d / "missing.yaml").string(), d / "nofile", 2, 1)); }),
               HasSubstr("missing.yaml"));
@@ -279,8 +278,7 @@ TEST(Batch, BadInputIsRefusedBeforeAnythingIsWritten) {
 
   std::ofstream(d / "plain_file") << "x";
   const fs::path under_file = d / "plain_file" / "out";
-  EXPECT_THAT(userErrorOf([&] { runBatch(options(scene, under_file, 2, 1)); }),
-              HasSubstr(under_file.string()));
+  EXPECT_THAT(userErrorOf([&] { runBatch(options(scene, under_file, 2, 1)); }), HasSubstr(under_file.string()));
 
   BatchOptions o = options(scene, d / "out", 2, 2);
   runBatch(o);

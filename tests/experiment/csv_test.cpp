@@ -70,7 +70,9 @@ TEST(Csv, AMissingColumnIsNamed) {
 
 TEST(Csv, NanAndInfAreRejectedOrAcceptedAsAsked) {
   const std::string f = writeCsv("nan", "t,x0,x1\n0,0,1\n1,0,nan\n2,-inf,1\n");
-  EXPECT_EQ(errorOf([&] { readColumns(f, {"t", "x1"}, {}, NonFinite::Reject); }),
+  EXPECT_EQ(errorOf([&] {
+              readColumns(f, {"t", "x1"}, {}, NonFinite::Reject);
+            }),
             f + ":3: column 'x1' value 'nan' is not a finite number");
   EXPECT_EQ(errorOf([&] { readColumns(f, {"x0"}, {}, NonFinite::Reject); }),
             f + ":4: column 'x0' value '-inf' is not a finite number");

@@ -19,8 +19,9 @@ namespace fs = std::filesystem;
 TEST(RecordSchema, TheTraceHeaderIsTheSchema) {
   const fs::path d = testing_support::freshDir("record", "header");
   for (const char* robot : {"sphere", "barrel"}) {
-    const auto scene = openScene("", {std::string("robot.type=") + robot, "controller.type=homeokinetic",
-                                      "duration=0.1", robot == std::string("barrel") ? "controller.model_s=none" : "seed=0"});
+    const auto scene =
+        openScene("", {std::string("robot.type=") + robot, "controller.type=homeokinetic", "duration=0.1",
+                       robot == std::string("barrel") ? "controller.model_s=none" : "seed=0"});
     RunOptions ro;
     ro.out_dir = (d / robot).string();
     ASSERT_TRUE(runScene(*scene, ro).ok);
@@ -30,7 +31,8 @@ TEST(RecordSchema, TheTraceHeaderIsTheSchema) {
     for (const auto& n : schema.names()) header += (header.empty() ? "" : ",") + n;
     EXPECT_EQ(trace.substr(0, trace.find('\n')), header) << robot;
     // Every row has as many cells as the schema has columns.
-    const std::string row = trace.substr(trace.find('\n') + 1, trace.find('\n', trace.find('\n') + 1) - trace.find('\n') - 1);
+    const std::string row =
+        trace.substr(trace.find('\n') + 1, trace.find('\n', trace.find('\n') + 1) - trace.find('\n') - 1);
     EXPECT_EQ(static_cast<size_t>(std::count(row.begin(), row.end(), ',')) + 1, schema.size()) << robot;
   }
 }

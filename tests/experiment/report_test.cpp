@@ -10,9 +10,9 @@
 namespace gso::experiment {
 namespace {
 
+using nlohmann::json;
 using ::testing::HasSubstr;
 using ::testing::Not;
-using nlohmann::json;
 
 json comparison(double guided_mean, double unguided_mean, double ratio, double p, bool pass) {
   return {{"guided", {{"n", 20}, {"mean", guided_mean}, {"std", 0.834}, {"runs", {guided_mean}}}},
@@ -38,12 +38,9 @@ json summary() {
   s["failures"] = {{{"run", 3}, {"seed", 3}, {"error", "diverged at <t> & 'x'"}}};
   s["fig3"] = comparison(3.731, 1.834, 2.0343, 3.05e-9, true);
   s["fig4"] = comparison(4.002, 0.646, 6.2, 1e-6, true);
-  s["fig2"] = {{"window_s", {11.72, 71.72}},
-               {"first_reversal_s", 41.72},
-               {"velocity_reversals_first_10min", 32},
-               {"phi_range_first_10min_rad", 12.735},
-               {"phi_full_turn_first_10min", true},
-               {"nonrotational_residual_median_first_10min", 0.3592}};
+  s["fig2"] = {{"window_s", {11.72, 71.72}},           {"first_reversal_s", 41.72},
+               {"velocity_reversals_first_10min", 32}, {"phi_range_first_10min_rad", 12.735},
+               {"phi_full_turn_first_10min", true},    {"nonrotational_residual_median_first_10min", 0.3592}};
   s["videos"] = {{"x<y", {{"file", "videos/a&b's.mp4"}, {"what", "run 'one' <&>"}}}};
   return s;
 }
@@ -52,8 +49,7 @@ TEST(Report, EscapesRunNamesAndPathsInTheHtml) {
   const std::string h = reportHtml(summary());
   EXPECT_THAT(h, HasSubstr("<code>gso reproduce --out /tmp/a&lt;b&amp;c&#39;d</code>"));
   EXPECT_THAT(h, HasSubstr("<li>run 3 (seed 3): diverged at &lt;t&gt; &amp; &#39;x&#39;</li>"));
-  EXPECT_THAT(h,
-              HasSubstr("<li><a href='videos/a&amp;b&#39;s.mp4'>x&lt;y</a>: run &#39;one&#39; &lt;&amp;&gt;</li>"));
+  EXPECT_THAT(h, HasSubstr("<li><a href='videos/a&amp;b&#39;s.mp4'>x&lt;y</a>: run &#39;one&#39; &lt;&amp;&gt;</li>"));
   for (const char* raw : {"a<b", "<t>", "'one'", "x<y", "a&b"}) EXPECT_THAT(h, Not(HasSubstr(raw))) << raw;
 }
 

@@ -116,8 +116,8 @@ double energyDrift(double dt, double seconds) {
   r.setShellVelocity({0.4, -0.2, 0.0}, {0.1, 0.05, 0.3});
   r.setSliders({0.03, -0.02, 0.0}, {0.02, 0.0, 0.0});
   auto energy = [&](const Observation& o) {
-    return o.energy() + 0.5 * kp * (o.sliders[0] * o.sliders[0] + o.sliders[1] * o.sliders[1] +
-                                    o.sliders[2] * o.sliders[2]);
+    return o.energy() +
+           0.5 * kp * (o.sliders[0] * o.sliders[0] + o.sliders[1] * o.sliders[1] + o.sliders[2] * o.sliders[2]);
   };
   const double e0 = energy(r.observe());
   double worst = 0.0;

@@ -11,8 +11,7 @@ namespace gso::render::testing {
 
 std::string goldenDir() { return std::string(GSO_SOURCE_DIR) + "/tests/golden"; }
 
-void expectMatchesGolden(const Image& actual, const std::string& name, int channel_tolerance,
-                         double min_fraction) {
+void expectMatchesGolden(const Image& actual, const std::string& name, int channel_tolerance, double min_fraction) {
   const std::string golden_path = goldenDir() + "/" + name;
   const std::string fail_dir = std::string(GSO_BINARY_DIR) + "/golden-failures";
   const std::string stem = std::filesystem::path(name).stem().string();
@@ -39,8 +38,8 @@ void expectMatchesGolden(const Image& actual, const std::string& name, int chann
     ADD_FAILURE() << name << ": " << (c.same_size ? "" : "size differs; ") << 100.0 * c.fraction_ok
                   << " % of pixels within " << channel_tolerance << " (need " << 100.0 * min_fraction
                   << " %), max channel difference " << c.max_diff << "\n  actual: " << actual_path
-                  << "\n  diff:   " << diff_path << "\n  golden: " << golden_path << " (made with "
-                  << recorded << ")\n  if the change is intended, regenerate with `gso golden --update`";
+                  << "\n  diff:   " << diff_path << "\n  golden: " << golden_path << " (made with " << recorded
+                  << ")\n  if the change is intended, regenerate with `gso golden --update`";
   }
 }
 

@@ -11,7 +11,6 @@ namespace gso::render::testing {
 std::string goldenDir();
 // Adds a gtest failure unless at least `min_fraction` of the pixels match the golden within
 // `channel_tolerance` in every channel.
-void expectMatchesGolden(const Image& actual, const std::string& name, int channel_tolerance,
-                         double min_fraction);
+void expectMatchesGolden(const Image& actual, const std::string& name, int channel_tolerance, double min_fraction);
 
 }  // namespace gso::render::testing

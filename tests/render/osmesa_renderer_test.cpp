@@ -8,8 +8,8 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "golden_test_util.h"
 #include "experiment/golden_scenes.h"
+#include "golden_test_util.h"
 #include "render/golden.h"
 
 namespace gso::render {
@@ -126,8 +126,8 @@ class BrokenShader : public ::testing::Test {
  protected:
   void SetUp() override {
     // One directory per test: ctest runs tests as parallel processes.
-    dir_ = fs::path(GSO_BINARY_DIR) / "broken-shaders" /
-           ::testing::UnitTest::GetInstance()->current_test_info()->name();
+    dir_ =
+        fs::path(GSO_BINARY_DIR) / "broken-shaders" / ::testing::UnitTest::GetInstance()->current_test_info()->name();
     fs::remove_all(dir_);
     fs::create_directories(dir_);
     for (const auto& e : fs::directory_iterator(fs::path(GSO_SOURCE_DIR) / "shaders")) {

@@ -78,8 +78,7 @@ TEST_P(VideoEncoderCodec, AllFramesAndDurationReadBack) {
           "stream=nb_read_frames,codec_name -of csv=p=0 '" +
           path + "'");
   EXPECT_EQ(stream, std::string(ffprobe_name) + "," + std::to_string(n));
-  const double duration =
-      std::stod(run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + path + "'"));
+  const double duration = std::stod(run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + path + "'"));
   // The container stores time in ticks and rounds the last frame's duration; one frame (1/fps) is the
   // resolution we can claim.
   EXPECT_NEAR(duration, n / fps, 1.0 / fps);
@@ -118,17 +117,14 @@ TEST(VideoEncoder, BadInputNamesTheProblem) {
   EXPECT_EQ(errorOf(ok, 30, 0, 0, "avc1"), "video: resolution 0x0 is out of range [16, 7680] x [16, 4320]");
   EXPECT_EQ(errorOf(ok, 30, 100000, 720, "avc1"),
             "video: resolution 100000x720 is out of range [16, 7680] x [16, 4320]");
-  EXPECT_EQ(errorOf(ok, 30, 65, 48, "avc1"),
-            "video: resolution 65x48 must be even in both directions (4:2:0 chroma)");
+  EXPECT_EQ(errorOf(ok, 30, 65, 48, "avc1"), "video: resolution 65x48 must be even in both directions (4:2:0 chroma)");
   EXPECT_EQ(errorOf(ok, 0, 64, 48, "avc1"), "video: fps = 0 is out of range (0, 240]");
-  EXPECT_EQ(
-      errorOf("/nonexistent-gso-dir/out.mp4", 30, 64, 48, "avc1"),
-      "video: cannot write '/nonexistent-gso-dir/out.mp4': directory '/nonexistent-gso-dir' does not exist");
+  EXPECT_EQ(errorOf("/nonexistent-gso-dir/out.mp4", 30, 64, 48, "avc1"),
+            "video: cannot write '/nonexistent-gso-dir/out.mp4': directory '/nonexistent-gso-dir' does not exist");
   const std::string file_as_dir = tempDir() + "/plain-file";
   { std::ofstream(file_as_dir) << "x"; }
-  EXPECT_EQ(
-      errorOf(file_as_dir + "/out.mp4", 30, 64, 48, "avc1"),
-      "video: cannot write '" + file_as_dir + "/out.mp4': directory '" + file_as_dir + "' does not exist");
+  EXPECT_EQ(errorOf(file_as_dir + "/out.mp4", 30, 64, 48, "avc1"),
+            "video: cannot write '" + file_as_dir + "/out.mp4': directory '" + file_as_dir + "' does not exist");
   const std::string dir_mp4 = tempDir() + "/dir.mp4";
   fs::create_directories(dir_mp4);
   EXPECT_EQ(errorOf(dir_mp4, 30, 64, 48, "avc1"), "video: cannot write '" + dir_mp4 + "': it is a directory");
@@ -203,8 +199,7 @@ TEST(VideoEncoder, FaultInjectionFromTheEnvironment) {
   } catch (const VideoEncoderError& e) {
     message = e.what();
   }
-  EXPECT_EQ(message, "video: encoding frame 1 into '" + path +
-                         "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=1");
+  EXPECT_EQ(message, "video: encoding frame 1 into '" + path + "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=1");
   EXPECT_FALSE(fs::exists(enc.partialPath()));
   EXPECT_FALSE(fs::exists(path));
 }

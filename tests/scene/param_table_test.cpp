@@ -187,13 +187,11 @@ TEST_F(ParamTableTest, UnknownKeySuggestsCloseKey) {
 }
 
 TEST_F(ParamTableTest, UnknownKeySuggestsSameLastComponent) {
-  EXPECT_EQ(yamlError("gravity: 3\n"),
-            "scenes/x.yaml:1: unknown key 'gravity' (did you mean 'physics.gravity'?)");
+  EXPECT_EQ(yamlError("gravity: 3\n"), "scenes/x.yaml:1: unknown key 'gravity' (did you mean 'physics.gravity'?)");
 }
 
 TEST_F(ParamTableTest, UnknownSectionSuggestsSection) {
-  EXPECT_EQ(yamlError("phyics:\n  dt: 0.01\n"),
-            "scenes/x.yaml:1: unknown key 'phyics' (did you mean 'physics'?)");
+  EXPECT_EQ(yamlError("phyics:\n  dt: 0.01\n"), "scenes/x.yaml:1: unknown key 'phyics' (did you mean 'physics'?)");
 }
 
 TEST_F(ParamTableTest, UnknownKeyWithoutSuggestion) {
@@ -213,13 +211,11 @@ TEST_F(ParamTableTest, BoolAcceptsOnlyTrueFalse) {
 }
 
 TEST_F(ParamTableTest, IntRejectsFraction) {
-  EXPECT_EQ(yamlError("run:\n  seed: 1.5\n"),
-            "scenes/x.yaml:2: key 'run.seed' expects an integer, got '1.5'");
+  EXPECT_EQ(yamlError("run:\n  seed: 1.5\n"), "scenes/x.yaml:2: key 'run.seed' expects an integer, got '1.5'");
 }
 
 TEST_F(ParamTableTest, IntOutOfRangeAndOverflow) {
-  EXPECT_EQ(yamlError("run: {seed: -3}"),
-            "scenes/x.yaml:1: key 'run.seed' = -3 is out of range [0, 1000000]");
+  EXPECT_EQ(yamlError("run: {seed: -3}"), "scenes/x.yaml:1: key 'run.seed' = -3 is out of range [0, 1000000]");
   EXPECT_EQ(yamlError("run: {seed: 99999999999999999999}"),
             "scenes/x.yaml:1: key 'run.seed' = 99999999999999999999 is out of range [0, 1000000]");
 }
@@ -245,21 +241,18 @@ TEST_F(ParamTableTest, ScalarWhereSectionExpected) {
 }
 
 TEST_F(ParamTableTest, OutOfRangeReal) {
-  EXPECT_EQ(yamlError("physics:\n  dt: 5\n"),
-            "scenes/x.yaml:2: key 'physics.dt' = 5 is out of range [1e-05, 0.1] s");
+  EXPECT_EQ(yamlError("physics:\n  dt: 5\n"), "scenes/x.yaml:2: key 'physics.dt' = 5 is out of range [1e-05, 0.1] s");
 }
 
 TEST_F(ParamTableTest, NanAndInfinityRejected) {
   EXPECT_EQ(yamlError("physics: {dt: .nan}"),
             "scenes/x.yaml:1: key 'physics.dt' expects a finite real number [s], got '.nan'");
-  EXPECT_THAT(yamlError("physics: {gravity: .inf}"),
-              HasSubstr("expects a finite real number [m/s^2], got '.inf'"));
+  EXPECT_THAT(yamlError("physics: {gravity: .inf}"), HasSubstr("expects a finite real number [m/s^2], got '.inf'"));
   EXPECT_THAT(yamlError("physics: {gravity: -.inf}"), HasSubstr("got '-.inf'"));
   EXPECT_THAT(yamlError("physics: {gravity: 1e999}"), HasSubstr("expects a finite real number"));
   EXPECT_EQ(setError("physics.gravity=nan"),
             "--set: key 'physics.gravity' expects a finite real number [m/s^2], got 'nan'");
-  EXPECT_THAT(yamlError("controller: {amplitude: [0.1, .nan]}"),
-              HasSubstr("entry 2 expects a finite real number"));
+  EXPECT_THAT(yamlError("controller: {amplitude: [0.1, .nan]}"), HasSubstr("entry 2 expects a finite real number"));
 }
 
 TEST_F(ParamTableTest, BadChoice) {
@@ -306,8 +299,7 @@ TEST_F(ParamTableTest, DuplicateKeyViaDottedAndNestedForms) {
 
 TEST_F(ParamTableTest, FailedLoadLeavesTargetsUnchanged) {
   t.loadYamlString("physics: {dt: 0.02}\n", "first.yaml");
-  EXPECT_THAT(yamlError("physics: {dt: 0.05}\nrobot: {type: barrel}\nrun: {seed: x}\n"),
-              HasSubstr("run.seed"));
+  EXPECT_THAT(yamlError("physics: {dt: 0.05}\nrobot: {type: barrel}\nrun: {seed: x}\n"), HasSubstr("run.seed"));
   EXPECT_EQ(c.dt, 0.02);
   EXPECT_EQ(c.type, "sphere");
 }
@@ -367,10 +359,9 @@ TEST_F(ParamTableTest, SetErrors) {
             "--set: key 'controller.amplitude' has 4 entries, expects 1 to 3");
   EXPECT_THAT(setError("controller.amplitude=[0.1, 0.2"),
               HasSubstr("--set: key 'controller.amplitude': cannot parse value '[0.1, 0.2': "));
-  EXPECT_EQ(
-      setError("run.duration=5x"),
-      "--set: key 'run.duration' expects a duration (seconds, or a number with unit ms, s, m or min, h), "
-      "got '5x'");
+  EXPECT_EQ(setError("run.duration=5x"),
+            "--set: key 'run.duration' expects a duration (seconds, or a number with unit ms, s, m or min, h), "
+            "got '5x'");
 }
 
 TEST_F(ParamTableTest, ApplyValueUsesSourceName) {
@@ -398,10 +389,9 @@ TEST_F(ParamTableTest, DurationParsing) {
 }
 
 TEST_F(ParamTableTest, DurationErrors) {
-  EXPECT_EQ(
-      setError("run.duration=5x"),
-      "--set: key 'run.duration' expects a duration (seconds, or a number with unit ms, s, m or min, h), "
-      "got '5x'");
+  EXPECT_EQ(setError("run.duration=5x"),
+            "--set: key 'run.duration' expects a duration (seconds, or a number with unit ms, s, m or min, h), "
+            "got '5x'");
   EXPECT_THAT(setError("run.duration=s"), HasSubstr("expects a duration"));
   EXPECT_THAT(setError("run.duration=[1]"), HasSubstr("expects a duration"));
   EXPECT_EQ(setError("run.duration=2000h"),
@@ -437,8 +427,8 @@ robot: {type: barrel}
 controller: {amplitude: [0.1, 0.30000000000000004, 1]}
 )",
                    "s.yaml");
-  const std::vector<std::string> tricky_names = {
-      "null", "true", "", "a: b, c", "quote \" and \\ slash", "ünïcode", "12", "  padded  "};
+  const std::vector<std::string> tricky_names = {"null",    "true", "",          "a: b, c", "quote \" and \\ slash",
+                                                 "ünïcode", "12",   "  padded  "};
   for (const std::string& name : tricky_names) {
     c.name = name;
     Config c2;

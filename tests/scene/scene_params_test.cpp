@@ -87,8 +87,9 @@ TEST(SceneParams, EveryKeyRoundTripsThroughTheMetadata) {
 
 TEST(SceneParams, ChoicesAreParsedIntoEnums) {
   Scene s(kRobots);
-  loadScene(s, "", {"robot.servo.variant=pid_2006", "controller.model_s=paper_s", "video.camera=top",
-                    "reward.type=spin", "physics.contact.rolling_axes=all", "video.codec=mp4v"});
+  loadScene(s, "",
+            {"robot.servo.variant=pid_2006", "controller.model_s=paper_s", "video.camera=top", "reward.type=spin",
+             "physics.contact.rolling_axes=all", "video.codec=mp4v"});
   EXPECT_EQ(s.params.robot.servo.variant, physics::ServoVariant::Pid2006);
   EXPECT_EQ(s.params.controller.homeokinetic.model_s, control::ModelSTerm::PaperS);
   EXPECT_EQ(s.params.video.render.camera.mode, render::CameraMode::Top);
