@@ -4,8 +4,6 @@
 
 #include "support/test_files.h"
 
-#include <sys/wait.h>
-
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
@@ -20,22 +18,10 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-struct Result {
-  int status;
-  std::string output;  // stdout and stderr
-};
+using Result = gso::testing_support::CommandResult;  // output: stdout and stderr
 
 // Runs a shell command line, e.g. "cd / && VAR=1 gso ...".
-Result shell(const std::string& command) {
-  const std::string cmd = "{ " + command + "; } 2>&1";
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[4096];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  const int st = pclose(p);
-  return {WIFEXITED(st) ? WEXITSTATUS(st) : -1, out};
-}
+Result shell(const std::string& command) { return gso::testing_support::runCommand("{ " + command + "; } 2>&1"); }
 
 Result gso(const std::string& args) { return shell(std::string(GSO_EXE) + " " + args); }
 
