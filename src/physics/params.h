@@ -11,18 +11,30 @@
 
 namespace gso::physics {
 
-// The servo that drives each internal mass toward its target (docs/model.md §2).
+// The servo that drives each internal mass toward its target (docs/model.md §2). Each law is written in
+// continuous time with SI constants, so that it is the same device at any physics step; the original
+// per-step constants are converted at their reference step of 0.01 s. e = target - position [m], v the
+// slider speed [m/s], I the integral state [m]:
 enum class ServoVariant {
-  Pid2006,       // I += 0.05 (KI e - I); D = -KD v;             F = KP (e + I + D), not clipped.
-  Pid2007April,  // I += 0.05 (KI e - I); D = KD (e_k - e_{k-1}); F = KP (e + I + D) clipped to +-KP.
-  Pid2007July,   // I = clip_0.5(I + dt KI e); D = clip_0.9(KD de/dt); F clipped to +-KP.
+  Pid2006,       // dI/dt = (ki e - I) / integral_time;  F = kp (e + I - kd v), not clipped.
+  Pid2007April,  // dI/dt = (ki e - I) / integral_time;  F = clip(kp (e + I + kd de/dt), +-max_force).
+  Pid2007July,   // dI/dt = ki_rate e, I clipped to +-0.5 m;  D = clip(kd de/dt, +-0.9 m);
+                 // F = clip(kp (e + I + D), +-max_force).
 };
 
 struct ServoParams {
   ServoVariant variant = ServoVariant::Pid2007April;
-  double kp = 150.0;  // [N/m] proportional gain (pendular mass 1 kg x motorpowerfactor 150)
-  double ki = 1.0;    // integral gain (dimension depends on the variant)
-  double kd = 10.0;   // derivative gain (Pid2007April: per physics step)
+  double kp = 150.0;         // [N/m] proportional gain (pendular mass 1 kg x motorpowerfactor 150)
+  double max_force = 150.0;  // [N] force clip of the 2007 laws (the original clipped at KP x 1 m)
+  // Static gain of the leaky integral (Pid2006, Pid2007April) [1]; the integral's rate for Pid2007July
+  // [1/s] (the July code's KI). The original's KI = 1.
+  double ki = 1.0;
+  // [s] time constant of the leaky integral (Pid2006, Pid2007April). The original leaked by a factor
+  // 0.05 per 0.01-s step: tau = -0.01 s / ln(0.95) = 0.19496 s, so that exp(-0.01 / tau) = 0.95.
+  double integral_time = 0.19495725746223672;
+  // [s] derivative time: D = kd de/dt (2007 laws), D = -kd v (Pid2006). The April code's KD = 10 per
+  // 0.01-s step is 0.1 s: a damper of kp kd = 15 N s/m at any step.
+  double kd = 0.1;
   bool enabled = true;
 };
 

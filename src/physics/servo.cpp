@@ -1,13 +1,21 @@
 #include "physics/servo.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "core/error.h"
 
 namespace gso::physics {
 
 Servo::Servo(const ServoParams& p, double dt)
-    : variant_(p.variant), kp_(p.kp), ki_(p.ki), kd_(p.kd), dt_(dt), enabled_(p.enabled) {}
+    : variant_(p.variant),
+      kp_(p.kp),
+      max_force_(p.max_force),
+      ki_(p.ki),
+      kd_(p.kd),
+      dt_(dt),
+      leak_(-std::expm1(-dt / p.integral_time)),
+      enabled_(p.enabled) {}
 
 void Servo::reset() {
   integral_ = 0.0;
@@ -20,22 +28,22 @@ double Servo::step(double target, double position, double velocity) {
   const double e = target - position;
   // The derivative of the first step has no previous error; the original starts from e_{-1} = 0,
   // which kicks the mass at t = 0. Starting from e_{-1} = e_0 avoids that kick.
-  const double de = first_ ? 0.0 : e - last_error_;
+  const double de_dt = first_ ? 0.0 : (e - last_error_) / dt_;
   first_ = false;
   last_error_ = e;
   switch (variant_) {
     case ServoVariant::Pid2006: {
-      integral_ += 0.05 * (ki_ * e - integral_);
+      integral_ += leak_ * (ki_ * e - integral_);
       return kp_ * (e + integral_ - kd_ * velocity);
     }
     case ServoVariant::Pid2007April: {
-      integral_ += 0.05 * (ki_ * e - integral_);
-      return std::clamp(kp_ * (e + integral_ + kd_ * de), -kp_, kp_);
+      integral_ += leak_ * (ki_ * e - integral_);
+      return std::clamp(kp_ * (e + integral_ + kd_ * de_dt), -max_force_, max_force_);
     }
     case ServoVariant::Pid2007July: {
       integral_ = std::clamp(integral_ + dt_ * ki_ * e, -0.5, 0.5);
-      const double d = std::clamp(kd_ * de / dt_, -0.9, 0.9);
-      return std::clamp(kp_ * (e + integral_ + d), -kp_, kp_);
+      const double d = std::clamp(kd_ * de_dt, -0.9, 0.9);
+      return std::clamp(kp_ * (e + integral_ + d), -max_force_, max_force_);
     }
   }
   GSO_CHECK(false, "unhandled servo variant");

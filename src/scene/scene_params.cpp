@@ -33,10 +33,15 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
                {"pid_2007_04", ServoVariant::Pid2007April},
                {"pid_2007_07", ServoVariant::Pid2007July}},
               "servo law: Dec-2006 SliderServo, April-2007 OneAxisServo (the paper's), or July-2007 PID");
-  t.addReal("robot.servo.kp", &r.servo.kp, 0.0, 1e5, "N/m", "servo proportional gain; also the force clip");
-  t.addReal("robot.servo.ki", &r.servo.ki, 0.0, 1e3, "", "servo integral gain");
-  t.addReal("robot.servo.kd", &r.servo.kd, 0.0, 1e3, "",
-            "servo derivative gain (pid_2007_04: per physics step; pid_2006: s; pid_2007_07: s)");
+  t.addReal("robot.servo.kp", &r.servo.kp, 0.0, 1e5, "N/m", "servo proportional gain");
+  t.addReal("robot.servo.max_force", &r.servo.max_force, 0.0, 1e6, "N",
+            "force clip of the 2007 laws (the original: kp x 1 m)");
+  t.addReal("robot.servo.ki", &r.servo.ki, 0.0, 1e3, "1 or 1/s",
+            "integral gain: static gain of the leaky integral (pid_2006, pid_2007_04); rate [1/s] (pid_2007_07)");
+  t.addReal("robot.servo.integral_time", &r.servo.integral_time, 1e-4, 1e4, "s",
+            "leak time constant of the integral (pid_2006, pid_2007_04; the original's 0.05 per 0.01-s step)");
+  t.addReal("robot.servo.kd", &r.servo.kd, 0.0, 100.0, "s",
+            "derivative time: D = kd de/dt (2007 laws), D = -kd v (pid_2006); the April code's 10 per step = 0.1 s");
   t.addBool("robot.servo.enabled", &r.servo.enabled, "servos on (off: the masses slide freely)");
   t.addChoice("robot.initial.orientation", &r.initial_orientation,
               {{"identity", InitialOrientation::Identity}, {"random", InitialOrientation::Random}},

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -61,6 +62,37 @@ TEST(Sphere, OneMassHeldAtItsLimitRollsAQuarterTurn) {
   // with a time constant of ~20 s, so 150 s leave e^-7 of the first swing.
   EXPECT_LT(norm3(o.velocity), 1e-3);
   EXPECT_LT(norm3(o.omega), 2e-3);
+}
+
+// The servo is a continuous-time device: a mass held at a constant command settles at the same position at any
+// physics step, without the rattle against its stop that a per-step derivative gave at dt <= 0.002.
+TEST(Sphere, AHeldMassSitsAtTheSamePositionAtAnyStep) {
+  double reference = 0.0;
+  for (double dt : {0.01, 0.005, 0.0025, 0.001}) {
+    Config s;
+    s.physics.dt = dt;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    run(r, 50.0, {0.5, 0, 0});
+    double lo = 1e9, hi = -1e9, sum = 0.0;
+    const int steps = static_cast<int>(std::lround(10.0 / dt));
+    for (int k = 0; k < steps; ++k) {
+      r.step();
+      const double q = r.observe().sliders[0];
+      lo = std::min(lo, q);
+      hi = std::max(hi, q);
+      sum += q;
+    }
+    const double mean = sum / steps;
+    if (dt == 0.01) reference = mean;
+    // 1e-4 m between steps (measured: 4e-6); the sag below the 0.075-m target is the static stiffness
+    // kp (1 + ki) = 300 N/m against the mass's weight along the tilted slider.
+    EXPECT_NEAR(mean, reference, 1e-4) << "dt " << dt;
+    EXPECT_GT(mean, 0.05) << "dt " << dt;
+    // No rattle: over the last 10 s the mass moves by less than 1 mm (measured 2.2e-4 m, the shell's last
+    // rocking); the per-step servo swung it over 0.19 m, between its target and its stop.
+    EXPECT_LT(hi - lo, 1e-3) << "dt " << dt;
+  }
 }
 
 TEST(Sphere, RollsWithoutSlipOnHighFriction) {
