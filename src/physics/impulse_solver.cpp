@@ -19,10 +19,18 @@ int solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, do
         const Eigen::Matrix2d Wii = p.W.block<2, 2>(r, r);
         const Eigen::Vector2d old = lambda.segment<2>(r);
         Eigen::Vector2d next = old - Wii.ldlt().solve(residual);
+        const double bound = b.normal_row >= 0 ? b.mu * lambda[b.normal_row] : b.bound;
         const double norm = next.norm();
-        if (norm > b.bound) next *= b.bound / norm;  // project onto the friction disc
+        if (norm > bound) next *= norm > 0.0 ? bound / norm : 0.0;  // project onto the friction disc
         lambda.segment<2>(r) = next;
         change = std::max(change, (next - old).cwiseAbs().maxCoeff());
+      } else if (b.kind == ImpulseBlock::Kind::Normal) {
+        const int r = b.row;
+        const double residual = p.v[r] + p.W.row(r).dot(lambda) + b.compliance * lambda[r] - b.target;
+        const double old = lambda[r];
+        const double next = std::max(0.0, old - residual / (p.W(r, r) + b.compliance));
+        lambda[r] = next;
+        change = std::max(change, std::abs(next - old));
       } else {
         const int r = b.row;
         const double residual = p.v[r] + p.W.row(r).dot(lambda) - b.target;

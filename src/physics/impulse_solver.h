@@ -1,4 +1,4 @@
-// Velocity-level impulses for the contacts' tangential friction and for the sliders' joint stops,
+// Velocity-level impulses for the contacts (normal and tangential friction) and for the sliders' joint stops,
 // solved together by projected block Gauss-Seidel (the approach of ODE, the original engine).
 // Pure linear algebra: the caller supplies the Delassus matrix W = J M^-1 J^T, the unconstrained
 // velocities v* = J u*, and the bounds; this returns the impulses lambda.
@@ -8,20 +8,24 @@
 
 namespace gso::physics {
 
-constexpr int kMaxImpulseRows = 8;
+constexpr int kMaxImpulseRows = 12;
 using RowVector = Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxImpulseRows, 1>;
 using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxImpulseRows, kMaxImpulseRows>;
 
 struct ImpulseBlock {
   enum class Kind {
-    Friction,    // two rows (tangential x, y): want v = 0, |lambda| <= bound (= mu N dt)
+    Friction,    // two rows (tangential x, y): want v = 0, |lambda| <= bound (= mu N dt), or <= mu lambda_n
     UpperLimit,  // one row: want v <= target, lambda <= 0, lambda != 0 only where v = target
     LowerLimit,  // one row: want v >= target, lambda >= 0
+    Normal,      // one row, a compliant contact: v + compliance lambda = target where lambda > 0, lambda >= 0
   };
   Kind kind;
-  int row;        // first row of the block
-  double bound;   // Friction: radius of the friction disc [N s]
-  double target;  // limits: velocity bound [m/s]
+  int row;                  // first row of the block
+  double bound;             // Friction: radius of the friction disc [N s] when normal_row < 0
+  double target;            // limits: velocity bound [m/s]; Normal: the velocity the spring-damper asks for [m/s]
+  double compliance = 0.0;  // Normal: [m/s per N s], the implicit spring-damper's softness
+  int normal_row = -1;      // Friction: the row of its contact's normal impulse, whose mu times bounds it
+  double mu = 0.0;          // Friction with normal_row: the Coulomb coefficient
 };
 
 struct ImpulseProblem {

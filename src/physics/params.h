@@ -68,7 +68,16 @@ enum class RollingAxes {
   All,         // and w_z too
 };
 
+enum class NormalContact {
+  // The spring-damper integrated implicitly, as a compliant constraint in the same impulse solve as friction
+  // and the stops (ODE's ERP/CFM form): stable at any step and stiffness, and its impulse bounds the friction.
+  Implicit,
+  // The spring-damper's force at the start of the step, applied explicitly (gso before issue 9).
+  Explicit,
+};
+
 struct ContactParams {
+  NormalContact normal = NormalContact::Implicit;
   double stiffness = 2.0e4;  // [N/m] normal penalty spring per contact point
   double damping = 100.0;    // [N s/m] normal damper per contact point
   double friction = 1.6;     // Coulomb coefficient (April 2007: foam roughness 2 x plastic 0.8)

@@ -31,7 +31,8 @@ Rotation sliderFrame(int i) {
 struct ContactPoint {
   Vec3 station;   // on the shell, body frame
   Vec3 offset;    // from the shell origin to the point, ground frame
-  double normal;  // normal force [N] applied this step
+  double depth;   // [m] penetration at the start of the step
+  double normal;  // explicit contact: the normal force [N] applied this step
 };
 
 struct Robot::Impl {
@@ -59,7 +60,7 @@ struct Robot::Impl {
   std::array<int, kMaxSliders> slider_u{};
 
   // Work space, allocated once.
-  Vector mobility_forces, udot, u_star, qdot, generalized, column;
+  Vector mobility_forces, udot, u_star, u_free, qdot, generalized, column;
   Vector_<SpatialVec> body_forces, body_accelerations;
   std::vector<Vector> columns;  // M^-1 J^T for each impulse row
   ImpulseProblem problem;
@@ -132,6 +133,7 @@ void Robot::Impl::build(Rng& rng) {
   mobility_forces.resize(nu);
   udot.resize(nu);
   u_star.resize(nu);
+  u_free.resize(nu);
   qdot.resize(state.getNQ());
   generalized.resize(nu);
   column.resize(nu);
@@ -175,11 +177,16 @@ void Robot::Impl::applyForces() {
     const double depth = -points[c][2];
     if (depth <= 0) continue;
     const Vec3 station = ~X * points[c];
+    if (pp.contact.normal == NormalContact::Implicit) {
+      // The normal impulse comes from the impulse solve (solveImpulses).
+      contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, 0.0};
+      continue;
+    }
     const Vec3 v = shell.findStationVelocityInGround(state, station);
     const double normal = pp.contact.stiffness * depth - pp.contact.damping * v[2];
     if (normal <= 0) continue;
     shell.applyForceToBodyPoint(state, station, Vec3(0, 0, normal), body_forces);
-    contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), normal};
+    contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, normal};
   }
 
   // Rolling friction (a viscous torque while touching the ground) and the optional spin damping.
@@ -198,39 +205,60 @@ void Robot::Impl::applyForces() {
 void Robot::Impl::solveImpulses() {
   const double dt = h;
   const int nu = u_star.size();
-  // Rows: tangential x, y of each contact point with friction, then the sliders near a stop.
+  const bool implicit = pp.contact.normal == NormalContact::Implicit;
+  // Rows: per contact point its normal (implicit contact) and tangential x, y (with friction), then the sliders
+  // near a stop. A stop that the solve's other impulses push past is added and the whole problem solved again
+  // from the unconstrained velocities, so that no impulse (least of all the compliant normal one) is applied
+  // twice.
+  u_free = u_star;
+  std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
   for (int pass = 0; pass < 3; ++pass) {
+    if (pass > 0) u_star = u_free;
     int rows = 0;
     problem.num_blocks = 0;
     std::array<int, kMaxSliders> slider_row{-1, -1, -1};
-    if (pp.contact.friction > 0) {
-      for (int c = 0; c < num_contacts; ++c) {
-        problem.blocks[problem.num_blocks++] =
-            ImpulseBlock{ImpulseBlock::Kind::Friction, rows, pp.contact.friction * contacts[c].normal * dt, 0.0};
-        // The Jacobian of the point's velocity v + w x r is written out (it involves only the shell's
-        // speeds), which is several times cheaper than Simbody's general station-Jacobian operators:
-        // J^T e_axis = [r x e_axis; e_axis] in the shell's slots.
-        const Vec3& r = contacts[c].offset;
-        for (int axis = 0; axis < 2; ++axis) {
-          Vec3 direction(0);
-          direction[axis] = 1;
-          const Vec3 moment = cross(r, direction);
-          generalized = 0;
-          for (int k = 0; k < 3; ++k) {
-            generalized[shell_u + k] = moment[k];
-            generalized[shell_u + 3 + k] = direction[k];
-          }
-          matter.multiplyByMInv(state, generalized, columns[rows]);
-          ++rows;
-        }
+    // The Jacobian of a contact point's velocity v + w x r is written out (it involves only the shell's
+    // speeds), which is several times cheaper than Simbody's general station-Jacobian operators:
+    // J^T e_axis = [r x e_axis; e_axis] in the shell's slots.
+    auto contactColumn = [&](const Vec3& r, int axis) {
+      Vec3 direction(0);
+      direction[axis] = 1;
+      const Vec3 moment = cross(r, direction);
+      generalized = 0;
+      for (int k = 0; k < 3; ++k) {
+        generalized[shell_u + k] = moment[k];
+        generalized[shell_u + 3 + k] = direction[k];
+      }
+      matter.multiplyByMInv(state, generalized, columns[rows]);
+      ++rows;
+    };
+    for (int c = 0; c < num_contacts; ++c) {
+      int normal_row = -1;
+      if (implicit) {
+        // Implicit Euler on the spring-damper: the impulse lambda = h (k (d - h v+) - c v+) makes
+        // v+ + lambda / (h (k h + c)) = k d / (k h + c), a compliant constraint row (ODE's ERP/CFM).
+        const double kc = pp.contact.stiffness * dt + pp.contact.damping;
+        ImpulseBlock normal{ImpulseBlock::Kind::Normal, rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
+        normal.compliance = 1.0 / (dt * kc);
+        problem.blocks[problem.num_blocks++] = normal;
+        normal_row = rows;
+        contactColumn(contacts[c].offset, 2);
+      }
+      if (pp.contact.friction > 0) {
+        ImpulseBlock friction{ImpulseBlock::Kind::Friction, rows, pp.contact.friction * contacts[c].normal * dt, 0.0};
+        friction.normal_row = normal_row;
+        friction.mu = pp.contact.friction;
+        problem.blocks[problem.num_blocks++] = friction;
+        contactColumn(contacts[c].offset, 0);
+        contactColumn(contacts[c].offset, 1);
       }
     }
     for (int i = 0; i < num_sliders; ++i) {
       const double qi = sliders[i].getOneQ(state, 0);
-      const double predicted = qi + dt * u_star[slider_u[i]];
+      const double predicted = qi + dt * u_free[slider_u[i]];
       const double margin = pass == 0 ? 1e-3 : 0.0;
-      if (std::abs(predicted) < stop - margin) continue;
-      const bool upper = predicted > 0;
+      if (forced[i] == 0 && std::abs(predicted) < stop - margin) continue;
+      const bool upper = forced[i] != 0 ? forced[i] > 0 : predicted > 0;
       const double target = ((upper ? stop : -stop) - qi) / dt;
       problem.blocks[problem.num_blocks++] =
           ImpulseBlock{upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
@@ -247,11 +275,12 @@ void Robot::Impl::solveImpulses() {
     problem.v.resize(rows);
     auto rowVelocities = [&](const Vector& u, RowVector& out) {
       int r = 0;
-      if (pp.contact.friction > 0) {
-        for (int c = 0; c < num_contacts; ++c) {
-          const Vec3 w(u[shell_u], u[shell_u + 1], u[shell_u + 2]);
-          const Vec3 v(u[shell_u + 3], u[shell_u + 4], u[shell_u + 5]);
-          const Vec3 vel = v + cross(w, contacts[c].offset);
+      for (int c = 0; c < num_contacts; ++c) {
+        const Vec3 w(u[shell_u], u[shell_u + 1], u[shell_u + 2]);
+        const Vec3 v(u[shell_u + 3], u[shell_u + 4], u[shell_u + 5]);
+        const Vec3 vel = v + cross(w, contacts[c].offset);
+        if (implicit) out[r++] = vel[2];
+        if (pp.contact.friction > 0) {
           out[r++] = vel[0];
           out[r++] = vel[1];
         }
@@ -279,7 +308,10 @@ void Robot::Impl::solveImpulses() {
     for (int i = 0; i < num_sliders; ++i) {
       if (slider_row[i] >= 0) continue;
       const double predicted = sliders[i].getOneQ(state, 0) + dt * u_star[slider_u[i]];
-      if (std::abs(predicted) > stop) violated = true;
+      if (std::abs(predicted) > stop) {
+        forced[i] = predicted > 0 ? 1 : -1;
+        violated = true;
+      }
     }
     if (!violated) return;
   }

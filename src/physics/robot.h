@@ -6,10 +6,12 @@
 // station Jacobians, N(q)); the time stepping is a fixed-step semi-implicit (symplectic) Euler scheme
 // written here, like ODE's, because the error-controlled integrators cost 5-100x more on this contact
 // problem (docs/model.md §4; bench/ measures ours):
-//   1. explicit forces: gravity, servo (held over the step), normal contact springs, rolling friction;
+//   1. explicit forces: gravity, servo (held over the step), rolling friction (and the normal contact
+//      springs when physics.contact.normal is explicit);
 //   2. u* = u + dt M^-1 (f - c(q, u));
-//   3. tangential friction at the contact points and the sliders' stops as impulses (impulse_solver.h):
-//      no-slip unless the friction cone is exceeded, and a slider never passes its stop;
+//   3. the normal contacts (an implicit spring-damper: a compliant constraint), tangential friction at the
+//      contact points and the sliders' stops as impulses (impulse_solver.h): no-slip unless the friction
+//      cone is exceeded, and a slider never passes its stop;
 //   4. q += dt N(q) u+, quaternion renormalised.
 #pragma once
 

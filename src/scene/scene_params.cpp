@@ -58,6 +58,10 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("physics.max_rotation_per_step", &ph.max_rotation_per_step, 1e-4, 10.0, "rad",
             "a physics step is split into substeps that turn the shell by at most this (fast spins)");
   auto& c = ph.contact;
+  t.addChoice("physics.contact.normal", &c.normal,
+              {{"implicit", NormalContact::Implicit}, {"explicit", NormalContact::Explicit}},
+              "normal contact: implicit (a compliant constraint in the impulse solve, ODE's ERP/CFM) or explicit "
+              "(the spring-damper force at the step's start)");
   t.addReal("physics.contact.stiffness", &c.stiffness, 10.0, 1e6, "N/m",
             "normal penalty spring per contact point (1.6 mm static sinking for the sphere)");
   t.addReal("physics.contact.damping", &c.damping, 0.0, 1e4, "N s/m", "normal damper per contact point");

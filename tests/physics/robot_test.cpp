@@ -124,12 +124,19 @@ TEST(Sphere, RollsWithoutSlipOnHighFriction) {
   EXPECT_LT(max_slip, 1e-9);
 }
 
-double energyDrift(double dt, double seconds) {
+struct EnergyChange {
+  double gain = 0.0;  // largest rise above the initial energy, relative to it
+  double loss = 0.0;  // largest fall below it, relative
+  double worst() const { return std::max(gain, loss); }
+};
+
+EnergyChange energyChange(double dt, double seconds, NormalContact contact, double press) {
   Config s;
   s.physics.dt = dt;
   s.physics.contact.friction = 0.0;
   s.physics.contact.damping = 0.0;
   s.physics.contact.rolling_friction = 0.0;
+  s.physics.contact.normal = contact;
   // The servo without integral action and damping is a conservative spring toward the targets (0 here);
   // its potential energy 1/2 kp q^2 is added below.
   s.robot.servo.variant = ServoVariant::Pid2006;
@@ -140,11 +147,11 @@ double energyDrift(double dt, double seconds) {
   Robot r(s.robot, s.physics, rng);
   const double zero[3] = {0, 0, 0};
   r.setMotors(zero);
-  // Pressed 1 mm below its resting depth (1.6 mm), tumbling slowly, masses off-centre: it oscillates on
+  // Pressed `press` below its resting depth (1.6 mm), tumbling slowly, masses off-centre: it oscillates on
   // the undamped contact spring without leaving the ground (the spring law stays smooth) while the masses
   // oscillate on their servo springs, without reaching the stops.
   const double sink = 3.3 * 9.81 / s.physics.contact.stiffness;
-  r.setShellPosition({0.0, 0.0, 0.5 - sink - 0.001});
+  r.setShellPosition({0.0, 0.0, 0.5 - sink - press});
   r.setShellVelocity({0.4, -0.2, 0.0}, {0.1, 0.05, 0.3});
   r.setSliders({0.03, -0.02, 0.0}, {0.02, 0.0, 0.0});
   auto energy = [&](const Observation& o) {
@@ -152,7 +159,7 @@ double energyDrift(double dt, double seconds) {
            0.5 * kp * (o.sliders[0] * o.sliders[0] + o.sliders[1] * o.sliders[1] + o.sliders[2] * o.sliders[2]);
   };
   const double e0 = energy(r.observe());
-  double worst = 0.0;
+  EnergyChange change;
   const int steps = static_cast<int>(std::lround(seconds / dt));
   for (int k = 0; k < steps; ++k) {
     r.step();
@@ -161,22 +168,42 @@ double energyDrift(double dt, double seconds) {
       // Beyond ~10 s the masses drift into the (inelastic) stops, which would end the conservative regime.
       EXPECT_LT(std::abs(o.sliders[i]), r.stopPosition()) << "test left its regime";
     }
-    worst = std::max(worst, std::abs(energy(o) - e0) / e0);
+    change.gain = std::max(change.gain, (energy(o) - e0) / e0);
+    change.loss = std::max(change.loss, (e0 - energy(o)) / e0);
   }
-  return worst;
+  return change;
 }
 
-TEST(Sphere, ConservesEnergyWithoutFrictionAndDamping) {
-  // Symplectic Euler keeps the energy error bounded (no drift) and shrinking with dt. The initial energy
-  // is ~16 J, mostly potential; errors are relative to it. Measured: 0.40 % over 5 s and 0.43 % over
-  // 10 s at dt = 0.01 (bounded, not drifting), 0.027 % at dt = 0.001. Bounds: about twice those.
-  const double coarse = energyDrift(0.01, 5.0);
-  const double coarse_long = energyDrift(0.01, 10.0);
-  const double fine = energyDrift(0.001, 5.0);
+TEST(Sphere, ConservesEnergyWithoutFrictionAndDampingExplicitContact) {
+  // The explicit spring-damper with symplectic Euler keeps the energy error bounded (no drift) and shrinking
+  // with dt. The initial energy is ~16 J, mostly potential; errors are relative to it. Measured: 0.40 % over
+  // 5 s and 0.43 % over 10 s at dt = 0.01 (bounded, not drifting), 0.027 % at dt = 0.001. Bounds: about twice
+  // those. It gains as often as it loses.
+  const auto ex = NormalContact::Explicit;
+  const double coarse = energyChange(0.01, 5.0, ex, 0.001).worst();
+  const double coarse_long = energyChange(0.01, 10.0, ex, 0.001).worst();
+  const double fine = energyChange(0.001, 5.0, ex, 0.001).worst();
   EXPECT_LT(coarse, 0.01);
   EXPECT_LT(coarse_long, 0.01);
   EXPECT_LT(fine, 0.001);
   EXPECT_LT(fine, coarse / 5) << "the error should shrink at least linearly with dt";
+}
+
+TEST(Sphere, NeverGainsEnergyWithoutFrictionAndDamping) {
+  // The implicit contact (the default) is a compliant constraint integrated by implicit Euler: with its
+  // damper off it still takes energy out of the contact's vibration, at a rate about proportional to dt, and
+  // puts none in. From rest depth, 10 s, measured: at dt 0.01 the largest loss 0.33 % and the largest gain
+  // 0.16 % (the bounded error of symplectic Euler in the other modes, which the explicit contact shows too,
+  // 0.4 %); at dt 0.001 a loss of 0.05 % and a gain of 7e-6. Bounds: gains 0.4 % and 1e-4, losses 1 % and
+  // 0.2 %, and the loss shrinks with dt.
+  const auto im = NormalContact::Implicit;
+  const EnergyChange coarse = energyChange(0.01, 10.0, im, 0.0);
+  const EnergyChange fine = energyChange(0.001, 10.0, im, 0.0);
+  EXPECT_LT(coarse.gain, 0.004);
+  EXPECT_LT(fine.gain, 1e-4);
+  EXPECT_LT(coarse.loss, 0.01);
+  EXPECT_LT(fine.loss, 0.002);
+  EXPECT_LT(fine.loss, coarse.loss / 3) << "the implicit contact's loss should shrink with dt";
 }
 
 TEST(Sphere, SlidersNeverPassTheirStops) {
@@ -203,6 +230,66 @@ TEST(Sphere, SlidersNeverPassTheirStops) {
   EXPECT_GT(at_stop, 0) << "the test never drove a mass to its stop";
   // The stop impulse makes q_{k+1} land exactly on the stop; only round-off can pass it.
   EXPECT_LE(worst, r.stopPosition() + 1e-12);
+}
+
+// A Barrel set rolling at 1 m/s with its masses commanded to the centre and no rolling friction.
+double rollingBarrel(double dt, double ki, double seconds, double* worst_slip, double* highest, double* vz_rms) {
+  Config s;
+  s.robot.type = "barrel";
+  s.robot.shell_mass = 1.0;
+  s.robot.servo.ki = ki;
+  s.physics.dt = dt;
+  s.physics.contact.rolling_friction = 0.0;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  const double radius = 0.5, v = 1.0;
+  // Lying with its axis along world -y: rolling towards +x turns it about +y at v / R.
+  r.setShellVelocity({v, 0.0, 0.0}, {0.0, v / radius, 0.0});
+  const double zero[2] = {0, 0};
+  r.setMotors(zero);
+  *worst_slip = *highest = 0.0;
+  double vz2 = 0.0;
+  const int steps = static_cast<int>(std::lround(seconds / dt));
+  for (int k = 0; k < steps; ++k) {
+    r.step();
+    const Observation o = r.observe();
+    // The rim points' velocity v + w x r, r = (0, +-L, -R): its horizontal part is the slip.
+    for (double l : {0.5, -0.5}) {
+      const double sx = o.velocity[0] - o.omega[1] * radius - o.omega[2] * l;
+      const double sy = o.velocity[1] + o.omega[0] * radius;
+      *worst_slip = std::max(*worst_slip, std::hypot(sx, sy));
+    }
+    *highest = std::max(*highest, o.position[2]);
+    vz2 += o.velocity[2] * o.velocity[2];
+  }
+  *vz_rms = std::sqrt(vz2 / steps);
+  return r.observe().velocity[0];
+}
+
+// The rims neither slip nor leave the ground, at either step (the explicit contact bounced at dt 0.01:
+// v_z rms 0.077 m/s, a rim up in 10 % of samples).
+TEST(Barrel, RollsWithoutSlipOrBouncing) {
+  for (double dt : {0.01, 0.005}) {
+    double slip = 0, highest = 0, vz_rms = 0;
+    rollingBarrel(dt, 1.0, 10.0, &slip, &highest, &vz_rms);
+    // 1 mm/s (measured below 1e-9); the centre stays below R, so both rims keep touching (it rests 0.7 mm
+    // into the ground); v_z rms below 1 mm/s.
+    EXPECT_LT(slip, 1e-3) << "dt " << dt;
+    EXPECT_LT(highest, 0.5) << "dt " << dt;
+    EXPECT_LT(vz_rms, 1e-3) << "dt " << dt;
+  }
+}
+
+// The April servo's leaky integral lags the masses' weight, which turns in the body frame at the roll rate,
+// and so feeds energy into the rolling (docs/model.md §2): set rolling at 1 m/s with nothing to drive it, the
+// Barrel speeds up (measured 1.14 m/s after 10 s). Without the integral the servo is a damped spring and
+// takes energy out (0.47 m/s). This is the law's, not the numerics': it is the same at dt 0.005.
+TEST(Barrel, TheServosLeakyIntegralFeedsEnergyIntoRolling) {
+  double slip = 0, highest = 0, vz_rms = 0;
+  for (double dt : {0.01, 0.005}) {
+    EXPECT_GT(rollingBarrel(dt, 1.0, 10.0, &slip, &highest, &vz_rms), 1.05) << "dt " << dt;
+    EXPECT_LT(rollingBarrel(dt, 0.0, 10.0, &slip, &highest, &vz_rms), 0.95) << "dt " << dt;
+  }
 }
 
 TEST(Barrel, RollsAboutItsAxisWhichStaysHorizontal) {
