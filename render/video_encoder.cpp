@@ -154,18 +154,21 @@ void VideoEncoder::stopThread() {
   if (thread_.joinable()) thread_.join();
 }
 
-void VideoEncoder::failWithThreadError() {
-  if (!done_) {
-    stopThread();
-    try {
-      if (writer_) writer_->release();
-    } catch (...) {
-      // The thread's error is the one to report; the writer was already broken.
-    }
-    writer_.reset();
-    done_ = true;
-    std::remove(partial_.c_str());
+void VideoEncoder::discard() {
+  stopThread();
+  try {
+    if (writer_) writer_->release();
+  } catch (...) {
+    // Discarding follows an error being reported (or runs in the destructor, possibly during unwinding):
+    // the file is removed anyway, so a failure to close it adds nothing.
   }
+  writer_.reset();
+  done_ = true;
+  std::remove(partial_.c_str());
+}
+
+void VideoEncoder::failWithThreadError() {
+  if (!done_) discard();
   throw VideoEncoderError(thread_error_);
 }
 
@@ -207,15 +210,7 @@ void VideoEncoder::abort() {
     queue_.clear();
   }
   not_full_.notify_all();
-  stopThread();
-  try {
-    if (writer_) writer_->release();
-  } catch (...) {
-    // abort() runs in the destructor, possibly during unwinding: the file is discarded anyway.
-  }
-  writer_.reset();
-  done_ = true;
-  std::remove(partial_.c_str());
+  discard();
 }
 
 int VideoEncoder::framesWritten() const {

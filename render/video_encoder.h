@@ -65,6 +65,8 @@ class VideoEncoder {
   void run();
   void stopThread();
   // Stops the thread, closes the writer and removes the partial file, then throws the thread's error.
+  // Stops the thread, closes the writer ignoring its errors and removes the partial file.
+  void discard();
   [[noreturn]] void failWithThreadError();
 
   std::string path_, partial_, codec_;

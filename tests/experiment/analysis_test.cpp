@@ -21,14 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using ::testing::HasSubstr;
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UserError& e) {
-    return e.what();
-  }
-  return "(no UserError)";
-}
+const auto errorOf = testing_support::errorOf<UserError>;
 
 void writeMeta(const fs::path& dir, double dt, long long control_interval, long long trace_every) {
   const nlohmann::json meta = {{"status", "complete"},

@@ -23,14 +23,7 @@ std::string writeCsv(const std::string& test, const std::string& text) {
   return p.string();
 }
 
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UserError& e) {
-    return e.what();
-  }
-  return "(no UserError)";
-}
+const auto errorOf = testing_support::errorOf<UserError>;
 
 TEST(Csv, ReadsColumnsByName) {
   const std::string f = writeCsv("plain", "t,a,b\n0,1,2\n0.5,-3e2,4.25\n");
