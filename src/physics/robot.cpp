@@ -255,9 +255,10 @@ void Robot::Impl::solveImpulses() {
     }
     for (int i = 0; i < num_sliders; ++i) {
       const double qi = sliders[i].getOneQ(state, 0);
+      // Every pass starts from the same u_free, so it takes the stops of the first pass (within 1 mm) and adds
+      // those that an earlier pass pushed past.
       const double predicted = qi + dt * u_free[slider_u[i]];
-      const double margin = pass == 0 ? 1e-3 : 0.0;
-      if (forced[i] == 0 && std::abs(predicted) < stop - margin) continue;
+      if (forced[i] == 0 && std::abs(predicted) < stop - 1e-3) continue;
       const bool upper = forced[i] != 0 ? forced[i] > 0 : predicted > 0;
       const double target = ((upper ? stop : -stop) - qi) / dt;
       problem.blocks[problem.num_blocks++] =
