@@ -65,14 +65,7 @@ void expectSameResults(const fs::path& a, const fs::path& b, int runs) {
   EXPECT_EQ(summaryWithoutTiming(a), summaryWithoutTiming(b));
 }
 
-std::string userErrorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const UserError& e) {
-    return e.what();
-  }
-  return "(no UserError)";
-}
+const auto userErrorOf = testing_support::errorOf<UserError>;
 
 BatchOptions options(const std::string& scene, const fs::path& out, long long runs, int jobs) {
   BatchOptions o;

@@ -10,6 +10,8 @@
 #include <string>
 #include <vector>
 
+#include "support/test_files.h"
+
 namespace gso {
 namespace {
 
@@ -40,14 +42,7 @@ void registerAll(ParamTable& t, Config& c) {
 }
 
 // Runs `f` and returns the ParamError message, so each test can check the exact text users will see.
-std::string errorOf(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const ParamError& e) {
-    return e.what();
-  }
-  return "<no ParamError>";
-}
+const auto errorOf = testing_support::errorOf<ParamError>;
 
 std::string writeTemp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + name;
