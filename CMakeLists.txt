@@ -28,7 +28,29 @@ elseif(GSO_SANITIZE)
 endif()
 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(Simbody REQUIRED)
+# Simbody: the release build that scripts/build-simbody makes (asserts off, about 2x faster per physics step;
+# toolchain-facts §6) when it is complete, otherwise Debian's libsimbody-dev (asserts on).
+set(GSO_SIMBODY_PREFIX "/opt/gso/simbody-3.7-ndebug" CACHE PATH
+    "Prefix of a Simbody built with -DNDEBUG by scripts/build-simbody; Debian's Simbody is used when it is absent")
+# Found afresh at every configure, so that a build tree follows when the prefix appears or goes.
+unset(Simbody_DIR CACHE)
+if(EXISTS "${GSO_SIMBODY_PREFIX}/.gso-complete")
+  find_package(Simbody REQUIRED PATHS "${GSO_SIMBODY_PREFIX}" NO_DEFAULT_PATH)
+  set(GSO_SIMBODY_NDEBUG ON)
+  set(GSO_SIMBODY_BUILD "Simbody ${Simbody_VERSION}, -O3 -DNDEBUG (${GSO_SIMBODY_PREFIX})")
+  # Its libraries load each other by soname: an RPATH (not RUNPATH) reaches those indirect loads too, so that
+  # Debian's copies are never loaded beside them (the two differ in their StateImpl layout).
+  get_filename_component(gso_simbody_libdir "${Simbody_LIB_DIR}" ABSOLUTE)
+  set(CMAKE_BUILD_RPATH "${gso_simbody_libdir}")
+  set(CMAKE_INSTALL_RPATH "${gso_simbody_libdir}")
+  add_link_options(-Wl,--disable-new-dtags)
+else()
+  find_package(Simbody REQUIRED)
+  set(GSO_SIMBODY_NDEBUG OFF)
+  set(GSO_SIMBODY_BUILD "Simbody ${Simbody_VERSION}, Debian's build (asserts on)")
+  message(STATUS "gso: using Debian's Simbody (asserts on); scripts/build-simbody makes the faster release build")
+endif()
+message(STATUS "gso: physics engine ${GSO_SIMBODY_BUILD}")
 find_package(yaml-cpp REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

@@ -3,6 +3,8 @@
 #include <cmath>
 #include <iterator>
 
+#include <fmt/compile.h>
+
 #include "physics/robot.h"
 
 namespace gso::experiment {
@@ -110,10 +112,19 @@ CsvSink::CsvSink(const std::string& path, const RecordSchema& schema) : file_(pa
 }
 
 void CsvSink::write(const double* row) {
-  auto out = std::back_inserter(buf_);
-  fmt::format_to(out, "{}", row[0]);
-  for (size_t k = 1; k < columns_; ++k) fmt::format_to(out, ",{}", row[k]);
-  fmt::format_to(out, "\n");
+  // Each value in its shortest round-trip form (fmt's "{}"), formatted straight into the buffer with the format
+  // compiled: the run-time format parsing cost more than the physics step (bench/peers). 24 characters hold
+  // any double ("-2.2250738585072014e-308").
+  constexpr size_t kMaxChars = 25;
+  const size_t start = buf_.size();
+  buf_.resize(start + columns_ * kMaxChars + 1);
+  char* p = buf_.data() + start;
+  for (size_t k = 0; k < columns_; ++k) {
+    if (k > 0) *p++ = ',';
+    p = fmt::format_to(p, FMT_COMPILE("{}"), row[k]);
+  }
+  *p++ = '\n';
+  buf_.resize(static_cast<size_t>(p - buf_.data()));
   if (buf_.size() > (1 << 20)) flush();
 }
 

@@ -71,7 +71,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   j["scene"] = {{"name", p.name}, {"file", scene.file}};
   j["seed"] = p.seed;
   j["params"] = scene.table.toJson();
-  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}};
+  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
   writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   return result;
 }

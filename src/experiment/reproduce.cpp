@@ -130,7 +130,7 @@ long long reproducePaper(const ReproduceOptions& o) {
   const BarrelAnalysis barrel = analyseBarrelRun(barrel_run);
   json s;
   s["format"] = "gso-reproduce-1";
-  s["program"] = {{"version", kVersion}, {"git", kGitDescribe}};
+  s["program"] = {{"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
   s["command"] = fmt::format("gso reproduce{} --out {}", o.quick ? " --quick" : "", o.out_dir) +
                  (o.runs > 0 ? fmt::format(" --runs {}", o.runs) : "") +
                  (o.duration > 0 ? fmt::format(" --duration {}", o.duration) : "");

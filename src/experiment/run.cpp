@@ -40,7 +40,7 @@ nlohmann::json provenance(const Scene& scene, const std::string& started_utc) {
   j["scene"] = {{"name", scene.params.name}, {"file", scene.file}};
   j["seed"] = scene.params.seed;
   j["params"] = scene.table.toJson();
-  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}};
+  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
   j["started_utc"] = started_utc;
   return j;
 }

@@ -11,8 +11,13 @@ add_library(gso_physics STATIC
 gso_module_headers(gso_physics physics ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_physics PUBLIC gso_core Eigen3::Eigen PRIVATE ${Simbody_LIBRARIES})
 gso_params_header(gso_physics_params physics ${CMAKE_CURRENT_SOURCE_DIR}/params.h)
-# Debian's libSimTK* is built without NDEBUG and some Simbody classes inline code that differs with it
-# (a Release build with -DNDEBUG crashed in realizeTopology). Translation units that include Simbody
-# headers must therefore see the same setting as the library. GCC 12 also reports -Warray-bounds false
-# positives from inside SimTK's Vec templates.
-target_compile_options(gso_physics PRIVATE -UNDEBUG -Wno-array-bounds)
+# Simbody's classes inline code that differs with NDEBUG (StateImpl has extra members with asserts on; a
+# mismatch crashed in realizeTopology), so translation units that include Simbody headers see the library's
+# setting: Debian's libSimTK* is built without NDEBUG, scripts/build-simbody's with it. GCC 12 also reports
+# -Warray-bounds false positives from inside SimTK's Vec templates.
+target_compile_options(gso_physics PRIVATE -Wno-array-bounds)
+if(GSO_SIMBODY_NDEBUG)
+  target_compile_definitions(gso_physics PRIVATE NDEBUG)
+else()
+  target_compile_options(gso_physics PRIVATE -UNDEBUG)
+endif()

@@ -45,7 +45,11 @@ struct Robot::Impl {
 
   MultibodySystem system;
   SimbodyMatterSubsystem matter{system};
-  MobilizedBody::Free shell;
+  // The shell's six degrees of freedom as a translation (on a massless carrier) and a ball joint rather than
+  // one Free mobilizer: the same motion and speeds, but Simbody then inverts two 3x3 articulated inertias in
+  // closed form instead of a 6x6 one through LAPACK, which was a fifth of the step (docs/model.md §4).
+  MobilizedBody::Translation carrier;
+  MobilizedBody::Ball shell;
   std::vector<MobilizedBody::Slider> sliders;
   std::vector<double> body_mass;  // by MobilizedBodyIndex
   State state;
@@ -56,7 +60,8 @@ struct Robot::Impl {
   double h = 0.01;                                // [s] the current substep
   int last_substeps = 1;
   int first_quaternion_q = 0;
-  int shell_u = 0;  // the Free mobilizer's speeds: angular velocity, then linear velocity, both in ground
+  int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
+  int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
   std::array<int, kMaxSliders> slider_u{};
 
   // Work space, allocated once.
@@ -69,6 +74,7 @@ struct Robot::Impl {
   int num_contacts = 0;
   int last_sweeps = 0;
   long long step_count = 0;
+  double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
 
   void build(Rng& rng);
   int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
@@ -100,7 +106,8 @@ void Robot::Impl::build(Rng& rng) {
 
   const UnitInertia shell_unit(Vec3(def.shell_unit_inertia[0], def.shell_unit_inertia[1], def.shell_unit_inertia[2]));
   Body::Rigid shell_body(MassProperties(def.shell_mass, Vec3(0), shell_unit));
-  shell = MobilizedBody::Free(matter.Ground(), Transform(), shell_body, Transform());
+  carrier = MobilizedBody::Translation(matter.Ground(), Transform(), Body::Massless(), Transform());
+  shell = MobilizedBody::Ball(carrier, Transform(), shell_body, Transform());
   Body::Rigid mass_body(MassProperties(def.mass, Vec3(0), UnitInertia::sphere(def.mass_radius)));
   for (int i = 0; i < num_sliders; ++i) {
     const Rotation frame = sliderFrame(def.slider_axes[i]);
@@ -122,10 +129,12 @@ void Robot::Impl::build(Rng& rng) {
   const double sink = total_mass * pp.gravity / (points_down * pp.contact.stiffness);
   const double x0 = rp.initial_position.size() > 0 ? rp.initial_position[0] : 0.0;
   const double y0 = rp.initial_position.size() > 1 ? rp.initial_position[1] : 0.0;
-  shell.setQToFitTransform(state, Transform(R_GB, Vec3(x0, y0, radius - sink)));
+  carrier.setQToFitTranslation(state, Vec3(x0, y0, radius - sink));
+  shell.setQToFitRotation(state, R_GB);
 
   first_quaternion_q = shell.getFirstQIndex(state);
-  shell_u = shell.getFirstUIndex(state);
+  shell_w = shell.getFirstUIndex(state);
+  shell_v = carrier.getFirstUIndex(state);
   for (int i = 0; i < num_sliders; ++i) slider_u[i] = sliders[i].getFirstUIndex(state);
   for (int i = 0; i < num_sliders; ++i) servos.emplace_back(def.servo, pp.dt);
 
@@ -226,8 +235,8 @@ void Robot::Impl::solveImpulses() {
       const Vec3 moment = cross(r, direction);
       generalized = 0;
       for (int k = 0; k < 3; ++k) {
-        generalized[shell_u + k] = moment[k];
-        generalized[shell_u + 3 + k] = direction[k];
+        generalized[shell_w + k] = moment[k];
+        generalized[shell_v + k] = direction[k];
       }
       matter.multiplyByMInv(state, generalized, columns[rows]);
       ++rows;
@@ -277,8 +286,8 @@ void Robot::Impl::solveImpulses() {
     auto rowVelocities = [&](const Vector& u, RowVector& out) {
       int r = 0;
       for (int c = 0; c < num_contacts; ++c) {
-        const Vec3 w(u[shell_u], u[shell_u + 1], u[shell_u + 2]);
-        const Vec3 v(u[shell_u + 3], u[shell_u + 4], u[shell_u + 5]);
+        const Vec3 w(u[shell_w], u[shell_w + 1], u[shell_w + 2]);
+        const Vec3 v(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
         const Vec3 vel = v + cross(w, contacts[c].offset);
         if (implicit) out[r++] = vel[2];
         if (pp.contact.friction > 0) {
@@ -334,16 +343,16 @@ void Robot::Impl::checkFinite() const {
   const Vector& u = state.getU();
   for (int k = 0; k < q.size(); ++k) {
     if (!std::isfinite(q[k])) {
-      throw SimulationError(state.getTime(), "position",
-                            "simulation diverged at t = " + std::to_string(state.getTime()) +
-                                " s: generalized coordinate q[" + std::to_string(k) + "] is not finite");
+      throw SimulationError(time, "position",
+                            "simulation diverged at t = " + std::to_string(time) + " s: generalized coordinate q[" +
+                                std::to_string(k) + "] is not finite");
     }
   }
   for (int k = 0; k < u.size(); ++k) {
     if (!std::isfinite(u[k])) {
-      throw SimulationError(state.getTime(), "velocity",
-                            "simulation diverged at t = " + std::to_string(state.getTime()) +
-                                " s: generalized speed u[" + std::to_string(k) + "] is not finite");
+      throw SimulationError(time, "velocity",
+                            "simulation diverged at t = " + std::to_string(time) + " s: generalized speed u[" +
+                                std::to_string(k) + "] is not finite");
     }
   }
 }
@@ -400,16 +409,16 @@ void Robot::step() {
   const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
   m.h = m.pp.dt / substeps;
   m.last_substeps = substeps;
-  // Time as a multiple of the step, so that it does not accumulate round-off. It is set before the
-  // substeps (no force depends on it) because changing it afterwards would invalidate every cached stage.
-  m.state.updTime() = static_cast<double>(m.step_count + 1) * m.pp.dt;
+  // The time is kept here, not in the Simbody state: no force depends on it, and changing the state's time
+  // would invalidate every cached stage, so that each step would realise its positions and velocities twice.
+  m.time = static_cast<double>(m.step_count + 1) * m.pp.dt;
   for (int k = 0; k < substeps; ++k) m.substep();
   if (++m.step_count % 16 == 0) {
     const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
     if (!(e < m.pp.max_energy)) {
-      throw SimulationError(m.state.getTime(), "energy",
-                            "simulation diverged at t = " + std::to_string(m.state.getTime()) +
-                                " s: mechanical energy " + std::to_string(e) +
+      throw SimulationError(m.time, "energy",
+                            "simulation diverged at t = " + std::to_string(m.time) + " s: mechanical energy " +
+                                std::to_string(e) +
                                 " J exceeds physics.max_energy = " + std::to_string(m.pp.max_energy) + " J");
     }
   }
@@ -424,7 +433,7 @@ void Robot::sensors(double* x) const {
 Observation Robot::observe() const {
   const Impl& m = *impl_;
   Observation o;
-  o.time = m.state.getTime();
+  o.time = m.time;
   const Transform& X = m.shell.getBodyTransform(m.state);
   const Quaternion quat = X.R().convertRotationToQuaternion();
   const Vec3 v = m.shell.getBodyOriginVelocity(m.state);
@@ -444,7 +453,7 @@ Observation Robot::observe() const {
 void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
   Impl& m = *impl_;
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
-  m.shell.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
+  m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
   m.system.realize(m.state, Stage::Velocity);
 }
 
@@ -457,7 +466,13 @@ void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& 
 
 void Robot::setShellPosition(const std::array<double, 3>& p) {
   Impl& m = *impl_;
-  m.shell.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
+  m.carrier.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
+  m.system.realize(m.state, Stage::Velocity);
+}
+
+void Robot::setShellOrientation(const std::array<double, 4>& q) {
+  Impl& m = *impl_;
+  m.shell.setQToFitRotation(m.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));
   m.system.realize(m.state, Stage::Velocity);
 }
 

@@ -65,7 +65,8 @@ class Robot {
   void setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega);
   void setSliders(const std::vector<double>& q, const std::vector<double>& u);
   void setShellPosition(const std::array<double, 3>& p);
-  double stopPosition() const;  // [m] |q| at the joint stops
+  void setShellOrientation(const std::array<double, 4>& quaternion);  // body to world (w, x, y, z)
+  double stopPosition() const;                                        // [m] |q| at the joint stops
   int lastImpulseSweeps() const;
 
  private:

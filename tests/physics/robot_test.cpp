@@ -2,8 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
 #include <vector>
 
 #include "core/error.h"
@@ -92,6 +95,86 @@ TEST(Sphere, AHeldMassSitsAtTheSamePositionAtAnyStep) {
     // No rattle: over the last 10 s the mass moves by less than 1 mm (measured 2.2e-4 m, the shell's last
     // rocking); the per-step servo swung it over 0.19 m, between its target and its stop.
     EXPECT_LT(hi - lo, 1e-3) << "dt " << dt;
+  }
+}
+
+// The linearised model of the Sphere rocking about a mass held at its target along the body x axis, which
+// points down (docs/model.md §2, §5). The shell rolls without slip about the world y axis by theta; the mass on
+// body z (horizontal at equilibrium, in the plane of the rocking) slides by s against its servo; the held mass
+// sits at a = travel + m g / (kp (1 + ki)), below the centre; the mass on body y stays on the axis. To second
+// order, with J the inertia about the contact point of everything turning with the shell:
+//   J theta'' - m R s'' = -m g (a theta + s),        m s'' - m R theta'' = -m g theta + F,
+//   F = kp (-s + I - kd s'),   I' = (-ki s - I) / integral_time          (the April servo, target 0).
+// Returns the period 2 pi / Im(lambda) of the slowest oscillating eigenvalue of this 5-state system.
+double linearRockingPeriod(const RobotDefinition& d, const ServoParams& servo, double g) {
+  const double m = d.mass, R = d.radius;
+  const double a = d.travel + m * g / (servo.kp * (1 + servo.ki));
+  const double shell = d.shell_mass * d.shell_unit_inertia[1];
+  const double mass_spin = d.mass * 0.4 * d.mass_radius * d.mass_radius;  // each mass turns with the shell
+  const double J = d.shell_mass * R * R + shell + 3 * mass_spin + m * (R - a) * (R - a) + 2 * m * R * R;
+  Eigen::Matrix2d M, K;
+  M << J, -m * R, -m * R, m;
+  K << m * g * a, m * g, m * g, 0;
+  // State (theta, s, theta', s', I).
+  Eigen::Matrix<double, 2, 5> F = Eigen::Matrix<double, 2, 5>::Zero();
+  F.leftCols<2>() = -K;
+  F(1, 1) -= servo.kp;
+  F(1, 3) -= servo.kp * servo.kd;
+  F(1, 4) += servo.kp;
+  Eigen::MatrixXd A = Eigen::MatrixXd::Zero(5, 5);
+  A(0, 2) = A(1, 3) = 1;
+  A.middleRows(2, 2) = M.inverse() * F;
+  A(4, 1) = -servo.ki / servo.integral_time;
+  A(4, 4) = -1 / servo.integral_time;
+  double slowest = 0;
+  const Eigen::VectorXcd eigenvalues = Eigen::EigenSolver<Eigen::MatrixXd>(A).eigenvalues();
+  for (const std::complex<double>& lambda : eigenvalues) {
+    if (std::abs(lambda.imag()) > 1e-9 && (slowest == 0 || std::abs(lambda.imag()) < slowest)) {
+      slowest = std::abs(lambda.imag());
+    }
+  }
+  return 2 * M_PI / slowest;
+}
+
+// The small rocking with one mass held at its limit and rolling friction 0 has the linearised model's period
+// (4.4976 s at the defaults) within 1 %, at the reference step and a finer one; measured 4.4970 s at dt 0.01 and
+// 4.4975 s at 0.0025 over five periods. The servo is part of the model: with the sliding mass locked the period
+// would be 3.96 s.
+TEST(Sphere, SmallRockingHasTheLinearisedPeriod) {
+  Config s;
+  s.physics.contact.rolling_friction = 0.0;
+  const double predicted = [&] {
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    return linearRockingPeriod(r.definition(), r.definition().servo, s.physics.gravity);
+  }();
+  EXPECT_NEAR(predicted, 4.50, 0.01);
+  for (double dt : {0.01, 0.0025}) {
+    s.physics.dt = dt;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    // Body x straight down, the held mass at its equilibrium: a quarter turn about the world y axis.
+    r.setShellOrientation({std::sqrt(0.5), 0, std::sqrt(0.5), 0});
+    const RobotDefinition& d = r.definition();
+    r.setSliders({d.travel + d.mass * s.physics.gravity / (d.servo.kp * (1 + d.servo.ki)), 0, 0}, {0, 0, 0});
+    run(r, 5.0, {1, 0, 0});  // the servo's integral charges; nothing rocks yet
+    const double w0 = 0.02;  // [rad/s] about 0.014 rad of rocking
+    r.setShellVelocity({w0 * d.radius, 0, 0}, {0, w0, 0});
+    std::vector<double> crossings;
+    double last = r.observe().velocity[0], t_last = r.observe().time;
+    const int steps = static_cast<int>(std::lround(30.0 / dt));
+    for (int k = 0; k < steps; ++k) {
+      r.step();
+      const Observation o = r.observe();
+      if (last < 0 && o.velocity[0] >= 0) {
+        crossings.push_back(t_last + (o.time - t_last) * (-last) / (o.velocity[0] - last));
+      }
+      last = o.velocity[0];
+      t_last = o.time;
+    }
+    ASSERT_GE(crossings.size(), 5u) << "dt " << dt;
+    const double period = (crossings.back() - crossings.front()) / (crossings.size() - 1);
+    EXPECT_NEAR(period, predicted, 0.01 * predicted) << "dt " << dt;
   }
 }
 
