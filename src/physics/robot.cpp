@@ -213,55 +213,85 @@ void Robot::Impl::applyForces() {
 
 void Robot::Impl::solveImpulses() {
   const double dt = h;
-  const int nu = u_star.size();
   const bool implicit = pp.contact.normal == NormalContact::Implicit;
   // Rows: per contact point its normal (implicit contact) and tangential x, y (with friction), then the sliders
   // near a stop. A stop that the solve's other impulses push past is added and the whole problem solved again
   // from the unconstrained velocities, so that no impulse (least of all the compliant normal one) is applied
   // twice.
+  //
+  // A contact row is a unit force along a world axis e at the contact point, offset r from the shell's origin.
+  // It acts on the shell's six speeds only, as the spatial row [(r x e)^T, e^T] (moment about the origin,
+  // force). The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is
+  // the inverse of its articulated-body inertia P (the first solve of the articulated-body algorithm), and the
+  // contact block of W = J M^-1 J^T is J P^-1 J^T: one 6x6 Cholesky factorisation instead of an O(n) M^-1
+  // solve per row. Only a stop row needs its column M^-1 e_i, and the impulses' effect on all speeds is one
+  // M^-1 solve of J^T lambda.
+  using ContactRows = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 3 * kMaxContacts, 6>;
+  ContactRows J(3 * kMaxContacts, 6);
+  int contact_rows = 0;
+  ImpulseProblem contact_blocks;
+  auto addRow = [&](const Vec3& r, int axis) {
+    Vec3 e(0);
+    e[axis] = 1;
+    const Vec3 moment = cross(r, e);
+    for (int k = 0; k < 3; ++k) {
+      J(contact_rows, k) = moment[k];
+      J(contact_rows, 3 + k) = e[k];
+    }
+    return contact_rows++;
+  };
+  for (int c = 0; c < num_contacts; ++c) {
+    int normal_row = -1;
+    if (implicit) {
+      // Implicit Euler on the spring-damper: the impulse lambda = h (k (d - h v+) - c v+) makes
+      // v+ + lambda / (h (k h + c)) = k d / (k h + c), a compliant constraint row (ODE's ERP/CFM).
+      const double kc = pp.contact.stiffness * dt + pp.contact.damping;
+      ImpulseBlock normal{ImpulseBlock::Kind::Normal, contact_rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
+      normal.compliance = 1.0 / (dt * kc);
+      contact_blocks.blocks[contact_blocks.num_blocks++] = normal;
+      normal_row = addRow(contacts[c].offset, 2);
+    }
+    if (pp.contact.friction > 0) {
+      ImpulseBlock friction{ImpulseBlock::Kind::Friction, contact_rows, pp.contact.friction * contacts[c].normal * dt,
+                            0.0};
+      friction.normal_row = normal_row;
+      friction.mu = pp.contact.friction;
+      contact_blocks.blocks[contact_blocks.num_blocks++] = friction;
+      addRow(contacts[c].offset, 0);
+      addRow(contacts[c].offset, 1);
+    }
+  }
+  J.conservativeResize(contact_rows, 6);
+
+  // P^-1 J^T, from Simbody's articulated-body inertia of the shell (realised by the forward dynamics).
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kMaxContacts> X(6, contact_rows);
+  if (contact_rows > 0) {
+    const SpatialMat P = matter.getArticulatedBodyInertia(state, shell.getMobilizedBodyIndex()).toSpatialMat();
+    Eigen::Matrix<double, 6, 6> Pe;
+    for (int i = 0; i < 6; ++i) {
+      for (int j = 0; j < 6; ++j) Pe(i, j) = P(i / 3, j / 3)(i % 3, j % 3);
+    }
+    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Pe);
+    for (int r = 0; r < contact_rows; ++r) X.col(r) = llt.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
+  }
+  auto shellSpeeds = [&](const Vector& u) {
+    Eigen::Matrix<double, 6, 1> V;
+    for (int k = 0; k < 3; ++k) {
+      V[k] = u[shell_w + k];
+      V[3 + k] = u[shell_v + k];
+    }
+    return V;
+  };
+
   u_free = u_star;
+  const Eigen::Matrix<double, 6, 1> V_free = shellSpeeds(u_free);
   std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
   for (int pass = 0; pass < 3; ++pass) {
     if (pass > 0) u_star = u_free;
-    int rows = 0;
-    problem.num_blocks = 0;
+    problem.num_blocks = contact_blocks.num_blocks;
+    for (int b = 0; b < contact_blocks.num_blocks; ++b) problem.blocks[b] = contact_blocks.blocks[b];
+    int rows = contact_rows;
     std::array<int, kMaxSliders> slider_row{-1, -1, -1};
-    // The Jacobian of a contact point's velocity v + w x r is written out (it involves only the shell's
-    // speeds), which is several times cheaper than Simbody's general station-Jacobian operators:
-    // J^T e_axis = [r x e_axis; e_axis] in the shell's slots.
-    auto contactColumn = [&](const Vec3& r, int axis) {
-      Vec3 direction(0);
-      direction[axis] = 1;
-      const Vec3 moment = cross(r, direction);
-      generalized = 0;
-      for (int k = 0; k < 3; ++k) {
-        generalized[shell_w + k] = moment[k];
-        generalized[shell_v + k] = direction[k];
-      }
-      matter.multiplyByMInv(state, generalized, columns[rows]);
-      ++rows;
-    };
-    for (int c = 0; c < num_contacts; ++c) {
-      int normal_row = -1;
-      if (implicit) {
-        // Implicit Euler on the spring-damper: the impulse lambda = h (k (d - h v+) - c v+) makes
-        // v+ + lambda / (h (k h + c)) = k d / (k h + c), a compliant constraint row (ODE's ERP/CFM).
-        const double kc = pp.contact.stiffness * dt + pp.contact.damping;
-        ImpulseBlock normal{ImpulseBlock::Kind::Normal, rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
-        normal.compliance = 1.0 / (dt * kc);
-        problem.blocks[problem.num_blocks++] = normal;
-        normal_row = rows;
-        contactColumn(contacts[c].offset, 2);
-      }
-      if (pp.contact.friction > 0) {
-        ImpulseBlock friction{ImpulseBlock::Kind::Friction, rows, pp.contact.friction * contacts[c].normal * dt, 0.0};
-        friction.normal_row = normal_row;
-        friction.mu = pp.contact.friction;
-        problem.blocks[problem.num_blocks++] = friction;
-        contactColumn(contacts[c].offset, 0);
-        contactColumn(contacts[c].offset, 1);
-      }
-    }
     for (int i = 0; i < num_sliders; ++i) {
       const double qi = sliders[i].getOneQ(state, 0);
       // Every pass starts from the same u_free, so it takes the stops of the first pass (within 1 mm) and adds
@@ -280,38 +310,51 @@ void Robot::Impl::solveImpulses() {
     }
     if (rows == 0) return;
 
-    // W = J M^-1 J^T and v* = J u*, row by row.
+    // W = J M^-1 J^T and v* = J u*.
     problem.W.resize(rows, rows);
     problem.v.resize(rows);
-    auto rowVelocities = [&](const Vector& u, RowVector& out) {
-      int r = 0;
-      for (int c = 0; c < num_contacts; ++c) {
-        const Vec3 w(u[shell_w], u[shell_w + 1], u[shell_w + 2]);
-        const Vec3 v(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
-        const Vec3 vel = v + cross(w, contacts[c].offset);
-        if (implicit) out[r++] = vel[2];
-        if (pp.contact.friction > 0) {
-          out[r++] = vel[0];
-          out[r++] = vel[1];
-        }
+    if (contact_rows > 0) {
+      problem.W.topLeftCorner(contact_rows, contact_rows) = J * X;
+      problem.v.head(contact_rows) = J * V_free;
+    }
+    for (int b = contact_rows; b < rows; ++b) {
+      const Vector& col = columns[b];
+      if (contact_rows > 0) {
+        const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxContacts, 1> w = J * shellSpeeds(col);
+        problem.W.block(0, b, contact_rows, 1) = w;
+        problem.W.block(b, 0, 1, contact_rows) = w.transpose();
       }
+      int r = contact_rows;
       for (int i = 0; i < num_sliders; ++i) {
-        if (slider_row[i] >= 0) out[r++] = u[slider_u[i]];
+        if (slider_row[i] >= 0) problem.W(r++, b) = col[slider_u[i]];
       }
-    };
-    RowVector tmp(rows);
-    rowVelocities(u_star, problem.v);
-    for (int b = 0; b < rows; ++b) {
-      rowVelocities(columns[b], tmp);
-      problem.W.col(b) = tmp;
+    }
+    for (int i = 0; i < num_sliders; ++i) {
+      if (slider_row[i] >= 0) problem.v[slider_row[i]] = u_free[slider_u[i]];
     }
     problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
     last_sweeps = gso::physics::solveImpulses(problem, lambda);
-    for (int b = 0; b < rows; ++b) {
-      const double l = lambda[b];
+
+    // u+ = u* + M^-1 J^T lambda.
+    generalized = 0;
+    bool any = false;
+    for (int r = 0; r < contact_rows; ++r) {
+      const double l = lambda[r];
       if (l == 0.0) continue;
-      const Vector& col = columns[b];
-      for (int k = 0; k < nu; ++k) u_star[k] += l * col[k];
+      any = true;
+      for (int k = 0; k < 3; ++k) {
+        generalized[shell_w + k] += l * J(r, k);
+        generalized[shell_v + k] += l * J(r, 3 + k);
+      }
+    }
+    for (int i = 0; i < num_sliders; ++i) {
+      if (slider_row[i] < 0 || lambda[slider_row[i]] == 0.0) continue;
+      any = true;
+      generalized[slider_u[i]] += lambda[slider_row[i]];
+    }
+    if (any) {
+      matter.multiplyByMInv(state, generalized, column);
+      for (int k = 0; k < u_star.size(); ++k) u_star[k] += column[k];
     }
     // A stop that was not in the problem may have been pushed past by the other impulses: add it and redo.
     bool violated = false;
