@@ -119,6 +119,7 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   gso::experiment::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
+  opt.background_trace = true;
   const auto r = gso::experiment::runScene(scene, opt);
   if (!r.ok) {
     std::fprintf(stderr, "gso: %s (details in %s/error.json)\n", r.error.c_str(), opt.out_dir.c_str());

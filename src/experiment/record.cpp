@@ -1,5 +1,6 @@
 #include "experiment/record.h"
 
+#include <algorithm>
 #include <cmath>
 #include <iterator>
 
@@ -101,7 +102,14 @@ std::string RecordSchema::markdown() const {
   return md;
 }
 
-CsvSink::CsvSink(const std::string& path, const RecordSchema& schema) : file_(path), columns_(schema.size()) {
+namespace {
+constexpr size_t kChunkRows = 256;  // rows handed to the formatting thread at a time
+constexpr size_t kMaxQueued = 8;    // chunks in flight before write() waits
+constexpr size_t kFlushBytes = 1 << 20;
+}  // namespace
+
+CsvSink::CsvSink(const std::string& path, const RecordSchema& schema, Formatting formatting)
+    : file_(path), columns_(schema.size()), background_(formatting == Formatting::Background) {
   auto out = std::back_inserter(buf_);
   bool first = true;
   for (const auto& name : schema.names()) {
@@ -109,23 +117,94 @@ CsvSink::CsvSink(const std::string& path, const RecordSchema& schema) : file_(pa
     first = false;
   }
   fmt::format_to(out, "\n");
+  if (background_) {
+    chunk_.resize(kChunkRows * columns_);
+    thread_ = std::thread([this] { formatInBackground(); });
+  }
+}
+
+CsvSink::~CsvSink() { stopThread(); }
+
+void CsvSink::stopThread() {
+  if (!thread_.joinable()) return;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    closing_ = true;
+  }
+  changed_.notify_all();
+  thread_.join();
+}
+
+void CsvSink::format(const double* rows, size_t count) {
+  // Each value in its shortest round-trip form (fmt's "{}"), formatted straight into the buffer with the format
+  // compiled (parsing the format at run time cost more than the physics step). 24 characters hold any double
+  // ("-2.2250738585072014e-308").
+  constexpr size_t kMaxChars = 25;
+  for (size_t r = 0; r < count; ++r) {
+    const double* row = rows + r * columns_;
+    const size_t start = buf_.size();
+    buf_.resize(start + columns_ * kMaxChars + 1);
+    char* p = buf_.data() + start;
+    for (size_t k = 0; k < columns_; ++k) {
+      if (k > 0) *p++ = ',';
+      p = fmt::format_to(p, FMT_COMPILE("{}"), row[k]);
+    }
+    *p++ = '\n';
+    buf_.resize(static_cast<size_t>(p - buf_.data()));
+    if (buf_.size() > kFlushBytes) flush();
+  }
 }
 
 void CsvSink::write(const double* row) {
-  // Each value in its shortest round-trip form (fmt's "{}"), formatted straight into the buffer with the format
-  // compiled: the run-time format parsing cost more than the physics step (bench/peers). 24 characters hold
-  // any double ("-2.2250738585072014e-308").
-  constexpr size_t kMaxChars = 25;
-  const size_t start = buf_.size();
-  buf_.resize(start + columns_ * kMaxChars + 1);
-  char* p = buf_.data() + start;
-  for (size_t k = 0; k < columns_; ++k) {
-    if (k > 0) *p++ = ',';
-    p = fmt::format_to(p, FMT_COMPILE("{}"), row[k]);
+  if (!background_) {
+    format(row, 1);
+    return;
   }
-  *p++ = '\n';
-  buf_.resize(static_cast<size_t>(p - buf_.data()));
-  if (buf_.size() > (1 << 20)) flush();
+  std::copy(row, row + columns_, chunk_.begin() + static_cast<std::ptrdiff_t>(chunk_rows_ * columns_));
+  if (++chunk_rows_ == kChunkRows) handOver();
+}
+
+void CsvSink::handOver() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  changed_.wait(lock, [this] { return queue_.size() < kMaxQueued || error_; });
+  if (error_) std::rethrow_exception(error_);
+  chunk_.resize(chunk_rows_ * columns_);
+  queue_.push_back(std::move(chunk_));
+  if (spare_.empty()) {
+    chunk_.clear();
+  } else {
+    chunk_ = std::move(spare_.back());
+    spare_.pop_back();
+  }
+  chunk_.resize(kChunkRows * columns_);
+  chunk_rows_ = 0;
+  lock.unlock();
+  changed_.notify_all();
+}
+
+void CsvSink::formatInBackground() {
+  for (;;) {
+    std::vector<double> chunk;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      changed_.wait(lock, [this] { return !queue_.empty() || closing_; });
+      if (queue_.empty()) return;
+      chunk = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    try {
+      format(chunk.data(), chunk.size() / columns_);
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      error_ = std::current_exception();
+      queue_.clear();
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      spare_.push_back(std::move(chunk));
+    }
+    changed_.notify_all();
+  }
 }
 
 void CsvSink::flush() {
@@ -134,6 +213,11 @@ void CsvSink::flush() {
 }
 
 void CsvSink::commit() {
+  if (background_) {
+    if (chunk_rows_ > 0) handOver();
+    stopThread();  // formats everything queued, then ends
+    if (error_) std::rethrow_exception(error_);
+  }
   flush();
   file_.commit();
 }

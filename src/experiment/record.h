@@ -6,8 +6,13 @@
 // today, and another format (compressed, columnar) is one more RecordSink.
 #pragma once
 
+#include <condition_variable>
+#include <deque>
+#include <exception>
 #include <memory>
+#include <mutex>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include <fmt/format.h>
@@ -83,17 +88,45 @@ class RecordSink {
 
 // trace.csv: a header row of column names, then one line per record, each number in the shortest form that
 // reads back to the same double. Written under a temporary name and renamed by commit().
+//
+// Formatting the numbers costs about as much as a third of a physics step per value column (50 ns a value).
+// With Formatting::Background a second thread formats and writes, the caller only copies the row: a single
+// run then uses a second core for its trace. Batches, which keep every core busy with runs, format inline.
+// The file is the same byte for byte either way; an error on the thread is rethrown by a later write()
+// or by commit().
+enum class Formatting { Inline, Background };
+
 class CsvSink final : public RecordSink {
  public:
-  CsvSink(const std::string& path, const RecordSchema& schema);
+  CsvSink(const std::string& path, const RecordSchema& schema, Formatting formatting = Formatting::Inline);
+  ~CsvSink() override;
+  CsvSink(const CsvSink&) = delete;
+  CsvSink& operator=(const CsvSink&) = delete;
   void write(const double* row) override;
   void commit() override;
 
  private:
+  void format(const double* rows, size_t count);
   void flush();
+  void handOver();
+  void formatInBackground();
+  void stopThread();
+
   AtomicFile file_;
   size_t columns_;
-  fmt::memory_buffer buf_;
+  fmt::memory_buffer buf_;  // after construction, touched only by the thread that formats
+
+  // Background formatting: rows are copied into chunks, which the thread formats in order.
+  bool background_ = false;
+  std::vector<double> chunk_;
+  size_t chunk_rows_ = 0;
+  std::mutex mutex_;
+  std::condition_variable changed_;
+  std::deque<std::vector<double>> queue_;
+  std::vector<std::vector<double>> spare_;
+  bool closing_ = false;
+  std::exception_ptr error_;
+  std::thread thread_;
 };
 
 }  // namespace gso::experiment

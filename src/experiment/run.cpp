@@ -85,7 +85,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   const fs::path dir(options.out_dir);
   for (const char* stale : {"meta.json", "error.json"}) fs::remove(dir / stale);
 
-  CsvSink trace((dir / "trace.csv").string(), schema);
+  CsvSink trace((dir / "trace.csv").string(), schema,
+                options.background_trace ? Formatting::Background : Formatting::Inline);
 
   const double dt = p.physics.dt;
   const long long interval = p.physics.control_interval;

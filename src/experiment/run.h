@@ -26,6 +26,8 @@ struct Summary {
 struct RunOptions {
   std::string out_dir;
   bool progress = false;  // a progress bar on stderr
+  // Format trace.csv on a second thread (record.h): for a single run; batches keep every core busy with runs.
+  bool background_trace = false;
 };
 
 struct RunResult {

@@ -3,8 +3,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "experiment/run.h"
 #include "experiment/scenes.h"
@@ -101,6 +104,32 @@ TEST(CsvSink, WritesNothingUnlessCommitted) {
     sink.commit();
   }
   EXPECT_EQ(testing_support::readFile(d / "b.csv"), "t,xn0,y0,reward\n0.5,0.1,-0.2,0\n");
+}
+
+TEST(CsvSink, BackgroundFormattingWritesTheSameFile) {
+  const fs::path d = testing_support::freshDir("record", "background");
+  const RecordSchema s = RecordSchema::replay(1, 1, {});
+  // Rows that are not a multiple of the thread's chunk, with values of every magnitude and sign.
+  std::vector<double> rows;
+  for (int r = 0; r < 3001; ++r) {
+    rows.insert(rows.end(),
+                {r * 0.02, std::sin(r) * std::pow(10.0, r % 37 - 18), -1.0 / (r + 1), r % 7 == 0 ? 0.0 : 1e300});
+  }
+  for (const auto& [name, formatting] :
+       {std::pair{"inline.csv", Formatting::Inline}, {"background.csv", Formatting::Background}}) {
+    CsvSink sink((d / name).string(), s, formatting);
+    for (size_t r = 0; r < rows.size() / 4; ++r) sink.write(&rows[4 * r]);
+    sink.commit();
+  }
+  const std::string inline_file = testing_support::readFile(d / "inline.csv");
+  EXPECT_EQ(std::count(inline_file.begin(), inline_file.end(), '\n'), 3002);
+  EXPECT_EQ(testing_support::readFile(d / "background.csv"), inline_file);
+  {
+    CsvSink sink((d / "abandoned.csv").string(), s, Formatting::Background);
+    for (size_t r = 0; r < rows.size() / 4; ++r) sink.write(&rows[4 * r]);
+  }
+  EXPECT_FALSE(fs::exists(d / "abandoned.csv"));
+  EXPECT_FALSE(fs::exists(d / "abandoned.csv.tmp"));
 }
 
 }  // namespace
