@@ -63,12 +63,6 @@ if(GSO_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 endif()
 
-execute_process(COMMAND git describe --always --dirty --tags
-                WORKING_DIRECTORY ${CMAKE_SOURCE_DIR}
-                OUTPUT_VARIABLE GSO_GIT_DESCRIBE OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
-if(NOT GSO_GIT_DESCRIBE)
-  set(GSO_GIT_DESCRIBE "unknown")
-endif()
 
 # Each module exposes only its own headers: its include root is a directory under build/include holding one
 # link, named after the module, to the module's source directory. A target sees a module's headers only by
