@@ -35,6 +35,12 @@ struct ServoParams {
   // [s] derivative time: D = kd de/dt (2007 laws), D = -kd v (Pid2006). The April code's KD = 10 per
   // 0.01-s step is 0.1 s: a damper of kp kd = 15 N s/m at any step.
   double kd = 0.1;
+  // [s] The 2007 laws differentiate the error, so a new target kicks the mass: at the original step the kick
+  // was KD times the target's jump for one 0.01-s step, clipped at max_force. The derivative sees a target
+  // jump as a ramp over kick_time, so that the kick has the same force and duration at any physics step (a
+  // jump within one step would give a force ~ 1/dt, clipped ever harder as dt shrinks). 0.01 s: the original
+  // per-step kick at dt 0.01, to the bit; 0: the jump within one step at any dt (gso before this key).
+  double kick_time = 0.01;
   bool enabled = true;
 };
 

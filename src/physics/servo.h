@@ -1,7 +1,8 @@
 // The PID servo of one slider, stepped once per physics step with the force held over the step (zero-order
 // hold), as the original framework did. The laws are continuous in time (params.h, docs/model.md §2): the
 // leaky integral is advanced exactly for an error held over the step, the derivative is the error's change
-// over the step divided by the step, so the servo is the same device at any dt.
+// over the step divided by the step, and a target jump enters the derivative as a ramp over the servo's
+// kick_time (params.h), so the servo is the same device at any dt.
 #pragma once
 
 #include "physics/params.h"
@@ -16,13 +17,21 @@ class Servo {
   void reset();
 
  private:
+  double derivativeTarget(double target);
+
   ServoVariant variant_;
   double kp_, max_force_, ki_, kd_, dt_;
   double leak_;  // 1 - exp(-dt / integral_time): the leaky integral's step toward ki e
   bool enabled_;
+  double kick_time_;
   double integral_ = 0.0;
-  double last_error_ = 0.0;
+  double last_error_ = 0.0;  // of the error as the derivative sees it
   bool first_ = true;
+  // The target as the derivative sees it: it follows each new target in a ramp of kick_time.
+  double last_target_ = 0.0;
+  double derivative_target_ = 0.0;
+  double ramp_rate_ = 0.0;  // [m/s]
+  double ramp_left_ = 0.0;  // [s]
 };
 
 }  // namespace gso::physics

@@ -42,6 +42,9 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
             "leak time constant of the integral (pid_2006, pid_2007_04; the original's 0.05 per 0.01-s step)");
   t.addReal("robot.servo.kd", &r.servo.kd, 0.0, 100.0, "s",
             "derivative time: D = kd de/dt (2007 laws), D = -kd v (pid_2006); the April code's 10 per step = 0.1 s");
+  t.addReal("robot.servo.kick_time", &r.servo.kick_time, 0.0, 1.0, "s",
+            "the 2007 laws' derivative sees a target jump as a ramp over this time, so that the kick is the same at "
+            "any physics step (0.01: the original's one-step kick at dt 0.01; 0: within one step at any dt)");
   t.addBool("robot.servo.enabled", &r.servo.enabled, "servos on (off: the masses slide freely)");
   t.addChoice("robot.initial.orientation", &r.initial_orientation,
               {{"identity", InitialOrientation::Identity}, {"random", InitialOrientation::Random}},

@@ -39,14 +39,51 @@ TEST(Servo, LawsAreContinuousInTime) {
     const double integral = p.ki * e * (1 - std::exp(-0.3 / p.integral_time));
     EXPECT_NEAR(f, p.kp * (e + integral), 1e-9) << "dt " << dt;
 
+    // A target that moves at a steady rate: once the derivative's view of it has caught up (a few kick_times),
+    // D is kd times the slope.
     const double slope = 0.2;  // [m/s] the error grows at this rate
     ServoParams no_integral = p;
     no_integral.ki = 0.0;
     Servo d(no_integral, dt);
-    d.step(0.0, 0.0, 0.0);
-    const double f1 = d.step(slope * dt, 0.0, 0.0);
-    EXPECT_NEAR(f1, p.kp * (slope * dt + p.kd * slope), 1e-9) << "dt " << dt;
+    double target = 0.0, f1 = 0.0;
+    for (int k = 0; k <= static_cast<int>(std::lround(0.3 / dt)); ++k) {
+      f1 = d.step(target, 0.0, 0.0);
+      target += slope * dt;
+    }
+    EXPECT_NEAR(f1, p.kp * (target - slope * dt + p.kd * slope), 1e-6) << "dt " << dt;
   }
+}
+
+// The kick of a new target: at any step the derivative acts for kick_time with the force it had in the
+// original's one 0.01-s step, clipped alike, so the impulse it gives is the same. Without the ramp (kick_time
+// 0) the force is ~ 1/dt and its clipped impulse shrinks with dt: 1.2 N s beyond the proportional part at
+// 0.01, 0.3 at 0.0025.
+TEST(Servo, ATargetJumpKicksAlikeAtAnyStep) {
+  auto impulse = [](double dt, double kick_time) {
+    ServoParams p;
+    p.ki = 0.0;
+    p.kick_time = kick_time;
+    Servo s(p, dt);
+    s.step(0.0, 0.0, 0.0);
+    double total = 0.0;
+    for (int k = 0; k < static_cast<int>(std::lround(0.02 / dt)); ++k) total += s.step(0.2, 0.0, 0.0) * dt;
+    return total - 150.0 * 0.2 * 0.02;  // without the proportional part
+  };
+  // 0.2 m: kd/0.01 s * 0.2 m = 2 m beyond the clip of 1 m at kp: the kick is clipped at 150 N for 0.01 s.
+  const double reference = impulse(0.01, 0.01);
+  EXPECT_NEAR(reference, (150.0 - 150.0 * 0.2) * 0.01, 1e-12);
+  for (double dt : {0.005, 0.0025, 0.001}) {
+    EXPECT_NEAR(impulse(dt, 0.01), reference, 1e-9) << "dt " << dt;
+    EXPECT_NEAR(impulse(dt, 0.0), reference * dt / 0.01, 1e-9) << "dt " << dt;
+  }
+  // An unclipped kick of a small jump is the same impulse either way: kp kd times the jump.
+  ServoParams p;
+  p.ki = 0.0;
+  Servo s(p, 0.0025);
+  s.step(0.0, 0.0, 0.0);
+  double total = 0.0;
+  for (int k = 0; k < 8; ++k) total += s.step(0.001, 0.0, 0.0) * 0.0025;
+  EXPECT_NEAR(total - 150.0 * 0.001 * 0.02, 150.0 * 0.1 * 0.001, 1e-12);
 }
 
 TEST(Servo, TheAprilLawAtTheReferenceStepIsTheOriginalPerStepLaw) {
