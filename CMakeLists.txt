@@ -63,7 +63,6 @@ if(GSO_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)
 endif()
 
-
 # Each module exposes only its own headers: its include root is a directory under build/include holding one
 # link, named after the module, to the module's source directory. A target sees a module's headers only by
 # linking it, so the dependency table of GUIDE.md is what CMake allows; tests/include_rules.sh checks the

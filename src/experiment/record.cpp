@@ -123,12 +123,14 @@ CsvSink::CsvSink(const std::string& path, const RecordSchema& schema, Formatting
   }
 }
 
-CsvSink::~CsvSink() { stopThread(); }
+// Without commit() the file is discarded, so the rows still queued are not formatted.
+CsvSink::~CsvSink() { stopThread(/*discard=*/true); }
 
-void CsvSink::stopThread() {
+void CsvSink::stopThread(bool discard) {
   if (!thread_.joinable()) return;
   {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (discard) queue_.clear();
     closing_ = true;
   }
   changed_.notify_all();
@@ -215,7 +217,7 @@ void CsvSink::flush() {
 void CsvSink::commit() {
   if (background_) {
     if (chunk_rows_ > 0) handOver();
-    stopThread();  // formats everything queued, then ends
+    stopThread(/*discard=*/false);  // formats everything queued, then ends
     if (error_) std::rethrow_exception(error_);
   }
   flush();

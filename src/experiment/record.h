@@ -110,7 +110,7 @@ class CsvSink final : public RecordSink {
   void flush();
   void handOver();
   void formatInBackground();
-  void stopThread();
+  void stopThread(bool discard);
 
   AtomicFile file_;
   size_t columns_;

@@ -229,7 +229,8 @@ void Robot::Impl::solveImpulses() {
   using ContactRows = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 3 * kMaxContacts, 6>;
   ContactRows J(3 * kMaxContacts, 6);
   int contact_rows = 0;
-  ImpulseProblem contact_blocks;
+  // The contact blocks go first in problem.blocks, the same in every pass; each pass appends its stop blocks.
+  problem.num_blocks = 0;
   auto addRow = [&](const Vec3& r, int axis) {
     Vec3 e(0);
     e[axis] = 1;
@@ -248,7 +249,7 @@ void Robot::Impl::solveImpulses() {
       const double kc = pp.contact.stiffness * dt + pp.contact.damping;
       ImpulseBlock normal{ImpulseBlock::Kind::Normal, contact_rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
       normal.compliance = 1.0 / (dt * kc);
-      contact_blocks.blocks[contact_blocks.num_blocks++] = normal;
+      problem.blocks[problem.num_blocks++] = normal;
       normal_row = addRow(contacts[c].offset, 2);
     }
     if (pp.contact.friction > 0) {
@@ -256,12 +257,13 @@ void Robot::Impl::solveImpulses() {
                             0.0};
       friction.normal_row = normal_row;
       friction.mu = pp.contact.friction;
-      contact_blocks.blocks[contact_blocks.num_blocks++] = friction;
+      problem.blocks[problem.num_blocks++] = friction;
       addRow(contacts[c].offset, 0);
       addRow(contacts[c].offset, 1);
     }
   }
   J.conservativeResize(contact_rows, 6);
+  const int contact_blocks = problem.num_blocks;
 
   // P^-1 J^T, from Simbody's articulated-body inertia of the shell (realised by the forward dynamics).
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kMaxContacts> X(6, contact_rows);
@@ -288,8 +290,7 @@ void Robot::Impl::solveImpulses() {
   std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
   for (int pass = 0; pass < 3; ++pass) {
     if (pass > 0) u_star = u_free;
-    problem.num_blocks = contact_blocks.num_blocks;
-    for (int b = 0; b < contact_blocks.num_blocks; ++b) problem.blocks[b] = contact_blocks.blocks[b];
+    problem.num_blocks = contact_blocks;
     int rows = contact_rows;
     std::array<int, kMaxSliders> slider_row{-1, -1, -1};
     for (int i = 0; i < num_sliders; ++i) {
