@@ -82,6 +82,17 @@ enum class NormalContact {
   Explicit,
 };
 
+enum class Integrator {
+  // Semi-implicit Euler on the generalized momentum p = M(q) u, positions first:
+  //   q+ = q + h N(q) u,   M(q+) u+ = M(q) u + h (f(q+, u) + g(q, u)) + J^T lambda,
+  // with g = dM/dt u - c(q, u) (docs/model.md §4). The angular momentum about the shell's centre is then
+  // exchanged between shell and masses exactly, as in a variational integrator.
+  Momentum,
+  // Semi-implicit Euler on the velocities: u+ = u + h M(q)^-1 (f - c(q, u)) + impulses, q+ = q + h N(q) u+
+  // (gso before issue 9's integrator change). Loses spin in proportion to the step when the masses move.
+  Velocity,
+};
+
 struct ContactParams {
   NormalContact normal = NormalContact::Implicit;
   double stiffness = 2.0e4;  // [N/m] normal penalty spring per contact point
@@ -96,11 +107,13 @@ struct ContactParams {
 };
 
 struct PhysicsParams {
-  double dt = 0.01;                     // [s] physics step
-  long long control_interval = 2;       // physics steps per control step (original: 2, i.e. 50 Hz)
-  double gravity = 9.81;                // [m/s^2] along -z
-  double max_energy = 1.0e4;            // [J] a run whose mechanical energy exceeds this has diverged
-  double max_rotation_per_step = 0.05;  // [rad] a physics step is split so that no substep turns the shell more
+  double dt = 0.01;                // [s] physics step
+  long long control_interval = 2;  // physics steps per control step (original: 2, i.e. 50 Hz)
+  double gravity = 9.81;           // [m/s^2] along -z
+  double max_energy = 1.0e4;       // [J] a run whose mechanical energy exceeds this has diverged
+  Integrator integrator = Integrator::Momentum;
+  // [rad] integrator velocity only: a physics step is split so that no substep turns the shell more than this
+  double max_rotation_per_step = 0.05;
   ContactParams contact;
 };
 

@@ -58,30 +58,47 @@ struct Robot::Impl {
   std::array<double, kMaxSliders> targets{};
   std::array<double, kMaxSliders> servo_force{};  // [N] held over the physics step
   double h = 0.01;                                // [s] the current substep
-  int last_substeps = 1;
   int first_quaternion_q = 0;
   int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
   int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
   std::array<int, kMaxSliders> slider_u{};
 
   // Work space, allocated once.
-  Vector mobility_forces, udot, u_star, u_free, qdot, generalized, column;
+  Vector mobility_forces, udot, u_star, u_free, qdot, generalized, column, momentum, momentum_force, impulse;
   Vector_<SpatialVec> body_forces, body_accelerations;
   std::vector<Vector> columns;  // M^-1 J^T for each impulse row
   ImpulseProblem problem;
+  Eigen::LLT<Eigen::Matrix<double, 6, 6>> shell_abi;  // of the shell's articulated-body inertia P
+  bool shell_abi_valid = false;                       // for the current positions
   RowVector lambda;
   std::array<ContactPoint, kMaxContacts> contacts{};
   int num_contacts = 0;
   int last_sweeps = 0;
+  bool momentum_valid = false;  // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
   long long step_count = 0;
   double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
 
   void build(Rng& rng);
+  // The shell's velocities in the ground frame, straight from the generalized speeds (valid at Stage::Position,
+  // before the velocities are realised): the carrier and the ball joint's frames are aligned with the ground.
+  Vec3 shellAngularVelocity() const {
+    const Vector& u = state.getU();
+    return Vec3(u[shell_w], u[shell_w + 1], u[shell_w + 2]);
+  }
+  Vec3 shellLinearVelocity() const {
+    const Vector& u = state.getU();
+    return Vec3(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
+  }
   int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
   void applyForces();
   void solveImpulses();
+  void factorShellInertia();
+  void addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
   void integratePositions();
   void substep();
+  void momentumStep();
+  void stepServos();
+  void calcMomentumForce(Vector& g) const;
   void checkFinite() const;
   double potentialEnergy() const;
 };
@@ -143,6 +160,9 @@ void Robot::Impl::build(Rng& rng) {
   udot.resize(nu);
   u_star.resize(nu);
   u_free.resize(nu);
+  momentum.resize(nu);
+  momentum_force.resize(nu);
+  impulse.resize(nu);
   qdot.resize(state.getNQ());
   generalized.resize(nu);
   column.resize(nu);
@@ -191,7 +211,7 @@ void Robot::Impl::applyForces() {
       contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, 0.0};
       continue;
     }
-    const Vec3 v = shell.findStationVelocityInGround(state, station);
+    const Vec3 v = shellLinearVelocity() + cross(shellAngularVelocity(), points[c] - X.p());
     const double normal = pp.contact.stiffness * depth - pp.contact.damping * v[2];
     if (normal <= 0) continue;
     shell.applyForceToBodyPoint(state, station, Vec3(0, 0, normal), body_forces);
@@ -199,7 +219,7 @@ void Robot::Impl::applyForces() {
   }
 
   // Rolling friction (a viscous torque while touching the ground) and the optional spin damping.
-  const Vec3 w = shell.getBodyAngularVelocity(state);
+  const Vec3 w = shellAngularVelocity();
   Vec3 torque(0);
   if (num_contacts > 0 && pp.contact.rolling_friction > 0) {
     const Vec3 opposed = pp.contact.rolling_axes == RollingAxes::All ? w : Vec3(w[0], w[1], 0);
@@ -211,9 +231,44 @@ void Robot::Impl::applyForces() {
   body_forces[shell.getMobilizedBodyIndex()][0] += torque;
 }
 
+// Factors the shell's articulated-body inertia P (about its centre, ground frame; angular rows first) once per
+// (sub)step. The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is P^-1
+// (the first solve of the articulated-body algorithm).
+void Robot::Impl::factorShellInertia() {
+  if (shell_abi_valid) return;
+  matter.realizeArticulatedBodyInertias(state);
+  const SpatialMat P = matter.getArticulatedBodyInertia(state, shell.getMobilizedBodyIndex()).toSpatialMat();
+  Eigen::Matrix<double, 6, 6> Pe;
+  for (int i = 0; i < 6; ++i) {
+    for (int j = 0; j < 6; ++j) Pe(i, j) = P(i / 3, j / 3)(i % 3, j % 3);
+  }
+  shell_abi.compute(Pe);
+  shell_abi_valid = true;
+}
+
+// u += M^-1 F for a generalized force F (impulse) on the shell's speeds alone, given dV = P^-1 F: the
+// articulated-body algorithm's outward pass in closed form. The shell's speeds change by dV = (dw, dv); a mass on
+// its frictionless slider keeps its velocity along the slider, so that its speed relative to the shell changes
+// by -a_i . (dv + dw x r_i).
+void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const {
+  const Vec3 dw(dV[0], dV[1], dV[2]), dv(dV[3], dV[4], dV[5]);
+  for (int k = 0; k < 3; ++k) {
+    u[shell_w + k] += dw[k];
+    u[shell_v + k] += dv[k];
+  }
+  const Rotation& R = shell.getBodyRotation(state);
+  for (int i = 0; i < num_sliders; ++i) {
+    Vec3 e(0);
+    e[def.slider_axes[i]] = 1;
+    const Vec3 a = R * e;
+    u[slider_u[i]] -= dot(a, dv + cross(dw, sliders[i].getOneQ(state, 0) * a));
+  }
+}
+
 void Robot::Impl::solveImpulses() {
   const double dt = h;
   const bool implicit = pp.contact.normal == NormalContact::Implicit;
+  impulse = 0;
   // Rows: per contact point its normal (implicit contact) and tangential x, y (with friction), then the sliders
   // near a stop. A stop that the solve's other impulses push past is added and the whole problem solved again
   // from the unconstrained velocities, so that no impulse (least of all the compliant normal one) is applied
@@ -265,16 +320,13 @@ void Robot::Impl::solveImpulses() {
   J.conservativeResize(contact_rows, 6);
   const int contact_blocks = problem.num_blocks;
 
-  // P^-1 J^T, from Simbody's articulated-body inertia of the shell (realised by the forward dynamics).
+  // P^-1 J^T, from Simbody's articulated-body inertia of the shell.
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kMaxContacts> X(6, contact_rows);
   if (contact_rows > 0) {
-    const SpatialMat P = matter.getArticulatedBodyInertia(state, shell.getMobilizedBodyIndex()).toSpatialMat();
-    Eigen::Matrix<double, 6, 6> Pe;
-    for (int i = 0; i < 6; ++i) {
-      for (int j = 0; j < 6; ++j) Pe(i, j) = P(i / 3, j / 3)(i % 3, j % 3);
+    factorShellInertia();
+    for (int r = 0; r < contact_rows; ++r) {
+      X.col(r) = shell_abi.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
     }
-    const Eigen::LLT<Eigen::Matrix<double, 6, 6>> llt(Pe);
-    for (int r = 0; r < contact_rows; ++r) X.col(r) = llt.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
   }
   auto shellSpeeds = [&](const Vector& u) {
     Eigen::Matrix<double, 6, 1> V;
@@ -303,9 +355,9 @@ void Robot::Impl::solveImpulses() {
       const double target = ((upper ? stop : -stop) - qi) / dt;
       problem.blocks[problem.num_blocks++] =
           ImpulseBlock{upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
-      generalized = 0;
-      generalized[slider_u[i]] = 1;
-      matter.multiplyByMInv(state, generalized, columns[rows]);
+      column = 0;
+      column[slider_u[i]] = 1;
+      matter.multiplyByMInv(state, column, columns[rows]);
       slider_row[i] = rows;
       ++rows;
     }
@@ -336,26 +388,30 @@ void Robot::Impl::solveImpulses() {
     problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
     last_sweeps = gso::physics::solveImpulses(problem, lambda);
 
-    // u+ = u* + M^-1 J^T lambda.
-    generalized = 0;
-    bool any = false;
+    // u+ = u* + M^-1 J^T lambda; impulse = J^T lambda.
+    impulse = 0;
+    bool any = false, any_stop = false;
+    Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxContacts, 1> contact_lambda(contact_rows);
     for (int r = 0; r < contact_rows; ++r) {
       const double l = lambda[r];
+      contact_lambda[r] = l;
       if (l == 0.0) continue;
       any = true;
       for (int k = 0; k < 3; ++k) {
-        generalized[shell_w + k] += l * J(r, k);
-        generalized[shell_v + k] += l * J(r, 3 + k);
+        impulse[shell_w + k] += l * J(r, k);
+        impulse[shell_v + k] += l * J(r, 3 + k);
       }
     }
     for (int i = 0; i < num_sliders; ++i) {
       if (slider_row[i] < 0 || lambda[slider_row[i]] == 0.0) continue;
-      any = true;
-      generalized[slider_u[i]] += lambda[slider_row[i]];
+      any = any_stop = true;
+      impulse[slider_u[i]] += lambda[slider_row[i]];
     }
-    if (any) {
-      matter.multiplyByMInv(state, generalized, column);
+    if (any_stop) {
+      matter.multiplyByMInv(state, impulse, column);
       for (int k = 0; k < u_star.size(); ++k) u_star[k] += column[k];
+    } else if (any) {
+      addShellResponse(X * contact_lambda, u_star);
     }
     // A stop that was not in the problem may have been pushed past by the other impulses: add it and redo.
     bool violated = false;
@@ -372,6 +428,7 @@ void Robot::Impl::solveImpulses() {
 }
 
 void Robot::Impl::integratePositions() {
+  shell_abi_valid = false;
   matter.multiplyByN(state, false, u_star, qdot);
   state.updU() = u_star;
   Vector& q = state.updQ();
@@ -438,26 +495,123 @@ void Robot::Impl::substep() {
   system.realize(state, Stage::Velocity);
 }
 
+// The momentum scheme's rate g of the generalized momentum p = M u apart from the applied forces and the
+// coupling terms it takes exactly (momentumStep). d/dt (M u) = f + dM/dt u - c(q, u); with p = sum_b J_b^T h_b
+// over the bodies b (h_b their angular momentum about their centre of mass and their linear momentum, J_b their
+// Jacobians) and Newton-Euler for each body, dM/dt u - c = sum_b dJ_b/dt^T h_b. For the shell on Translation +
+// Ball with the masses on sliders through its centre (each body's centre of mass at its origin; r_i = q_i a_i
+// from the shell's centre along the world axis a_i):
+//   translation speeds: their Jacobian columns are constant: 0;
+//   rotation speeds (every body turns with omega): sum_i m_i dr_i/dt x v_shell, which vanishes whenever the
+//     shell's centre is at rest: the angular momentum about it is then exchanged between shell and masses
+//     exactly;
+//   slider i: m_i (omega x a_i) . (v_shell + omega x r_i + qdot_i a_i) = m_i (omega x a_i) . v_shell (the rate of
+//     the coupling m_i a_i . v_shell in p_i, which momentumStep takes exactly over the drift instead) plus
+//     m_i q_i |omega x a_i|^2, the centrifugal force, which is what g holds.
+void Robot::Impl::calcMomentumForce(Vector& g) const {
+  g = 0;
+  const Vector& u = state.getU();
+  const Vec3 w = shellAngularVelocity();
+  const Vec3 v = shellLinearVelocity();
+  const Rotation& R = shell.getBodyRotation(state);
+  Vec3 gw(0);
+  for (int i = 0; i < num_sliders; ++i) {
+    Vec3 e(0);
+    e[def.slider_axes[i]] = 1;
+    const Vec3 a = R * e;
+    const double qi = sliders[i].getOneQ(state, 0);
+    const Vec3 rdot = cross(w, qi * a) + u[slider_u[i]] * a;
+    gw += def.mass * cross(rdot, v);
+    g[slider_u[i]] = def.mass * qi * cross(w, a).normSqr();
+  }
+  for (int k = 0; k < 3; ++k) g[shell_w + k] = gw[k];
+}
+
+// One step of the momentum scheme (PhysicsParams::Integrator::Momentum): symplectic Euler's "drift, then kick"
+// ordering on the generalized momentum p = M u. Entered and left with the state realised through Stage::Position.
+//   q+ = q + dt N(q) u                                 the drift, with the step's velocities
+//   u~ = M(q+)^-1 p~                                   the velocities at q+ that carry the momentum p~:
+//        p~ = M(q) u for the shell's speeds, p~ = M(q+) u for the sliders'
+//   u* = u~ + dt M(q+)^-1 (f(q+, u~) + g(q+, u~))      the kick: applied forces, servo and g (calcMomentumForce)
+//   impulses at q+ give u+ (contacts, friction, stops; solveImpulses)
+// What the forces and impulses change is the shell's momentum, so that a speed in which M and the forces are
+// symmetric (the spin about the vertical while the shell's centre rests) keeps its momentum to round-off
+// whatever the masses do; each force is taken at the new configuration with the velocities that belong to it
+// there (for a slider, the centrifugal force at the new radius and spin), which keeps the step symplectic. A
+// slider's momentum m_i (qdot_i + a_i . v_shell) is carried as M(q+) u, i.e. its coupling to the shell's
+// velocity is taken exactly over the turn of its axis a_i; carried as M(q) u plus dt times that coupling's rate,
+// the O(dt^2) mismatch per step slowed a rolling Barrel by 16 % in 10 s at dt 0.01 (docs/model.md §4).
+void Robot::Impl::momentumStep() {
+  // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
+  if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
+  matter.multiplyByN(state, false, state.getU(), qdot);
+  {
+    shell_abi_valid = false;
+    Vector& q = state.updQ();
+    const int nq = q.size();
+    for (int k = 0; k < nq; ++k) q[k] += h * qdot[k];
+    const int k0 = first_quaternion_q;
+    const double norm =
+        std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
+    for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
+  }
+  system.realize(state, Stage::Position);
+  // u~ = u + M(q+)^-1 (p~ - M(q+) u), whose right-hand side acts on the shell's speeds alone.
+  matter.multiplyByM(state, state.getU(), column);
+  for (int i = 0; i < num_sliders; ++i) momentum[slider_u[i]] = column[slider_u[i]];
+  factorShellInertia();
+  Eigen::Matrix<double, 6, 1> dp;
+  for (int k = 0; k < 3; ++k) {
+    dp[k] = momentum[shell_w + k] - column[shell_w + k];
+    dp[3 + k] = momentum[shell_v + k] - column[shell_v + k];
+  }
+  u_free = state.getU();
+  addShellResponse(shell_abi.solve(dp), u_free);
+  state.updU() = u_free;
+  stepServos();
+  applyForces();
+  calcMomentumForce(momentum_force);
+  matter.multiplyBySystemJacobianTranspose(state, body_forces, generalized);
+  for (int k = 0; k < generalized.size(); ++k) {
+    generalized[k] = h * (generalized[k] + mobility_forces[k] + momentum_force[k]);
+  }
+  matter.multiplyByMInv(state, generalized, u_star);
+  for (int k = 0; k < u_star.size(); ++k) u_star[k] += u_free[k];
+  solveImpulses();
+  state.updU() = u_star;
+  for (int k = 0; k < momentum.size(); ++k) momentum[k] += generalized[k] + impulse[k];
+  momentum_valid = true;
+  checkFinite();
+}
+
+// The servo forces from the sliders' positions and speeds, held over the physics step.
+void Robot::Impl::stepServos() {
+  for (int i = 0; i < num_sliders; ++i) {
+    servo_force[i] = servos[i].step(targets[i], sliders[i].getOneQ(state, 0), state.getU()[slider_u[i]]);
+  }
+}
+
 void Robot::step() {
   Impl& m = *impl_;
-  for (int i = 0; i < m.num_sliders; ++i) {
-    m.servo_force[i] =
-        m.servos[i].step(m.targets[i], m.sliders[i].getOneQ(m.state, 0), m.sliders[i].getOneU(m.state, 0));
-  }
-  // Explicit integration of the rotation loses stability when the shell turns by a sizeable angle per step
-  // (a fast pirouette pumped energy into a run at |w| ~ 40 rad/s, 0.4 rad per 0.01-s step). The step is
-  // therefore split so that no substep turns the shell by more than physics.max_rotation_per_step; the
-  // servo force is held over the whole physics step as before. The split depends only on the state, so
-  // runs stay deterministic.
-  const double w = m.shell.getBodyAngularVelocity(m.state).norm();
-  const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
-  m.h = m.pp.dt / substeps;
-  m.last_substeps = substeps;
   // The time is kept here, not in the Simbody state: no force depends on it, and changing the state's time
   // would invalidate every cached stage, so that each step would realise its positions and velocities twice.
   m.time = static_cast<double>(m.step_count + 1) * m.pp.dt;
-  for (int k = 0; k < substeps; ++k) m.substep();
+  m.h = m.pp.dt;
+  if (m.pp.integrator == Integrator::Momentum) {
+    m.momentumStep();  // leaves the state at Stage::Position: observe() realises the velocities when asked
+  } else {
+    m.stepServos();  // held over the whole physics step
+    // The velocity scheme's explicit treatment of the velocity-dependent forces loses stability when the shell
+    // turns by a sizeable angle per step (a fast pirouette pumped energy into a run at |w| ~ 40 rad/s, 0.4 rad
+    // per 0.01-s step). Its step is therefore split so that no substep turns the shell by more than
+    // physics.max_rotation_per_step. The split depends only on the state, so runs stay deterministic.
+    const double w = m.shell.getBodyAngularVelocity(m.state).norm();
+    const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
+    m.h = m.pp.dt / substeps;
+    for (int k = 0; k < substeps; ++k) m.substep();
+  }
   if (++m.step_count % 16 == 0) {
+    m.system.realize(m.state, Stage::Velocity);
     const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
     if (!(e < m.pp.max_energy)) {
       throw SimulationError(m.time, "energy",
@@ -476,6 +630,7 @@ void Robot::sensors(double* x) const {
 
 Observation Robot::observe() const {
   const Impl& m = *impl_;
+  m.system.realize(m.state, Stage::Velocity);  // the cache is mutable; a no-op when already realised
   Observation o;
   o.time = m.time;
   const Transform& X = m.shell.getBodyTransform(m.state);
@@ -496,6 +651,8 @@ Observation Robot::observe() const {
 
 void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
   Impl& m = *impl_;
+  m.momentum_valid = false;
+  m.shell_abi_valid = false;
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
   m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
   m.system.realize(m.state, Stage::Velocity);
@@ -503,6 +660,8 @@ void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<do
 
 void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
   Impl& m = *impl_;
+  m.momentum_valid = false;
+  m.shell_abi_valid = false;
   for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, q[i]);
   for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, u[i]);
   m.system.realize(m.state, Stage::Velocity);
@@ -510,12 +669,16 @@ void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& 
 
 void Robot::setShellPosition(const std::array<double, 3>& p) {
   Impl& m = *impl_;
+  m.momentum_valid = false;
+  m.shell_abi_valid = false;
   m.carrier.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
   m.system.realize(m.state, Stage::Velocity);
 }
 
 void Robot::setShellOrientation(const std::array<double, 4>& q) {
   Impl& m = *impl_;
+  m.momentum_valid = false;
+  m.shell_abi_valid = false;
   m.shell.setQToFitRotation(m.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));
   m.system.realize(m.state, Stage::Velocity);
 }

@@ -199,6 +199,39 @@ TEST(Sphere, ASteadySpinKeepsItsRateAtAnyStep) {
   }
 }
 
+// The spin 2 s after a 3 rad/s spin is set on the Sphere whose masses circle on their sliders (two sinusoids in
+// quadrature at 0.5 Hz, 0.8 of the range): the masses and the shell exchange angular momentum all the time.
+double spinWithCirclingMasses(Integrator integrator, double dt) {
+  Config s;
+  s.physics.integrator = integrator;
+  s.physics.dt = dt;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  run(r, 5.0, {0.6, -0.4, 0.3});
+  r.setShellVelocity({0, 0, 0}, {0, 0, 3.0});
+  const int steps = static_cast<int>(std::lround(2.0 / dt));
+  for (int k = 1; k <= steps; ++k) {
+    const double t = k * dt;
+    const double y[3] = {0.8 * std::sin(M_PI * t), 0.8 * std::cos(M_PI * t), 0.3};
+    r.setMotors(y);
+    r.step();
+  }
+  return r.observe().omega[2];
+}
+
+TEST(Sphere, TheSpinExchangedWithMovingMassesIsTheSameAtAnyStep) {
+  // The momentum integrator exchanges the angular momentum about the shell's centre exactly (robot.cpp,
+  // momentumStep). Measured w_z after 2 s: 3.948 rad/s at dt 0.01, 3.912 at 0.005, 3.883 at 0.001 (1.7 % from
+  // dt 0.01 to 0.001, first order). The velocity integrator loses spin in proportion to dt: 3.609, 3.715 and
+  // 3.841 (6 %). Tolerance 2.5 %.
+  const double fine = spinWithCirclingMasses(Integrator::Momentum, 0.001);
+  EXPECT_NEAR(spinWithCirclingMasses(Integrator::Momentum, 0.01), fine, 0.025 * fine);
+  EXPECT_NEAR(spinWithCirclingMasses(Integrator::Momentum, 0.005), fine, 0.0125 * fine);
+  const double velocity_fine = spinWithCirclingMasses(Integrator::Velocity, 0.001);
+  EXPECT_LT(spinWithCirclingMasses(Integrator::Velocity, 0.01), 0.96 * velocity_fine)
+      << "the test no longer shows the velocity integrator's loss of spin";
+}
+
 TEST(Sphere, RollsWithoutSlipOnHighFriction) {
   Config s;
   s.physics.contact.friction = 10.0;
@@ -280,9 +313,10 @@ EnergyChange energyChange(double dt, double seconds, NormalContact contact, doub
 
 TEST(Sphere, ConservesEnergyWithoutFrictionAndDampingExplicitContact) {
   // The explicit spring-damper with symplectic Euler keeps the energy error bounded (no drift) and shrinking
-  // with dt. The initial energy is ~16 J, mostly potential; errors are relative to it. Measured: 0.40 % over
-  // 5 s and 0.43 % over 10 s at dt = 0.01 (bounded, not drifting), 0.027 % at dt = 0.001. Bounds: about twice
-  // those. It gains as often as it loses.
+  // with dt. The initial energy is ~16 J, mostly potential; errors are relative to it. Measured (momentum
+  // integrator): 0.34 % over 5 s and 0.56 % over 10 s at dt = 0.01 (bounded, not drifting), 0.030 % at
+  // dt = 0.001; the velocity integrator gave 0.40 %, 0.43 % and 0.027 %. Bounds: about twice those. It gains as
+  // often as it loses.
   const auto ex = NormalContact::Explicit;
   const double coarse = energyChange(0.01, 5.0, ex, 0.001).worst();
   const double coarse_long = energyChange(0.01, 10.0, ex, 0.001).worst();
@@ -296,15 +330,17 @@ TEST(Sphere, ConservesEnergyWithoutFrictionAndDampingExplicitContact) {
 TEST(Sphere, NeverGainsEnergyWithoutFrictionAndDamping) {
   // The implicit contact (the default) is a compliant constraint integrated by implicit Euler: with its
   // damper off it still takes energy out of the contact's vibration, at a rate about proportional to dt, and
-  // puts none in. From rest depth, 10 s, measured: at dt 0.01 the largest loss 0.33 % and the largest gain
-  // 0.16 % (the bounded error of symplectic Euler in the other modes, which the explicit contact shows too,
-  // 0.4 %); at dt 0.001 a loss of 0.05 % and a gain of 7e-6. Bounds: gains 0.4 % and 1e-4, losses 1 % and
-  // 0.2 %, and the loss shrinks with dt.
+  // puts none in. From rest depth, 10 s, measured (momentum integrator): at dt 0.01 the largest loss 0.26 % and
+  // the largest gain 0.16 % (the bounded error of symplectic Euler in the other modes, which the explicit
+  // contact shows too, 0.3-0.6 %); at dt 0.001 a loss of 0.042 % and a gain of 1.1e-4, first order in dt like
+  // the coarse one (the velocity integrator: 0.33 % and 0.16 %, 0.05 % and 7e-6). Bounds: gains 0.4 % and
+  // 2.5e-4, losses 1 % and 0.2 %, and both shrink with dt.
   const auto im = NormalContact::Implicit;
   const EnergyChange coarse = energyChange(0.01, 10.0, im, 0.0);
   const EnergyChange fine = energyChange(0.001, 10.0, im, 0.0);
   EXPECT_LT(coarse.gain, 0.004);
-  EXPECT_LT(fine.gain, 1e-4);
+  EXPECT_LT(fine.gain, 2.5e-4);
+  EXPECT_LT(fine.gain, coarse.gain / 5) << "the bounded error should shrink with dt";
   EXPECT_LT(coarse.loss, 0.01);
   EXPECT_LT(fine.loss, 0.002);
   EXPECT_LT(fine.loss, coarse.loss / 3) << "the implicit contact's loss should shrink with dt";
@@ -465,8 +501,9 @@ TEST(Robot, RefusesStopsOutsideTheShell) {
 namespace gso::physics {
 namespace {
 
-double spinEnergyGain(double max_rotation_per_step) {
+double spinEnergyGain(Integrator integrator, double max_rotation_per_step) {
   Config s;
+  s.physics.integrator = integrator;
   s.physics.max_rotation_per_step = max_rotation_per_step;
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
@@ -486,12 +523,13 @@ double spinEnergyGain(double max_rotation_per_step) {
 
 TEST(Sphere, AFastPirouetteGainsNoEnergy) {
   // Nothing drives the spin; contact, stops and servo can only take energy out. At 40 rad/s the shell
-  // turns 0.4 rad per 0.01-s step; unsplit, the explicit rotation update pumps energy in (measured:
-  // +93 % in 5 s); split at 0.05 rad per substep it does not (measured: no gain at all).
-  const double split = spinEnergyGain(0.05);
-  const double unsplit = spinEnergyGain(10.0);
-  EXPECT_LT(split, 0.01);
-  EXPECT_GT(unsplit, 0.05) << "the test no longer exercises the instability it guards against";
+  // turns 0.4 rad per 0.01-s step. The momentum integrator (the default) takes the step whole and gains
+  // nothing (measured: 0). The velocity integrator pumps energy in unsplit (measured: +93 % in 5 s), and
+  // split at 0.05 rad per substep it does not (measured: 0).
+  EXPECT_LT(spinEnergyGain(Integrator::Momentum, 10.0), 0.01);  // the split does not apply to it
+  EXPECT_LT(spinEnergyGain(Integrator::Velocity, 0.05), 0.01);
+  EXPECT_GT(spinEnergyGain(Integrator::Velocity, 10.0), 0.05)
+      << "the test no longer exercises the instability the split guards against";
 }
 
 }  // namespace
