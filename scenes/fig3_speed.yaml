@@ -22,9 +22,9 @@ reward:
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
   # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
   # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 1.61 m/s with issue 9's physics (1.53 before), so scale = 1.6. With the paper's literal 3
-  # the effect is smaller (see README).
-  scale: 1.6
+  # figure's 0..19) is 2.24 m/s with the momentum integrator (1.61 with the velocity integrator, 1.53 before
+  # issue 9), so scale = 2.2. With the paper's literal 3 the effect is smaller (see README).
+  scale: 2.2
   offset: 1.0
 duration: 60m
 output:

@@ -22,8 +22,9 @@ reward:
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
   # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
   # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 0.46 rad/s (0.463 with issue 9's physics), so scale = 0.5. With the paper's literal 3 the effect is smaller (see README).
-  scale: 0.5
+  # figure's 0..19) is 0.69 rad/s with the momentum integrator (0.463 with the velocity integrator, 0.46
+  # before issue 9), so scale = 0.7. With the paper's literal 3 the effect is smaller (see README).
+  scale: 0.7
   offset: 1.0
 duration: 60m
 output:
