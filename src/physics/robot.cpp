@@ -95,6 +95,7 @@ struct Robot::Impl {
   void factorShellInertia();
   void addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
   void integratePositions();
+  void drift(const Vector& u);
   void substep();
   void momentumStep();
   void stepServos();
@@ -428,9 +429,14 @@ void Robot::Impl::solveImpulses() {
 }
 
 void Robot::Impl::integratePositions() {
-  shell_abi_valid = false;
-  matter.multiplyByN(state, false, u_star, qdot);
   state.updU() = u_star;
+  drift(u_star);
+}
+
+// q += h N(q) u, the quaternion renormalised.
+void Robot::Impl::drift(const Vector& u) {
+  shell_abi_valid = false;
+  matter.multiplyByN(state, false, u, qdot);
   Vector& q = state.updQ();
   const int nq = q.size();
   for (int k = 0; k < nq; ++k) q[k] += h * qdot[k];
@@ -544,17 +550,7 @@ void Robot::Impl::calcMomentumForce(Vector& g) const {
 void Robot::Impl::momentumStep() {
   // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
   if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
-  matter.multiplyByN(state, false, state.getU(), qdot);
-  {
-    shell_abi_valid = false;
-    Vector& q = state.updQ();
-    const int nq = q.size();
-    for (int k = 0; k < nq; ++k) q[k] += h * qdot[k];
-    const int k0 = first_quaternion_q;
-    const double norm =
-        std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
-    for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
-  }
+  drift(state.getU());
   system.realize(state, Stage::Position);
   // u~ = u + M(q+)^-1 (p~ - M(q+) u), whose right-hand side acts on the shell's speeds alone.
   matter.multiplyByM(state, state.getU(), column);
