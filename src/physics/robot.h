@@ -1,18 +1,19 @@
 // A robot of robot_definition.h (the paper's Sphere and Barrel, or any other registered one) in Simbody: a
-// shell on a free joint with one to three internal masses on orthogonal sliders through its centre,
+// shell on a translation and a ball joint with one to three internal masses on orthogonal sliders through its centre,
 // servo-driven, on a flat ground (z = 0) with Coulomb friction and rolling friction.
 //
-// Stepping. Simbody supplies the multibody model and its O(n) operators (forward dynamics, M^-1,
-// station Jacobians, N(q)); the time stepping is a fixed-step semi-implicit (symplectic) Euler scheme
-// written here, like ODE's, because the error-controlled integrators cost 5-100x more on this contact
-// problem (docs/model.md §4; bench/ measures ours):
-//   1. explicit forces: gravity, servo (held over the step), rolling friction (and the normal contact
-//      springs when physics.contact.normal is explicit);
-//   2. u* = u + dt M^-1 (f - c(q, u));
-//   3. the normal contacts (an implicit spring-damper: a compliant constraint), tangential friction at the
-//      contact points and the sliders' stops as impulses (impulse_solver.h): no-slip unless the friction
-//      cone is exceeded, and a slider never passes its stop;
-//   4. q += dt N(q) u+, quaternion renormalised.
+// Stepping. Simbody supplies the multibody model and its O(n) operators (M, M^-1, J^T, N(q), the articulated-body
+// inertias); the time stepping is fixed-step symplectic Euler written here, like ODE's, because the
+// error-controlled integrators cost 5-100x more on this contact problem (docs/model.md §4; bench/ measures ours).
+// physics.integrator selects its form:
+//   momentum (default): drift q+ = q + dt N(q) u; carry the momentum to q+; servo and forces at q+; kick
+//     M(q+) u* = p + dt (f + g); then the impulses at q+. The shell's angular momentum is exchanged with the
+//     masses exactly, and no step is split;
+//   velocity: servo from q, u; u* = u + h M^-1 (f - c(q, u)); impulses; q += h N(q) u+, with fast spins split
+//     into substeps of h.
+// The impulses (impulse_solver.h) are the normal contacts (an implicit spring-damper: a compliant constraint),
+// tangential friction at the contact points and the sliders' stops: no slip unless the friction cone is
+// exceeded, and a slider never passes its stop.
 #pragma once
 
 #include <array>
