@@ -83,10 +83,11 @@ enum class NormalContact {
 };
 
 enum class Integrator {
-  // Semi-implicit Euler on the generalized momentum p = M(q) u, positions first:
-  //   q+ = q + h N(q) u,   M(q+) u+ = M(q) u + h (f(q+, u) + g(q, u)) + J^T lambda,
-  // with g = dM/dt u - c(q, u) (docs/model.md §4). The angular momentum about the shell's centre is then
-  // exchanged between shell and masses exactly, as in a variational integrator.
+  // Semi-implicit Euler on the generalized momentum p = M(q) u, positions first (robot.cpp, momentumStep):
+  //   q+ = q + h N(q) u,   u~ = M(q+)^-1 p~,   M(q+) u+ = p~ + h (f(q+, u~) + g(q+, u~)) + J^T lambda,
+  // with p~ = M(q) u on the shell's speeds and M(q+) u on the sliders', and g the part of dM/dt u - c(q, u) not
+  // taken by that transport (docs/model.md §4). Whenever the shell's centre is at rest, the angular momentum
+  // about it is exchanged between shell and masses exactly.
   Momentum,
   // Semi-implicit Euler on the velocities: u+ = u + h M(q)^-1 (f - c(q, u)) + impulses, q+ = q + h N(q) u+
   // (gso before issue 9's integrator change). Loses spin in proportion to the step when the masses move.

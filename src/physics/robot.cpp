@@ -262,6 +262,8 @@ void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector
     Vec3 e(0);
     e[def.slider_axes[i]] = 1;
     const Vec3 a = R * e;
+    // (The dw x r_i term is zero for a slider through the centre, a_i . (dw x q_i a_i) = 0; kept as the general
+    // form, and so that the outputs stay those of docs/results to the bit.)
     u[slider_u[i]] -= dot(a, dv + cross(dw, sliders[i].getOneQ(state, 0) * a));
   }
 }
@@ -280,8 +282,8 @@ void Robot::Impl::solveImpulses() {
   // force). The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is
   // the inverse of its articulated-body inertia P (the first solve of the articulated-body algorithm), and the
   // contact block of W = J M^-1 J^T is J P^-1 J^T: one 6x6 Cholesky factorisation instead of an O(n) M^-1
-  // solve per row. Only a stop row needs its column M^-1 e_i, and the impulses' effect on all speeds is one
-  // M^-1 solve of J^T lambda.
+  // solve per row. Only a stop row needs its column M^-1 e_i. The impulses' effect on all speeds is one M^-1
+  // solve of J^T lambda when a stop is in the problem, and the closed form of addShellResponse otherwise.
   using ContactRows = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 3 * kMaxContacts, 6>;
   ContactRows J(3 * kMaxContacts, 6);
   int contact_rows = 0;
@@ -490,6 +492,7 @@ void Robot::setMotors(const double* y) {
 }
 
 void Robot::Impl::substep() {
+  momentum_valid = false;  // the velocity scheme does not keep M(q) u
   applyForces();
   system.realize(state, Stage::Dynamics);
   matter.calcAccelerationIgnoringConstraints(state, mobility_forces, body_forces, udot, body_accelerations);
@@ -543,7 +546,8 @@ void Robot::Impl::calcMomentumForce(Vector& g) const {
 // What the forces and impulses change is the shell's momentum, so that a speed in which M and the forces are
 // symmetric (the spin about the vertical while the shell's centre rests) keeps its momentum to round-off
 // whatever the masses do; each force is taken at the new configuration with the velocities that belong to it
-// there (for a slider, the centrifugal force at the new radius and spin), which keeps the step symplectic. A
+// there (for a slider, the centrifugal force at the new radius and spin), symplectic Euler's order (the step is
+// not exactly symplectic: the drift takes N(q) u at the old q, and the sliders' rows are carried as below). A
 // slider's momentum m_i (qdot_i + a_i . v_shell) is carried as M(q+) u, i.e. its coupling to the shell's
 // velocity is taken exactly over the turn of its axis a_i; carried as M(q) u plus dt times that coupling's rate,
 // the O(dt^2) mismatch per step slowed a rolling Barrel by 16 % in 10 s at dt 0.01 (docs/model.md §4).
@@ -552,9 +556,9 @@ void Robot::Impl::momentumStep() {
   if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
   drift(state.getU());
   system.realize(state, Stage::Position);
-  // u~ = u + M(q+)^-1 (p~ - M(q+) u), whose right-hand side acts on the shell's speeds alone.
+  // u~ = u + M(q+)^-1 (p~ - M(q+) u). With p~ = M(q+) u on the sliders' rows, the right-hand side acts on the
+  // shell's speeds alone, so that the closed form applies; the sliders' rows of `momentum` are not read.
   matter.multiplyByM(state, state.getU(), column);
-  for (int i = 0; i < num_sliders; ++i) momentum[slider_u[i]] = column[slider_u[i]];
   factorShellInertia();
   Eigen::Matrix<double, 6, 1> dp;
   for (int k = 0; k < 3; ++k) {

@@ -7,8 +7,8 @@
 // error-controlled integrators cost 5-100x more on this contact problem (docs/model.md §4; bench/ measures ours).
 // physics.integrator selects its form:
 //   momentum (default): drift q+ = q + dt N(q) u; carry the momentum to q+; servo and forces at q+; kick
-//     M(q+) u* = p + dt (f + g); then the impulses at q+. The shell's angular momentum is exchanged with the
-//     masses exactly, and no step is split;
+//     M(q+) u* = p + dt (f + g); then the impulses at q+. While the shell's centre rests, its angular momentum is
+//     exchanged with the masses exactly; no step is split;
 //   velocity: servo from q, u; u* = u + h M^-1 (f - c(q, u)); impulses; q += h N(q) u+, with fast spins split
 //     into substeps of h.
 // The impulses (impulse_solver.h) are the normal contacts (an implicit spring-damper: a compliant constraint),

@@ -432,6 +432,17 @@ TEST(Barrel, TheServosLeakyIntegralFeedsEnergyIntoRolling) {
   }
 }
 
+// The Barrel rolling at 1 m/s with the April servo, at dt 0.01 against 0.001. The momentum integrator carries
+// each slider's momentum m_i (qdot_i + a_i . v) to the new configuration as M(q+) u, which takes its coupling to
+// the rolling shell exactly over the turn of the slider's axis. Measured after 10 s: 1.119, 1.129 and 1.138 m/s
+// at dt 0.01, 0.005 and 0.001 (the velocity integrator: 1.138-1.140); a version that carried it as M(q) u plus
+// dt times the coupling's rate gave 0.953 at dt 0.01. Tolerance 2.5 %.
+TEST(Barrel, RollsAtTheSameSpeedAtAnyStep) {
+  double slip = 0, highest = 0, vz_rms = 0;
+  const double fine = rollingBarrel(0.001, 1.0, 10.0, &slip, &highest, &vz_rms);
+  EXPECT_NEAR(rollingBarrel(0.01, 1.0, 10.0, &slip, &highest, &vz_rms), fine, 0.025 * fine);
+}
+
 TEST(Barrel, RollsAboutItsAxisWhichStaysHorizontal) {
   Config s;
   s.robot.type = "barrel";
