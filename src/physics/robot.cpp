@@ -89,6 +89,10 @@ struct Robot::Impl {
     const Vector& u = state.getU();
     return Vec3(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
   }
+  // Slider i's axis in the ground frame (valid at Stage::Position).
+  Vec3 sliderAxis(int i) const {
+    return shell.getBodyRotation(state) * Vec3(UnitVec3(CoordinateAxis(def.slider_axes[i])));
+  }
   int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
   void applyForces();
   void solveImpulses();
@@ -257,11 +261,8 @@ void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector
     u[shell_w + k] += dw[k];
     u[shell_v + k] += dv[k];
   }
-  const Rotation& R = shell.getBodyRotation(state);
   for (int i = 0; i < num_sliders; ++i) {
-    Vec3 e(0);
-    e[def.slider_axes[i]] = 1;
-    const Vec3 a = R * e;
+    const Vec3 a = sliderAxis(i);
     // (The dw x r_i term is zero for a slider through the centre, a_i . (dw x q_i a_i) = 0; kept as the general
     // form, and so that the outputs stay those of docs/results to the bit.)
     u[slider_u[i]] -= dot(a, dv + cross(dw, sliders[i].getOneQ(state, 0) * a));
@@ -522,12 +523,9 @@ void Robot::Impl::calcMomentumForce(Vector& g) const {
   const Vector& u = state.getU();
   const Vec3 w = shellAngularVelocity();
   const Vec3 v = shellLinearVelocity();
-  const Rotation& R = shell.getBodyRotation(state);
   Vec3 gw(0);
   for (int i = 0; i < num_sliders; ++i) {
-    Vec3 e(0);
-    e[def.slider_axes[i]] = 1;
-    const Vec3 a = R * e;
+    const Vec3 a = sliderAxis(i);
     const double qi = sliders[i].getOneQ(state, 0);
     const Vec3 rdot = cross(w, qi * a) + u[slider_u[i]] * a;
     gw += def.mass * cross(rdot, v);
@@ -651,8 +649,7 @@ Observation Robot::observe() const {
 
 void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
   Impl& m = *impl_;
-  m.momentum_valid = false;
-  m.shell_abi_valid = false;
+  m.momentum_valid = false;  // (the articulated-body inertia depends on the positions only)
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
   m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
   m.system.realize(m.state, Stage::Velocity);
