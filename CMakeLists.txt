@@ -56,8 +56,11 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(PkgConfig REQUIRED)
+# The video encoder talks to FFmpeg's libraries directly: OpenCV's writer cannot set H.264's preset, rate
+# factor or keyframe interval, nor put the MP4 index in front, nor report a failed write.
+pkg_check_modules(LIBAV REQUIRED IMPORTED_TARGET libavcodec libavformat libavutil libswscale)
 option(GSO_WITH_OSMESA "Build the OSMesa (llvmpipe) frame renderer" ON)
 if(GSO_WITH_OSMESA)
   pkg_check_modules(OSMESA REQUIRED IMPORTED_TARGET osmesa)

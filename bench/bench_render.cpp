@@ -1,7 +1,8 @@
 // Frames per second of the renderer at 1280x720 (by default): render only, render + overlay, and render +
 // overlay + H.264 encode end to end, each with and without shadows. A sphere rolls along a wavy path.
 //   gso_bench_render [--frames 300] [--warmup 30] [--repeats 3] [--width 1280] [--height 720]
-//                    [--msaa 4] [--supersample 1] [--out DIR] [--codec avc1]
+//                    [--msaa 4] [--supersample 1] [--out DIR] [--codec avc1] [--preset P] [--crf N]
+//                    [--stages 1|2|3] [--shadows 0|1|both]
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <chrono>
@@ -80,7 +81,11 @@ class RollingSphere {
 
 struct Options {
   int frames = 300, warmup = 30, repeats = 3, width = 1280, height = 720, msaa = 4, supersample = 1;
-  std::string out = "/tmp", codec = "avc1";
+  int stages = 3;        // 1: render only, 2: and overlay, 3: and encode
+  int shadows_from = 0;  // --shadows 0 / 1 / both
+  int shadows_to = 1;
+  std::string out = "/tmp";
+  gso::render::EncoderParams encoder;
 };
 
 double runOnce(const Options& o, bool shadows, int mode, std::string* codec_used) {
@@ -98,8 +103,8 @@ double runOnce(const Options& o, bool shadows, int mode, std::string* codec_used
   std::unique_ptr<gso::render::VideoEncoder> enc;
   const auto start = std::chrono::steady_clock::now();
   if (mode == 2) {
-    enc =
-        std::make_unique<gso::render::VideoEncoder>(o.out + "/gso_bench_render.mp4", 30.0, o.width, o.height, o.codec);
+    enc = std::make_unique<gso::render::VideoEncoder>(o.out + "/gso_bench_render.mp4", 30.0, o.width, o.height,
+                                                      o.encoder);
     *codec_used = enc->codec();
   }
   for (int i = 0; i < o.frames; ++i) {
@@ -132,10 +137,19 @@ int main(int argc, char** argv) {
       o.msaa = std::atoi(v.c_str());
     else if (k == "--supersample")
       o.supersample = std::atoi(v.c_str());
-    else if (k == "--out")
+    else if (k == "--stages")
+      o.stages = std::atoi(v.c_str());
+    else if (k == "--shadows") {
+      o.shadows_from = v == "1" ? 1 : 0;
+      o.shadows_to = v == "0" ? 0 : 1;
+    } else if (k == "--out")
       o.out = v;
     else if (k == "--codec")
-      o.codec = v;
+      o.encoder.codec = v == "mp4v" ? gso::render::Codec::Mp4v : gso::render::Codec::Avc1;
+    else if (k == "--preset")
+      o.encoder.preset = v;
+    else if (k == "--crf")
+      o.encoder.crf = std::atoi(v.c_str());
     else {
       std::fprintf(stderr, "unknown option %s\n", k.c_str());
       return 2;
@@ -145,8 +159,8 @@ int main(int argc, char** argv) {
     const char* modes[] = {"render", "render+overlay", "render+overlay+encode"};
     std::printf("%dx%d, msaa %d, supersample %d, %d frames after %d warm-up, median of %d\n", o.width, o.height, o.msaa,
                 o.supersample, o.frames, o.warmup, o.repeats);
-    for (int shadows = 0; shadows < 2; ++shadows) {
-      for (int mode = 0; mode < 3; ++mode) {
+    for (int shadows = o.shadows_from; shadows <= o.shadows_to; ++shadows) {
+      for (int mode = 0; mode < o.stages; ++mode) {
         std::vector<double> fps;
         std::string codec;
         for (int r = 0; r < o.repeats; ++r) fps.push_back(runOnce(o, shadows != 0, mode, &codec));

@@ -11,7 +11,7 @@ add_library(gso_render STATIC
   video_encoder.cpp)
 gso_module_headers(gso_render render ${CMAKE_CURRENT_SOURCE_DIR})
 gso_params_header(gso_render_params render ${CMAKE_CURRENT_SOURCE_DIR}/render_params.h)
-target_link_libraries(gso_render PUBLIC gso_core ${OpenCV_LIBS} PRIVATE Threads::Threads)
+target_link_libraries(gso_render PUBLIC gso_core ${OpenCV_LIBS} PRIVATE PkgConfig::LIBAV Threads::Threads)
 
 if(GSO_WITH_OSMESA)
   # The GLSL sources stay in shaders/ and are embedded into the library at build time, so a binary runs from

@@ -21,6 +21,28 @@ void requireRange(const char* field, T value, T lo, T hi) {
 
 const char* codecName(Codec c) { return c == Codec::Mp4v ? "mp4v" : "avc1"; }
 
+void validate(const EncoderParams& p) {
+  bool known = false;
+  std::string presets;
+  for (const char* name : kX264Presets) {
+    known = known || p.preset == name;
+    presets += presets.empty() ? name : std::string(", ") + name;
+  }
+  if (!known) throw UserError("video: preset = '" + p.preset + "' is unknown (expected one of " + presets + ")");
+  if (p.crf < 0 || p.crf > 51) throw UserError("video: crf = " + std::to_string(p.crf) + " is out of range [0, 51]");
+  if (!(p.keyframe_interval > 0.0 && p.keyframe_interval <= 60.0)) {
+    std::ostringstream s;
+    s << "video: keyframe_interval = " << p.keyframe_interval << " s is out of range (0, 60]";
+    throw UserError(s.str());
+  }
+  if (p.threads < 1 || p.threads > 16) {
+    throw UserError("video: encoder_threads = " + std::to_string(p.threads) + " is out of range [1, 16]");
+  }
+  if (p.mp4v_quantiser < 1 || p.mp4v_quantiser > 31) {
+    throw UserError("video: mp4v_quantiser = " + std::to_string(p.mp4v_quantiser) + " is out of range [1, 31]");
+  }
+}
+
 void validate(const CameraParams& p) {
   requireRange("camera.distance", p.distance, 1e-3, 1000.0);
   requireRange("camera.elevation_deg", p.elevation_deg, -89.0, 89.0);

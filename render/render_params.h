@@ -36,11 +36,26 @@ struct RenderParams {
 };
 
 enum class Codec {
-  Avc1,  // H.264 (falls back to mp4v with a warning where the encoder lacks it)
-  Mp4v,  // MPEG-4 part 2: faster to encode
+  Avc1,  // H.264 through libx264 (falls back to mp4v with a warning where libavcodec lacks libx264)
+  Mp4v,  // MPEG-4 part 2 (libavcodec's own encoder): the fallback
 };
-// The FourCC name of a codec as VideoEncoder takes it ("avc1", "mp4v").
+// The FourCC name of a codec ("avc1", "mp4v").
 const char* codecName(Codec c);
+
+// libx264's speed presets, fastest first: the values video.preset accepts.
+inline constexpr const char* kX264Presets[] = {"ultrafast", "superfast", "veryfast", "faster",  "fast",
+                                               "medium",    "slow",      "slower",   "veryslow"};
+
+// How frames become a file: the encoder's speed/quality trade-off. The file is always MP4 with the index
+// (moov) in front, 4:2:0 chroma and BT.709 colour tags, so that browsers play it as it downloads.
+struct EncoderParams {
+  Codec codec = Codec::Avc1;
+  std::string preset = "superfast";  // H.264: a libx264 preset (kX264Presets)
+  int crf = 23;                      // H.264: constant rate factor, 0 (lossless) .. 51; lower is better
+  double keyframe_interval = 2.0;    // [s] between keyframes (seeking granularity), (0, 60]
+  int threads = 2;                   // H.264: libx264 threads, 1..16; fixed so that a file is the same anywhere
+  int mp4v_quantiser = 3;            // mp4v: fixed quantiser 1 (best) .. 31
+};
 
 enum class RendererKind {
   OSMesa,  // llvmpipe through OSMesa: the pictures
@@ -55,7 +70,7 @@ struct VideoParams {
   double playback_speed = 1.0;  // simulated seconds per video second
   double start = 0.0;           // [s] simulated time of the first frame
   double end = 0.0;             // [s] of the last frame; 0 = the end of the run
-  Codec codec = Codec::Avc1;
+  EncoderParams encoder;
   double trail_seconds = 20.0;  // [s] of path drawn behind the robot
   bool overlay = true;          // strip charts and a header
   double window = 30.0;         // [s] time window of the strip charts
@@ -63,5 +78,7 @@ struct VideoParams {
 
 void validate(const CameraParams& p);
 void validate(const RenderParams& p);
+// Throws UserError naming the video.* field and its value.
+void validate(const EncoderParams& p);
 
 }  // namespace gso::render

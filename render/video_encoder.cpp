@@ -2,13 +2,22 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <iostream>
-#include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
+
+extern "C" {
+#include <libavcodec/avcodec.h>
+#include <libavformat/avformat.h>
+#include <libavutil/dict.h>
+#include <libavutil/error.h>
+#include <libavutil/log.h>
+#include <libavutil/mathematics.h>
+#include <libswscale/swscale.h>
+}
 
 #include "core/error.h"
 
@@ -16,14 +25,10 @@ namespace gso::render {
 namespace fs = std::filesystem;
 namespace {
 
-int fourcc(const std::string& codec) { return cv::VideoWriter::fourcc(codec[0], codec[1], codec[2], codec[3]); }
-
-std::unique_ptr<cv::VideoWriter> openWriter(const std::string& file, const std::string& codec, double fps, int w,
-                                            int h) {
-  auto writer = std::make_unique<cv::VideoWriter>();
-  writer->open(file, cv::CAP_FFMPEG, fourcc(codec), fps, cv::Size(w, h), true);
-  if (!writer->isOpened()) return nullptr;
-  return writer;
+std::string avError(int code) {
+  char text[AV_ERROR_MAX_STRING_SIZE] = {0};
+  av_strerror(code, text, sizeof(text));
+  return text;
 }
 
 // Read here, on the caller's thread: getenv is not safe against a concurrent setenv.
@@ -36,14 +41,174 @@ VideoEncoder::WriteHook faultFromEnvironment() {
   };
 }
 
+// libx264 reports its settings at AV_LOG_INFO for every file; gso reports what it chose itself.
+void quietLibav() {
+  static std::once_flag once;
+  std::call_once(once, [] { av_log_set_level(AV_LOG_ERROR); });
+}
+
 }  // namespace
 
-VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const std::string& codec,
-                           WriteHook hook)
-    : path_(path), codec_(codec), width_(width), height_(height), hook_(std::move(hook)) {
-  if (codec != "avc1" && codec != "mp4v") {
-    throw UserError("video: codec = '" + codec + "' is unknown (expected avc1 or mp4v)");
+struct VideoEncoder::Libav {
+  AVFormatContext* format = nullptr;
+  AVCodecContext* codec = nullptr;
+  AVStream* stream = nullptr;
+  AVFrame* frame = nullptr;
+  AVPacket* packet = nullptr;
+  SwsContext* convert = nullptr;
+  std::string file;
+  long long packets = 0;
+
+  ~Libav() {
+    sws_freeContext(convert);
+    av_packet_free(&packet);
+    av_frame_free(&frame);
+    avcodec_free_context(&codec);
+    if (format != nullptr) {
+      if (format->pb != nullptr) avio_closep(&format->pb);
+      avformat_free_context(format);
+    }
   }
+
+  [[noreturn]] static void fail(const std::string& what, int code) {
+    throw VideoEncoderError(what + ": " + avError(code));
+  }
+
+  // Opens encoder and file and writes the header. `codec_name` is "avc1" or "mp4v"; throws VideoEncoderError.
+  void open(const std::string& path, const std::string& codec_name, const EncoderParams& p, double fps, int w, int h) {
+    file = path;
+    const AVCodec* encoder =
+        codec_name == "avc1" ? avcodec_find_encoder_by_name("libx264") : avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+    if (encoder == nullptr) throw VideoEncoderError("video: libavcodec has no encoder for " + codec_name);
+    int rc = avformat_alloc_output_context2(&format, nullptr, nullptr, path.c_str());
+    if (rc < 0 || format == nullptr)
+      fail("video: no container for '" + path + "'", rc < 0 ? rc : AVERROR_MUXER_NOT_FOUND);
+    format->flags |= AVFMT_FLAG_BITEXACT;  // no library version strings: the same frames give the same file
+    stream = avformat_new_stream(format, nullptr);
+    codec = avcodec_alloc_context3(encoder);
+    frame = av_frame_alloc();
+    packet = av_packet_alloc();
+    if (stream == nullptr || codec == nullptr || frame == nullptr || packet == nullptr) {
+      throw VideoEncoderError("video: out of memory opening '" + path + "'");
+    }
+    const AVRational rate = av_d2q(fps, 100000);
+    codec->width = w;
+    codec->height = h;
+    codec->pix_fmt = AV_PIX_FMT_YUV420P;
+    codec->time_base = av_inv_q(rate);
+    codec->framerate = rate;
+    codec->gop_size = std::max(1, static_cast<int>(std::lround(p.keyframe_interval * fps)));
+    codec->color_range = AVCOL_RANGE_MPEG;
+    codec->colorspace = AVCOL_SPC_BT709;
+    codec->color_primaries = AVCOL_PRI_BT709;
+    codec->color_trc = AVCOL_TRC_BT709;
+    codec->thread_count = p.threads;
+    codec->flags |= AV_CODEC_FLAG_BITEXACT;
+    if (format->oformat->flags & AVFMT_GLOBALHEADER) codec->flags |= AV_CODEC_FLAG_GLOBAL_HEADER;
+    AVDictionary* options = nullptr;
+    if (codec_name == "avc1") {
+      av_dict_set(&options, "preset", p.preset.c_str(), 0);
+      av_dict_set_int(&options, "crf", p.crf, 0);
+    } else {
+      codec->flags |= AV_CODEC_FLAG_QSCALE;
+      codec->global_quality = FF_QP2LAMBDA * p.mp4v_quantiser;
+    }
+    rc = avcodec_open2(codec, encoder, &options);
+    const AVDictionaryEntry* unused = av_dict_get(options, "", nullptr, AV_DICT_IGNORE_SUFFIX);
+    const std::string unused_key = unused != nullptr ? unused->key : "";
+    av_dict_free(&options);
+    if (rc < 0) fail("video: cannot open the " + codec_name + " encoder for '" + path + "'", rc);
+    if (!unused_key.empty()) {
+      throw VideoEncoderError("video: the " + codec_name + " encoder did not take the option '" + unused_key + "'");
+    }
+    rc = avcodec_parameters_from_context(stream->codecpar, codec);
+    if (rc < 0) fail("video: stream parameters for '" + path + "'", rc);
+    stream->time_base = codec->time_base;
+    stream->avg_frame_rate = rate;
+
+    frame->format = codec->pix_fmt;
+    frame->width = w;
+    frame->height = h;
+    rc = av_frame_get_buffer(frame, 0);
+    if (rc < 0) fail("video: frame buffer for '" + path + "'", rc);
+    convert =
+        sws_getContext(w, h, AV_PIX_FMT_RGB24, w, h, AV_PIX_FMT_YUV420P, SWS_FAST_BILINEAR, nullptr, nullptr, nullptr);
+    if (convert == nullptr) throw VideoEncoderError("video: no RGB to YUV 4:2:0 conversion for '" + path + "'");
+    // Full-range RGB in, limited-range BT.709 out, as the stream is tagged. The sizes are equal, so the
+    // filter only halves the chroma: the fast bilinear one takes 1.9 ms a 720p frame here, bilinear 3.3.
+    const int* bt709 = sws_getCoefficients(SWS_CS_ITU709);
+    sws_setColorspaceDetails(convert, bt709, 1, bt709, 0, 0, 1 << 16, 1 << 16);
+
+    rc = avio_open(&format->pb, path.c_str(), AVIO_FLAG_WRITE);
+    if (rc < 0) fail("video: cannot open '" + path + "' for writing", rc);
+    AVDictionary* mux = nullptr;
+    av_dict_set(&mux, "movflags", "+faststart", 0);  // the index before the media data: plays while loading
+    rc = avformat_write_header(format, &mux);
+    av_dict_free(&mux);
+    if (rc < 0) fail("video: writing the header of '" + path + "'", rc);
+  }
+
+  // Sends one frame (nullptr: flush) and writes every packet the encoder returns.
+  void send(const AVFrame* f) {
+    int rc = avcodec_send_frame(codec, f);
+    if (rc < 0) fail("encoder", rc);
+    for (;;) {
+      rc = avcodec_receive_packet(codec, packet);
+      if (rc == AVERROR(EAGAIN) || rc == AVERROR_EOF) return;
+      if (rc < 0) fail("encoder", rc);
+      av_packet_rescale_ts(packet, codec->time_base, stream->time_base);
+      packet->stream_index = stream->index;
+      rc = av_interleaved_write_frame(format, packet);  // takes the packet's reference
+      if (rc < 0) fail("writing", rc);
+      ++packets;
+    }
+  }
+
+  void encode(const Image& image, long long index) {
+    int rc = av_frame_make_writable(frame);
+    if (rc < 0) fail("frame buffer", rc);
+    const uint8_t* src[1] = {image.rgb.data()};
+    const int stride[1] = {3 * image.width};
+    sws_scale(convert, src, stride, 0, image.height, frame->data, frame->linesize);
+    frame->pts = index;
+    send(frame);
+  }
+
+  // Flushes the encoder, writes the trailer (and the faststart move) and closes the file, checking each.
+  void close() {
+    send(nullptr);
+    int rc = av_write_trailer(format);
+    if (rc < 0) fail("writing the index", rc);
+    rc = avio_closep(&format->pb);
+    if (rc < 0) fail("closing the file", rc);
+  }
+};
+
+namespace {
+
+// Counts the video packets of a closed file: the file must read back with every frame that went in.
+long long packetsInFile(const std::string& file) {
+  AVFormatContext* in = nullptr;
+  int rc = avformat_open_input(&in, file.c_str(), nullptr, nullptr);
+  if (rc < 0) throw VideoEncoderError("reading it back: " + avError(rc));
+  long long n = 0;
+  AVPacket* packet = av_packet_alloc();
+  while (packet != nullptr && (rc = av_read_frame(in, packet)) >= 0) {
+    n += packet->stream_index == 0;
+    av_packet_unref(packet);
+  }
+  av_packet_free(&packet);
+  avformat_close_input(&in);
+  if (rc != AVERROR_EOF) throw VideoEncoderError("reading it back: " + avError(rc));
+  return n;
+}
+
+}  // namespace
+
+VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params,
+                           WriteHook hook)
+    : path_(path), codec_(codecName(params.codec)), width_(width), height_(height), hook_(std::move(hook)) {
+  validate(params);
   if (!(fps > 0.0 && fps <= 240.0)) {
     std::ostringstream s;
     s << "video: fps = " << fps << " is out of range (0, 240]";
@@ -72,19 +237,28 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
     throw UserError("video: cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
   }
   if (fs::is_directory(p, ec)) throw UserError("video: cannot write '" + path + "': it is a directory");
-  // The temporary keeps the real extension, because FFMPEG picks the container from it.
+  // The temporary keeps the real extension, because libavformat picks the container from it.
   partial_ = (dir / (p.stem().string() + ".partial" + p.extension().string())).string();
 
-  writer_ = openWriter(partial_, codec_, fps, width, height);
-  if (!writer_ && codec_ == "avc1") {
-    std::cerr << "gso: warning: H.264 (avc1) encoder unavailable, falling back to MPEG-4 Part 2 (mp4v) for '" << path
+  quietLibav();
+  if (codec_ == "avc1" && avcodec_find_encoder_by_name("libx264") == nullptr) {
+    std::cerr << "gso: warning: H.264 (libx264) encoder unavailable, falling back to MPEG-4 Part 2 (mp4v) for '" << path
               << "'\n";
     codec_ = "mp4v";
-    writer_ = openWriter(partial_, codec_, fps, width, height);
   }
-  if (!writer_) {
+  try {
+    av_ = std::make_unique<Libav>();
+    av_->open(partial_, codec_, params, fps, width, height);
+  } catch (...) {
+    av_.reset();
     std::remove(partial_.c_str());
-    throw UserError("video: cannot open '" + path + "' for writing with codec " + codec_ + " through FFMPEG");
+    throw;
+  }
+  for (size_t i = 0; i < kQueueDepth + 1; ++i) {
+    auto f = std::make_unique<VideoFrame>();
+    f->image.resize(width, height);
+    free_.push_back(f.get());
+    pool_.push_back(std::move(f));
   }
   if (!hook_) hook_ = faultFromEnvironment();
   thread_ = std::thread(&VideoEncoder::run, this);
@@ -92,47 +266,75 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
 
 VideoEncoder::~VideoEncoder() { abort(); }
 
+VideoFrame& VideoEncoder::acquire() {
+  std::unique_lock<std::mutex> lock(mutex_);
+  const auto failed = [&] { return !thread_error_.empty(); };
+  if (!failed() && (done_ || closing_)) throw std::logic_error("VideoEncoder::acquire after finish() or abort()");
+  if (acquired_ != nullptr) throw std::logic_error("VideoEncoder::acquire twice without submit()");
+  not_full_.wait(lock, [&] { return !free_.empty() || closing_ || failed(); });
+  if (failed()) {
+    lock.unlock();
+    failWithThreadError();
+  }
+  if (closing_) throw std::logic_error("VideoEncoder::acquire after finish() or abort()");
+  acquired_ = free_.front();
+  free_.pop_front();
+  acquired_->draw_overlay = false;
+  return *acquired_;
+}
+
+void VideoEncoder::submit(VideoFrame& frame) {
+  if (frame.image.width != width_ || frame.image.height != height_ ||
+      frame.image.rgb.size() != static_cast<size_t>(width_) * height_ * 3) {
+    throw std::invalid_argument("VideoEncoder::submit: frame is " + std::to_string(frame.image.width) + "x" +
+                                std::to_string(frame.image.height) + ", encoder was opened at " +
+                                std::to_string(width_) + "x" + std::to_string(height_));
+  }
+  std::unique_lock<std::mutex> lock(mutex_);
+  if (&frame != acquired_) throw std::logic_error("VideoEncoder::submit of a frame not from acquire()");
+  acquired_ = nullptr;
+  if (!thread_error_.empty()) {
+    free_.push_back(&frame);
+    lock.unlock();
+    failWithThreadError();
+  }
+  queue_.push_back(&frame);
+  not_empty_.notify_one();
+}
+
 void VideoEncoder::push(const Image& frame) {
   if (frame.width != width_ || frame.height != height_) {
     throw std::invalid_argument("VideoEncoder::push: frame is " + std::to_string(frame.width) + "x" +
                                 std::to_string(frame.height) + ", encoder was opened at " + std::to_string(width_) +
                                 "x" + std::to_string(height_));
   }
-  std::unique_lock<std::mutex> lock(mutex_);
-  const auto failed = [&] { return !thread_error_.empty(); };
-  if (!failed() && (done_ || closing_)) throw std::logic_error("VideoEncoder::push after finish() or abort()");
-  not_full_.wait(lock, [&] { return queue_.size() < kQueueDepth || closing_ || failed(); });
-  if (failed()) {
-    lock.unlock();
-    failWithThreadError();
-  }
-  if (closing_) throw std::logic_error("VideoEncoder::push after finish() or abort()");
-  queue_.push_back(frame);
-  not_empty_.notify_one();
+  VideoFrame& f = acquire();
+  f.image.rgb = frame.rgb;
+  submit(f);
 }
 
 void VideoEncoder::run() {
-  // Every failure ends here rather than in std::terminate: the caller learns of it from push() or finish().
+  // Every failure ends here rather than in std::terminate: the caller learns of it from acquire(), submit()
+  // or finish().
   int index = 0;
   std::string error;
   try {
-    cv::Mat bgr(height_, width_, CV_8UC3);
     for (;; ++index) {
-      Image frame;
+      VideoFrame* frame = nullptr;
       {
         std::unique_lock<std::mutex> lock(mutex_);
         not_empty_.wait(lock, [&] { return !queue_.empty() || closing_; });
         if (queue_.empty()) return;  // closing and drained
-        frame = std::move(queue_.front());
+        frame = queue_.front();
         queue_.pop_front();
-        not_full_.notify_one();
       }
       if (hook_) hook_(index);
-      const cv::Mat rgb(height_, width_, CV_8UC3, frame.rgb.data());
-      cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
-      writer_->write(bgr);
+      if (frame->draw_overlay) drawOverlay(frame->image, frame->overlay);
+      av_->encode(frame->image, index);
       std::lock_guard<std::mutex> lock(mutex_);
+      free_.push_back(frame);
       ++written_;
+      not_full_.notify_one();
     }
   } catch (const std::exception& e) {
     error = e.what();
@@ -141,7 +343,10 @@ void VideoEncoder::run() {
   }
   std::lock_guard<std::mutex> lock(mutex_);
   thread_error_ = "video: encoding frame " + std::to_string(index) + " into '" + path_ + "' failed: " + error;
-  queue_.clear();
+  while (!queue_.empty()) {
+    free_.push_back(queue_.front());
+    queue_.pop_front();
+  }
   not_full_.notify_all();
 }
 
@@ -151,18 +356,13 @@ void VideoEncoder::stopThread() {
     closing_ = true;
   }
   not_empty_.notify_all();
+  not_full_.notify_all();
   if (thread_.joinable()) thread_.join();
 }
 
 void VideoEncoder::discard() {
   stopThread();
-  try {
-    if (writer_) writer_->release();
-  } catch (...) {
-    // Discarding follows an error being reported (or runs in the destructor, possibly during unwinding):
-    // the file is removed anyway, so a failure to close it adds nothing.
-  }
-  writer_.reset();
+  av_.reset();  // closes the file without a trailer
   done_ = true;
   std::remove(partial_.c_str());
 }
@@ -179,22 +379,25 @@ void VideoEncoder::finish() {
   }
   stopThread();
   if (!thread_error_.empty()) failWithThreadError();
-  try {
-    writer_->release();
-  } catch (const std::exception& e) {
-    thread_error_ = "video: closing '" + path_ + "' failed: " + e.what();
+  if (written_ == 0) {
+    discard();
+    throw UserError("video: nothing was encoded into '" + path_ + "' (0 frames)");
   }
-  writer_.reset();
-  done_ = true;
-  if (!thread_error_.empty()) {
-    std::remove(partial_.c_str());
+  try {
+    av_->close();
+    av_.reset();
+    const long long n = packetsInFile(partial_);
+    if (n != written_) {
+      throw VideoEncoderError("reading it back gave " + std::to_string(n) + " frames, " + std::to_string(written_) +
+                              " were encoded");
+    }
+  } catch (const std::exception& e) {
+    thread_error_ = "video: finishing '" + path_ + "' failed: " + e.what();
+    discard();
     throw VideoEncoderError(thread_error_);
   }
+  done_ = true;
   std::error_code ec;
-  if (written_ == 0 || fs::file_size(partial_, ec) == 0 || ec) {
-    std::remove(partial_.c_str());
-    throw UserError("video: nothing was encoded into '" + path_ + "' (" + std::to_string(written_) + " frames)");
-  }
   fs::rename(partial_, path_, ec);
   if (ec) {
     std::remove(partial_.c_str());
@@ -207,7 +410,10 @@ void VideoEncoder::abort() {
   {
     // Drop queued frames: an aborted encode should stop promptly, not drain.
     std::lock_guard<std::mutex> lock(mutex_);
-    queue_.clear();
+    while (!queue_.empty()) {
+      free_.push_back(queue_.front());
+      queue_.pop_front();
+    }
   }
   not_full_.notify_all();
   discard();

@@ -61,19 +61,18 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
   return r;
 }
 
-// The series of rows [first, last], thinned to at most `max_points` samples.
-void addSeries(render::Chart& chart, const std::string& name, std::array<uint8_t, 3> color,
-               const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last, size_t max_points,
-               bool absolute = false) {
-  render::Series s;
+// Fills `s` with the rows [first, last] of `v`, thinned to at most `max_points` samples; reuses its storage.
+void fillSeries(render::Series& s, const char* name, std::array<uint8_t, 3> color, const std::vector<double>& t,
+                const std::vector<double>& v, size_t first, size_t last, size_t max_points, bool absolute = false) {
   s.name = name;
   s.color = color;
+  s.t.clear();
+  s.v.clear();
   const size_t stride = std::max<size_t>(1, (last - first + 1) / max_points);
   for (size_t i = first; i <= last; i += stride) {
     s.t.push_back(t[i]);
     s.v.push_back(absolute ? std::abs(v[i]) : v[i]);
   }
-  chart.series.push_back(std::move(s));
 }
 
 }  // namespace
@@ -103,13 +102,14 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
 
   const physics::RobotDefinition robot = physics::defineRobot(p.robot);
   const int sliders = robot.numSliders();
+  GSO_CHECK(robot.numSensors() <= 3 && sliders <= 3, "a robot with more than three sensors or sliders");
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
   auto renderer = render::makeRenderer(rp, v.renderer == render::RendererKind::Null);
   VideoResult result;
   result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
-  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, render::codecName(v.codec));
+  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, v.encoder);
   result.codec = encoder.codec();
   result.renderer = renderer->description();
 
@@ -122,8 +122,10 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), static_cast<double>(frames), "frames");
-  render::Image image;
   render::TrailPoints trail;
+  const char* sensor_names[] = {"x_1", "x_2", "x_3"};
+  const std::array<std::array<uint8_t, 3>, 3> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
+  const size_t max_points = 400;
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;
   for (long long k = 0; k < frames; ++k) {
@@ -159,10 +161,13 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       }
       trail.push_back({pose.p[0], pose.p[1], 0.0});
     }
-    renderer->render(scene_now, trail, image);
+    // Rendered here while the encoder thread overlays and encodes the frames before this one.
+    render::VideoFrame& frame = encoder.acquire();
+    renderer->render(scene_now, trail, frame.image);
 
+    frame.draw_overlay = v.overlay;
     if (v.overlay) {
-      render::OverlayData od;
+      render::OverlayData& od = frame.overlay;
       od.t_now = t;
       od.window_s = v.window;
       const std::string reward_text = p.reward.type == control::RewardParams::Type::None
@@ -172,33 +177,31 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
                               controller_name, t, reward_text, lerp(rec.speed));
       const size_t first = static_cast<size_t>(
           std::lower_bound(rec.t.begin(), rec.t.begin() + static_cast<long>(row) + 1, t - v.window) - rec.t.begin());
-      const size_t max_points = 400;
-      const std::array<std::array<uint8_t, 3>, 3> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
-      render::Chart sensors;
+      od.charts.resize(rec.has_phi ? 3 : 2);
+      render::Chart& sensors = od.charts[0];
       sensors.title = "sensors";
       sensors.y_label = "x_i";
       sensors.y_min = -1.0;
       sensors.y_max = 1.0;
+      sensors.series.resize(static_cast<size_t>(robot.numSensors()));
       for (int i = 0; i < robot.numSensors(); ++i) {
-        addSeries(sensors, fmt::format("x_{}", i + 1), colors[i], rec.t, rec.x[i], first, row, max_points);
+        fillSeries(sensors.series[i], sensor_names[i], colors[i], rec.t, rec.x[i], first, row, max_points);
       }
-      od.charts.push_back(std::move(sensors));
       if (rec.has_phi) {
-        render::Chart phi;
+        render::Chart& phi = od.charts[1];
         phi.title = "phi of C";
         phi.y_label = "[rad]";
-        addSeries(phi, "phi", {240, 200, 60}, rec.t, rec.phi, first, row, max_points);
-        od.charts.push_back(std::move(phi));
+        phi.series.resize(1);
+        fillSeries(phi.series[0], "phi", {240, 200, 60}, rec.t, rec.phi, first, row, max_points);
       }
-      render::Chart motion;
+      render::Chart& motion = od.charts.back();
       motion.title = spin ? "spin" : "speed";
       motion.y_label = spin ? "|w_z| [rad/s]" : "|v| [m/s]";
-      addSeries(motion, spin ? "|w_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed, first, row,
-                max_points, spin);
-      od.charts.push_back(std::move(motion));
-      render::drawOverlay(image, od);
+      motion.series.resize(1);
+      fillSeries(motion.series[0], spin ? "|w_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed,
+                 first, row, max_points, spin);
     }
-    encoder.push(image);
+    encoder.submit(frame);
     if ((k & 7) == 0) bar.update(static_cast<double>(k));
   }
   encoder.finish();

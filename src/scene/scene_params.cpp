@@ -161,8 +161,18 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
             "simulated seconds per video second (e.g. 4 for a 60-minute run in 15 minutes)");
   t.addReal("video.start", &v.start, 0.0, 1e7, "s", "simulated time of the first frame");
   t.addReal("video.end", &v.end, 0.0, 1e7, "s", "simulated time of the last frame (0: the end of the run)");
-  t.addChoice("video.codec", &v.codec, {{"avc1", Codec::Avc1}, {"mp4v", Codec::Mp4v}},
-              "avc1: H.264 (falls back to mp4v with a warning); mp4v: MPEG-4 part 2, faster to encode");
+  auto& e = v.encoder;
+  t.addChoice("video.codec", &e.codec, {{"avc1", Codec::Avc1}, {"mp4v", Codec::Mp4v}},
+              "avc1: H.264 through libx264 (falls back to mp4v with a warning); mp4v: MPEG-4 part 2");
+  std::vector<std::string> presets(std::begin(render::kX264Presets), std::end(render::kX264Presets));
+  t.addChoice("video.preset", &e.preset, presets,
+              "H.264 speed/size trade-off (libx264 preset): faster presets make larger files at the same crf");
+  t.addInt("video.crf", &e.crf, 0, 51, "", "H.264 constant rate factor: 0 lossless, 18 visually lossless, 23 good");
+  t.addReal("video.keyframe_interval", &e.keyframe_interval, 1e-3, 60.0, "s",
+            "time between keyframes: the granularity of seeking");
+  t.addInt("video.encoder_threads", &e.threads, 1, 16, "",
+           "libx264 threads; fixed rather than per machine so that a video file is the same anywhere");
+  t.addInt("video.mp4v_quantiser", &e.mp4v_quantiser, 1, 31, "", "mp4v: fixed quantiser, 1 best .. 31");
   t.addChoice("video.renderer", &v.renderer, {{"osmesa", RendererKind::OSMesa}, {"blank", RendererKind::Null}},
               "osmesa: the pictures (llvmpipe); blank: plain frames without GL (the null renderer), to test the video "
               "pipeline");

@@ -45,9 +45,15 @@ Image testFrame(int w, int h, int k) {
   return img;
 }
 
-std::string errorOf(const std::string& path, double fps, int w, int h, const std::string& codec) {
+EncoderParams params(const std::string& codec) {
+  EncoderParams p;
+  p.codec = codec == "mp4v" ? Codec::Mp4v : Codec::Avc1;
+  return p;
+}
+
+std::string errorOf(const std::string& path, double fps, int w, int h, const EncoderParams& p = {}) {
   try {
-    VideoEncoder e(path, fps, w, h, codec);
+    VideoEncoder e(path, fps, w, h, p);
   } catch (const UserError& e) {
     return e.what();
   }
@@ -63,7 +69,7 @@ TEST_P(VideoEncoderCodec, AllFramesAndDurationReadBack) {
   const std::string path = tempDir() + "/frames_" + codec + ".mp4";
   fs::remove(path);
   {
-    VideoEncoder enc(path, fps, w, h, codec);
+    VideoEncoder enc(path, fps, w, h, params(codec));
     EXPECT_EQ(enc.codec(), codec);
     for (int k = 0; k < n; ++k) enc.push(testFrame(w, h, k));
     EXPECT_TRUE(fs::exists(enc.partialPath()));
@@ -113,25 +119,36 @@ TEST(VideoEncoder, FinishWithoutFramesFailsAndLeavesNoFile) {
 
 TEST(VideoEncoder, BadInputNamesTheProblem) {
   const std::string ok = tempDir() + "/bad.mp4";
-  EXPECT_EQ(errorOf(ok, 30, 64, 48, "h265x"), "video: codec = 'h265x' is unknown (expected avc1 or mp4v)");
-  EXPECT_EQ(errorOf(ok, 30, 0, 0, "avc1"), "video: resolution 0x0 is out of range [16, 7680] x [16, 4320]");
-  EXPECT_EQ(errorOf(ok, 30, 100000, 720, "avc1"),
-            "video: resolution 100000x720 is out of range [16, 7680] x [16, 4320]");
-  EXPECT_EQ(errorOf(ok, 30, 65, 48, "avc1"), "video: resolution 65x48 must be even in both directions (4:2:0 chroma)");
-  EXPECT_EQ(errorOf(ok, 0, 64, 48, "avc1"), "video: fps = 0 is out of range (0, 240]");
-  EXPECT_EQ(errorOf("/nonexistent-gso-dir/out.mp4", 30, 64, 48, "avc1"),
+  EncoderParams bad;
+  bad.preset = "warp";
+  EXPECT_EQ(errorOf(ok, 30, 64, 48, bad),
+            "video: preset = 'warp' is unknown (expected one of ultrafast, superfast, veryfast, faster, fast, medium, "
+            "slow, slower, veryslow)");
+  bad = {};
+  bad.crf = 52;
+  EXPECT_EQ(errorOf(ok, 30, 64, 48, bad), "video: crf = 52 is out of range [0, 51]");
+  bad = {};
+  bad.keyframe_interval = 0;
+  EXPECT_EQ(errorOf(ok, 30, 64, 48, bad), "video: keyframe_interval = 0 s is out of range (0, 60]");
+  bad = {};
+  bad.threads = 0;
+  EXPECT_EQ(errorOf(ok, 30, 64, 48, bad), "video: encoder_threads = 0 is out of range [1, 16]");
+  EXPECT_EQ(errorOf(ok, 30, 0, 0), "video: resolution 0x0 is out of range [16, 7680] x [16, 4320]");
+  EXPECT_EQ(errorOf(ok, 30, 100000, 720), "video: resolution 100000x720 is out of range [16, 7680] x [16, 4320]");
+  EXPECT_EQ(errorOf(ok, 30, 65, 48), "video: resolution 65x48 must be even in both directions (4:2:0 chroma)");
+  EXPECT_EQ(errorOf(ok, 0, 64, 48), "video: fps = 0 is out of range (0, 240]");
+  EXPECT_EQ(errorOf("/nonexistent-gso-dir/out.mp4", 30, 64, 48),
             "video: cannot write '/nonexistent-gso-dir/out.mp4': directory '/nonexistent-gso-dir' does not exist");
   const std::string file_as_dir = tempDir() + "/plain-file";
   { std::ofstream(file_as_dir) << "x"; }
-  EXPECT_EQ(errorOf(file_as_dir + "/out.mp4", 30, 64, 48, "avc1"),
+  EXPECT_EQ(errorOf(file_as_dir + "/out.mp4", 30, 64, 48),
             "video: cannot write '" + file_as_dir + "/out.mp4': directory '" + file_as_dir + "' does not exist");
   const std::string dir_mp4 = tempDir() + "/dir.mp4";
   fs::create_directories(dir_mp4);
-  EXPECT_EQ(errorOf(dir_mp4, 30, 64, 48, "avc1"), "video: cannot write '" + dir_mp4 + "': it is a directory");
-  EXPECT_EQ(errorOf(tempDir() + "/noext", 30, 64, 48, "avc1"),
-            "video: path '" + tempDir() +
-                "/noext' needs a file name with an extension such as .mp4 "
-                "(the extension selects the container)");
+  EXPECT_EQ(errorOf(dir_mp4, 30, 64, 48), "video: cannot write '" + dir_mp4 + "': it is a directory");
+  EXPECT_EQ(errorOf(tempDir() + "/noext", 30, 64, 48), "video: path '" + tempDir() +
+                                                           "/noext' needs a file name with an extension such as .mp4 "
+                                                           "(the extension selects the container)");
   EXPECT_FALSE(fs::exists(ok));
 }
 
@@ -140,7 +157,7 @@ TEST(VideoEncoder, BadInputNamesTheProblem) {
 TEST(VideoEncoder, AFailureOnTheEncoderThreadReachesPushAndLeavesNoFile) {
   const std::string path = tempDir() + "/thread_fails.mp4";
   fs::remove(path);
-  VideoEncoder enc(path, 30, 64, 48, "mp4v", [](int k) {
+  VideoEncoder enc(path, 30, 64, 48, params("mp4v"), [](int k) {
     if (k == 3) throw std::runtime_error("disk on fire");
   });
   const std::string partial = enc.partialPath();
@@ -171,7 +188,7 @@ TEST(VideoEncoder, AFailureOnTheEncoderThreadReachesPushAndLeavesNoFile) {
 TEST(VideoEncoder, AFailureOnTheLastFrameReachesFinishAndLeavesNoFile) {
   const std::string path = tempDir() + "/last_fails.mp4";
   fs::remove(path);
-  VideoEncoder enc(path, 30, 64, 48, "avc1", [](int k) {
+  VideoEncoder enc(path, 30, 64, 48, params("avc1"), [](int k) {
     if (k == 4) throw 42;
   });
   for (int k = 0; k < 5; ++k) enc.push(testFrame(64, 48, k));
@@ -190,7 +207,7 @@ TEST(VideoEncoder, FaultInjectionFromTheEnvironment) {
   const std::string path = tempDir() + "/env_fails.mp4";
   fs::remove(path);
   setenv("GSO_FAULT_ENCODER_FRAME", "1", 1);
-  VideoEncoder enc(path, 30, 64, 48, "mp4v");
+  VideoEncoder enc(path, 30, 64, 48, params("mp4v"));
   unsetenv("GSO_FAULT_ENCODER_FRAME");
   std::string message;
   try {

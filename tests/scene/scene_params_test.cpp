@@ -89,13 +89,14 @@ TEST(SceneParams, ChoicesAreParsedIntoEnums) {
   Scene s(kRobots);
   loadScene(s, "",
             {"robot.servo.variant=pid_2006", "controller.model_s=paper_s", "video.camera=top", "reward.type=spin",
-             "physics.contact.rolling_axes=all", "video.codec=mp4v"});
+             "physics.contact.rolling_axes=all", "video.codec=mp4v", "video.preset=veryfast"});
   EXPECT_EQ(s.params.robot.servo.variant, physics::ServoVariant::Pid2006);
   EXPECT_EQ(s.params.controller.homeokinetic.model_s, control::ModelSTerm::PaperS);
   EXPECT_EQ(s.params.video.render.camera.mode, render::CameraMode::Top);
   EXPECT_EQ(s.params.reward.type, control::RewardParams::Type::Spin);
   EXPECT_EQ(s.params.physics.contact.rolling_axes, physics::RollingAxes::All);
-  EXPECT_EQ(s.params.video.codec, render::Codec::Mp4v);
+  EXPECT_EQ(s.params.video.encoder.codec, render::Codec::Mp4v);
+  EXPECT_EQ(s.params.video.encoder.preset, "veryfast");
   EXPECT_EQ(s.table.toJson()["video"]["camera"], "top");
 }
 
