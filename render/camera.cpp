@@ -94,4 +94,14 @@ Eigen::Matrix4d modelMatrix(const Primitive& prim) {
   return m.matrix();
 }
 
+Eigen::Vector4d boundingSphere(const Primitive& prim) {
+  if (prim.shape == Primitive::Shape::Segment) {
+    const Eigen::Vector3d a = vec(prim.a), b = vec(prim.b);
+    const Eigen::Vector3d c = 0.5 * (a + b);
+    return {c.x(), c.y(), c.z(), std::hypot(prim.radius, 0.5 * (b - a).norm())};
+  }
+  const double r = prim.shape == Primitive::Shape::Cylinder ? std::hypot(prim.radius, prim.half_length) : prim.radius;
+  return {prim.pose.p[0], prim.pose.p[1], prim.pose.p[2], r};
+}
+
 }  // namespace gso::render

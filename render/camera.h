@@ -27,5 +27,7 @@ CameraView cameraFor(const CameraParams& p, const SceneDescription& scene, doubl
 // Model matrix of a primitive: unit sphere scaled by radius; unit cylinder (radius 1, z in [-1, 1]) scaled by
 // radius and half_length; Segment as a cylinder of `radius` from a to b.
 Eigen::Matrix4d modelMatrix(const Primitive& prim);
+// A sphere enclosing the primitive: its centre [m] in xyz and its radius [m] in w.
+Eigen::Vector4d boundingSphere(const Primitive& prim);
 
 }  // namespace gso::render

@@ -3,6 +3,7 @@
 #include <GL/osmesa.h>
 
 #include <algorithm>
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <cstring>
@@ -32,6 +33,35 @@ constexpr float kTrailColor[4] = {0.95f, 0.45f, 0.10f, 0.85f};
 // Towards the light, about 45 degrees high from the default chase camera's front left, so shadows fall
 // behind the robot to the viewer's right and stay in view next to it.
 Eigen::Vector3d lightDirection() { return Eigen::Vector3d(-0.35, -0.6, 0.72).normalized(); }
+
+// The rectangle of ground (x0, y0, x1, y1) [m] the scene's shadow can fall on: the bounding box of each
+// primitive's bounding sphere projected along the light onto z = 0 (an ellipse whose x and y half extents
+// are the radius times the norms of the projection's rows), widened by the filter's reach, and clipped to
+// the light's box. Outside it every shadow tap would return "lit": the plain ground shader draws there, and
+// the picture is the same while the shadowed shader covers a tenth of the screen instead of a third.
+std::array<double, 4> shadowCell(const SceneDescription& scene, const Eigen::Vector3d& light,
+                                 const Eigen::Vector3d& focus) {
+  constexpr double kFilterReach = 8.0 * 2.0 * kShadowHalfExtent / kShadowMapSize;  // [m] PCF taps and bias
+  const double sx = std::sqrt(1.0 + std::pow(light.x() / light.z(), 2));
+  const double sy = std::sqrt(1.0 + std::pow(light.y() / light.z(), 2));
+  double x0 = INFINITY, y0 = INFINITY, x1 = -INFINITY, y1 = -INFINITY;
+  for (const Primitive& prim : scene.primitives) {
+    const Eigen::Vector4d b = boundingSphere(prim);
+    const double cx = b.x() - b.z() * light.x() / light.z(), cy = b.y() - b.z() * light.y() / light.z();
+    x0 = std::min(x0, cx - b.w() * sx - kFilterReach);
+    x1 = std::max(x1, cx + b.w() * sx + kFilterReach);
+    y0 = std::min(y0, cy - b.w() * sy - kFilterReach);
+    y1 = std::max(y1, cy + b.w() * sy + kFilterReach);
+  }
+  const double lx0 = focus.x() - kShadowHalfExtent, lx1 = focus.x() + kShadowHalfExtent;
+  const double ly0 = focus.y() - kShadowHalfExtent, ly1 = focus.y() + kShadowHalfExtent;
+  x0 = std::clamp(x0, lx0, lx1);
+  x1 = std::clamp(x1, lx0, lx1);
+  y0 = std::clamp(y0, ly0, ly1);
+  y1 = std::clamp(y1, ly0, ly1);
+  if (!(x1 > x0 && y1 > y0)) return {focus.x(), focus.y(), focus.x(), focus.y()};  // no shadow in the box
+  return {x0, y0, x1, y1};
+}
 
 struct GpuMesh {
   GLuint vao = 0, vbo = 0, ebo = 0;
@@ -467,11 +497,17 @@ void OsmesaRenderer::render(const SceneDescription& scene, const TrailPoints& tr
   r.scene->set("u_shininess", 48.0f);
   for (const Primitive* prim : opaque) drawPrimitive(*prim, 0, 0.0f);
 
-  // Ground as a 3 x 3 grid: only the centre cell (the light's box) needs shadow taps.
+  // Ground as a 3 x 3 grid: only the centre cell, where the robot's shadow can fall, needs shadow taps.
   const float fx = static_cast<float>(focus.x()), fy = static_cast<float>(focus.y());
-  const float in = p.shadows ? static_cast<float>(kShadowHalfExtent) : kGroundHalfSize;
-  const float xs[4] = {fx - kGroundHalfSize, fx - in, fx + in, fx + kGroundHalfSize};
-  const float ys[4] = {fy - kGroundHalfSize, fy - in, fy + in, fy + kGroundHalfSize};
+  float xs[4] = {fx - kGroundHalfSize, fx - kGroundHalfSize, fx + kGroundHalfSize, fx + kGroundHalfSize};
+  float ys[4] = {fy - kGroundHalfSize, fy - kGroundHalfSize, fy + kGroundHalfSize, fy + kGroundHalfSize};
+  if (p.shadows) {
+    const std::array<double, 4> cell = shadowCell(scene, light, focus);
+    xs[1] = static_cast<float>(cell[0]);
+    ys[1] = static_cast<float>(cell[1]);
+    xs[2] = static_cast<float>(cell[2]);
+    ys[2] = static_cast<float>(cell[3]);
+  }
   glBindVertexArray(r.empty_vao);
   setLit(*r.ground);
   r.ground->set("u_rect", xs[1], ys[1], xs[2], ys[2]);

@@ -29,7 +29,9 @@ struct RenderParams {
   int width = 1280;  // [px] [16, 7680]
   int height = 720;  // [px] [16, 4320]
   bool shadows = true;
-  int msaa = 4;         // samples per pixel: 0 (off), 2, 4 or 8
+  // Samples per pixel: 0 (off), 2, 4 or 8. Off by default: on llvmpipe 2x and 4x cost the same, about 45 %
+  // of the frame rate (bench/video); `video.msaa=4` is the full-quality look.
+  int msaa = 0;
   int supersample = 1;  // 1 (off) or 2: render at twice the size and box-filter down
   bool trail = true;
   CameraParams camera;
@@ -50,11 +52,13 @@ inline constexpr const char* kX264Presets[] = {"ultrafast", "superfast", "veryfa
 // (moov) in front, 4:2:0 chroma and BT.709 colour tags, so that browsers play it as it downloads.
 struct EncoderParams {
   Codec codec = Codec::Avc1;
-  std::string preset = "superfast";  // H.264: a libx264 preset (kX264Presets)
-  int crf = 23;                      // H.264: constant rate factor, 0 (lossless) .. 51; lower is better
-  double keyframe_interval = 2.0;    // [s] between keyframes (seeking granularity), (0, 60]
-  int threads = 2;                   // H.264: libx264 threads, 1..16; fixed so that a file is the same anywhere
-  int mp4v_quantiser = 3;            // mp4v: fixed quantiser 1 (best) .. 31
+  // H.264: a libx264 preset (kX264Presets). ultrafast keeps 720p filming ahead of MuJoCo's bare render;
+  // superfast makes files 2.5x smaller at 10-15 % fewer frames per second (bench/video, README).
+  std::string preset = "ultrafast";
+  int crf = 23;                    // H.264: constant rate factor, 0 (lossless) .. 51; lower is better
+  double keyframe_interval = 2.0;  // [s] between keyframes (seeking granularity), (0, 60]
+  int threads = 2;                 // H.264: libx264 threads, 1..16; fixed so that a file is the same anywhere
+  int mp4v_quantiser = 3;          // mp4v: fixed quantiser 1 (best) .. 31
 };
 
 enum class RendererKind {

@@ -342,6 +342,52 @@ TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
   EXPECT_EQ(ffprobe(d / "top.mp4"), "h264,320,240,2.000000,20\n");
 }
 
+// What a browser needs to play a video as it downloads: H.264, 4:2:0, the index (moov) before the data.
+TEST(Video, AFilmedRunIsBrowserPlayableAndTheSameWhenFilmedAgain) {
+  const fs::path d = tempDir("video_same");
+  Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 3s --video --out " + (d / "run").string() +
+                 kSmallVideo);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const fs::path first = d / "run" / "video.mp4";
+  const std::string pix = shell(
+                              "ffprobe -v error -select_streams v:0 -show_entries stream=codec_name,pix_fmt "
+                              "-of csv=p=0 " +
+                              first.string())
+                              .output;
+  EXPECT_EQ(pix, "h264,yuv420p\n");
+  const auto boxes = gso::testing_support::mp4TopLevelBoxes(first);
+  const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+  ASSERT_TRUE(moov != boxes.end() && mdat != boxes.end());
+  EXPECT_LT(moov, mdat) << "faststart: the index must precede the media data";
+  // Filmed again from the recorded run: the same decoded frames, however the threads were scheduled.
+  r = gso("render " + (d / "run").string() + kSmallVideo + " --out " + (d / "again.mp4").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string a = gso::testing_support::decodedFrameHashes(first);
+  EXPECT_EQ(std::count(a.begin(), a.end(), '\n'), 30) << a;
+  EXPECT_EQ(a, gso::testing_support::decodedFrameHashes(d / "again.mp4"));
+}
+
+// An encoder that cannot start exits non-zero with the reason and leaves no file: an unknown preset is
+// refused with the scene's other bad values (2); a destination libav cannot create fails when opened (4).
+TEST(Video, AnEncoderThatCannotStartSaysWhyAndLeavesNoFile) {
+  const fs::path d = tempDir("video_cannot");
+  Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = gso("render " + (d / "run").string() + " --set video.preset=warp");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'video.preset' = 'warp' is not one of: ultrafast, superfast"));
+  r = gso("render " + (d / "run").string() + " --set video.crf=60");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'video.crf' = 60 is out of range [0, 51]"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  // /proc takes no new files, not even from root (for whom every directory passes the access() check).
+  r = gso("render " + (d / "run").string() + kSmallVideo + " --out /proc/gso-video.mp4");
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("video: cannot open '/proc/gso-video.partial.mp4' for writing"));
+  EXPECT_FALSE(fs::exists("/proc/gso-video.mp4"));
+}
+
 // GSO_FAULT_ENCODER_FRAME makes the encoder thread fail at that frame (render/video_encoder.h).
 TEST(Video, AnEncoderFailureExitsWithItsMessageAndLeavesNoFile) {
   const fs::path d = tempDir("video_fails");

@@ -1,7 +1,9 @@
 #include "render/video_encoder.h"
 
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>
@@ -10,7 +12,12 @@
 #include <memory>
 #include <sstream>
 
+#include <signal.h>
+#include <sys/resource.h>
+
 #include "core/error.h"
+#include "render/golden.h"
+#include "support/test_files.h"
 
 namespace gso::render {
 namespace {
@@ -84,6 +91,15 @@ TEST_P(VideoEncoderCodec, AllFramesAndDurationReadBack) {
           "stream=nb_read_frames,codec_name -of csv=p=0 '" +
           path + "'");
   EXPECT_EQ(stream, std::string(ffprobe_name) + "," + std::to_string(n));
+  // Browser-playable: 4:2:0 chroma, BT.709 tags, and the index (moov) before the media data (faststart).
+  EXPECT_EQ(
+      run("ffprobe -v error -select_streams v:0 -show_entries stream=pix_fmt,color_space -of csv=p=0 '" + path + "'"),
+      "yuv420p,bt709");
+  const std::vector<std::string> boxes = testing_support::mp4TopLevelBoxes(path);
+  const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+  ASSERT_NE(moov, boxes.end());
+  ASSERT_NE(mdat, boxes.end());
+  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "the index must come first (faststart)";
   const double duration = std::stod(run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + path + "'"));
   // The container stores time in ticks and rounds the last frame's duration; one frame (1/fps) is the
   // resolution we can claim.
@@ -224,6 +240,131 @@ TEST(VideoEncoder, FaultInjectionFromTheEnvironment) {
 TEST(VideoEncoder, WrongFrameSizeIsRejected) {
   VideoEncoder enc(tempDir() + "/size.mp4", 30, 64, 48);
   EXPECT_THROW(enc.push(Image(32, 32)), std::invalid_argument);
+}
+
+// Pixels that do not compress: enough bytes per frame to hit a small file-size limit quickly.
+Image noiseFrame(int w, int h, unsigned seed) {
+  Image img(w, h);
+  for (auto& b : img.rgb) {
+    seed = seed * 1103515245u + 12345u;
+    b = static_cast<uint8_t>(seed >> 24);
+  }
+  return img;
+}
+
+std::string encodeFrames(const std::string& path, const EncoderParams& p, int n, double fps = 15.0) {
+  VideoEncoder enc(path, fps, 160, 96, p);
+  for (int k = 0; k < n; ++k) enc.push(testFrame(160, 96, k));
+  enc.finish();
+  return path;
+}
+
+// Each video.* encoder key must change the file the way it says: the preset picks the H.264 profile
+// (ultrafast has no CABAC or B-frames: Constrained Baseline; superfast: High), the rate factor the size, the
+// keyframe interval where the keyframes are.
+TEST(VideoEncoder, TheSettingsReachTheEncoder) {
+  const std::string d = tempDir();
+  auto probe = [&](const std::string& file, const std::string& entries) {
+    return run("ffprobe -v error -select_streams v:0 -show_entries " + entries + " -of csv=p=0 '" + file + "'");
+  };
+  EncoderParams p;
+  p.preset = "ultrafast";
+  EXPECT_EQ(probe(encodeFrames(d + "/ultrafast.mp4", p, 20), "stream=profile"), "Constrained Baseline");
+  p.preset = "superfast";
+  EXPECT_EQ(probe(encodeFrames(d + "/superfast.mp4", p, 20), "stream=profile"), "High");
+
+  p = {};
+  p.crf = 10;
+  const auto fine = fs::file_size(encodeFrames(d + "/crf10.mp4", p, 20));
+  p.crf = 40;
+  const auto coarse = fs::file_size(encodeFrames(d + "/crf40.mp4", p, 20));
+  EXPECT_GT(fine, 2 * coarse) << "crf 10 should make a much larger file than crf 40";
+
+  // 45 frames at 15 fps with a keyframe every second: keyframes at frames 0, 15 and 30.
+  p = {};
+  p.keyframe_interval = 1.0;
+  const std::string flags = probe(encodeFrames(d + "/gop.mp4", p, 45), "packet=flags");
+  std::vector<int> keyframes;
+  std::istringstream lines(flags);
+  std::string line;
+  for (int k = 0; std::getline(lines, line); ++k) {
+    if (line.find('K') != std::string::npos) keyframes.push_back(k);
+  }
+  EXPECT_EQ(keyframes, (std::vector<int>{0, 15, 30})) << flags;
+}
+
+// The same frames give the same file, byte for byte: no time stamps or library versions in it, and a
+// fixed thread count (the default) for the encoder's decisions.
+TEST(VideoEncoder, TheSameFramesGiveTheSameFile) {
+  const std::string d = tempDir();
+  const std::string a = testing_support::readFile(encodeFrames(d + "/same_a.mp4", {}, 30));
+  const std::string b = testing_support::readFile(encodeFrames(d + "/same_b.mp4", {}, 30));
+  EXPECT_GT(a.size(), 1000u);
+  EXPECT_TRUE(a == b) << "two encodes of the same frames differ";
+}
+
+// Drawing the overlay on the encoder thread (submit with draw_overlay) gives the frames drawing it before
+// push() gives: where the work happens does not change a pixel.
+TEST(VideoEncoder, TheOverlayDrawnOnTheEncoderThreadIsTheOverlayDrawnBefore) {
+  const std::string d = tempDir();
+  const int w = 320, h = 240, n = 12;
+  OverlayData od = goldenOverlayData();
+  {
+    VideoEncoder enc(d + "/overlay_before.mp4", 15, w, h);
+    for (int k = 0; k < n; ++k) {
+      Image img = testFrame(w, h, k);
+      od.t_now = 20.0 + k;
+      drawOverlay(img, od);
+      enc.push(img);
+    }
+    enc.finish();
+  }
+  {
+    VideoEncoder enc(d + "/overlay_thread.mp4", 15, w, h);
+    for (int k = 0; k < n; ++k) {
+      VideoFrame& f = enc.acquire();
+      f.image = testFrame(w, h, k);
+      f.overlay = od;
+      f.overlay.t_now = 20.0 + k;
+      f.draw_overlay = true;
+      enc.submit(f);
+    }
+    enc.finish();
+  }
+  const std::string before = testing_support::decodedFrameHashes(d + "/overlay_before.mp4");
+  EXPECT_EQ(std::count(before.begin(), before.end(), '\n'), n);
+  EXPECT_EQ(before, testing_support::decodedFrameHashes(d + "/overlay_thread.mp4"));
+}
+
+// A write that fails (here: the file-size limit, EFBIG, standing in for a full disk) is reported with the
+// system's reason, and neither the partial file nor the final one is left.
+TEST(VideoEncoder, AFailedWriteIsReportedWithItsCauseAndLeavesNoFile) {
+  const std::string path = tempDir() + "/too_large.mp4";
+  fs::remove(path);
+  rlimit old{};
+  ASSERT_EQ(getrlimit(RLIMIT_FSIZE, &old), 0);
+  const auto previous = signal(SIGXFSZ, SIG_IGN);  // else the kernel ends the process at the limit
+  rlimit small = old;
+  small.rlim_cur = 64 * 1024;
+  ASSERT_EQ(setrlimit(RLIMIT_FSIZE, &small), 0);
+  std::string message, partial;
+  try {
+    EncoderParams p;
+    p.crf = 0;
+    VideoEncoder enc(path, 15, 160, 96, p);
+    partial = enc.partialPath();
+    for (int k = 0; k < 100; ++k) enc.push(noiseFrame(160, 96, static_cast<unsigned>(k)));
+    enc.finish();
+  } catch (const VideoEncoderError& e) {
+    message = e.what();
+  }
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, previous);
+  EXPECT_THAT(message, ::testing::HasSubstr("File too large")) << message;
+  EXPECT_THAT(message, ::testing::HasSubstr(path));
+  EXPECT_FALSE(partial.empty());
+  EXPECT_FALSE(fs::exists(partial));
+  EXPECT_FALSE(fs::exists(path));
 }
 
 }  // namespace

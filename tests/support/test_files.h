@@ -12,6 +12,7 @@
 #include <functional>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace gso::testing_support {
 
@@ -62,6 +63,43 @@ std::string errorOf(const std::function<void()>& f) {
     return e.what();
   }
   return "(no error)";
+}
+
+// The types of an MP4 file's top-level boxes in file order ("ftyp", "moov", "mdat", ...), read from their
+// 8-byte headers (a size of 1 means a 64-bit size follows). A file whose index is at the front
+// ("faststart", playable while it downloads) has "moov" before "mdat".
+inline std::vector<std::string> mp4TopLevelBoxes(const std::filesystem::path& file) {
+  std::vector<std::string> boxes;
+  std::ifstream f(file, std::ios::binary);
+  const auto size = std::filesystem::file_size(file);
+  uint64_t offset = 0;
+  while (offset + 8 <= size && boxes.size() < 64) {
+    f.seekg(static_cast<std::streamoff>(offset));
+    unsigned char h[16] = {0};
+    f.read(reinterpret_cast<char*>(h), 8);
+    uint64_t box = (uint64_t{h[0]} << 24) | (uint64_t{h[1]} << 16) | (uint64_t{h[2]} << 8) | h[3];
+    boxes.emplace_back(reinterpret_cast<char*>(h) + 4, 4);
+    if (box == 1) {
+      f.read(reinterpret_cast<char*>(h + 8), 8);
+      box = 0;
+      for (int i = 8; i < 16; ++i) box = (box << 8) | h[i];
+    }
+    if (box < 8) break;
+    offset += box;
+  }
+  return boxes;
+}
+
+// The decoded frames of a video as ffmpeg's per-frame MD5 lines (pts and hash; the header dropped), so
+// that two videos can be compared by what a viewer sees rather than by their bytes.
+inline std::string decodedFrameHashes(const std::filesystem::path& file) {
+  const CommandResult r = runCommand("ffmpeg -v error -i '" + file.string() + "' -map 0:v -f framemd5 - 2>&1");
+  std::istringstream in(r.output);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] != '#') out += line + "\n";
+  }
+  return out;
 }
 
 }  // namespace gso::testing_support
