@@ -214,9 +214,20 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
       pts.emplace_back(static_cast<int>(std::lround((px(s.t[i]) - plot.x) * k)),
                        static_cast<int>(std::lround((py(s.v[i]) - plot.y) * k)));
     }
-    if (pts.size() >= 2) {
-      cv::polylines(area, pts, false, cv::Scalar(s.color[0], s.color[1], s.color[2]), st.thickness + 1, cv::LINE_AA,
-                    kShift);
+    if (pts.size() < 2) continue;
+    // A curve w = st.thickness + 1 pixels wide as 1-pixel anti-aliased polylines offset by (i, j) pixels for
+    // i + j < w, a triangle of offsets that widens it at every slope: OpenCV draws 1-pixel AA lines with a
+    // fast incremental algorithm but wider ones as polygons with round joints, 5x slower per segment, which
+    // made the curves most of the overlay's cost (5 ms of a 720p frame with five 400-point series).
+    const cv::Scalar color(s.color[0], s.color[1], s.color[2]);
+    const int w = st.thickness + 1;
+    for (int i = 0; i < w; ++i) {
+      for (int j = 0; i + j < w; ++j) {
+        const cv::Point offset(i << kShift, j << kShift);
+        for (auto& q : pts) q += offset;
+        cv::polylines(area, pts, false, color, 1, cv::LINE_AA, kShift);
+        for (auto& q : pts) q -= offset;
+      }
     }
   }
 }

@@ -157,9 +157,12 @@ long long reproducePaper(const ReproduceOptions& o) {
   plotBarrelFigure(barrel_run, barrel, (fig_dir / "fig2").string());
 
   s["videos"] = json::object();
+  const auto t_videos = std::chrono::steady_clock::now();
   if (o.videos) {
     // A typical run is the one with the median run mean in its group; it is simulated again with a full
-    // trace up to the middle of its duration, and 30 s around that point are filmed.
+    // trace up to the middle of its duration, and kClip seconds around that point are filmed (20 s: three
+    // clips at 540p take about a third of a full-scale reproduction's wall time on two cores).
+    constexpr double kClip = 20.0;  // [s]
     const fs::path vid_dir = out / "videos";
     ensureWritableDirectory(vid_dir.string());
     struct Pick {
@@ -175,9 +178,9 @@ long long reproducePaper(const ReproduceOptions& o) {
       if (run < 0) continue;
       const double t_mid = std::floor(duration / 2);
       const fs::path run_dir = vid_dir / (p.name + "-" + runDirName(run, runs));
-      const auto scene_ptr =
-          openScene((scenes / p.scene).string(),
-                    {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + 15), "output.trace_every=1"});
+      const auto scene_ptr = openScene(
+          (scenes / p.scene).string(),
+          {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + kClip / 2), "output.trace_every=1"});
       const Scene& scene = *scene_ptr;
       RunOptions ro;
       ro.out_dir = run_dir.string();
@@ -187,17 +190,24 @@ long long reproducePaper(const ReproduceOptions& o) {
       if (!current) runScene(scene, ro);
       VideoOptions vo;
       vo.out_file = (vid_dir / (p.name + ".mp4")).string();
-      vo.overrides = {fmt::format("video.start={}", std::max(0.0, t_mid - 15)), fmt::format("video.end={}", t_mid + 15),
-                      "video.width=960", "video.height=540"};
+      vo.overrides = {fmt::format("video.start={}", std::max(0.0, t_mid - kClip / 2)),
+                      fmt::format("video.end={}", t_mid + kClip / 2), "video.width=960", "video.height=540"};
       vo.progress = true;
       if (!current || !fs::exists(vo.out_file)) renderRunVideo(run_dir.string(), vo);
       s["videos"][p.name] = {{"file", fs::relative(vo.out_file, out).string()},
                              {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, run,
                                                   p.metric == Metric::MeanAbsOmegaZ ? "mean |w_z|" : "mean speed",
-                                                  t_mid - 15, t_mid + 15)}};
+                                                  t_mid - kClip / 2, t_mid + kClip / 2)}};
     }
   }
-  s["timing"] = {{"wall_time_s", std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count()}};
+  const auto t_end = std::chrono::steady_clock::now();
+  if (o.videos) {
+    std::fprintf(stderr, "reproduce: videos: %zu filmed in %.1f s of %.1f s\n", s["videos"].size(),
+                 std::chrono::duration<double>(t_end - t_videos).count(),
+                 std::chrono::duration<double>(t_end - t0).count());
+  }
+  s["timing"] = {{"wall_time_s", std::chrono::duration<double>(t_end - t0).count()},
+                 {"videos_wall_time_s", std::chrono::duration<double>(t_end - t_videos).count()}};
   writeFileAtomically((out / "report.md").string(), reportMarkdown(s));
   writeFileAtomically((out / "report.html").string(), reportHtml(s));
   writeFileAtomically((out / "summary.json").string(), s.dump(2) + "\n");
