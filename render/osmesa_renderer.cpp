@@ -449,13 +449,37 @@ void OsmesaRenderer::render(const SceneDescription& scene, const TrailPoints& tr
   glDisable(GL_BLEND);
   glDisable(GL_CULL_FACE);
   glDepthMask(GL_TRUE);
+  // The ground the robot's shadow can reach: the only ground that takes shadow taps.
+  const std::array<double, 4> cell = p.shadows ? shadowCell(scene, light, focus) : std::array<double, 4>{};
   if (p.shadows) {
+    // Only the maps' texels under the cell are ever sampled: the light is orthographic along its direction,
+    // so the robot's parts map to the same texels as their shadows on the cell. Clearing and drawing the maps
+    // through a scissor around those texels (plus the filter's reach) gives the same depths there and skips
+    // the rest of the 1024^2 texels, most of the shadow pass's cost.
+    const Eigen::Matrix4d light_vp_d = light_proj * light_view;
+    double u0 = INFINITY, v0 = INFINITY, u1 = -INFINITY, v1 = -INFINITY;
+    for (int c = 0; c < 4; ++c) {
+      const Eigen::Vector4d q = light_vp_d * Eigen::Vector4d(cell[(c & 1) ? 2 : 0], cell[(c & 2) ? 3 : 1], 0.0, 1.0);
+      const double u = (0.5 * q.x() / q.w() + 0.5) * kShadowMapSize, v = (0.5 * q.y() / q.w() + 0.5) * kShadowMapSize;
+      u0 = std::min(u0, u);
+      u1 = std::max(u1, u);
+      v0 = std::min(v0, v);
+      v1 = std::max(v1, v);
+    }
+    constexpr int kTexelMargin = 4;  // the PCF taps reach 2.25 texels from the looked-up point
+    const int x0 = std::clamp(static_cast<int>(std::floor(u0)) - kTexelMargin, 0, kShadowMapSize);
+    const int x1 = std::clamp(static_cast<int>(std::ceil(u1)) + kTexelMargin, 0, kShadowMapSize);
+    const int y0 = std::clamp(static_cast<int>(std::floor(v0)) - kTexelMargin, 0, kShadowMapSize);
+    const int y1 = std::clamp(static_cast<int>(std::ceil(v1)) + kTexelMargin, 0, kShadowMapSize);
+    glEnable(GL_SCISSOR_TEST);
+    glScissor(x0, y0, x1 - x0, y1 - y0);
     // Slope-scaled offset against acne on the curved casters; the shaders add a constant bias.
     glEnable(GL_POLYGON_OFFSET_FILL);
     glPolygonOffset(2.0f, 4.0f);
     r.shadowPass(opaque, 0, light_vp);
     r.shadowPass(translucent, 1, light_vp);
     glDisable(GL_POLYGON_OFFSET_FILL);
+    glDisable(GL_SCISSOR_TEST);
   }
 
   glBindFramebuffer(GL_FRAMEBUFFER, r.draw_fbo);
@@ -497,12 +521,11 @@ void OsmesaRenderer::render(const SceneDescription& scene, const TrailPoints& tr
   r.scene->set("u_shininess", 48.0f);
   for (const Primitive* prim : opaque) drawPrimitive(*prim, 0, 0.0f);
 
-  // Ground as a 3 x 3 grid: only the centre cell, where the robot's shadow can fall, needs shadow taps.
+  // Ground as a 3 x 3 grid: only the centre cell, where the robot's shadow can fall, takes shadow taps.
   const float fx = static_cast<float>(focus.x()), fy = static_cast<float>(focus.y());
   float xs[4] = {fx - kGroundHalfSize, fx - kGroundHalfSize, fx + kGroundHalfSize, fx + kGroundHalfSize};
   float ys[4] = {fy - kGroundHalfSize, fy - kGroundHalfSize, fy + kGroundHalfSize, fy + kGroundHalfSize};
   if (p.shadows) {
-    const std::array<double, 4> cell = shadowCell(scene, light, focus);
     xs[1] = static_cast<float>(cell[0]);
     ys[1] = static_cast<float>(cell[1]);
     xs[2] = static_cast<float>(cell[2]);

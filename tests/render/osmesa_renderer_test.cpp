@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -95,6 +97,32 @@ TEST(OsmesaRenderer, IsDeterministicAndShadowsAndTrailShowUp) {
   const ImageCompare c = compareImages(a, b, 8);
   EXPECT_LT(c.fraction_ok, 0.99) << "shadows changed nothing";
   EXPECT_GT(c.fraction_ok, 0.5) << "shadows changed too much";
+}
+
+// A frame depends on its scene only, not on the frames drawn before it: the shadow maps are cleared and
+// drawn through a scissor around the texels the frame samples, so texels left from earlier frames (the robot
+// elsewhere in the light's box) must never be read.
+TEST(OsmesaRenderer, AFrameDoesNotDependOnTheFramesBefore) {
+  const SceneDescription scene = goldenSphereScene();
+  OsmesaRenderer fresh(goldenRenderParams()), used(goldenRenderParams());
+  Image expected, img;
+  fresh.render(scene, goldenTrail(), expected);
+  for (int k = 0; k < 12; ++k) {
+    SceneDescription moved = scene;
+    const double dx = 0.35 * std::cos(0.9 * k) * (k % 4), dy = 0.35 * std::sin(1.3 * k) * (k % 3);
+    for (Primitive& prim : moved.primitives) {
+      prim.pose.p[0] += dx;
+      prim.pose.p[1] += dy;
+      prim.a[0] += dx;
+      prim.a[1] += dy;
+      prim.b[0] += dx;
+      prim.b[1] += dy;
+    }
+    used.render(moved, {}, img);  // the focus, and so the light's box, stays: the shadows move in the maps
+  }
+  used.render(scene, goldenTrail(), img);
+  const ImageCompare c = compareImages(expected, img, 0);
+  EXPECT_EQ(c.max_diff, 0) << "the frame after others differs from the same frame drawn first";
 }
 
 TEST(OsmesaRenderer, MassesShowThroughTheShell) {
