@@ -53,7 +53,7 @@ inline constexpr const char* kX264Presets[] = {"ultrafast", "superfast", "veryfa
 struct EncoderParams {
   Codec codec = Codec::Avc1;
   // H.264: a libx264 preset (kX264Presets). ultrafast keeps 720p filming ahead of MuJoCo's bare render;
-  // superfast makes files 2.5x smaller at 10-15 % fewer frames per second (bench/video, README).
+  // superfast makes files 2.4x smaller at 2-9 % fewer frames per second (bench/video, README).
   std::string preset = "ultrafast";
   int crf = 23;                    // H.264: constant rate factor, 0 (lossless) .. 51; lower is better
   double keyframe_interval = 2.0;  // [s] between keyframes (seeking granularity), (0, 60]
