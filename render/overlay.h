@@ -40,6 +40,13 @@ struct PixelRect {
 // without charts). Exposed for tests and for callers that want to keep other content clear of them.
 std::vector<PixelRect> overlayRegions(int width, int height, const OverlayData& data);
 
+// Fills `out` with samples [first, last] of (t, v), |v| when `absolute`, reusing its storage. At most
+// `max_points` (>= 2) samples are kept: beyond that the rows are cut into max_points / 2 buckets and each
+// keeps its smallest and largest value in time order, so that a thinned curve keeps every peak a pixel
+// column would show (plain every-k-th thinning aliases a signal faster than the thinned rate).
+void thinSeries(const std::vector<double>& t, const std::vector<double>& v, size_t first, size_t last,
+                size_t max_points, bool absolute, Series& out);
+
 // Draws the header at the top left and the charts stacked in a semi-transparent panel on the right third.
 void drawOverlay(Image& image, const OverlayData& data);
 

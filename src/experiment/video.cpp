@@ -61,18 +61,12 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
   return r;
 }
 
-// Fills `s` with the rows [first, last] of `v`, thinned to at most `max_points` samples; reuses its storage.
+// Names and colours `s` and fills it with rows [first, last] of `v` (render::thinSeries keeps the peaks).
 void fillSeries(render::Series& s, const char* name, std::array<uint8_t, 3> color, const std::vector<double>& t,
                 const std::vector<double>& v, size_t first, size_t last, size_t max_points, bool absolute = false) {
   s.name = name;
   s.color = color;
-  s.t.clear();
-  s.v.clear();
-  const size_t stride = std::max<size_t>(1, (last - first + 1) / max_points);
-  for (size_t i = first; i <= last; i += stride) {
-    s.t.push_back(t[i]);
-    s.v.push_back(absolute ? std::abs(v[i]) : v[i]);
-  }
+  render::thinSeries(t, v, first, last, max_points, absolute, s);
 }
 
 }  // namespace

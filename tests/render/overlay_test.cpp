@@ -2,7 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstring>
+#include <vector>
 
 #include "core/error.h"
 #include "golden_test_util.h"
@@ -58,6 +60,31 @@ TEST(Overlay, CurvesUseTheSeriesColours) {
     }
   }
   EXPECT_GT(red, 200u);
+}
+
+// A 25-Hz square wave sampled at 100 Hz, 1500 rows thinned to 400 samples: every-k-th thinning (k = 3)
+// would keep one phase of it; the buckets keep both extremes, in time order, and the series' ends.
+TEST(Overlay, ThinningKeepsEveryPeak) {
+  std::vector<double> t, v;
+  for (int i = 0; i < 1500; ++i) {
+    t.push_back(0.01 * i);
+    v.push_back((i / 2) % 2 == 0 ? 1.0 : -1.0);
+  }
+  Series s;
+  thinSeries(t, v, 0, 1499, 400, false, s);
+  ASSERT_EQ(s.t.size(), 400u);
+  ASSERT_EQ(s.v.size(), 400u);
+  for (size_t i = 0; i + 1 < s.t.size(); ++i) EXPECT_LE(s.t[i], s.t[i + 1]) << i;
+  for (size_t i = 0; i < s.v.size(); i += 2) {
+    EXPECT_EQ(std::min(s.v[i], s.v[i + 1]), -1.0) << i;
+    EXPECT_EQ(std::max(s.v[i], s.v[i + 1]), 1.0) << i;
+  }
+  // Few enough rows are kept as they are, |v| on request, and only [first, last].
+  thinSeries(t, v, 10, 19, 400, true, s);
+  ASSERT_EQ(s.t.size(), 10u);
+  EXPECT_EQ(s.t.front(), t[10]);
+  EXPECT_EQ(s.t.back(), t[19]);
+  for (double x : s.v) EXPECT_EQ(x, 1.0);
 }
 
 TEST(Overlay, RejectsAnEmptyWindow) {
