@@ -8,11 +8,12 @@
 namespace gso::render {
 namespace {
 
+// Throws UserError "<module>: <field> = <value> is out of range [lo, hi]" unless lo <= value <= hi.
 template <typename T>
-void requireRange(const char* field, T value, T lo, T hi) {
+void requireRange(const char* module, const char* field, T value, T lo, T hi) {
   if (!(value >= lo && value <= hi)) {
     std::ostringstream s;
-    s << "render: " << field << " = " << value << " is out of range [" << lo << ", " << hi << "]";
+    s << module << ": " << field << " = " << value << " is out of range [" << lo << ", " << hi << "]";
     throw UserError(s.str());
   }
 }
@@ -29,25 +30,21 @@ void validate(const EncoderParams& p) {
     presets += presets.empty() ? name : std::string(", ") + name;
   }
   if (!known) throw UserError("video: preset = '" + p.preset + "' is unknown (expected one of " + presets + ")");
-  if (p.crf < 0 || p.crf > 51) throw UserError("video: crf = " + std::to_string(p.crf) + " is out of range [0, 51]");
+  requireRange("video", "crf", p.crf, 0, 51);
   if (!(p.keyframe_interval > 0.0 && p.keyframe_interval <= 60.0)) {
     std::ostringstream s;
     s << "video: keyframe_interval = " << p.keyframe_interval << " s is out of range (0, 60]";
     throw UserError(s.str());
   }
-  if (p.threads < 1 || p.threads > 16) {
-    throw UserError("video: encoder_threads = " + std::to_string(p.threads) + " is out of range [1, 16]");
-  }
-  if (p.mp4v_quantiser < 1 || p.mp4v_quantiser > 31) {
-    throw UserError("video: mp4v_quantiser = " + std::to_string(p.mp4v_quantiser) + " is out of range [1, 31]");
-  }
+  requireRange("video", "encoder_threads", p.threads, 1, 16);
+  requireRange("video", "mp4v_quantiser", p.mp4v_quantiser, 1, 31);
 }
 
 void validate(const CameraParams& p) {
-  requireRange("camera.distance", p.distance, 1e-3, 1000.0);
-  requireRange("camera.elevation_deg", p.elevation_deg, -89.0, 89.0);
-  requireRange("camera.azimuth_deg", p.azimuth_deg, -360.0, 360.0);
-  requireRange("camera.fov_deg", p.fov_deg, 5.0, 150.0);
+  requireRange("render", "camera.distance", p.distance, 1e-3, 1000.0);
+  requireRange("render", "camera.elevation_deg", p.elevation_deg, -89.0, 89.0);
+  requireRange("render", "camera.azimuth_deg", p.azimuth_deg, -360.0, 360.0);
+  requireRange("render", "camera.fov_deg", p.fov_deg, 5.0, 150.0);
   if (p.mode == CameraMode::Fixed) {
     const double dx = p.eye[0] - p.target[0], dy = p.eye[1] - p.target[1], dz = p.eye[2] - p.target[2];
     if (std::sqrt(dx * dx + dy * dy + dz * dz) < 1e-6) {
@@ -62,8 +59,8 @@ void validate(const CameraParams& p) {
 }
 
 void validate(const RenderParams& p) {
-  requireRange("width", p.width, 16, 7680);
-  requireRange("height", p.height, 16, 4320);
+  requireRange("render", "width", p.width, 16, 7680);
+  requireRange("render", "height", p.height, 16, 4320);
   if (p.msaa != 0 && p.msaa != 2 && p.msaa != 4 && p.msaa != 8) {
     throw UserError("render: msaa = " + std::to_string(p.msaa) + " is not one of 0, 2, 4, 8");
   }

@@ -41,6 +41,11 @@ VideoEncoder::WriteHook faultFromEnvironment() {
   };
 }
 
+// The libavcodec encoder for "avc1" (libx264) or "mp4v" (its own MPEG-4 Part 2), or nullptr.
+const AVCodec* encoderFor(const std::string& codec) {
+  return codec == "avc1" ? avcodec_find_encoder_by_name("libx264") : avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+}
+
 // libx264 reports its settings at AV_LOG_INFO for every file; gso reports what it chose itself.
 void quietLibav() {
   static std::once_flag once;
@@ -56,8 +61,6 @@ struct VideoEncoder::Libav {
   AVFrame* frame = nullptr;
   AVPacket* packet = nullptr;
   SwsContext* convert = nullptr;
-  std::string file;
-  long long packets = 0;
 
   ~Libav() {
     sws_freeContext(convert);
@@ -76,9 +79,7 @@ struct VideoEncoder::Libav {
 
   // Opens encoder and file and writes the header. `codec_name` is "avc1" or "mp4v"; throws VideoEncoderError.
   void open(const std::string& path, const std::string& codec_name, const EncoderParams& p, double fps, int w, int h) {
-    file = path;
-    const AVCodec* encoder =
-        codec_name == "avc1" ? avcodec_find_encoder_by_name("libx264") : avcodec_find_encoder(AV_CODEC_ID_MPEG4);
+    const AVCodec* encoder = encoderFor(codec_name);
     if (encoder == nullptr) throw VideoEncoderError("video: libavcodec has no encoder for " + codec_name);
     int rc = avformat_alloc_output_context2(&format, nullptr, nullptr, path.c_str());
     if (rc < 0 || format == nullptr)
@@ -160,7 +161,6 @@ struct VideoEncoder::Libav {
       packet->stream_index = stream->index;
       rc = av_interleaved_write_frame(format, packet);  // takes the packet's reference
       if (rc < 0) fail("writing", rc);
-      ++packets;
     }
   }
 
@@ -241,7 +241,7 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
   partial_ = (dir / (p.stem().string() + ".partial" + p.extension().string())).string();
 
   quietLibav();
-  if (codec_ == "avc1" && avcodec_find_encoder_by_name("libx264") == nullptr) {
+  if (codec_ == "avc1" && encoderFor(codec_) == nullptr) {
     std::cerr << "gso: warning: H.264 (libx264) encoder unavailable, falling back to MPEG-4 Part 2 (mp4v) for '" << path
               << "'\n";
     codec_ = "mp4v";
@@ -266,6 +266,15 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
 
 VideoEncoder::~VideoEncoder() { abort(); }
 
+void VideoEncoder::requireOpenedSize(const char* caller, const Image& image) const {
+  if (image.width != width_ || image.height != height_ ||
+      image.rgb.size() != static_cast<size_t>(width_) * height_ * 3) {
+    throw std::invalid_argument(std::string("VideoEncoder::") + caller + ": frame is " + std::to_string(image.width) +
+                                "x" + std::to_string(image.height) + ", encoder was opened at " +
+                                std::to_string(width_) + "x" + std::to_string(height_));
+  }
+}
+
 VideoFrame& VideoEncoder::acquire() {
   std::unique_lock<std::mutex> lock(mutex_);
   const auto failed = [&] { return !thread_error_.empty(); };
@@ -284,12 +293,7 @@ VideoFrame& VideoEncoder::acquire() {
 }
 
 void VideoEncoder::submit(VideoFrame& frame) {
-  if (frame.image.width != width_ || frame.image.height != height_ ||
-      frame.image.rgb.size() != static_cast<size_t>(width_) * height_ * 3) {
-    throw std::invalid_argument("VideoEncoder::submit: frame is " + std::to_string(frame.image.width) + "x" +
-                                std::to_string(frame.image.height) + ", encoder was opened at " +
-                                std::to_string(width_) + "x" + std::to_string(height_));
-  }
+  requireOpenedSize("submit", frame.image);
   std::unique_lock<std::mutex> lock(mutex_);
   if (&frame != acquired_) throw std::logic_error("VideoEncoder::submit of a frame not from acquire()");
   acquired_ = nullptr;
@@ -303,11 +307,7 @@ void VideoEncoder::submit(VideoFrame& frame) {
 }
 
 void VideoEncoder::push(const Image& frame) {
-  if (frame.width != width_ || frame.height != height_) {
-    throw std::invalid_argument("VideoEncoder::push: frame is " + std::to_string(frame.width) + "x" +
-                                std::to_string(frame.height) + ", encoder was opened at " + std::to_string(width_) +
-                                "x" + std::to_string(height_));
-  }
+  requireOpenedSize("push", frame);
   VideoFrame& f = acquire();
   f.image.rgb = frame.rgb;
   submit(f);

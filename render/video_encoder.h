@@ -86,6 +86,8 @@ class VideoEncoder {
  private:
   struct Libav;  // libavcodec/libavformat/libswscale state, kept out of this header
 
+  // Throws std::invalid_argument unless `image` is the opened size (and holds that many pixels).
+  void requireOpenedSize(const char* caller, const Image& image) const;
   void run();
   void stopThread();
   // Stops the thread, closes the file ignoring its errors and removes the partial file.

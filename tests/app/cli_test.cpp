@@ -303,17 +303,11 @@ TEST(Behaviour, TheSphereStartsRollingByItself) {
 namespace {
 
 std::string ffprobe(const fs::path& file) {
-  const std::string cmd =
-      "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
-      "stream=codec_name,width,height,nb_read_frames,duration -of csv=p=0 " +
-      file.string();
-  FILE* p = popen(cmd.c_str(), "r");
-  std::string out;
-  char buf[512];
-  size_t n;
-  while ((n = fread(buf, 1, sizeof buf, p)) > 0) out.append(buf, n);
-  pclose(p);
-  return out;
+  return gso::testing_support::runCommand(
+             "ffprobe -v error -count_frames -select_streams v:0 -show_entries "
+             "stream=codec_name,width,height,nb_read_frames,duration -of csv=p=0 " +
+             file.string())
+      .output;
 }
 
 const std::string kSmallVideo = " --set video.width=320 --set video.height=240 --set video.fps=10 --set video.msaa=0";
@@ -355,10 +349,7 @@ TEST(Video, AFilmedRunIsBrowserPlayableAndTheSameWhenFilmedAgain) {
                               first.string())
                               .output;
   EXPECT_EQ(pix, "h264,yuv420p\n");
-  const auto boxes = gso::testing_support::mp4TopLevelBoxes(first);
-  const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
-  ASSERT_TRUE(moov != boxes.end() && mdat != boxes.end());
-  EXPECT_LT(moov, mdat) << "faststart: the index must precede the media data";
+  EXPECT_TRUE(gso::testing_support::mp4IndexBeforeData(first));
   // Filmed again from the recorded run: the same decoded frames, however the threads were scheduled.
   r = gso("render " + (d / "run").string() + kSmallVideo + " --out " + (d / "again.mp4").string());
   ASSERT_EQ(r.status, 0) << r.output;

@@ -4,12 +4,9 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
-#include <array>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
-#include <memory>
 #include <sstream>
 
 #include <signal.h>
@@ -29,12 +26,9 @@ std::string tempDir() {
   return d.string();
 }
 
+// A shell command's standard output without its trailing line breaks.
 std::string run(const std::string& cmd) {
-  std::array<char, 512> buf{};
-  std::string out;
-  std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(cmd.c_str(), "r"), pclose);
-  if (!pipe) return out;
-  while (fgets(buf.data(), buf.size(), pipe.get())) out += buf.data();
+  std::string out = testing_support::runCommand(cmd).output;
   while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
   return out;
 }
@@ -95,11 +89,7 @@ TEST_P(VideoEncoderCodec, AllFramesAndDurationReadBack) {
   EXPECT_EQ(
       run("ffprobe -v error -select_streams v:0 -show_entries stream=pix_fmt,color_space -of csv=p=0 '" + path + "'"),
       "yuv420p,bt709");
-  const std::vector<std::string> boxes = testing_support::mp4TopLevelBoxes(path);
-  const auto moov = std::find(boxes.begin(), boxes.end(), "moov"), mdat = std::find(boxes.begin(), boxes.end(), "mdat");
-  ASSERT_NE(moov, boxes.end());
-  ASSERT_NE(mdat, boxes.end());
-  EXPECT_LT(moov - boxes.begin(), mdat - boxes.begin()) << "the index must come first (faststart)";
+  EXPECT_TRUE(testing_support::mp4IndexBeforeData(path));
   const double duration = std::stod(run("ffprobe -v error -show_entries format=duration -of csv=p=0 '" + path + "'"));
   // The container stores time in ticks and rounds the last frame's duration; one frame (1/fps) is the
   // resolution we can claim.

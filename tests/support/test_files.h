@@ -90,10 +90,22 @@ inline std::vector<std::string> mp4TopLevelBoxes(const std::filesystem::path& fi
   return boxes;
 }
 
+// Success when the file has both an index ("moov") and media data ("mdat") at the top level, the index first
+// (faststart); otherwise a failure listing the boxes found.
+inline ::testing::AssertionResult mp4IndexBeforeData(const std::filesystem::path& file) {
+  const std::vector<std::string> boxes = mp4TopLevelBoxes(file);
+  const auto moov = std::find(boxes.begin(), boxes.end(), "moov");
+  const auto mdat = std::find(boxes.begin(), boxes.end(), "mdat");
+  if (moov != boxes.end() && mdat != boxes.end() && moov < mdat) return ::testing::AssertionSuccess();
+  std::string list;
+  for (const auto& b : boxes) list += (list.empty() ? "" : " ") + b;
+  return ::testing::AssertionFailure() << file << ": top-level boxes " << list << " (faststart needs moov before mdat)";
+}
+
 // The decoded frames of a video as ffmpeg's per-frame MD5 lines (pts and hash; the header dropped), so
 // that two videos can be compared by what a viewer sees rather than by their bytes.
 inline std::string decodedFrameHashes(const std::filesystem::path& file) {
-  const CommandResult r = runCommand("ffmpeg -v error -i '" + file.string() + "' -map 0:v -f framemd5 - 2>&1");
+  const CommandResult r = runCommand("ffmpeg -v error -i '" + file.string() + "' -map 0:v -f framemd5 -");
   std::istringstream in(r.output);
   std::string line, out;
   while (std::getline(in, line)) {
