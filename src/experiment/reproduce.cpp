@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <future>
+#include <memory>
+#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -159,45 +162,75 @@ long long reproducePaper(const ReproduceOptions& o) {
   s["videos"] = json::object();
   const auto t_videos = std::chrono::steady_clock::now();
   if (o.videos) {
-    // A typical run is the one with the median run mean in its group; it is simulated again with a full
-    // trace up to the middle of its duration, and kClip seconds around that point are filmed (20 s: three
-    // clips at 540p take about a third of a full-scale reproduction's wall time on two cores).
-    constexpr double kClip = 20.0;  // [s]
+    // A typical run is the one with the median run mean in its group. It is simulated again, its trace kept at
+    // every control step from the strip charts' reach before the clip, and kClip seconds around the middle of
+    // its duration are filmed at 540p and kFps: three clips take under a quarter of a full-scale reproduction's
+    // wall time on two cores (docs/model.md §11).
+    constexpr double kClip = 12.0;  // [s]
+    constexpr double kFps = 25.0;   // [1/s]
     const fs::path vid_dir = out / "videos";
     ensureWritableDirectory(vid_dir.string());
     struct Pick {
-      std::string name, group, scene;
+      std::string name, group, scene_file;
       const GroupRuns* runs;
       Metric metric;
     };
     const std::vector<Pick> picks{{"speed_guided", kSpeedDir, "fig3_speed.yaml", &speed, Metric::MeanSpeed},
                                   {"unguided", kUnguidedDir, "sphere_unguided.yaml", &unguided, Metric::MeanSpeed},
                                   {"spin_guided", kSpinDir, "fig4_spin.yaml", &spin, Metric::MeanAbsOmegaZ}};
-    for (const auto& p : picks) {
-      const long long run = typicalRun(*p.runs, p.metric);
-      if (run < 0) continue;
-      const double t_mid = std::floor(duration / 2);
-      const fs::path run_dir = vid_dir / (p.name + "-" + runDirName(run, runs));
-      const auto scene_ptr = openScene(
-          (scenes / p.scene).string(),
-          {fmt::format("seed={}", run), fmt::format("duration={}", t_mid + kClip / 2), "output.trace_every=1"});
-      const Scene& scene = *scene_ptr;
-      RunOptions ro;
-      ro.out_dir = run_dir.string();
-      // Kept from an earlier reproduce only if it ran with exactly these parameters.
-      const bool current =
-          fs::exists(run_dir / "meta.json") && readJson(run_dir / "meta.json")["params"] == scene.table.toJson();
-      if (!current) runScene(scene, ro);
+    struct Film {
+      long long run = -1;
+      fs::path run_dir;
+      std::unique_ptr<Scene> scene;
+      bool current = false;  // kept from an earlier reproduce that ran with exactly these parameters
+    };
+    std::vector<Film> films(picks.size());
+    const double t_mid = std::floor(duration / 2);
+    const double clip_start = std::max(0.0, t_mid - kClip / 2), clip_end = t_mid + kClip / 2;
+    for (size_t i = 0; i < picks.size(); ++i) {
+      const Pick& p = picks[i];
+      Film& f = films[i];
+      f.run = typicalRun(*p.runs, p.metric);
+      if (f.run < 0) continue;
+      f.run_dir = vid_dir / (p.name + "-" + runDirName(f.run, runs));
+      f.scene =
+          openScene((scenes / p.scene_file).string(),
+                    {fmt::format("seed={}", f.run), fmt::format("duration={}", clip_end), "output.trace_every=1"});
+      const render::VideoParams& v = f.scene->params.video;
+      f.scene->table.applyOverride(
+          fmt::format("output.trace_from={}", std::max(0.0, clip_start - std::max(v.window, v.trail_seconds))));
+      f.current =
+          fs::exists(f.run_dir / "meta.json") && readJson(f.run_dir / "meta.json")["params"] == f.scene->table.toJson();
+    }
+    // The runs are simulated side by side (each is independent and seeded), then filmed one after another:
+    // filming keeps both cores busy by itself.
+    {
+      const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+      const size_t workers = std::min<size_t>(o.jobs > 0 ? static_cast<size_t>(o.jobs) : hw, films.size());
+      std::vector<std::future<void>> sims;
+      for (Film& f : films) {
+        if (f.run < 0 || f.current) continue;
+        RunOptions ro;
+        ro.out_dir = f.run_dir.string();
+        sims.push_back(std::async(sims.size() < workers ? std::launch::async : std::launch::deferred,
+                                  [&f, ro] { runScene(*f.scene, ro); }));
+      }
+      for (auto& sim : sims) sim.get();
+    }
+    for (size_t i = 0; i < picks.size(); ++i) {
+      const Pick& p = picks[i];
+      const Film& f = films[i];
+      if (f.run < 0) continue;
       VideoOptions vo;
       vo.out_file = (vid_dir / (p.name + ".mp4")).string();
-      vo.overrides = {fmt::format("video.start={}", std::max(0.0, t_mid - kClip / 2)),
-                      fmt::format("video.end={}", t_mid + kClip / 2), "video.width=960", "video.height=540"};
+      vo.overrides = {fmt::format("video.start={}", clip_start), fmt::format("video.end={}", clip_end),
+                      fmt::format("video.fps={}", kFps), "video.width=960", "video.height=540"};
       vo.progress = true;
-      if (!current || !fs::exists(vo.out_file)) renderRunVideo(run_dir.string(), vo);
-      s["videos"][p.name] = {{"file", fs::relative(vo.out_file, out).string()},
-                             {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, run,
-                                                  p.metric == Metric::MeanAbsOmegaZ ? "mean |w_z|" : "mean speed",
-                                                  t_mid - kClip / 2, t_mid + kClip / 2)}};
+      if (!f.current || !fs::exists(vo.out_file)) renderRunVideo(f.run_dir.string(), vo);
+      s["videos"][p.name] = {
+          {"file", fs::relative(vo.out_file, out).string()},
+          {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, f.run,
+                               p.metric == Metric::MeanAbsOmegaZ ? "mean |w_z|" : "mean speed", clip_start, clip_end)}};
     }
   }
   const auto t_end = std::chrono::steady_clock::now();

@@ -91,6 +91,10 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   const double dt = p.physics.dt;
   const long long interval = p.physics.control_interval;
   const long long steps = std::llround(p.duration / dt);
+  // The first control step whose time is at or after output.trace_from; rows keep the phase of step 0.
+  const long long first_row_step =
+      static_cast<long long>(std::ceil(p.output.trace_from / (dt * static_cast<double>(interval)) - 1e-9));
+  long long rows = 0;
   std::vector<double> x(n), xn(n), y(m, 0.0);
   Moments speed, omega_z;
   Summary s;
@@ -117,10 +121,11 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
         last_xy[0] = o.position[0];
         last_xy[1] = o.position[1];
-        if (s.control_steps % p.output.trace_every == 0) {
+        if (s.control_steps >= first_row_step && s.control_steps % p.output.trace_every == 0) {
           if (!internals.empty()) controller->internals(internals.data());
           schema.flatten(StepRecord{o.time, x.data(), xn.data(), y.data(), r, internals.data(), &o}, row.data());
           trace.write(row.data());
+          ++rows;
         }
         ++s.control_steps;
         if ((s.control_steps & 1023) == 0) bar.update(o.time / 60.0);
@@ -165,7 +170,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
                   {"real_time_factor", s.real_time_factor},
                   {"physics_steps", s.physics_steps},
                   {"control_steps", s.control_steps}};
-  j["trace"] = {{"file", "trace.csv"}, {"rows", (s.control_steps + p.output.trace_every - 1) / p.output.trace_every}};
+  j["trace"] = {{"file", "trace.csv"}, {"rows", rows}};
   writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   result.ok = true;
   result.summary = s;

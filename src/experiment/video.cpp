@@ -111,7 +111,17 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   if (v.start > t_end) {
     throw UserError(fmt::format("video.start = {} s is after the end of the recording ({} s)", v.start, t_end));
   }
-  const long long frames = static_cast<long long>(std::floor((t_end - v.start) * v.fps / v.playback_speed + 1e-9)) + 1;
+  // video.start = 0 films from the first row, which is later than 0 in a trace kept from output.trace_from on.
+  if (v.start > 0 && v.start < rec.t.front() - 1e-9) {
+    throw UserError(fmt::format("video.start = {} s is before the first row of the recording ({} s, output.trace_from)",
+                                v.start, rec.t.front()));
+  }
+  const double t_start = std::max(v.start, rec.t.front());
+  if (t_end < t_start) {
+    throw UserError(
+        fmt::format("video.end = {} s is before the first row of the recording ({} s)", v.end, rec.t.front()));
+  }
+  const long long frames = static_cast<long long>(std::floor((t_end - t_start) * v.fps / v.playback_speed + 1e-9)) + 1;
   const bool spin = p.reward.type == control::RewardParams::Type::Spin;
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();
@@ -123,7 +133,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;
   for (long long k = 0; k < frames; ++k) {
-    const double t = v.start + static_cast<double>(k) * v.playback_speed / v.fps;
+    const double t = t_start + static_cast<double>(k) * v.playback_speed / v.fps;
     while (row + 1 < rec.t.size() && rec.t[row + 1] <= t) ++row;
     // Interpolate between the trace rows around t: linear in position, normalised linear in orientation.
     const size_t next = std::min(row + 1, rec.t.size() - 1);

@@ -196,6 +196,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
 
   t.addInt("output.trace_every", &p.output.trace_every, 1, 1000000, "control steps",
            "write every k-th control step to trace.csv");
+  t.addReal("output.trace_from", &p.output.trace_from, 0.0, 1e7, "s",
+            "no trace.csv rows before this simulated time (the summary still uses every control step)");
 }
 
 Scene::Scene(const RobotTypes& robot_types) { registerSceneParams(table, params, robot_types); }

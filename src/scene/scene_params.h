@@ -15,6 +15,7 @@ namespace gso {
 
 struct OutputParams {
   long long trace_every = 1;  // write every k-th control step to trace.csv
+  double trace_from = 0.0;    // [s] simulated time of the first row written (the summary still uses every step)
 };
 
 struct SceneParams {

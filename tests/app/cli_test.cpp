@@ -57,6 +57,29 @@ TEST(Run, WritesTraceAndMetadata) {
   EXPECT_FALSE(fs::exists(d / "out" / "trace.csv.tmp"));
 }
 
+// output.trace_from drops the rows before it and nothing else: the rows kept are the full trace's own, and the
+// summary, taken at every control step, is the same.
+TEST(Run, TraceFromKeepsTheFullTracesRowsAfterItAndTheSameSummary) {
+  const fs::path d = tempDir("trace_from");
+  const std::string run = "run " + kScenes + "sphere_homeokinetic.yaml --duration 4s --seed 2 --out ";
+  Result r = gso(run + (d / "full").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = gso(run + (d / "late").string() + " --set output.trace_from=2.5");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string full = readFile(d / "full" / "trace.csv"), late = readFile(d / "late" / "trace.csv");
+  const size_t header_end = full.find('\n') + 1;
+  const size_t from = full.find("\n2.5,") + 1;  // the row at t = 2.5 s (50 Hz rows: 0, 0.02, ...)
+  ASSERT_NE(from, std::string::npos + 1);
+  EXPECT_EQ(late, full.substr(0, header_end) + full.substr(from));
+  const auto meta_full = nlohmann::json::parse(readFile(d / "full" / "meta.json"));
+  const auto meta_late = nlohmann::json::parse(readFile(d / "late" / "meta.json"));
+  EXPECT_EQ(meta_late["trace"]["rows"], 75);
+  EXPECT_EQ(meta_full["trace"]["rows"], 200);
+  for (const char* k : {"mean_speed", "mean_abs_omega_z", "distance", "displacement", "control_steps"}) {
+    EXPECT_EQ(meta_late["summary"][k], meta_full["summary"][k]) << k;
+  }
+}
+
 TEST(Run, SameSceneAndSeedGiveAByteIdenticalTrace) {
   const fs::path d = tempDir("det");
   for (const char* name : {"a", "b"}) {
@@ -320,6 +343,24 @@ TEST(Video, RunWritesAnMp4ThatFfprobeReadsWhole) {
   // 3 s of trace (last row at 2.98 s) at 10 fps: frames at 0, 0.1, ..., 2.9 s = 30 frames, 3.0 s of video.
   EXPECT_EQ(ffprobe(d / "run" / "video.mp4"), "h264,320,240,3.000000,30\n");
   EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+}
+
+// A trace kept from output.trace_from on is filmed from its first row; a start before that row is refused.
+TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
+  const fs::path d = tempDir("video_late");
+  Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 3s --set output.trace_from=1 --video --out " +
+                 (d / "run").string() + kSmallVideo);
+  ASSERT_EQ(r.status, 0) << r.output;
+  // Rows from 1.0 s to 2.98 s at 10 fps: frames at 1.0, 1.1, ..., 2.9 s.
+  EXPECT_EQ(ffprobe(d / "run" / "video.mp4"), "h264,320,240,2.000000,20\n");
+  r = gso("render " + (d / "run").string() + " --set video.start=0.5 --out " + (d / "early.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("video.start = 0.5 s is before the first row of the recording (1 s"));
+  EXPECT_FALSE(fs::exists(d / "early.mp4"));
+  r = gso("render " + (d / "run").string() + " --set video.end=0.5 --out " + (d / "early.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("video.end = 0.5 s is before the first row of the recording (1 s)"));
+  EXPECT_FALSE(fs::exists(d / "early.mp4"));
 }
 
 TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
