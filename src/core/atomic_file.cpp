@@ -1,6 +1,9 @@
 #include "core/atomic_file.h"
 
+#include <fcntl.h>
 #include <unistd.h>
+
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -34,10 +37,61 @@ void AtomicFile::commit() {
   committed_ = true;
 }
 
+namespace {
+
+// A new file named `path`.PID.N.tmp holding `content`, created with O_EXCL, so no existing file or symbolic
+// link is ever written through, with the mode a plain create gives (0666 less the umask); returns its name.
+// Throws UserError naming the path on any failure.
+std::string writeTemporary(const std::string& path, const std::string& content) {
+  static std::atomic<unsigned long> counter{0};
+  std::string tmp;
+  int fd = -1;
+  for (int attempt = 0; fd < 0; ++attempt) {
+    tmp = path + "." + std::to_string(::getpid()) + "." + std::to_string(counter++) + ".tmp";
+    fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    if (fd < 0 && (errno != EEXIST || attempt > 100)) {
+      throw UserError("cannot write '" + path + "': " + std::strerror(errno));
+    }
+  }
+  size_t done = 0;
+  while (done < content.size()) {
+    const ssize_t w = ::write(fd, content.data() + done, content.size() - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) {
+      const int e = errno;
+      ::close(fd);
+      ::unlink(tmp.c_str());
+      throw UserError("cannot write '" + path + "': " + std::strerror(e));
+    }
+    done += static_cast<size_t>(w);
+  }
+  if (::close(fd) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw UserError("cannot write '" + path + "': " + std::strerror(e));
+  }
+  return tmp;
+}
+
+}  // namespace
+
 void writeFileAtomically(const std::string& path, const std::string& content) {
-  AtomicFile f(path);
-  f.stream() << content;
-  f.commit();
+  const std::string tmp = writeTemporary(path, content);
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    const int e = errno;
+    ::unlink(tmp.c_str());
+    throw UserError("cannot rename '" + tmp + "' to '" + path + "': " + std::strerror(e));
+  }
+}
+
+bool createFileExclusively(const std::string& path, const std::string& content) {
+  const std::string tmp = writeTemporary(path, content);
+  const int rc = ::link(tmp.c_str(), path.c_str());
+  const int e = errno;
+  ::unlink(tmp.c_str());
+  if (rc == 0) return true;
+  if (e == EEXIST) return false;
+  throw UserError("cannot create '" + path + "': " + std::strerror(e));
 }
 
 void ensureWritableDirectory(const std::string& dir) {

@@ -28,8 +28,13 @@ class AtomicFile {
   bool committed_ = false;
 };
 
-// Writes `content` to `path` atomically.
+// Writes `content` to `path` atomically, through a temporary file of a unique name (created exclusively) in the
+// same directory, so that two processes writing one path never share a temporary file.
 void writeFileAtomically(const std::string& path, const std::string& content);
+
+// Writes `content` to `path` only if `path` does not exist, atomically: when two processes race, exactly
+// one creates the file, complete, and the other gets false and leaves it alone.
+bool createFileExclusively(const std::string& path, const std::string& content);
 
 // Creates a directory (and parents); throws UserError naming the path if it cannot be created or written.
 void ensureWritableDirectory(const std::string& dir);

@@ -19,6 +19,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_lock.h"
 #include "experiment/progress.h"
 #include "experiment/run.h"
 #include "experiment/run_dirs.h"
@@ -34,6 +35,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr const char* kSeedSource = "batch seed";
+constexpr const char* kLockDir = ".locks";
+constexpr const char* kSummaryFiles[] = {"summary.csv", "summary.json", "timing.json"};
 
 // The metrics summarised over complete runs, as named in meta.json's "summary".
 constexpr const char* kStatistics[] = {"mean_speed", "mean_abs_omega_z", "distance"};
@@ -64,10 +67,10 @@ json batchRecord(const BatchOptions& o) {
 }
 
 // Refuses to mix two different batches in one directory; the params may differ (an edited scene file),
-// which only reruns the affected runs.
-void checkSameBatch(const fs::path& file, const json& wanted) {
+// which only reruns the affected runs. Returns the record on disk, or null when there is none.
+json checkSameBatch(const fs::path& file, const json& wanted) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) return;
+  if (!in) return json();
   const json old = json::parse(in, nullptr, false);
   if (old.is_discarded() || !old.is_object()) {
     throw UserError(
@@ -88,9 +91,60 @@ void checkSameBatch(const fs::path& file, const json& wanted) {
                     "remove it",
                     file.parent_path().string(), file.filename().string(), fmt::join(diffs, "; ")));
   }
+  return old;
 }
 
-enum class Outcome { Kept, Complete, Failed };
+void checkOptions(const BatchOptions& o) {
+  if (o.runs < 1) throw UserError(fmt::format("--runs must be at least 1, got {}", o.runs));
+  if (o.out_dir.empty()) throw UserError("a batch needs an output directory");
+  if (o.seed0 >= 0 && o.runs - 1 > std::numeric_limits<long long>::max() - o.seed0) {
+    throw UserError(fmt::format("seeds {} and {} more do not fit in a 64-bit seed", o.seed0, o.runs - 1));
+  }
+}
+
+// A batch checked and ready to run: its options and the parameters of its first run (seed0).
+struct Prepared {
+  BatchOptions o;
+  json params0;
+  bool created = false;  // this call created batch.json
+};
+
+// Every refusal happens here, before anything is written.
+Prepared validate(const BatchOptions& o) {
+  checkOptions(o);
+  const auto first = openScene(o.scene_file, o.overrides);
+  first->table.applyValue("seed", std::to_string(o.seed0 + o.runs - 1), kSeedSource);
+  first->table.applyValue("seed", std::to_string(o.seed0), kSeedSource);
+  if (fs::exists(fs::path(o.out_dir) / "batch.json"))
+    checkSameBatch(fs::path(o.out_dir) / "batch.json", batchRecord(o));
+  return {o, first->table.toJson()};
+}
+
+// Creates the directory and its record. batch.json is created exclusively when absent and replaced only when
+// the parameters changed, so that shards starting together never write it twice.
+void createDirectory(Prepared& p) {
+  const fs::path dir(p.o.out_dir);
+  ensureWritableDirectory(p.o.out_dir);
+  ensureWritableDirectory((dir / kLockDir).string());
+  const fs::path record_file = dir / "batch.json";
+  json record = batchRecord(p.o);
+  record["params"] = p.params0;
+  const std::string text = record.dump(2) + "\n";
+  if (createFileExclusively(record_file.string(), text)) {
+    p.created = true;
+    return;
+  }
+  const json old = checkSameBatch(record_file, batchRecord(p.o));
+  if (old.value("params", json()) != p.params0) writeFileAtomically(record_file.string(), text);
+}
+
+json paramsOfRun(const Prepared& p, long long index) {
+  json params = p.params0;
+  params["seed"] = p.o.seed0 + index;
+  return params;
+}
+
+enum class Outcome { Kept, Complete, Failed, Busy };
 
 struct RunReport {
   Outcome outcome = Outcome::Failed;
@@ -99,12 +153,19 @@ struct RunReport {
   double wall_time = 0.0;
 };
 
-RunReport doRun(const BatchOptions& o, long long index) {
-  const long long seed = o.seed0 + index;
-  const auto scene = loadRunScene(o, seed);
-  const fs::path dir = fs::path(o.out_dir) / runDirName(index, o.runs);
-
+// `before_running` is called (under no lock of ours) just before a run is actually run.
+template <class F>
+RunReport doRun(const Prepared& p, long long index, F&& before_running) {
+  const BatchOptions& o = p.o;
+  const std::string name = runDirName(index, o.runs);
+  const fs::path dir = fs::path(o.out_dir) / name;
+  const FileLock lock((fs::path(o.out_dir) / kLockDir / name).string());
   RunReport report;
+  if (!lock.locked()) {
+    report.outcome = Outcome::Busy;
+    return report;
+  }
+  const auto scene = loadRunScene(o, o.seed0 + index);
   if (const std::optional<json> meta = readJson(dir / "meta.json")) {
     if (meta->value("status", "") == "complete" && meta->contains("params")) {
       if ((*meta)["params"] == scene->table.toJson()) {
@@ -114,6 +175,7 @@ RunReport doRun(const BatchOptions& o, long long index) {
       report.note = "its meta.json has other parameters than this batch; running it again";
     }
   }
+  before_running();
   // Whatever is left (a partial trace, *.tmp, an old error.json) belongs to an unfinished or stale run.
   fs::remove_all(dir);
   RunOptions ro;
@@ -138,45 +200,93 @@ json statistics(const std::vector<double>& v) {
   return {{"n", s.n}, {"mean", s.n > 0 ? json(s.mean) : json()}, {"std", s.n > 1 ? json(s.std) : json()}};
 }
 
-// Reads every run's files back from disk, so a resumed batch is summarised exactly like one that ran through.
-BatchResult writeSummaries(const BatchOptions& o, double batch_wall_time) {
+// What is on disk for each run of a batch.
+struct RunState {
+  enum { Complete, Failed, Missing } status = Missing;
+  json file;           // meta.json or error.json
+  std::string reason;  // why it is missing
+};
+
+std::vector<RunState> inspect(const Prepared& p) {
+  std::vector<RunState> states(static_cast<size_t>(p.o.runs));
+  for (long long i = 0; i < p.o.runs; ++i) {
+    RunState& st = states[static_cast<size_t>(i)];
+    const fs::path dir = fs::path(p.o.out_dir) / runDirName(i, p.o.runs);
+    const json want = paramsOfRun(p, i);
+    const std::optional<json> meta = readJson(dir / "meta.json");
+    if (meta && meta->value("status", "") == "complete") {
+      if (meta->value("params", json()) == want) {
+        st = {RunState::Complete, *meta, ""};
+      } else {
+        st.reason = "its meta.json is from other parameters";
+      }
+      continue;
+    }
+    const std::optional<json> err = readJson(dir / "error.json");
+    if (err) {
+      if (err->value("params", json()) == want) {
+        st = {RunState::Failed, *err, ""};
+      } else {
+        st.reason = "its error.json is from other parameters";
+      }
+      continue;
+    }
+    st.reason = fs::exists(dir) ? "not finished (no meta.json or error.json)" : "not run";
+  }
+  return states;
+}
+
+std::vector<MissingRun> missingOf(const Prepared& p, const std::vector<RunState>& states) {
+  std::vector<MissingRun> missing;
+  for (long long i = 0; i < p.o.runs; ++i) {
+    const RunState& st = states[static_cast<size_t>(i)];
+    if (st.status == RunState::Missing) {
+      missing.push_back({(fs::path(p.o.out_dir) / runDirName(i, p.o.runs)).string(), p.o.seed0 + i, st.reason});
+    }
+  }
+  return missing;
+}
+
+// Writes the summaries from the run files on disk, so a resumed or merged batch is summarised exactly like
+// one that ran through. Every run must be complete or failed.
+BatchResult writeSummaries(const Prepared& p, const std::vector<RunState>& states,
+                           std::optional<double> batch_wall_time) {
+  const BatchOptions& o = p.o;
   BatchResult result;
   fmt::memory_buffer csv;
   auto out = std::back_inserter(csv);
-  fmt::format_to(out, "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance,wall_time\n");
-  json failures = json::array();
+  fmt::format_to(out, "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance\n");
+  json failures = json::array(), timing_runs = json::array();
   std::vector<double> values[std::size(kStatistics)];
   double run_wall_sum = 0.0;
 
   for (long long i = 0; i < o.runs; ++i) {
     const long long seed = o.seed0 + i;
     const fs::path dir = fs::path(o.out_dir) / runDirName(i, o.runs);
-    const std::optional<json> meta = readJson(dir / "meta.json");
-    if (meta && meta->value("status", "") == "complete") {
+    const RunState& st = states[static_cast<size_t>(i)];
+    GSO_CHECK(st.status != RunState::Missing, "summaries of a batch with missing runs");
+    if (st.status == RunState::Complete) {
       const fs::path file = dir / "meta.json";
-      const json& s = meta->contains("summary") ? (*meta)["summary"] : json::object();
+      const json& s = st.file.contains("summary") ? st.file["summary"] : json::object();
       fmt::format_to(out, "{},{},complete", i, seed);
       for (const char* key : kCsvColumns) fmt::format_to(out, ",{}", number(s, key, file));
-      const double wall = number(*meta, "wall_time_s", file);
-      fmt::format_to(out, ",{}\n", wall);
+      fmt::format_to(out, "\n");
       for (size_t k = 0; k < std::size(kStatistics); ++k) {
         values[k].push_back(number(s, kStatistics[k], file));
       }
+      const double wall = number(st.file, "wall_time_s", file);
+      timing_runs.push_back({{"run", i}, {"seed", seed}, {"wall_time_s", wall}});
       run_wall_sum += wall;
       ++result.complete;
       continue;
     }
-    const std::optional<json> err = readJson(dir / "error.json");
-    std::string reason = "no meta.json or error.json in " + dir.string();
-    if (err && err->contains("error") && (*err)["error"].is_string()) {
-      reason = (*err)["error"].get<std::string>();
-    }
-    fmt::format_to(out, "{},{},failed,,,,,\n", i, seed);
+    const std::string reason = st.file.value("error", std::string("diverged"));
+    fmt::format_to(out, "{},{},failed,,,,\n", i, seed);
     failures.push_back({{"run", i}, {"seed", seed}, {"error", reason}});
     ++result.failed;
   }
 
-  json summary = {{"format", "gso-batch-summary-1"},
+  json summary = {{"format", "gso-batch-summary-2"},
                   {"scene_file", o.scene_file},
                   {"overrides", o.overrides},
                   {"seed0", o.seed0},
@@ -187,61 +297,71 @@ BatchResult writeSummaries(const BatchOptions& o, double batch_wall_time) {
   json stats = json::object();
   for (size_t k = 0; k < std::size(kStatistics); ++k) stats[kStatistics[k]] = statistics(values[k]);
   summary["statistics"] = stats;
-  // Everything that differs between two identical batches lives here, so the rest compares byte for byte.
-  summary["timing"] = {{"run_wall_time_sum_s", run_wall_sum}, {"batch_wall_time_s", batch_wall_time}};
+  // Everything that differs between two identical batches lives in timing.json, so the summaries compare
+  // byte for byte whichever machines and shards ran them.
+  json timing = {{"format", "gso-batch-timing-1"}, {"runs", timing_runs}, {"run_wall_time_sum_s", run_wall_sum}};
+  if (batch_wall_time) timing["batch_wall_time_s"] = *batch_wall_time;
 
   const fs::path dir(o.out_dir);
   writeFileAtomically((dir / "summary.csv").string(), fmt::to_string(csv));
   writeFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  writeFileAtomically((dir / "timing.json").string(), timing.dump(2) + "\n");
+  result.summarised = true;
   return result;
 }
 
-}  // namespace
-
-BatchResult runBatch(const BatchOptions& o) {
-  const auto t0 = std::chrono::steady_clock::now();
-  // Every refusal happens here, on the calling thread, before anything is written.
-  if (o.runs < 1) throw UserError(fmt::format("--runs must be at least 1, got {}", o.runs));
-  if (o.jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", o.jobs));
-  if (o.out_dir.empty()) throw UserError("a batch needs an output directory");
-  if (o.seed0 >= 0 && o.runs - 1 > std::numeric_limits<long long>::max() - o.seed0) {
-    throw UserError(fmt::format("seeds {} and {} more do not fit in a 64-bit seed", o.seed0, o.runs - 1));
+std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wanted, const Shard& shard, bool progress,
+                                     const std::vector<std::string>& stale) {
+  struct Item {
+    size_t batch;
+    long long index;
+  };
+  std::vector<Item> items;
+  long long offset = 0;
+  for (size_t b = 0; b < batches.size(); ++b) {
+    for (long long i = 0; i < batches[b].o.runs; ++i) {
+      if (shard.owns(offset + i)) items.push_back({b, i});
+    }
+    offset += batches[b].o.runs;
   }
-  const auto first = openScene(o.scene_file, o.overrides);
-  first->table.applyValue("seed", std::to_string(o.seed0 + o.runs - 1), kSeedSource);
-  first->table.applyValue("seed", std::to_string(o.seed0), kSeedSource);
+  const long long total = static_cast<long long>(items.size());
+  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
+  const long long jobs = std::max<long long>(1, std::min<long long>(jobs_wanted > 0 ? jobs_wanted : hw, total));
 
-  const fs::path dir(o.out_dir);
-  const bool dir_existed = fs::exists(dir);
-  ensureWritableDirectory(o.out_dir);
-  const fs::path record_file = dir / "batch.json";
-  const bool record_existed = fs::exists(record_file);
-  json record = batchRecord(o);
-  checkSameBatch(record_file, record);
-  record["params"] = first->table.toJson();
-  writeFileAtomically(record_file.string(), record.dump(2) + "\n");
-  // Summaries exist only for a finished batch; a stale one must not describe an interrupted directory.
-  for (const char* stale : {"summary.csv", "summary.json"}) fs::remove(dir / stale);
-
-  unsigned hw = std::thread::hardware_concurrency();
-  const long long jobs = std::min<long long>(o.jobs > 0 ? o.jobs : std::max(1u, hw), o.runs);
-
-  const bool bar_on = o.progress && ProgressBar::stderrIsTerminal();
-  const bool lines_on = o.progress && !bar_on;
-  ProgressBar bar(bar_on, static_cast<double>(o.runs), "runs");
+  const bool bar_on = progress && ProgressBar::stderrIsTerminal();
+  const bool lines_on = progress && !bar_on;
+  ProgressBar bar(bar_on, static_cast<double>(total), "runs");
   std::atomic<long long> next{0};
   std::atomic<bool> stop{false};
   std::mutex mu;  // guards everything below and stderr
-  long long done = 0, ran = 0, kept = 0, failed = 0;
+  long long done = 0, failed_total = 0;
+  std::vector<BatchResult> results(batches.size());
+  std::vector<long long> ran(batches.size(), 0);
+  std::vector<bool> stale_removed(batches.size(), false);
+  bool global_stale_removed = false;
   std::exception_ptr error;
 
+  // Summaries exist only for a finished batch: the first run actually run makes them stale.
+  auto beforeRunning = [&](size_t b) {
+    std::lock_guard<std::mutex> lock(mu);
+    if (!stale_removed[b]) {
+      for (const char* f : kSummaryFiles) fs::remove(fs::path(batches[b].o.out_dir) / f);
+      stale_removed[b] = true;
+    }
+    if (!global_stale_removed) {
+      for (const std::string& f : stale) fs::remove(f);
+      global_stale_removed = true;
+    }
+  };
   auto worker = [&] {
     while (!stop.load()) {
-      const long long i = next.fetch_add(1);
-      if (i >= o.runs) return;
+      const long long k = next.fetch_add(1);
+      if (k >= total) return;
+      const Item item = items[static_cast<size_t>(k)];
+      const Prepared& p = batches[item.batch];
       RunReport r;
       try {
-        r = doRun(o, i);
+        r = doRun(p, item.index, [&] { beforeRunning(item.batch); });
       } catch (...) {
         std::lock_guard<std::mutex> lock(mu);
         if (!error) error = std::current_exception();
@@ -249,20 +369,41 @@ BatchResult runBatch(const BatchOptions& o) {
         return;
       }
       std::lock_guard<std::mutex> lock(mu);
-      const std::string name = runDirName(i, o.runs);
+      std::string name = runDirName(item.index, p.o.runs);
+      if (batches.size() > 1) name = fs::path(p.o.out_dir).filename().string() + "/" + name;
       if (!r.note.empty()) std::fprintf(stderr, "%s: %s\n", name.c_str(), r.note.c_str());
       ++done;
-      if (r.outcome == Outcome::Kept) ++kept;
-      if (r.outcome != Outcome::Kept) ++ran;
-      if (r.outcome == Outcome::Failed) ++failed;
-      if (lines_on && r.outcome == Outcome::Complete) {
-        std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), o.seed0 + i, r.wall_time,
-                     done, o.runs);
-      } else if (lines_on && r.outcome == Outcome::Failed) {
-        std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), o.seed0 + i, r.error.c_str(),
-                     done, o.runs);
+      BatchResult& res = results[item.batch];
+      const long long seed = p.o.seed0 + item.index;
+      switch (r.outcome) {
+        case Outcome::Kept:
+          ++res.skipped_existing;
+          ++res.complete;
+          break;
+        case Outcome::Complete:
+          ++res.complete;
+          ++ran[item.batch];
+          if (lines_on) {
+            std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), seed, r.wall_time,
+                         done, total);
+          }
+          break;
+        case Outcome::Failed:
+          ++res.failed;
+          ++failed_total;
+          ++ran[item.batch];
+          if (lines_on) {
+            std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), seed, r.error.c_str(), done,
+                         total);
+          }
+          break;
+        case Outcome::Busy:
+          ++res.busy;
+          if (lines_on)
+            std::fprintf(stderr, "%s (seed %lld): being run by another gso process; left to it\n", name.c_str(), seed);
+          break;
       }
-      bar.update(static_cast<double>(done), failed > 0 ? fmt::format("{} failed", failed) : "");
+      bar.update(static_cast<double>(done), failed_total > 0 ? fmt::format("{} failed", failed_total) : "");
     }
   };
   std::vector<std::thread> pool;
@@ -271,20 +412,110 @@ BatchResult runBatch(const BatchOptions& o) {
   bar.finish();
 
   if (error) {
-    // A refusal that only runScene could make leaves nothing behind when this call created the directory.
-    if (ran == 0 && kept == 0 && !record_existed) {
-      fs::remove(record_file);
-      std::error_code ec;
-      if (!dir_existed) fs::remove(dir, ec);  // only if empty
+    // A refusal that only runScene could make leaves nothing behind in a directory this call created.
+    for (size_t b = 0; b < batches.size(); ++b) {
+      if (ran[b] == 0 && results[b].skipped_existing == 0 && batches[b].created) {
+        const fs::path dir(batches[b].o.out_dir);
+        fs::remove(dir / "batch.json");
+        std::error_code ec;
+        fs::remove_all(dir / kLockDir, ec);
+        fs::remove(dir, ec);  // only if empty
+      }
     }
     std::rethrow_exception(error);
   }
+  long long kept = 0;
+  for (const BatchResult& r : results) kept += r.skipped_existing;
   if (lines_on && kept > 0) std::fprintf(stderr, "kept %lld complete runs of an earlier batch\n", kept);
+  return results;
+}
 
+}  // namespace
+
+Shard parseShard(const std::string& text) {
+  Shard s;
+  const size_t slash = text.find('/');
+  auto parse = [&](const std::string& part, long long& v) {
+    if (part.empty() || part.size() > 18 || part.find_first_not_of("0123456789") != std::string::npos) return false;
+    v = std::stoll(part);
+    return true;
+  };
+  if (slash == std::string::npos || !parse(text.substr(0, slash), s.index) || !parse(text.substr(slash + 1), s.count) ||
+      s.count < 1 || s.index < 1 || s.index > s.count) {
+    throw UserError(fmt::format("--shard '{}': expected I/K with 1 <= I <= K (shard I of K), e.g. 2/4", text));
+  }
+  return s;
+}
+
+std::vector<BatchResult> runBatches(const std::vector<BatchOptions>& options, int jobs, const Shard& shard,
+                                    bool progress, const std::vector<std::string>& stale) {
+  if (jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", jobs));
+  std::vector<Prepared> batches;
+  for (const BatchOptions& o : options) batches.push_back(validate(o));
+  for (Prepared& p : batches) createDirectory(p);
+  return runPrepared(batches, jobs, shard, progress, stale);
+}
+
+BatchResult runBatch(const BatchOptions& o) {
+  const auto t0 = std::chrono::steady_clock::now();
+  if (o.jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", o.jobs));
+  std::vector<Prepared> batches{validate(o)};
+  createDirectory(batches[0]);
+  BatchResult result = runPrepared(batches, o.jobs, o.shard, o.progress, {})[0];
+  if (!o.shard.whole() || result.busy > 0) return result;
+  const std::vector<RunState> states = inspect(batches[0]);
+  if (!missingOf(batches[0], states).empty()) return result;
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  BatchResult result = writeSummaries(o, wall);
-  result.skipped_existing = kept;
+  const BatchResult written = writeSummaries(batches[0], states, wall);
+  result.complete = written.complete;
+  result.failed = written.failed;
+  result.summarised = true;
   return result;
+}
+
+BatchOptions readBatchRecord(const std::string& dir) {
+  const fs::path file = fs::path(dir) / "batch.json";
+  if (!fs::exists(file)) throw UserError("'" + dir + "' holds no batch (no batch.json)");
+  const std::optional<json> j = readJson(file);
+  if (!j || j->value("format", "") != "gso-batch-1" || !(*j)["overrides"].is_array() ||
+      !(*j)["runs"].is_number_integer() || !(*j)["seed0"].is_number_integer() || !(*j)["scene_file"].is_string() ||
+      !(*j)["params"].is_object()) {
+    throw UserError("'" + file.string() + "' is not a gso batch record");
+  }
+  BatchOptions o;
+  o.scene_file = (*j)["scene_file"].get<std::string>();
+  o.overrides = (*j)["overrides"].get<std::vector<std::string>>();
+  o.runs = (*j)["runs"].get<long long>();
+  o.seed0 = (*j)["seed0"].get<long long>();
+  o.out_dir = dir;
+  checkOptions(o);
+  return o;
+}
+
+namespace {
+
+Prepared preparedFromRecord(const BatchOptions& o) {
+  const std::optional<json> j = readJson(fs::path(o.out_dir) / "batch.json");
+  GSO_CHECK(j.has_value(), "a batch record that readBatchRecord accepted");
+  return {o, (*j)["params"]};
+}
+
+}  // namespace
+
+std::vector<MissingRun> missingRuns(const BatchOptions& o) {
+  const Prepared p = preparedFromRecord(o);
+  return missingOf(p, inspect(p));
+}
+
+BatchResult mergeBatch(const BatchOptions& o) {
+  const Prepared p = preparedFromRecord(o);
+  const std::vector<RunState> states = inspect(p);
+  std::vector<MissingRun> missing = missingOf(p, states);
+  if (!missing.empty()) {
+    const std::string what = fmt::format("'{}': {} of {} runs are not done", o.out_dir, missing.size(), o.runs);
+    throw IncompleteError(what, std::move(missing));
+  }
+  return writeSummaries(p, states, std::nullopt);
 }
 
 }  // namespace gso::experiment

@@ -21,6 +21,7 @@
 #include "support/test_files.h"
 
 #include "core/error.h"
+#include "core/file_lock.h"
 
 namespace gso::experiment {
 namespace {
@@ -41,11 +42,11 @@ fs::path tempDir(const std::string& name) { return gso::testing_support::freshDi
 
 nlohmann::json readJson(const fs::path& p) { return nlohmann::json::parse(readFile(p)); }
 
-// summary.json without the one part that is allowed to differ between identical batches.
-nlohmann::json summaryWithoutTiming(const fs::path& dir) {
+// summary.json holds nothing that differs between identical batches: the times are in timing.json.
+nlohmann::json summaryOf(const fs::path& dir) {
   nlohmann::json j = readJson(dir / "summary.json");
-  EXPECT_TRUE(j.contains("timing"));
-  j.erase("timing");
+  EXPECT_FALSE(j.contains("timing"));
+  EXPECT_TRUE(readJson(dir / "timing.json")["run_wall_time_sum_s"].is_number());
   return j;
 }
 
@@ -62,7 +63,9 @@ void expectSameResults(const fs::path& a, const fs::path& b, int runs) {
     EXPECT_FALSE(trace.empty());
     EXPECT_TRUE(trace == readFile(b / runDir(i) / "trace.csv"));  // not EXPECT_EQ: no megabyte diffs
   }
-  EXPECT_EQ(summaryWithoutTiming(a), summaryWithoutTiming(b));
+  EXPECT_EQ(summaryOf(a), summaryOf(b));
+  EXPECT_EQ(readFile(a / "summary.json"), readFile(b / "summary.json"));
+  EXPECT_EQ(readFile(a / "summary.csv"), readFile(b / "summary.csv"));
 }
 
 const auto userErrorOf = testing_support::errorOf<UserError>;
@@ -114,11 +117,11 @@ TEST(Batch, ResultsDoNotDependOnTheNumberOfThreads) {
   std::istringstream csv(readFile(d / "one" / "summary.csv"));
   std::string line;
   std::getline(csv, line);
-  EXPECT_EQ(line, "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance,wall_time");
+  EXPECT_EQ(line, "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance");
   for (int i = 0; i < 4; ++i) {
     ASSERT_TRUE(std::getline(csv, line));
     EXPECT_THAT(line, ::testing::StartsWith(std::to_string(i) + "," + std::to_string(5 + i) + ",complete,"));
-    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 7);
+    EXPECT_EQ(std::count(line.begin(), line.end(), ','), 6);
   }
   EXPECT_FALSE(std::getline(csv, line));
 }
@@ -245,12 +248,12 @@ TEST(Batch, DivergingRunsAreRecordedAsFailures) {
   EXPECT_TRUE(s["statistics"]["mean_speed"]["mean"].is_null());
   EXPECT_TRUE(s["statistics"]["distance"]["std"].is_null());
   EXPECT_EQ(readFile(d / "out" / "summary.csv"),
-            "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance,wall_time\n"
-            "0,0,failed,,,,,\n1,1,failed,,,,,\n2,2,failed,,,,,\n");
+            "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance\n"
+            "0,0,failed,,,,\n1,1,failed,,,,\n2,2,failed,,,,\n");
 
   // Deterministic, so a rerun fails the same way.
   EXPECT_EQ(runBatch(o).failed, 3);
-  EXPECT_EQ(summaryWithoutTiming(d / "out")["failures"], s["failures"]);
+  EXPECT_EQ(summaryOf(d / "out")["failures"], s["failures"]);
 }
 
 TEST(Batch, BadInputIsRefusedBeforeAnythingIsWritten) {
@@ -287,6 +290,156 @@ TEST(Batch, BadInputIsRefusedBeforeAnythingIsWritten) {
   EXPECT_THAT(userErrorOf([&] { runBatch(other); }), HasSubstr("runs was 2, now 3"));
   EXPECT_EQ(readFile(d / "out" / "batch.json"), record);
   EXPECT_EQ(runBatch(o).skipped_existing, 2);  // the identical command still resumes
+}
+
+TEST(Shard, TextIsParsedAndBadOnesAreRefused) {
+  const Shard s = parseShard("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  EXPECT_TRUE(s.owns(1));
+  EXPECT_TRUE(s.owns(4));
+  EXPECT_FALSE(s.owns(2));
+  EXPECT_TRUE(parseShard("1/1").whole());
+  for (const char* bad :
+       {"3/2", "0/0", "0/2", "1/0", "2", "a/b", "-1/2", "1/2/3", "", "1 /2", "99999999999999999999/1"}) {
+    EXPECT_THAT(userErrorOf([&] { parseShard(bad); }),
+                HasSubstr(std::string("--shard '") + bad + "': expected I/K with 1 <= I <= K"))
+        << bad;
+  }
+}
+
+// Shards run side by side on one directory (threads here, processes or machines on a cluster) and a merge
+// give the very bytes one whole batch writes, for any number of shards.
+TEST(Batch, ShardsOfAnyCountAndAMergeGiveTheWholeBatchsBytes) {
+  const fs::path d = tempDir("shards");
+  const std::string scene = writeScene(d, kShortScene);
+  const BatchOptions whole = options(scene, d / "whole", 5, 2);
+  ASSERT_TRUE(runBatch(whole).summarised);
+  for (int k = 2; k <= 3; ++k) {
+    SCOPED_TRACE(k);
+    const fs::path out = d / ("k" + std::to_string(k));
+    std::vector<std::thread> shards;
+    std::vector<BatchResult> results(static_cast<size_t>(k));
+    for (int i = 1; i <= k; ++i) {
+      shards.emplace_back([&, i] {
+        BatchOptions o = options(scene, out, 5, 1);
+        o.shard = {i, k};
+        results[static_cast<size_t>(i - 1)] = runBatch(o);
+      });
+    }
+    for (auto& t : shards) t.join();
+    long long complete = 0;
+    for (const BatchResult& r : results) {
+      EXPECT_FALSE(r.summarised) << "a shard leaves the summaries to gso merge";
+      EXPECT_EQ(r.busy, 0);
+      complete += r.complete;
+    }
+    EXPECT_EQ(complete, 5) << "the shards cover every run once";
+    EXPECT_FALSE(fs::exists(out / "summary.json"));
+    const BatchResult merged = mergeBatch(readBatchRecord(out.string()));
+    EXPECT_EQ(merged.complete, 5);
+    expectSameResults(d / "whole", out, 5);
+    EXPECT_EQ(readFile(out / "batch.json"), readFile(d / "whole" / "batch.json"));
+  }
+}
+
+TEST(Batch, MergeNamesTheMissingRunsAndWritesNothing) {
+  const fs::path d = tempDir("merge_missing");
+  const std::string scene = writeScene(d, kShortScene);
+  BatchOptions o = options(scene, d / "out", 5, 2);
+  o.seed0 = 10;
+  o.shard = {1, 2};  // runs 0, 2, 4
+  runBatch(o);
+  try {
+    mergeBatch(readBatchRecord((d / "out").string()));
+    ADD_FAILURE() << "merged an incomplete batch";
+  } catch (const IncompleteError& e) {
+    EXPECT_EQ(std::string(e.what()), "'" + (d / "out").string() + "': 2 of 5 runs are not done");
+    ASSERT_EQ(e.missing().size(), 2u);
+    EXPECT_EQ(e.missing()[0].dir, (d / "out" / "run-001").string());
+    EXPECT_EQ(e.missing()[0].seed, 11);
+    EXPECT_EQ(e.missing()[0].reason, "not run");
+    EXPECT_EQ(e.missing()[1].seed, 13);
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+  EXPECT_FALSE(fs::exists(d / "out" / "summary.csv"));
+  // A run of other parameters is not part of this batch.
+  o.shard = {2, 2};
+  runBatch(o);
+  nlohmann::json meta = readJson(d / "out" / "run-003" / "meta.json");
+  meta["params"]["physics"]["contact"]["friction"] = 0.5;
+  std::ofstream(d / "out" / "run-003" / "meta.json") << meta.dump();
+  const auto missing = missingRuns(readBatchRecord((d / "out").string()));
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_EQ(missing[0].reason, "its meta.json is from other parameters");
+  EXPECT_THAT(userErrorOf([&] { readBatchRecord((d / "nothing").string()); }), HasSubstr("holds no batch"));
+}
+
+// A run another process holds is left alone: not removed, not run, and the summaries wait for it.
+TEST(Batch, ARunLockedByAnotherProcessIsLeftToIt) {
+  const fs::path d = tempDir("locked");
+  const std::string scene = writeScene(d, kShortScene);
+  const BatchOptions o = options(scene, d / "out", 3, 2);
+  fs::create_directories(d / "out" / ".locks");
+  fs::create_directories(d / "out" / "run-001");
+  std::ofstream(d / "out" / "run-001" / "trace.csv.tmp") << "in flight";
+  {
+    const FileLock other((d / "out" / ".locks" / "run-001").string());
+    ASSERT_TRUE(other.locked());
+    const BatchResult r = runBatch(o);
+    EXPECT_EQ(r.busy, 1);
+    EXPECT_EQ(r.complete, 2);
+    EXPECT_FALSE(r.summarised);
+    EXPECT_EQ(readFile(d / "out" / "run-001" / "trace.csv.tmp"), "in flight");
+    EXPECT_FALSE(fs::exists(d / "out" / "summary.json"));
+  }
+  const BatchResult r = runBatch(o);
+  EXPECT_EQ(r.busy, 0);
+  EXPECT_EQ(r.skipped_existing, 2);
+  EXPECT_TRUE(r.summarised);
+  EXPECT_FALSE(fs::exists(d / "out" / "run-001" / "trace.csv.tmp"));
+}
+
+// A shard killed with SIGKILL and started again completes its share; the merge is the whole batch's.
+TEST(Batch, AShardKilledAndRerunCompletes) {
+  const fs::path d = tempDir("shard_kill");
+  const std::string scene =
+      writeScene(d,
+                 "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
+                 "duration: 60s\n");
+  BatchOptions o = options(scene, d / "killed", 6, 1);
+  o.shard = {2, 2};  // runs 1, 3, 5
+  const auto t0 = std::chrono::steady_clock::now();
+  const pid_t pid = fork();
+  ASSERT_NE(pid, -1);
+  if (pid == 0) {
+    try {
+      runBatch(o);
+    } catch (...) {
+      _exit(1);
+    }
+    _exit(0);
+  }
+  while (!fs::exists(d / "killed" / "run-001" / "meta.json") &&
+         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  }
+  std::this_thread::sleep_for((std::chrono::steady_clock::now() - t0) / 2);
+  ::kill(pid, SIGKILL);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_TRUE(WIFSIGNALED(status)) << "the shard finished before the kill";
+  EXPECT_THAT(userErrorOf([&] { mergeBatch(readBatchRecord((d / "killed").string())); }), HasSubstr("are not done"));
+
+  const BatchResult again = runBatch(o);  // the dead process's locks went with it
+  EXPECT_EQ(again.busy, 0);
+  EXPECT_EQ(again.complete, 3);
+  EXPECT_GE(again.skipped_existing, 1);
+  o.shard = {1, 2};
+  runBatch(o);
+  mergeBatch(readBatchRecord((d / "killed").string()));
+  runBatch(options(scene, d / "through", 6, 2));
+  expectSameResults(d / "killed", d / "through", 6);
 }
 
 }  // namespace
