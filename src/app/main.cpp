@@ -1,6 +1,7 @@
 // The gso command line. User errors (bad scene, flag or path) print one message and exit 2; a run
-// that diverged exits 3; a failure of the renderer or the video encoder exits 4; internal invariant
-// failures abort.
+// that diverged, or a batch or sweep that is not complete (`gso merge`), exits 3; a failure of the renderer
+// or the video encoder exits 4; internal invariant failures abort.
+#include <fmt/format.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -10,13 +11,17 @@
 #include <iostream>
 
 #include "core/error.h"
+#include "core/process.h"
 #include "core/version.h"
 #include "experiment/batch.h"
+#include "experiment/figures.h"
 #include "experiment/golden_scenes.h"
 #include "experiment/replay.h"
 #include "experiment/reproduce.h"
 #include "experiment/run.h"
 #include "experiment/scenes.h"
+#include "experiment/slurm.h"
+#include "experiment/sweep.h"
 #include "experiment/video.h"
 #include "render/frame_renderer.h"
 #include "render/video_encoder.h"
@@ -28,6 +33,7 @@ namespace fs = std::filesystem;
 
 constexpr int kExitUserError = 2;
 constexpr int kExitDiverged = 3;
+constexpr int kExitIncomplete = 3;
 constexpr int kExitRenderFailed = 4;
 
 // Where gso finds its data: relative to its own executable, so an installed tree can be moved. No source path
@@ -177,12 +183,184 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
   return 0;
 }
 
-int cmdBatch(gso::experiment::BatchOptions opt) {
+struct SlurmFlags {
+  bool enabled = false;
+  gso::experiment::SlurmOptions options;
+  std::string shard;  // --shard I/K
+};
+
+void addShardAndSlurmFlags(CLI::App* cmd, SlurmFlags& f) {
+  cmd->add_option("--shard", f.shard, "run only shard I of K (I/K): a fixed share of the runs; gso merge DIR after");
+  cmd->add_flag("--slurm", f.enabled, "submit to Slurm as an array job of shards and a merge job (sbatch)");
+  cmd->add_option("--partition", f.options.partition, "Slurm partition (with --slurm)");
+  cmd->add_option("--time", f.options.time, "Slurm time limit per task, e.g. 2:00:00 (with --slurm)");
+  cmd->add_option("--cpus-per-task", f.options.cpus_per_task, "CPUs, and gso jobs, per task (with --slurm; 1)");
+  cmd->add_option("--max-parallel", f.options.max_parallel, "at most K tasks at once (with --slurm)");
+  cmd->add_option("--shards", f.options.shards, "array tasks (with --slurm; default: runs / cpus-per-task)");
+  cmd->add_option("--sbatch-arg", f.options.sbatch_args, "one more sbatch option, e.g. --account=abc (repeatable)");
+  cmd->add_flag("--dry-run", f.options.dry_run, "with --slurm: write DIR/slurm/*.sh and print the commands only");
+}
+
+fs::path absolute(const std::string& p) { return fs::absolute(p).lexically_normal(); }
+
+std::string selfExe() {
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw gso::UserError("--slurm: cannot find this gso's own path (/proc/self/exe): " + ec.message());
+  return exe.string();
+}
+
+// Slurm flags without --slurm are a mistake worth saying.
+void checkSlurmFlagsNeedSlurm(CLI::App* cmd, const SlurmFlags& f) {
+  if (f.enabled) {
+    if (!f.shard.empty()) throw gso::UserError("--shard and --slurm: --slurm makes the shards itself");
+    return;
+  }
+  for (const char* flag :
+       {"--partition", "--time", "--cpus-per-task", "--max-parallel", "--shards", "--sbatch-arg", "--dry-run"}) {
+    if (cmd->count(flag) > 0) throw gso::UserError(std::string(flag) + " needs --slurm");
+  }
+}
+
+int submitted(const gso::experiment::SlurmSubmission& sub, const std::string& dir, bool dry_run) {
+  std::fprintf(stderr, "gso: wrote %s (%lld array tasks) and %s\n", sub.job_script.c_str(), sub.shards,
+               sub.merge_script.c_str());
+  for (const auto& argv : sub.commands) {
+    std::string line;
+    for (const auto& a : argv) line += (line.empty() ? "" : " ") + gso::shellQuote(a);
+    std::printf("%s\n", line.c_str());
+  }
+  if (dry_run) {
+    std::fprintf(stderr, "gso: dry run: nothing submitted\n");
+  } else {
+    std::fprintf(stderr, "gso: submitted array job %s and merge job %s (afterany); logs in %s/slurm/\n",
+                 sub.array_job_id.c_str(), sub.merge_job_id.c_str(), dir.c_str());
+  }
+  return 0;
+}
+
+int cmdBatch(CLI::App* cmd, gso::experiment::BatchOptions opt, const SlurmFlags& slurm) {
+  checkSlurmFlagsNeedSlurm(cmd, slurm);
   opt.progress = true;
   opt.scene_file = resolveScene(opt.scene_file);
+  if (!slurm.shard.empty()) opt.shard = gso::experiment::parseShard(slurm.shard);
+  if (slurm.enabled) {
+    opt.scene_file = absolute(opt.scene_file).string();
+    opt.out_dir = absolute(opt.out_dir).string();
+    gso::experiment::validateBatch(opt);
+    gso::experiment::validateSlurm(slurm.options, opt.runs);
+    gso::experiment::SlurmJob job;
+    job.name = fs::path(opt.out_dir).filename().string();
+    job.out_dir = opt.out_dir;
+    job.items = opt.runs;
+    job.task_command = {
+        selfExe(), "batch", opt.scene_file, "--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)};
+    for (const auto& o : opt.overrides) job.task_command.insert(job.task_command.end(), {"--set", o});
+    job.task_command.insert(job.task_command.end(), {"--out", opt.out_dir});
+    job.merge_command = {selfExe(), "merge", opt.out_dir};
+    return submitted(gso::experiment::submitToSlurm(slurm.options, job), opt.out_dir, slurm.options.dry_run);
+  }
   const auto r = gso::experiment::runBatch(opt);
-  std::fprintf(stderr, "gso: batch %s: %lld complete (%lld kept from before), %lld failed -> %s/summary.csv\n",
-               opt.scene_file.c_str(), r.complete, r.skipped_existing, r.failed, opt.out_dir.c_str());
+  const std::string shard = opt.shard.whole() ? "" : fmt::format(" shard {}/{}", opt.shard.index, opt.shard.count);
+  std::fprintf(stderr, "gso: batch %s%s: %lld complete (%lld kept from before), %lld failed", opt.scene_file.c_str(),
+               shard.c_str(), r.complete, r.skipped_existing, r.failed);
+  if (r.summarised) {
+    std::fprintf(stderr, " -> %s/summary.csv\n", opt.out_dir.c_str());
+  } else if (r.busy > 0) {
+    std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", r.busy,
+                 opt.out_dir.c_str());
+    return kExitIncomplete;
+  } else {
+    std::fprintf(stderr, "; the summaries: gso merge %s once every shard is done\n", opt.out_dir.c_str());
+  }
+  return r.failed > 0 ? kExitDiverged : 0;
+}
+
+int cmdSweep(CLI::App* cmd, gso::experiment::SweepOptions opt, const std::vector<std::string>& grid,
+             const SlurmFlags& slurm) {
+  checkSlurmFlagsNeedSlurm(cmd, slurm);
+  opt.progress = true;
+  opt.scene_file = resolveScene(opt.scene_file);
+  for (const auto& g : grid) opt.grid.push_back(gso::experiment::parseGridAxis(g));
+  if (!slurm.shard.empty()) opt.shard = gso::experiment::parseShard(slurm.shard);
+  if (slurm.enabled) {
+    opt.scene_file = absolute(opt.scene_file).string();
+    opt.out_dir = absolute(opt.out_dir).string();
+    gso::experiment::validateSweep(opt);
+    const long long items = opt.runs * static_cast<long long>(gso::experiment::sweepCells(opt.grid).size());
+    gso::experiment::validateSlurm(slurm.options, items);
+    gso::experiment::SlurmJob job;
+    job.name = fs::path(opt.out_dir).filename().string();
+    job.out_dir = opt.out_dir;
+    job.items = items;
+    job.task_command = {selfExe(), "sweep", opt.scene_file};
+    for (const auto& g : grid) job.task_command.insert(job.task_command.end(), {"--grid", g});
+    job.task_command.insert(job.task_command.end(),
+                            {"--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)});
+    for (const auto& o : opt.overrides) job.task_command.insert(job.task_command.end(), {"--set", o});
+    job.task_command.insert(job.task_command.end(), {"--out", opt.out_dir});
+    job.merge_command = {selfExe(), "merge", opt.out_dir};
+    return submitted(gso::experiment::submitToSlurm(slurm.options, job), opt.out_dir, slurm.options.dry_run);
+  }
+  const auto r = gso::experiment::runSweep(opt);
+  const std::string shard = opt.shard.whole() ? "" : fmt::format(" shard {}/{}", opt.shard.index, opt.shard.count);
+  std::fprintf(stderr, "gso: sweep%s of %lld cells: %lld runs complete (%lld kept from before), %lld failed",
+               shard.c_str(), r.cells, r.complete, r.kept, r.failed);
+  if (r.summarised) {
+    std::fprintf(stderr, " -> %s/runs.csv, cells.csv\n", opt.out_dir.c_str());
+  } else if (r.busy > 0) {
+    std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", r.busy,
+                 opt.out_dir.c_str());
+    return kExitIncomplete;
+  } else {
+    std::fprintf(stderr, "; the tables: gso merge %s once every shard is done\n", opt.out_dir.c_str());
+  }
+  return r.failed > 0 ? kExitDiverged : 0;
+}
+
+int cmdFigure(const std::string& name, std::string in, std::string out, const std::string& x, const std::string& metric,
+              const std::string& by) {
+  const bool sweep = name == "sweep";
+  if (!sweep) {
+    for (const auto& [flag, value] : {std::pair{"--x", &x}, {"--metric", &metric}, {"--by", &by}}) {
+      if (!value->empty()) throw gso::UserError(std::string(flag) + " is for gso figure sweep");
+    }
+    if (out.empty()) throw gso::UserError("gso figure " + name + ": --out BASE is required");
+    if (in.empty()) in = "outputs/paper";
+  } else {
+    if (in.empty()) throw gso::UserError("gso figure sweep: --in SWEEP_DIR is required");
+    if (x.empty() || metric.empty()) throw gso::UserError("gso figure sweep: --x KEY and --metric METRIC are required");
+    if (out.empty()) {
+      out = (fs::path(in) / "figures" / (metric + "-vs-" + x + (by.empty() ? "" : "-by-" + by))).string();
+    }
+  }
+  for (const char* ext : {".png", ".svg", ".pdf"}) {
+    if (out.size() > 4 && out.compare(out.size() - 4, 4, ext) == 0) out.resize(out.size() - 4);
+  }
+  if (sweep) {
+    gso::experiment::plotSweepFigure(in, x, metric, by, out);
+  } else {
+    gso::experiment::drawFigure(name, in, out);
+  }
+  std::fprintf(stderr, "gso: wrote %s.png and %s.svg\n", out.c_str(), out.c_str());
+  return 0;
+}
+
+int cmdMerge(const std::string& dir) {
+  std::error_code ec;
+  if (fs::exists(fs::path(dir) / "sweep.json", ec)) {
+    const auto r = gso::experiment::mergeSweep(dir);
+    std::fprintf(stderr,
+                 "gso: merged a sweep of %lld cells: %lld runs complete, %lld failed -> %s/runs.csv, cells.csv\n",
+                 r.cells, r.complete, r.failed, dir.c_str());
+    return r.failed > 0 ? kExitDiverged : 0;
+  }
+  if (!fs::exists(fs::path(dir) / "batch.json", ec)) {
+    throw gso::UserError("'" + dir + "' holds neither a batch (batch.json) nor a sweep (sweep.json)");
+  }
+  const auto r = gso::experiment::mergeBatch(gso::experiment::readBatchRecord(dir));
+  std::fprintf(stderr, "gso: merged a batch: %lld complete, %lld failed -> %s/summary.csv\n", r.complete, r.failed,
+               dir.c_str());
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
@@ -268,6 +446,28 @@ int main(int argc, char** argv) {
   batch->add_option("--out", batch_opt.out_dir, "batch directory: run-NNN/, summary.csv, summary.json")->required();
   batch->add_option("--set", batch_opt.overrides, "override a parameter: key.path=value (repeatable)");
 
+  SlurmFlags batch_slurm;
+  addShardAndSlurmFlags(batch, batch_slurm);
+
+  gso::experiment::SweepOptions sweep_opt;
+  std::vector<std::string> sweep_grid;
+  SlurmFlags sweep_slurm;
+  CLI::App* sweep = app.add_subcommand("sweep", "run a scene over a grid of parameter values x N seeds; resumable");
+  sweep->add_option("scene", sweep_opt.scene_file, "scene file (YAML), or the name of a shipped scene")->required();
+  sweep->add_option("--grid", sweep_grid, "key=v1,v2,...: one axis of the grid (repeatable; cells: the product)")
+      ->required();
+  sweep->add_option("--runs", sweep_opt.runs, "seeds per cell (seed0 .. seed0+N-1)")->required();
+  sweep->add_option("--seed0", sweep_opt.seed0, "first seed (default 0)");
+  sweep->add_option("--jobs", sweep_opt.jobs, "worker threads (default: number of cores)");
+  sweep->add_option("--out", sweep_opt.out_dir, "sweep directory: sweep.json, one batch per cell, runs.csv, cells.csv")
+      ->required();
+  sweep->add_option("--set", sweep_opt.overrides, "override a parameter in every cell: key.path=value (repeatable)");
+  addShardAndSlurmFlags(sweep, sweep_slurm);
+
+  std::string merge_dir;
+  CLI::App* merge = app.add_subcommand("merge", "write a sharded batch's or sweep's summaries once every run is done");
+  merge->add_option("dir", merge_dir, "the batch or sweep directory")->required();
+
   std::string render_dir, render_camera, render_out;
   std::vector<std::string> render_sets;
   CLI::App* render = app.add_subcommand("render", "film a recorded run again without simulating it");
@@ -290,11 +490,17 @@ int main(int argc, char** argv) {
                         "tree's scenes/ when run from the build directory)");
   reproduce->add_flag("--no-video", repro_no_video, "skip the videos of typical runs");
 
-  std::string figure_name, figure_in = "outputs/paper", figure_out;
-  CLI::App* figure = app.add_subcommand("figure", "redraw one figure of the paper from existing runs");
-  figure->add_option("name", figure_name, "fig2, fig3 or fig4")->required();
-  figure->add_option("--in", figure_in, "the directory of an earlier gso reproduce (default: outputs/paper)");
-  figure->add_option("--out", figure_out, "output file base name: writes BASE.png, BASE.svg, BASE.gp")->required();
+  std::string figure_name, figure_in, figure_out, figure_x, figure_metric, figure_by;
+  CLI::App* figure = app.add_subcommand("figure", "redraw a figure of the paper, or a sweep's, from existing runs");
+  figure->add_option("name", figure_name, "fig2, fig3, fig4, or sweep")->required();
+  figure->add_option("--in", figure_in,
+                     "an earlier gso reproduce's directory (default: outputs/paper), or the sweep's directory");
+  figure->add_option("--out", figure_out,
+                     "output file base name: writes BASE.png, BASE.svg, BASE.gp (a sweep's default: "
+                     "IN/figures/METRIC-vs-X[-by-BY])");
+  figure->add_option("--x", figure_x, "sweep: the grid key on the x axis");
+  figure->add_option("--metric", figure_metric, "sweep: mean_speed, mean_abs_omega_z or distance");
+  figure->add_option("--by", figure_by, "sweep: one line per value of this grid key");
 
   bool golden_update = false;
   std::string golden_dir;
@@ -321,20 +527,24 @@ int main(int argc, char** argv) {
       repro.videos = !repro_no_video;
       return cmdReproduce(repro);
     }
-    if (*figure) {
-      std::string base = figure_out;
-      for (const char* ext : {".png", ".svg", ".pdf"}) {
-        if (base.size() > 4 && base.compare(base.size() - 4, 4, ext) == 0) base.resize(base.size() - 4);
-      }
-      gso::experiment::drawFigure(figure_name, figure_in, base);
-      std::fprintf(stderr, "gso: wrote %s.png and %s.svg\n", base.c_str(), base.c_str());
-      return 0;
-    }
+    if (*figure) return cmdFigure(figure_name, figure_in, figure_out, figure_x, figure_metric, figure_by);
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
     if (*columns) return cmdColumns(columns_flags, columns_markdown);
-    if (*batch) return cmdBatch(batch_opt);
+    if (*batch) return cmdBatch(batch, batch_opt, batch_slurm);
+    if (*sweep) return cmdSweep(sweep, sweep_opt, sweep_grid, sweep_slurm);
+    if (*merge) return cmdMerge(merge_dir);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
+  } catch (const gso::experiment::IncompleteError& e) {
+    std::fprintf(stderr, "gso: %s:\n", e.what());
+    const size_t shown = std::min<size_t>(e.missing().size(), 20);
+    for (size_t i = 0; i < shown; ++i) {
+      const auto& m = e.missing()[i];
+      std::fprintf(stderr, "  %s (seed %lld): %s\n", m.dir.c_str(), m.seed, m.reason.c_str());
+    }
+    if (shown < e.missing().size()) std::fprintf(stderr, "  and %zu more\n", e.missing().size() - shown);
+    std::fprintf(stderr, "gso: run the shards that hold them again, then gso merge\n");
+    return kExitIncomplete;
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitUserError;

@@ -14,7 +14,9 @@ add_library(gso_experiment STATIC
   run.cpp
   run_dirs.cpp
   scenes.cpp
+  slurm.cpp
   stats.cpp
+  sweep.cpp
   video.cpp
 )
 gso_module_headers(gso_experiment experiment ${CMAKE_CURRENT_SOURCE_DIR})

@@ -447,6 +447,11 @@ Shard parseShard(const std::string& text) {
   return s;
 }
 
+void validateBatch(const BatchOptions& o) {
+  if (o.jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", o.jobs));
+  validate(o);
+}
+
 std::vector<BatchResult> runBatches(const std::vector<BatchOptions>& options, int jobs, const Shard& shard,
                                     bool progress, const std::vector<std::string>& stale) {
   if (jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", jobs));

@@ -78,6 +78,10 @@ class IncompleteError : public UserError {
 // flight and is rethrown.
 BatchResult runBatch(const BatchOptions& options);
 
+// The checks runBatch makes before it writes anything (options, scene, overrides, an existing batch.json);
+// throws UserError.
+void validateBatch(const BatchOptions& options);
+
 // Several batches (the cells of a sweep) over one thread pool. Items are numbered across the batches in
 // order (batch b's run i is item offset_b + i) and `shard` picks among them; each batch's own jobs and shard
 // are ignored. Every batch is validated and its directory prepared before any run starts. `stale` files are

@@ -10,10 +10,12 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/process.h"
 #include "experiment/csv.h"
 #include "experiment/record.h"
 #include "experiment/run_dirs.h"
 #include "experiment/stats.h"
+#include "experiment/sweep.h"
 
 namespace gso::experiment {
 
@@ -34,6 +36,13 @@ void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, st
   }
 }
 
+// `text` as a gnuplot single-quoted string (a ' inside is doubled), so no path or label ends the string.
+std::string gnuplotString(const std::string& text) {
+  std::string q = "'";
+  for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
+  return q + "'";
+}
+
 }  // namespace
 
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns) {
@@ -51,25 +60,25 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
   const std::string script = data +
                              fmt::format(
                                  "set terminal pngcairo size {},{} font 'sans,11' enhanced\n"
-                                 "set output '{}.partial'\n",
-                                 width, height, png) +
+                                 "set output {}\n",
+                                 width, height, gnuplotString(png + ".partial")) +
                              body + "unset multiplot\nset output\n" +
                              fmt::format(
                                  "set terminal svg size {},{} font 'sans,11' enhanced dynamic\n"
-                                 "set output '{}.partial'\n",
-                                 width, height, svg) +
+                                 "set output {}\n",
+                                 width, height, gnuplotString(svg + ".partial")) +
                              body + "unset multiplot\nset output\n";
   writeFileAtomically(base + ".gp", script);
-  const std::string cmd = "gnuplot '" + base + ".gp' 2>'" + base + ".gnuplot.log'";
-  const int status = std::system(cmd.c_str());
-  if (status != 0) {
+  // gnuplot gets the script's name as one argument: no shell sees any path.
+  const ProcessResult r = runProcess({"gnuplot", base + ".gp"});
+  if (r.exit_status != 0) {
+    for (const auto& f : {png, svg}) std::filesystem::remove(f + ".partial");
+    std::string why = r.err;
+    while (!why.empty() && why.back() == '\n') why.pop_back();
     throw UserError(
-        fmt::format("gnuplot failed on '{}.gp' (status {}; see {}.gnuplot.log; scripts/setup installs "
-                    "gnuplot-nox)",
-                    base, status, base));
+        fmt::format("gnuplot failed on '{}.gp' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
   }
   for (const auto& f : {png, svg}) std::filesystem::rename(f + ".partial", f);
-  std::filesystem::remove(base + ".gnuplot.log");
 }
 
 void plotRunsFigure(const std::string& base, const RunsFigure& f) {
@@ -184,6 +193,86 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
              "plot $p using 1:2 with lines lw 2 lc rgb 'black' title '{/Symbol f}', "
              "$p using 1:3 axes x1y2 with lines lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n",
              1400, 480);
+}
+
+void plotSweepFigure(const std::string& dir, const std::string& x_key, const std::string& metric,
+                     const std::string& by_key, const std::string& base) {
+  const SweepOptions sweep = readSweepRecord(dir);
+  const GridAxis* x = nullptr;
+  const GridAxis* by = nullptr;
+  std::string keys;
+  for (const GridAxis& a : sweep.grid) {
+    keys += (keys.empty() ? "" : ", ") + a.key;
+    if (a.key == x_key) x = &a;
+    if (a.key == by_key) by = &a;
+  }
+  if (!x) throw UserError(fmt::format("--x '{}' is not a key of the sweep's grid ({})", x_key, keys));
+  if (!by_key.empty() && !by)
+    throw UserError(fmt::format("--by '{}' is not a key of the sweep's grid ({})", by_key, keys));
+  if (by == x) throw UserError("--by must be another key than --x");
+  for (const GridAxis& a : sweep.grid) {
+    if (&a != x && &a != by && a.values.size() > 1) {
+      throw UserError(fmt::format("the grid also varies '{}' ({} values): choose it as --by", a.key, a.values.size()));
+    }
+  }
+  const std::vector<std::string>& metrics = cellMetrics();
+  if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+    throw UserError(fmt::format("--metric '{}': one of {}", metric, fmt::join(metrics, ", ")));
+  }
+  const std::vector<CellStatistic> rows = readCellsTable(dir);
+  // Numeric x values are placed at their values; words at 1, 2, ... with their names as tics.
+  bool numeric = true;
+  std::vector<double> xs;
+  for (const std::string& v : x->values) {
+    char* end = nullptr;
+    const double d = std::strtod(v.c_str(), &end);
+    numeric = numeric && end && *end == '\0' && std::isfinite(d);
+    xs.push_back(d);
+  }
+  std::string tics;
+  for (size_t i = 0; i < x->values.size(); ++i) {
+    if (!numeric) xs[i] = static_cast<double>(i + 1);
+    tics += fmt::format("{}{} {}", i ? ", " : "", gnuplotString(x->values[i]), xs[i]);
+  }
+  const std::vector<std::string> lines = by ? by->values : std::vector<std::string>{""};
+  std::string data, plot;
+  long long n_min = -1, n_max = 0;
+  const char* colours[] = {"#c0392b", "#2c3e50", "#27ae60", "#8e44ad", "#d35400", "#16a085", "#7f8c8d"};
+  for (size_t l = 0; l < lines.size(); ++l) {
+    std::vector<double> px, pm, ps;
+    for (size_t i = 0; i < x->values.size(); ++i) {
+      for (const CellStatistic& c : rows) {
+        if (c.metric != metric || c.values.at(x->key) != x->values[i]) continue;
+        if (by && c.values.at(by->key) != lines[l]) continue;
+        if (std::isnan(c.mean)) continue;
+        px.push_back(xs[i]);
+        pm.push_back(c.mean);
+        ps.push_back(std::isnan(c.std) ? 0.0 : c.std);
+        n_min = n_min < 0 ? c.n : std::min(n_min, c.n);
+        n_max = std::max(n_max, c.n);
+      }
+    }
+    data += dataBlock(fmt::format("line{}", l), {px, pm, ps});
+    const std::string title = by ? gnuplotString(by->key + " = " + lines[l]) + " noenhanced" : std::string("notitle");
+    plot += fmt::format("{}$line{} using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '{}' {}{}", l ? ", " : "", l,
+                        colours[l % std::size(colours)], by ? "title " : "", title);
+  }
+  if (n_max == 0) throw UserError(fmt::format("'{}/cells.csv' has no complete cell for metric '{}'", dir, metric));
+  const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
+  const double pad = hi > lo ? 0.08 * (hi - lo) : 0.5;
+  const std::string metric_label = metric == "mean_speed"         ? "mean speed |v| per run [m/s]"
+                                   : metric == "mean_abs_omega_z" ? "mean |ω_z| per run [rad/s]"
+                                                                  : "distance rolled per run [m]";
+  const std::string seeds = n_min == n_max ? fmt::format("{}", n_max) : fmt::format("{}-{}", n_min, n_max);
+  std::string body = fmt::format(
+      "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset xrange [{}:{}]\n"
+      "set xtics ({}) noenhanced\n"
+      "set grid ytics lc rgb '#dddddd'\nset key outside right top\nplot {}\n",
+      gnuplotString(
+          fmt::format("{} against {}: mean and standard deviation over {} seeds per cell", metric, x->key, seeds)),
+      gnuplotString(x->key), gnuplotString(metric_label), lo - pad, hi + pad, tics, plot);
+  ensureWritableDirectory(fs::path(base).parent_path().empty() ? "." : fs::path(base).parent_path().string());
+  plotFigure(base, data, body, 900, 560);
 }
 
 }  // namespace gso::experiment

@@ -32,6 +32,11 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f);
 void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided_dir, Metric metric,
                       const std::string& base);
 
+// A sweep's metric against one grid key (x), mean +- std over each cell's seeds, one line per value of another
+// key (by; empty: one line). Every other grid key must have a single value. Reads DIR/cells.csv.
+void plotSweepFigure(const std::string& sweep_dir, const std::string& x_key, const std::string& metric,
+                     const std::string& by_key, const std::string& base);
+
 // Fig. 2 from the Barrel's run directory and its analysis: x_1, h_1, C and phi in the analysis's window
 // (base.*), and phi with the smoothed roll rate over the whole run (base_phi.*).
 void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& analysis, const std::string& base);
