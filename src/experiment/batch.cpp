@@ -58,9 +58,19 @@ std::optional<json> readJson(const fs::path& path) {
   return j;
 }
 
+}  // namespace
+
+std::string recordedScenePath(const std::string& file) {
+  std::error_code ec;
+  const fs::path abs = fs::absolute(file, ec);
+  return ec ? file : abs.lexically_normal().string();
+}
+
+namespace {
+
 json batchRecord(const BatchOptions& o) {
   return {{"format", "gso-batch-1"},
-          {"scene_file", o.scene_file},
+          {"scene_file", recordedScenePath(o.scene_file)},
           {"overrides", o.overrides},
           {"runs", o.runs},
           {"seed0", o.seed0}};
@@ -287,7 +297,7 @@ BatchResult writeSummaries(const Prepared& p, const std::vector<RunState>& state
   }
 
   json summary = {{"format", "gso-batch-summary-2"},
-                  {"scene_file", o.scene_file},
+                  {"scene_file", recordedScenePath(o.scene_file)},
                   {"overrides", o.overrides},
                   {"seed0", o.seed0},
                   {"runs", o.runs},

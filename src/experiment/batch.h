@@ -78,6 +78,10 @@ class IncompleteError : public UserError {
 // flight and is rethrown.
 BatchResult runBatch(const BatchOptions& options);
 
+// The scene file as batch.json, sweep.json and the summaries record it: absolute and normalised, so that a
+// batch started from one directory (or by Slurm with absolute paths) is the same batch from another.
+std::string recordedScenePath(const std::string& file);
+
 // The checks runBatch makes before it writes anything (options, scene, overrides, an existing batch.json);
 // throws UserError.
 void validateBatch(const BatchOptions& options);

@@ -45,7 +45,7 @@ json gridJson(const std::vector<GridAxis>& grid) {
 }
 
 json sweepRecord(const SweepOptions& o) {
-  return {{"format", "gso-sweep-1"},  {"scene_file", o.scene_file},
+  return {{"format", "gso-sweep-1"},  {"scene_file", recordedScenePath(o.scene_file)},
           {"overrides", o.overrides}, {"grid", gridJson(o.grid)},
           {"runs", o.runs},           {"seed0", o.seed0}};
 }

@@ -32,6 +32,9 @@ fs::path tempDir(const std::string& name) { return gso::testing_support::freshDi
 
 const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
 
+// A double as gso writes it (shortest form that reads back the same), via the JSON library's writer.
+std::string fmt(double v) { return nlohmann::json(v).dump(); }
+
 TEST(Run, WritesTraceAndMetadata) {
   const fs::path d = tempDir("run");
   const Result r = gso("run " + kScenes + "sphere_sine.yaml --duration 4s --seed 5 --out " + (d / "out").string());
@@ -541,6 +544,132 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
   EXPECT_GT(fs::file_size(d / "again.png"), 1000u);
   EXPECT_GT(fs::file_size(d / "again.svg"), 1000u);
   EXPECT_EQ(gso("figure fig9 --out " + (d / "x.png").string()).status, 2);
+}
+
+// The README's sweep, as a user types it on a fresh clone, then its figure.
+TEST(Sweep, TheReadmesSweepAndItsFigure) {
+  const fs::path d = tempDir("sweep");
+  Result r =
+      gso("sweep fig3_speed --grid reward.scale=1.5,3 --runs 4 --set duration=5m --jobs 2 --out " + (d / "D").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("sweep of 2 cells: 8 runs complete"));
+  const std::string runs = readFile(d / "D" / "runs.csv");
+  EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 9);
+  r = gso("figure sweep --in " + (d / "D").string() + " --x reward.scale --metric mean_speed");
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* ext : {".png", ".svg", ".gp"}) {
+    const fs::path f = d / "D" / "figures" / (std::string("mean_speed-vs-reward.scale") + ext);
+    EXPECT_TRUE(fs::exists(f)) << f;
+    EXPECT_GT(fs::file_size(f), 1000u) << f;
+  }
+  // The figure's data are cells.csv's: each cell's mean is in the script.
+  const std::string gp = readFile(d / "D" / "figures" / "mean_speed-vs-reward.scale.gp");
+  const auto summary = nlohmann::json::parse(readFile(d / "D" / "reward.scale=3" / "summary.json"));
+  EXPECT_THAT(gp, HasSubstr(fmt(summary["statistics"]["mean_speed"]["mean"].get<double>())));
+  // Rerunning keeps every run.
+  r = gso("sweep fig3_speed --grid reward.scale=1.5,3 --runs 4 --set duration=5m --out " + (d / "D").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("(8 kept from before)"));
+
+  // A path is never shell or gnuplot syntax.
+  const std::string evil = (d / "x'; system('touch PWNED'); print '").string();
+  r = shell("cd " + d.string() + " && " + GSO_EXE +
+            " figure sweep --in D --x reward.scale --metric mean_speed --out \"" + evil + "\"");
+  EXPECT_EQ(r.status, 0) << r.output;
+  EXPECT_FALSE(fs::exists(d / "PWNED"));
+  EXPECT_TRUE(fs::exists(evil + ".png"));
+
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--x reward.nope --metric mean_speed", "--x 'reward.nope' is not a key of the sweep's grid (reward.scale)"},
+           {"--x reward.scale --metric speed", "--metric 'speed': one of mean_speed, mean_abs_omega_z, distance"},
+           {"--x reward.scale --metric mean_speed --by reward.scale", "--by must be another key than --x"}}) {
+    r = gso("figure sweep --in " + (d / "D").string() + " " + args);
+    EXPECT_EQ(r.status, 2) << args << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+  }
+}
+
+TEST(Sweep, BadInputIsRefusedWithExit2AndNothingWritten) {
+  const fs::path d = tempDir("sweep_bad");
+  const std::string sweep = "sweep fig3_speed --runs 2 --set duration=2s --out " + (d / "out").string();
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--grid reward.nope=1,2", "reward.nope"},
+           {"--grid reward.scale=1,0", "--grid: key 'reward.scale' = 0 is out of range"},
+           {"--grid reward.scale=1,2 --shard 3/2", "--shard '3/2': expected I/K with 1 <= I <= K"},
+           {"--grid reward.scale=1,2 --shard 0/0", "--shard '0/0'"},
+           {"--grid reward.scale=1,2 --partition x", "--partition needs --slurm"},
+           {"--grid reward.scale=1,2 --slurm --shard 1/2", "--shard and --slurm"},
+           {"--grid reward.scale=1,2 --slurm --time 'x;y' --dry-run", "--time 'x;y'"},
+           {"--grid reward.scale=1,2 --slurm --sbatch-arg account", "--sbatch-arg 'account'"}}) {
+    const Result r = gso(sweep + " " + args);
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+    EXPECT_FALSE(fs::exists(d / "out")) << args;
+  }
+  // Where Slurm is not installed (PATH without sbatch): refused before anything is written.
+  const Result r =
+      shell("PATH=/nonexistent " + std::string(GSO_EXE) + " " + sweep + " --grid reward.scale=1,2 --slurm");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--slurm: sbatch not found on PATH"));
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // A changed sweep in an existing directory.
+  ASSERT_EQ(gso(sweep + " --grid reward.scale=1,2").status, 0);
+  const std::string record = readFile(d / "out" / "sweep.json");
+  const Result changed = gso(sweep + " --grid reward.scale=1,3");
+  EXPECT_EQ(changed.status, 2) << changed.output;
+  EXPECT_THAT(changed.output, HasSubstr("holds a different sweep"));
+  EXPECT_EQ(readFile(d / "out" / "sweep.json"), record);
+  EXPECT_FALSE(fs::exists(d / "out" / "reward.scale=3"));
+}
+
+TEST(Shard, ShardsOfABatchThenMergeAndTheMissingRunsNamed) {
+  const fs::path d = tempDir("shard_cli");
+  const std::string batch = "batch fig3_speed --runs 5 --set duration=3s --jobs 1 --out ";
+  ASSERT_EQ(gso(batch + (d / "whole").string()).status, 0);
+  Result r = gso(batch + (d / "sharded").string() + " --shard 1/2");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("shard 1/2: 3 complete"));
+  EXPECT_THAT(r.output, HasSubstr("gso merge " + (d / "sharded").string() + " once every shard is done"));
+  r = gso("merge " + (d / "sharded").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("2 of 5 runs are not done"));
+  EXPECT_THAT(r.output, HasSubstr((d / "sharded" / "run-001").string() + " (seed 1): not run"));
+  EXPECT_THAT(r.output, HasSubstr((d / "sharded" / "run-003").string() + " (seed 3): not run"));
+  EXPECT_FALSE(fs::exists(d / "sharded" / "summary.csv"));
+  ASSERT_EQ(gso(batch + (d / "sharded").string() + " --shard 2/2").status, 0);
+  r = gso("merge " + (d / "sharded").string());
+  ASSERT_EQ(r.status, 0) << r.output;
+  for (const char* f : {"summary.csv", "summary.json", "batch.json", "run-004/trace.csv"}) {
+    EXPECT_TRUE(readFile(d / "whole" / f) == readFile(d / "sharded" / f)) << f;
+  }
+  r = gso("merge " + d.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("holds neither a batch (batch.json) nor a sweep (sweep.json)"));
+}
+
+// --dry-run writes the array and merge scripts and prints the sbatch commands; nothing is submitted, and no
+// Slurm is needed.
+TEST(Slurm, ADryRunWritesTheScriptsAndPrintsTheCommands) {
+  const fs::path d = tempDir("slurm_dry");
+  const Result r = shell("PATH=/usr/bin:/bin " + std::string(GSO_EXE) +
+                         " batch fig3_speed --runs 7 --set duration=3s --out " + (d / "B").string() +
+                         " --slurm --dry-run --cpus-per-task 2 --max-parallel 3 --partition short --time 0:10:00 "
+                         "--sbatch-arg=--account=lab");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string job = readFile(d / "B" / "slurm" / "job.sh");
+  EXPECT_THAT(job, HasSubstr("#SBATCH --array=1-4%3\n"));  // 7 runs / 2 CPUs per task
+  EXPECT_THAT(job, HasSubstr("#SBATCH --cpus-per-task=2\n"));
+  EXPECT_THAT(job, HasSubstr("#SBATCH --partition=short\n#SBATCH --time=0:10:00\n#SBATCH --account=lab\n"));
+  EXPECT_THAT(job, HasSubstr("#SBATCH --output=" + (d / "B").string() + "/slurm/task-%a-%A.out\n"));
+  EXPECT_THAT(job, HasSubstr("'batch' '" + std::string(GSO_SOURCE_DIR) + "/scenes/fig3_speed.yaml' '--runs' '7'"));
+  EXPECT_THAT(job, HasSubstr("--shard \"${SLURM_ARRAY_TASK_ID}/4\" --jobs \"${SLURM_CPUS_PER_TASK:-2}\"\n"));
+  const std::string merge = readFile(d / "B" / "slurm" / "merge.sh");
+  EXPECT_THAT(merge, HasSubstr("'merge' '" + (d / "B").string() + "'\n"));
+  EXPECT_THAT(r.output, HasSubstr("'sbatch' '--parsable' '" + (d / "B").string() + "/slurm/job.sh'"));
+  EXPECT_THAT(r.output, HasSubstr("'--dependency=afterany:<job id>'"));
+  EXPECT_THAT(r.output, HasSubstr("dry run: nothing submitted"));
+  EXPECT_FALSE(fs::exists(d / "B" / "batch.json")) << "the tasks create the batch";
+  EXPECT_EQ(0, shell("bash -n " + (d / "B" / "slurm" / "job.sh").string()).status) << "valid shell";
 }
 
 }  // namespace
