@@ -44,3 +44,7 @@ set_tests_properties(include_rules include_rules_catch_a_violation PROPERTIES LA
 # The code follows .clang-format (scripts/format rewrites it).
 add_test(NAME format COMMAND ${PROJECT_SOURCE_DIR}/scripts/format --check)
 set_tests_properties(format PROPERTIES LABELS unit)
+
+# Sweeps through a real single-node Slurm (scripts/slurm-local), compared with the same sweep run locally.
+add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:gso> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
