@@ -2,6 +2,7 @@
 // that diverged, or a batch or sweep that is not complete (`gso merge`), exits 3; a failure of the renderer
 // or the video encoder exits 4; internal invariant failures abort.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
@@ -9,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
 
 #include "core/error.h"
 #include "core/process.h"
@@ -80,7 +82,8 @@ const Locations& locations() {
 // shipped scene. Paths with a directory part go to loadScene as given, which names them when missing.
 std::string resolveScene(const std::string& arg) {
   std::error_code ec;
-  if (arg.empty() || arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
+  if (arg.empty()) throw gso::UserError("scene: the argument is empty (a scene file, or a shipped scene's name)");
+  if (arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
   const std::string file = fs::path(arg).extension() == ".yaml" ? arg : arg + ".yaml";
   const Locations& l = locations();
   if (l.scenes.empty()) {
@@ -96,7 +99,7 @@ std::string resolveScene(const std::string& arg) {
 struct SceneFlags {
   std::string scene;
   std::vector<std::string> sets;
-  std::string seed, duration;
+  std::optional<std::string> seed, duration;  // given (even empty, which is refused) or not
 };
 
 void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
@@ -108,8 +111,8 @@ void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
 
 std::unique_ptr<gso::Scene> load(const SceneFlags& f) {
   auto scene = gso::experiment::openScene(resolveScene(f.scene), f.sets);
-  if (!f.seed.empty()) scene->table.applyValue("seed", f.seed, "--seed");
-  if (!f.duration.empty()) scene->table.applyValue("duration", f.duration, "--duration");
+  if (f.seed) scene->table.applyValue("seed", f.seed->empty() ? "''" : *f.seed, "--seed");
+  if (f.duration) scene->table.applyValue("duration", f.duration->empty() ? "''" : *f.duration, "--duration");
   return scene;
 }
 
@@ -127,6 +130,10 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   opt.progress = true;
   opt.background_trace = true;
   const auto r = gso::experiment::runScene(scene, opt);
+  if (!r.removed.empty()) {
+    std::fprintf(stderr, "gso: %s held an earlier run: removed its %s first\n", opt.out_dir.c_str(),
+                 fmt::format("{}", fmt::join(r.removed, ", ")).c_str());
+  }
   if (!r.ok) {
     std::fprintf(stderr, "gso: %s (details in %s/error.json)\n", r.error.c_str(), opt.out_dir.c_str());
     return kExitDiverged;

@@ -14,6 +14,14 @@
 namespace gso {
 
 AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  // A left-over temporary (a killed run's) is removed, not written through: if it is a symbolic link, the
+  // link goes and its target stays untouched. The new one is created exclusively.
+  if (::unlink(tmp_.c_str()) != 0 && errno != ENOENT) {
+    throw UserError("cannot remove the old temporary file '" + tmp_ + "': " + std::strerror(errno));
+  }
+  const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd < 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
+  ::close(fd);
   out_.open(tmp_, std::ios::binary | std::ios::trunc);
   if (!out_) {
     throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
@@ -28,9 +36,11 @@ AtomicFile::~AtomicFile() {
 }
 
 void AtomicFile::commit() {
+  errno = 0;
   out_.flush();
-  if (!out_) throw UserError("write failed for '" + tmp_ + "'");
+  if (!out_) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno ? errno : EIO));
   out_.close();
+  if (!out_) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno ? errno : EIO));
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     throw UserError("cannot rename '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno));
   }
@@ -92,6 +102,18 @@ bool createFileExclusively(const std::string& path, const std::string& content) 
   if (rc == 0) return true;
   if (e == EEXIST) return false;
   throw UserError("cannot create '" + path + "': " + std::strerror(e));
+}
+
+void removeOldFile(const std::string& path) {
+  std::error_code ec;
+  const auto st = std::filesystem::symlink_status(path, ec);
+  if (ec || st.type() == std::filesystem::file_type::not_found) return;
+  if (st.type() == std::filesystem::file_type::directory) {
+    throw UserError("'" + path + "' is a directory where gso keeps a file; remove or rename it");
+  }
+  if (::unlink(path.c_str()) != 0 && errno != ENOENT) {
+    throw UserError("cannot remove '" + path + "': " + std::strerror(errno));
+  }
 }
 
 void ensureWritableDirectory(const std::string& dir) {

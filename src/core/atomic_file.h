@@ -36,6 +36,10 @@ void writeFileAtomically(const std::string& path, const std::string& content);
 // one creates the file, complete, and the other gets false and leaves it alone.
 bool createFileExclusively(const std::string& path, const std::string& content);
 
+// Removes the file (or symbolic link) at `path` if there is one; throws UserError naming it when it is a
+// directory or cannot be removed.
+void removeOldFile(const std::string& path);
+
 // Creates a directory (and parents); throws UserError naming the path if it cannot be created or written.
 void ensureWritableDirectory(const std::string& dir);
 

@@ -12,6 +12,7 @@
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <system_error>
 #include <thread>
 
 #include <fmt/format.h>
@@ -104,8 +105,13 @@ json checkSameBatch(const fs::path& file, const json& wanted) {
   return old;
 }
 
+// More runs than this in one batch is a typo, and would only fill memory with the plan.
+constexpr long long kMaxRuns = 1000000;
+
 void checkOptions(const BatchOptions& o) {
   if (o.runs < 1) throw UserError(fmt::format("--runs must be at least 1, got {}", o.runs));
+  if (o.runs > kMaxRuns) throw UserError(fmt::format("--runs must be at most {}, got {}", kMaxRuns, o.runs));
+  if (o.scene_file.empty()) throw UserError("a batch needs a scene file");
   if (o.out_dir.empty()) throw UserError("a batch needs an output directory");
   if (o.seed0 >= 0 && o.runs - 1 > std::numeric_limits<long long>::max() - o.seed0) {
     throw UserError(fmt::format("seeds {} and {} more do not fit in a 64-bit seed", o.seed0, o.runs - 1));
@@ -335,8 +341,11 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
     offset += batches[b].o.runs;
   }
   const long long total = static_cast<long long>(items.size());
+  // Workers: as asked, but never more than the runs, nor more than 4 per core (a run is CPU-bound, so more
+  // only costs memory: 2000 threads under a memory limit could not even start).
   const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const long long jobs = std::max<long long>(1, std::min<long long>(jobs_wanted > 0 ? jobs_wanted : hw, total));
+  const long long jobs = std::max<long long>(
+      1, std::min<long long>({jobs_wanted > 0 ? jobs_wanted : hw, total, 4LL * static_cast<long long>(hw)}));
 
   const bool bar_on = progress && ProgressBar::stderrIsTerminal();
   const bool lines_on = progress && !bar_on;
@@ -355,11 +364,11 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
   auto beforeRunning = [&](size_t b) {
     std::lock_guard<std::mutex> lock(mu);
     if (!stale_removed[b]) {
-      for (const char* f : kSummaryFiles) fs::remove(fs::path(batches[b].o.out_dir) / f);
+      for (const char* f : kSummaryFiles) removeOldFile((fs::path(batches[b].o.out_dir) / f).string());
       stale_removed[b] = true;
     }
     if (!global_stale_removed) {
-      for (const std::string& f : stale) fs::remove(f);
+      for (const std::string& f : stale) removeOldFile(f);
       global_stale_removed = true;
     }
   };
@@ -417,7 +426,17 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
     }
   };
   std::vector<std::thread> pool;
-  for (long long k = 0; k < jobs; ++k) pool.emplace_back(worker);
+  for (long long k = 0; k < jobs; ++k) {
+    try {
+      pool.emplace_back(worker);
+    } catch (const std::system_error& e) {
+      // Fewer workers than asked still finish the batch; none at all is an error.
+      if (pool.empty()) throw UserError(fmt::format("cannot start a worker thread: {}", e.what()));
+      std::lock_guard<std::mutex> lock(mu);
+      std::fprintf(stderr, "gso: could start only %zu of %lld worker threads (%s)\n", pool.size(), jobs, e.what());
+      break;
+    }
+  }
   for (std::thread& t : pool) t.join();
   bar.finish();
 

@@ -44,7 +44,15 @@ void stripCarriageReturn(std::string& line) {
 // Long cells (a line of garbage) are cut so the message stays one readable line.
 std::string shown(std::string_view text) {
   constexpr size_t kMax = 40;
-  return text.size() <= kMax ? std::string(text) : std::string(text.substr(0, kMax)) + "...";
+  std::string s;
+  for (const char c : text.substr(0, kMax)) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      s += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
+    } else {
+      s += c;
+    }
+  }
+  return text.size() <= kMax ? s : s + "...";
 }
 
 std::string columnLabel(const std::vector<std::string>& header, size_t i) {
@@ -53,33 +61,66 @@ std::string columnLabel(const std::vector<std::string>& header, size_t i) {
 
 }  // namespace
 
+// Reads one line into `text` (without its '\n'), at most kMaxLineBytes; false at the end of the file.
+// `ended` says whether the line had its '\n' (a last line without one was cut short, or written by hand).
+bool CsvReader::readLine(bool& ended) {
+  text_.clear();
+  ended = false;
+  for (;;) {
+    if (pos_ == len_) {
+      len_ = static_cast<size_t>(in_.rdbuf()->sgetn(buf_.data(), static_cast<std::streamsize>(buf_.size())));
+      pos_ = 0;
+      if (len_ == 0) return !text_.empty();
+    }
+    const char* start = buf_.data() + pos_;
+    const void* nl = std::memchr(start, '\n', len_ - pos_);
+    const size_t take = nl ? static_cast<size_t>(static_cast<const char*>(nl) - start) : len_ - pos_;
+    if (text_.size() + take > kMaxLineBytes) {
+      throw UserError(fmt::format("{}:{}: the line is longer than {} bytes", file_, line_ + 1, kMaxLineBytes));
+    }
+    text_.append(start, take);
+    pos_ += take;
+    if (nl) {
+      ++pos_;
+      ended = true;
+      return true;
+    }
+  }
+}
+
 CsvReader::CsvReader(const std::string& file) : file_(file) {
   std::error_code ec;
   if (std::filesystem::is_directory(file, ec)) throw UserError("cannot read '" + file + "': Is a directory");
+  if (std::filesystem::exists(file, ec) && !std::filesystem::is_regular_file(file, ec)) {
+    throw UserError("cannot read '" + file + "': not a regular file");
+  }
   in_.open(file, std::ios::binary);
   if (!in_) throw UserError("cannot read '" + file + "': " + std::strerror(errno));
-  if (!std::getline(in_, text_)) throw UserError(file + ": empty file, expected a header row");
+  bool ended = false;
+  if (!readLine(ended)) throw UserError(file + ": empty file, expected a header row");
   line_ = 1;
   if (text_.compare(0, 3, "\xEF\xBB\xBF") == 0) text_.erase(0, 3);
   stripCarriageReturn(text_);
   if (blank(text_)) throw UserError(file + ":1: empty header row, expected column names");
   split(text_, cells_);
+  if (cells_.size() > kMaxColumns) {
+    throw UserError(fmt::format("{}:1: {} columns; gso reads files of at most {}", file, cells_.size(), kMaxColumns));
+  }
   for (const std::string_view name : cells_) {
     const int earlier = find(std::string(name));
     if (!name.empty() && earlier >= 0) {
       throw UserError(fmt::format("{}:1: column '{}' appears twice (columns {} and {})", file, name, earlier + 1,
                                   header_.size() + 1));
     }
+    if (!name.empty()) index_.emplace(std::string(name), static_cast<int>(header_.size()));
     header_.emplace_back(name);
   }
   cells_.clear();
 }
 
 int CsvReader::find(const std::string& name) const {
-  for (size_t i = 0; i < header_.size(); ++i) {
-    if (header_[i] == name) return static_cast<int>(i);
-  }
-  return -1;
+  const auto it = index_.find(name);
+  return it == index_.end() ? -1 : it->second;
 }
 
 int CsvReader::require(const std::string& name) const {
@@ -89,8 +130,12 @@ int CsvReader::require(const std::string& name) const {
 }
 
 bool CsvReader::next() {
-  while (std::getline(in_, text_)) {
+  bool ended = false;
+  while (readLine(ended)) {
     ++line_;
+    if (!ended && !blank(text_)) {
+      throw UserError(fmt::format("{}:{}: the last row has no line end (a file cut short?)", file_, line_));
+    }
     stripCarriageReturn(text_);
     if (blank(text_)) continue;
     split(text_, cells_);

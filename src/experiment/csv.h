@@ -1,13 +1,16 @@
 // The one CSV reader of gso: a header row of column names, then rows of numbers, as gso writes its traces
 // and as other tools write sensor files. Accepts CRLF line ends, a UTF-8 byte order mark, blank lines
-// (skipped) and spaces around cells; every row must have as many cells as the header. Quoted cells are not
-// supported. Every error is a UserError naming the file, the line and the column.
+// (skipped) and spaces around cells; every row must have as many cells as the header, and the last one its
+// line end (a row without one was cut short). Quoted cells are not supported. Lines are at most 1 MiB and
+// rows at most 4096 cells, so no file can make the reader exhaust memory. Every error is a UserError naming
+// the file, the line and the column.
 #pragma once
 
 #include <fstream>
 #include <map>
 #include <string>
 #include <string_view>
+#include <unordered_map>
 #include <vector>
 
 namespace gso::experiment {
@@ -42,9 +45,17 @@ class CsvReader {
   double number(int column, NonFinite non_finite) const;
 
  private:
+  static constexpr size_t kMaxLineBytes = 1 << 20;  // a trace row is about 2 kB
+  static constexpr size_t kMaxColumns = 4096;       // a trace has about 80
+
+  bool readLine(bool& ended);
+
   std::string file_;
   std::ifstream in_;
   std::vector<std::string> header_;
+  std::unordered_map<std::string, int> index_;          // column name -> index
+  std::vector<char> buf_ = std::vector<char>(1 << 16);  // read ahead of the current line
+  size_t pos_ = 0, len_ = 0;
   std::string text_;                     // the current line
   std::vector<std::string_view> cells_;  // views into text_
   long long line_ = 0;

@@ -12,6 +12,7 @@
 #include "experiment/csv.h"
 #include "experiment/loop.h"
 #include "experiment/record.h"
+#include "physics/robot_definition.h"
 
 namespace gso::experiment {
 
@@ -21,14 +22,23 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   ReplayResult result;
   // The noisy sensors xn* are what the controller saw when the trace was recorded.
   result.input_columns = csv.find("xn0") >= 0 ? "xn" : "x";
+  // The scene's robot says how many sensors the controller has; the file must have exactly those columns.
+  const int n = physics::defineRobot(p.robot).numSensors();
+  const std::string robot_name = scene.table.toJson()["robot"]["type"].get<std::string>();
   std::vector<int> xcol;
-  for (int i = 0;; ++i) {
+  for (int i = 0; i < n; ++i) {
     const int c = csv.find(result.input_columns + std::to_string(i));
-    if (c < 0) break;
+    if (c < 0) {
+      throw UserError(fmt::format("{}:1: no column '{}{}': the scene's robot ({}) has {} sensors, {}0 .. {}{}", file,
+                                  result.input_columns, i, robot_name, n, result.input_columns, result.input_columns,
+                                  n - 1));
+    }
     xcol.push_back(c);
   }
-  if (xcol.empty()) throw UserError(file + ":1: no sensor columns: expected x0, x1, ... (or xn0, xn1, ...)");
-  const int n = static_cast<int>(xcol.size());
+  if (csv.find(result.input_columns + std::to_string(n)) >= 0) {
+    throw UserError(fmt::format("{}:1: column '{}{}': the scene's robot ({}) has only {} sensors", file,
+                                result.input_columns, n, robot_name, n));
+  }
   const int m = n;
   const int tcol = csv.find("t");
   int rcol = csv.find("r");
@@ -40,7 +50,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   const RecordSchema schema = RecordSchema::replay(n, m, controller->internalColumns());
   ensureWritableDirectory(out_dir);
   const std::filesystem::path dir(out_dir);
-  std::filesystem::remove(dir / "meta.json");
+  removeOldFile((dir / "meta.json").string());
   CsvSink trace((dir / "trace.csv").string(), schema);
 
   const double control_dt = p.physics.dt * static_cast<double>(p.physics.control_interval);

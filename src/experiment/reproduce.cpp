@@ -90,15 +90,22 @@ void drawFigure(const std::string& name, const std::string& in_dir, const std::s
 }
 
 long long reproducePaper(const ReproduceOptions& o) {
-  const long long runs = o.runs > 0 ? o.runs : (o.quick ? 4 : 20);
-  const double duration = o.duration > 0 ? o.duration : (o.quick ? 600.0 : 3600.0);
-  const double barrel_duration = o.barrel_duration > 0 ? o.barrel_duration : (o.quick ? 600.0 : 1200.0);
-  if (runs < 2) throw UserError(fmt::format("reproduce needs at least 2 runs per group, got {}", runs));
+  const long long runs = o.runs.value_or(o.quick ? 4 : 20);
+  const double duration = o.duration.value_or(o.quick ? 600.0 : 3600.0);
+  const double barrel_duration = o.barrel_duration.value_or(o.quick ? 600.0 : 1200.0);
+  if (runs < 2 || runs > 10000) {
+    throw UserError(fmt::format("--runs: reproduce needs 2 to 10000 runs per group, got {}", runs));
+  }
+  for (const auto& [flag, v] : {std::pair{"--duration", duration}, {"--barrel-duration", barrel_duration}}) {
+    if (!(std::isfinite(v) && v > 0 && v <= 1e6)) {
+      throw UserError(fmt::format("{}: a positive number of simulated seconds up to 1e6, got {}", flag, v));
+    }
+  }
   const fs::path out(o.out_dir), scenes(o.scenes_dir);
   ensureWritableDirectory(o.out_dir);
   const fs::path fig_dir = out / "figures";
   ensureWritableDirectory(fig_dir.string());
-  fs::remove(out / "summary.json");
+  removeOldFile((out / "summary.json").string());
   const auto t0 = std::chrono::steady_clock::now();
 
   const std::vector<Group> groups{
@@ -135,8 +142,9 @@ long long reproducePaper(const ReproduceOptions& o) {
   s["format"] = "gso-reproduce-1";
   s["program"] = {{"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
   s["command"] = fmt::format("gso reproduce{} --out {}", o.quick ? " --quick" : "", o.out_dir) +
-                 (o.runs > 0 ? fmt::format(" --runs {}", o.runs) : "") +
-                 (o.duration > 0 ? fmt::format(" --duration {}", o.duration) : "");
+                 (o.runs ? fmt::format(" --runs {}", *o.runs) : "") +
+                 (o.duration ? fmt::format(" --duration {}", *o.duration) : "") +
+                 (o.barrel_duration ? fmt::format(" --barrel-duration {}", *o.barrel_duration) : "");
   s["scale"] = {{"runs", runs}, {"duration_s", duration}, {"barrel_duration_s", barrel_duration}, {"quick", o.quick}};
   s["scenes"] = {"fig3_speed.yaml", "fig4_spin.yaml", "sphere_unguided.yaml", "fig2_barrel.yaml"};
   s["failures"] = json::array();

@@ -3,16 +3,17 @@
 // report that sets the paper's claims beside the measurements. This file only orchestrates them.
 #pragma once
 
+#include <optional>
 #include <string>
 
 namespace gso::experiment {
 
 struct ReproduceOptions {
-  bool quick = false;          // 4 + 4 runs of 10 minutes (full scale: 20 + 20 of 60 minutes)
-  long long runs = 0;          // per group; 0: 20 (quick: 4)
-  double duration = 0.0;       // [s] per Sphere run; 0: 3600 (quick: 600)
-  double barrel_duration = 0;  // [s]; 0: 1200 (quick: 600)
-  int jobs = 0;                // worker threads; 0: all cores
+  bool quick = false;                     // 4 + 4 runs of 10 minutes (full scale: 20 + 20 of 60 minutes)
+  std::optional<long long> runs;          // per group; unset: 20 (quick: 4)
+  std::optional<double> duration;         // [s] per Sphere run; unset: 3600 (quick: 600)
+  std::optional<double> barrel_duration;  // [s]; unset: 1200 (quick: 600)
+  int jobs = 0;                           // worker threads; 0: all cores
   std::string out_dir = "outputs/paper";
   std::string scenes_dir;  // where fig3_speed.yaml etc. live
   bool videos = true;      // render a typical guided and unguided run

@@ -83,7 +83,14 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   std::vector<double> internals(controller->internalNames().size()), row(schema.size());
   ensureWritableDirectory(options.out_dir);
   const fs::path dir(options.out_dir);
-  for (const char* stale : {"meta.json", "error.json"}) fs::remove(dir / stale);
+  // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
+  RunResult result;
+  for (const char* stale : {"meta.json", "error.json", "trace.csv", "trace.csv.tmp", "video.mp4"}) {
+    std::error_code ec;
+    if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
+    removeOldFile((dir / stale).string());
+    result.removed.push_back(stale);
+  }
 
   CsvSink trace((dir / "trace.csv").string(), schema,
                 options.background_trace ? Formatting::Background : Formatting::Inline);
@@ -102,7 +109,6 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   double last_xy[2] = {start.position[0], start.position[1]};
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), p.duration / 60.0, "min");
 
-  RunResult result;
   const std::string started_utc = utcNow();
   const auto t0 = std::chrono::steady_clock::now();
   try {

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <string>
+#include <vector>
 
 #include "experiment/record.h"
 #include "scene/scene_params.h"
@@ -34,6 +35,7 @@ struct RunResult {
   bool ok = false;
   std::string error;  // why it failed (divergence)
   Summary summary;
+  std::vector<std::string> removed;  // files of an earlier run found in out_dir and removed first
 };
 
 // The columns trace.csv of this scene has: its robot's sensors, motors and sliders, its controller's internals.

@@ -1,5 +1,7 @@
 #include "scene/param_table.h"
 
+#include <sys/stat.h>
+
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <yaml-cpp/yaml.h>
@@ -559,6 +561,25 @@ void ParamTable::store(const Param& p, const Value& v) const {
 // -----------------------------------------------------------------------------------------------
 
 void ParamTable::loadYamlFile(const std::string& file) {
+  // Only a regular file of a sane size is read: a FIFO would block, a device never end, and a huge file take
+  // minutes and gigabytes in the YAML parser before it is refused.
+  constexpr long long kMaxSceneBytes = 1 << 20;
+  struct stat st {};
+  if (file.empty()) throw ParamError("the scene file's path is empty");
+  if (::stat(file.c_str(), &st) != 0) {
+    throw ParamError(fmt::format("cannot read scene file '{}': {}", file, std::strerror(errno)));
+  }
+  if (!S_ISREG(st.st_mode)) {
+    throw ParamError(fmt::format("scene file '{}' is not a regular file ({})", file,
+                                 S_ISDIR(st.st_mode)    ? "a directory"
+                                 : S_ISFIFO(st.st_mode) ? "a FIFO"
+                                 : S_ISCHR(st.st_mode)  ? "a character device"
+                                                        : "not a plain file"));
+  }
+  if (st.st_size > kMaxSceneBytes) {
+    throw ParamError(fmt::format("scene file '{}' is {} bytes; scene files are at most {} bytes", file,
+                                 static_cast<long long>(st.st_size), kMaxSceneBytes));
+  }
   // POSIX stdio rather than ifstream so the message can carry strerror, and so a directory fails on read.
   std::FILE* f = std::fopen(file.c_str(), "rb");
   if (f == nullptr) {
@@ -572,6 +593,11 @@ void ParamTable::loadYamlFile(const std::string& file) {
   const int err = errno;
   std::fclose(f);
   if (failed) throw ParamError(fmt::format("cannot read scene file '{}': {}", file, std::strerror(err)));
+  // yaml-cpp would take a leading NUL for UTF-16 and read the file as empty: YAML text holds no NUL.
+  const size_t nul = text.find('\0');
+  if (nul != std::string::npos) {
+    throw ParamError(fmt::format("{}: byte {} is a NUL: not a YAML text file", file, nul + 1));
+  }
   loadYamlString(text, file);
 }
 
@@ -611,7 +637,12 @@ void ParamTable::applyValue(const std::string& path, const std::string& value_te
   YAML::Node node;
   std::string parse_error;
   try {
-    node = YAML::Load(value_text);
+    const std::vector<YAML::Node> docs = YAML::LoadAll(value_text);
+    if (docs.size() > 1) {
+      loader.fail(
+          0, fmt::format("key '{}': value '{}' holds {} YAML documents, expects one", path, value_text, docs.size()));
+    }
+    if (!docs.empty()) node = docs[0];
   } catch (const YAML::Exception& e) {
     parse_error = e.msg;
   }

@@ -1,7 +1,11 @@
 #include "scene/scene_params.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <limits>
+
+#include <fmt/format.h>
+#include <nlohmann/json.hpp>
 
 namespace gso {
 
@@ -202,12 +206,76 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
 
 Scene::Scene(const RobotTypes& robot_types) { registerSceneParams(table, params, robot_types); }
 
+namespace {
+
+// Well-formed UTF-8 (no overlong forms, surrogates or code points past U+10FFFF), so that every string a
+// scene holds can go into JSON and a video's header.
+bool validUtf8(const std::string& s) {
+  size_t i = 0;
+  while (i < s.size()) {
+    const auto c = static_cast<unsigned char>(s[i]);
+    size_t n = 0;
+    unsigned long cp = 0;
+    if (c < 0x80) {
+      ++i;
+      continue;
+    } else if ((c & 0xE0) == 0xC0) {
+      n = 1;
+      cp = c & 0x1F;
+    } else if ((c & 0xF0) == 0xE0) {
+      n = 2;
+      cp = c & 0x0F;
+    } else if ((c & 0xF8) == 0xF0) {
+      n = 3;
+      cp = c & 0x07;
+    } else {
+      return false;
+    }
+    for (size_t k = 1; k <= n; ++k) {
+      if (i + k >= s.size()) return false;
+      const auto d = static_cast<unsigned char>(s[i + k]);
+      if ((d & 0xC0) != 0x80) return false;
+      cp = (cp << 6) | (d & 0x3F);
+    }
+    if ((n == 1 && cp < 0x80) || (n == 2 && cp < 0x800) || (n == 3 && cp < 0x10000) || cp > 0x10FFFF ||
+        (cp >= 0xD800 && cp <= 0xDFFF)) {
+      return false;
+    }
+    i += n + 1;
+  }
+  return true;
+}
+
+void checkStrings(const nlohmann::json& j, const std::string& path, const std::string& source) {
+  if (j.is_object()) {
+    for (auto it = j.begin(); it != j.end(); ++it)
+      checkStrings(it.value(), path.empty() ? it.key() : path + "." + it.key(), source);
+  } else if (j.is_array()) {
+    for (const auto& v : j) checkStrings(v, path, source);
+  } else if (j.is_string() && !validUtf8(j.get_ref<const std::string&>())) {
+    throw ParamError(fmt::format("{}key '{}' is not valid UTF-8 text", source.empty() ? "" : source + ": ", path));
+  }
+}
+
+}  // namespace
+
 void loadScene(Scene& scene, const std::string& file, const std::vector<std::string>& overrides) {
   scene.file = file;
   if (!file.empty()) scene.table.loadYamlFile(file);
   for (const auto& o : overrides) scene.table.applyOverride(o);
   if (scene.params.name.empty() && !file.empty()) {
     scene.params.name = std::filesystem::path(file).stem().string();
+  }
+  checkStrings(scene.table.toJson(), "", file);
+  // A scene name names output directories (outputs/NAME): a name, never a path.
+  const std::string& name = scene.params.name;
+  const bool control =
+      std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
+  if (name.find('/') != std::string::npos || name == "." || name == ".." || control || name.size() > 200) {
+    throw ParamError(
+        fmt::format("{}key 'name' = '{}' is not a plain name (no '/', not '.' or '..', no control "
+                    "characters, at most 200 bytes)",
+                    file.empty() ? "" : file + ": ", name));
   }
 }
 

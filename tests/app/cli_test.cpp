@@ -276,7 +276,7 @@ TEST(Replay, RefusesBadSensorFiles) {
   std::ofstream(d / "nocols.csv") << "t,a,b\n0,1,2\n";
   Result r = gso("replay " + (d / "nocols.csv").string() + scene);
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.output, HasSubstr("nocols.csv:1: no sensor columns: expected x0, x1"));
+  EXPECT_THAT(r.output, HasSubstr("nocols.csv:1: no column 'x0': the scene's robot (sphere) has 3 sensors, x0 .. x2"));
   std::ofstream(d / "nan.csv") << "x0,x1,x2\n0,0,1\n0,nan,1\n";
   r = gso("replay " + (d / "nan.csv").string() + scene);
   EXPECT_EQ(r.status, 2);

@@ -36,7 +36,7 @@ TEST(Csv, ReadsColumnsByName) {
 }
 
 TEST(Csv, AcceptsCrlfLineEndsAByteOrderMarkBlankLinesAndSpaces) {
-  const std::string f = writeCsv("crlf_bom", "\xEF\xBB\xBFt, x0 \r\n0,1\r\n\r\n 1 , +2\r\n3,4");
+  const std::string f = writeCsv("crlf_bom", "\xEF\xBB\xBFt, x0 \r\n0,1\r\n\r\n 1 , +2\r\n3,4\r\n");
   auto c = readColumns(f, {"t", "x0"}, {}, NonFinite::Reject);
   EXPECT_EQ(c["t"], (std::vector<double>{0.0, 1.0, 3.0}));
   EXPECT_EQ(c["x0"], (std::vector<double>{1.0, 2.0, 4.0}));
@@ -45,6 +45,28 @@ TEST(Csv, AcceptsCrlfLineEndsAByteOrderMarkBlankLinesAndSpaces) {
   ASSERT_TRUE(csv.next());
   ASSERT_TRUE(csv.next());
   EXPECT_EQ(csv.line(), 4) << "line numbers count the blank line";
+}
+
+// A last row without its line end was cut short (a killed writer, a full disk): its last number may be too.
+TEST(Csv, ALastRowWithoutALineEndIsRefused) {
+  const std::string f = writeCsv("cut", "x0,x1\n0,1\n0,0.12");
+  EXPECT_EQ(errorOf([&] { readColumns(f, {"x0"}, {}, NonFinite::Reject); }),
+            f + ":3: the last row has no line end (a file cut short?)");
+  EXPECT_EQ(readColumns(writeCsv("cut_blank", "x0\n1\n  "), {"x0"}, {}, NonFinite::Reject)["x0"],
+            (std::vector<double>{1.0}))
+      << "trailing blanks are not a row";
+}
+
+// No file makes the reader hold more than a line of 1 MiB or a header of 4096 columns.
+TEST(Csv, HugeLinesAndHeadersAreRefusedBeforeTheyFillMemory) {
+  const std::string wide = writeCsv("wide", std::string("x0") + std::string(5000 * 3, ',') + "\n");
+  EXPECT_EQ(errorOf([&] { CsvReader c(wide); }), wide + ":1: 15001 columns; gso reads files of at most 4096");
+  const std::string longline = writeCsv("long", "x0\n" + std::string(2 << 20, '1') + "\n");
+  CsvReader c(longline);
+  EXPECT_EQ(errorOf([&] { c.next(); }), longline + ":2: the line is longer than 1048576 bytes");
+  const std::string nul = writeCsv("nul", std::string("x0\n1\0002\n", 7));
+  EXPECT_EQ(errorOf([&] { readColumns(nul, {"x0"}, {}, NonFinite::Reject); }),
+            nul + ":2: column 'x0' value '1\\x002' is not a number");
 }
 
 TEST(Csv, ARaggedRowNamesTheLineAndTheMissingColumn) {

@@ -1,9 +1,12 @@
 #include "scene/param_table.h"
 
+#include <sys/stat.h>
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <functional>
 #include <stdexcept>
@@ -170,7 +173,25 @@ TEST_F(ParamTableTest, MissingFile) {
 
 TEST_F(ParamTableTest, DirectoryIsNotAReadableFile) {
   const std::string dir = ::testing::TempDir();
-  EXPECT_EQ(errorOf([&] { t.loadYamlFile(dir); }), "cannot read scene file '" + dir + "': Is a directory");
+  EXPECT_EQ(errorOf([&] { t.loadYamlFile(dir); }), "scene file '" + dir + "' is not a regular file (a directory)");
+}
+
+// A FIFO would block forever, a NUL-led file read as empty (yaml-cpp takes it for UTF-16), a huge file take
+// minutes in the parser: each is refused with what it is.
+TEST_F(ParamTableTest, OnlyAPlainTextFileOfASaneSizeIsAScene) {
+  const std::string dir = ::testing::TempDir() + "gso_scene_kinds/";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(::mkfifo((dir + "fifo.yaml").c_str(), 0644), 0);
+  EXPECT_EQ(errorOf([&] { t.loadYamlFile(dir + "fifo.yaml"); }),
+            "scene file '" + dir + "fifo.yaml' is not a regular file (a FIFO)");
+  std::ofstream(dir + "nul.yaml") << std::string("\0a: 1\n", 6);
+  EXPECT_EQ(errorOf([&] { t.loadYamlFile(dir + "nul.yaml"); }),
+            dir + "nul.yaml: byte 1 is a NUL: not a YAML text file");
+  std::ofstream(dir + "big.yaml") << "# " << std::string(2 << 20, 'x') << "\n";
+  EXPECT_THAT(errorOf([&] { t.loadYamlFile(dir + "big.yaml"); }),
+              ::testing::HasSubstr("big.yaml' is 2097155 bytes; scene files are at most 1048576 bytes"));
+  EXPECT_EQ(errorOf([&] { t.loadYamlFile(""); }), "the scene file's path is empty");
 }
 
 // ---- YAML errors
