@@ -38,76 +38,53 @@ struct Pipe {
 
 }  // namespace
 
-ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& input) {
+ProcessResult runProcess(const std::vector<std::string>& argv) {
   GSO_CHECK(!argv.empty(), "runProcess without a program");
   std::vector<char*> args;
   for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
 
-  Pipe in, out, err;
+  Pipe out, err;
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_adddup2(&actions, in.fd[0], 0);
+  posix_spawn_file_actions_addopen(&actions, 0, "/dev/null", O_RDONLY, 0);
   posix_spawn_file_actions_adddup2(&actions, out.fd[1], 1);
   posix_spawn_file_actions_adddup2(&actions, err.fd[1], 2);
   pid_t pid = -1;
   const int rc = posix_spawnp(&pid, args[0], &actions, nullptr, args.data(), environ);
   posix_spawn_file_actions_destroy(&actions);
   if (rc != 0) throw UserError("cannot start '" + argv[0] + "': " + std::strerror(rc));
-  in.closeEnd(0);
   out.closeEnd(1);
   err.closeEnd(1);
 
-  // Feed stdin and drain stdout and stderr together, so that neither side blocks on a full pipe.
+  // Drain stdout and stderr together, so that the child never blocks on a full pipe.
   ProcessResult result;
-  size_t written = 0;
-  if (input.empty()) in.closeEnd(1);
-  // A child that exits before reading all its input must not kill gso with SIGPIPE.
-  struct sigaction ignore {
-  }, old{};
-  ignore.sa_handler = SIG_IGN;
-  ::sigaction(SIGPIPE, &ignore, &old);
   while (out.fd[0] >= 0 || err.fd[0] >= 0) {
-    pollfd fds[3];
-    int n = 0;
-    int which[3];
-    if (in.fd[1] >= 0) {
-      fds[n] = {in.fd[1], POLLOUT, 0};
-      which[n++] = 0;
+    pollfd fds[2];
+    Pipe* pipes[2];
+    nfds_t n = 0;
+    for (Pipe* p : {&out, &err}) {
+      if (p->fd[0] < 0) continue;
+      fds[n] = {p->fd[0], POLLIN, 0};
+      pipes[n++] = p;
     }
-    if (out.fd[0] >= 0) {
-      fds[n] = {out.fd[0], POLLIN, 0};
-      which[n++] = 1;
-    }
-    if (err.fd[0] >= 0) {
-      fds[n] = {err.fd[0], POLLIN, 0};
-      which[n++] = 2;
-    }
-    if (::poll(fds, static_cast<nfds_t>(n), -1) < 0) {
+    if (::poll(fds, n, -1) < 0) {
       if (errno == EINTR) continue;
+      ::kill(pid, SIGKILL);  // the pipes cannot be watched: do not wait for a child that may block on them
       break;
     }
-    for (int k = 0; k < n; ++k) {
+    for (nfds_t k = 0; k < n; ++k) {
       if (fds[k].revents == 0) continue;
-      if (which[k] == 0) {
-        const ssize_t w = ::write(in.fd[1], input.data() + written, input.size() - written);
-        if (w > 0) written += static_cast<size_t>(w);
-        if (w < 0 || written == input.size()) in.closeEnd(1);
-        continue;
-      }
-      Pipe& p = which[k] == 1 ? out : err;
-      std::string& sink = which[k] == 1 ? result.out : result.err;
+      std::string& sink = pipes[k] == &out ? result.out : result.err;
       char buf[4096];
-      const ssize_t r = ::read(p.fd[0], buf, sizeof buf);
+      const ssize_t r = ::read(pipes[k]->fd[0], buf, sizeof buf);
       if (r > 0) {
         sink.append(buf, static_cast<size_t>(r));
       } else if (r == 0 || errno != EINTR) {
-        p.closeEnd(0);
+        pipes[k]->closeEnd(0);
       }
     }
   }
-  in.closeEnd(1);
-  ::sigaction(SIGPIPE, &old, nullptr);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }

@@ -13,9 +13,10 @@ struct ProcessResult {
   std::string err;       // its standard error
 };
 
-// Runs argv[0] (looked up on PATH when it has no '/') with `input` on its standard input and waits for it.
-// Throws UserError naming the program when it cannot be started (not installed, not executable).
-ProcessResult runProcess(const std::vector<std::string>& argv, const std::string& input = "");
+// Runs argv[0] (looked up on PATH when it has no '/') with /dev/null on its standard input, collects its
+// standard output and error, and waits for it. Throws UserError naming the program when it cannot be
+// started (not installed, not executable).
+ProcessResult runProcess(const std::vector<std::string>& argv);
 
 // The full path of `program` on PATH, or "" when there is none (or it is not executable).
 std::string findOnPath(const std::string& program);

@@ -77,11 +77,24 @@ json batchRecord(const BatchOptions& o) {
           {"seed0", o.seed0}};
 }
 
+// Whether the batch directory holds any finished run (complete or failed): a record without one protects
+// nothing, so a corrected command may replace it.
+bool holdsRuns(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind("run-", 0) != 0) continue;
+    if (fs::exists(it->path() / "meta.json", ec) || fs::exists(it->path() / "error.json", ec)) return true;
+  }
+  return false;
+}
+
 // Refuses to mix two different batches in one directory; the params may differ (an edited scene file),
-// which only reruns the affected runs. Returns the record on disk, or null when there is none.
+// which only reruns the affected runs. Returns the record on disk, or null when there is none (or when it
+// differs but the directory holds no finished run, so there is nothing to protect).
 json checkSameBatch(const fs::path& file, const json& wanted) {
   std::ifstream in(file, std::ios::binary);
   if (!in) return json();
+  if (!holdsRuns(file.parent_path())) return json();
   const json old = json::parse(in, nullptr, false);
   if (old.is_discarded() || !old.is_object()) {
     throw UserError(
@@ -122,7 +135,6 @@ void checkOptions(const BatchOptions& o) {
 struct Prepared {
   BatchOptions o;
   json params0;
-  bool created = false;  // this call created batch.json
 };
 
 // Every refusal happens here, before anything is written.
@@ -146,12 +158,9 @@ void createDirectory(Prepared& p) {
   json record = batchRecord(p.o);
   record["params"] = p.params0;
   const std::string text = record.dump(2) + "\n";
-  if (createFileExclusively(record_file.string(), text)) {
-    p.created = true;
-    return;
-  }
+  if (createFileExclusively(record_file.string(), text)) return;
   const json old = checkSameBatch(record_file, batchRecord(p.o));
-  if (old.value("params", json()) != p.params0) writeFileAtomically(record_file.string(), text);
+  if (old != record) writeFileAtomically(record_file.string(), text);
 }
 
 json paramsOfRun(const Prepared& p, long long index) {
@@ -441,16 +450,8 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
   bar.finish();
 
   if (error) {
-    // A refusal that only runScene could make leaves nothing behind in a directory this call created.
-    for (size_t b = 0; b < batches.size(); ++b) {
-      if (ran[b] == 0 && results[b].skipped_existing == 0 && batches[b].created) {
-        const fs::path dir(batches[b].o.out_dir);
-        fs::remove(dir / "batch.json");
-        std::error_code ec;
-        fs::remove_all(dir / kLockDir, ec);
-        fs::remove(dir, ec);  // only if empty
-      }
-    }
+    // Nothing is removed here: another process may be running in the same directories. A record left
+    // without runs is replaced by the next command (checkSameBatch), so a corrected command is not refused.
     std::rethrow_exception(error);
   }
   long long kept = 0;
@@ -496,9 +497,15 @@ BatchResult runBatch(const BatchOptions& o) {
   std::vector<Prepared> batches{validate(o)};
   createDirectory(batches[0]);
   BatchResult result = runPrepared(batches, o.jobs, o.shard, o.progress, {})[0];
-  if (!o.shard.whole() || result.busy > 0) return result;
+  if (!o.shard.whole()) return result;
+  // Runs another process held may be done by now; whatever is still missing is named.
   const std::vector<RunState> states = inspect(batches[0]);
-  if (!missingOf(batches[0], states).empty()) return result;
+  std::vector<MissingRun> missing = missingOf(batches[0], states);
+  if (!missing.empty()) {
+    if (result.busy > 0) return result;
+    const std::string what = fmt::format("'{}': {} of {} runs are not done", o.out_dir, missing.size(), o.runs);
+    throw IncompleteError(what, std::move(missing));
+  }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   const BatchResult written = writeSummaries(batches[0], states, wall);
   result.complete = written.complete;

@@ -36,8 +36,15 @@ void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, st
   }
 }
 
-// `text` as a gnuplot single-quoted string (a ' inside is doubled), so no path or label ends the string.
+// `text` as a gnuplot single-quoted string (a ' inside is doubled), so no path or label ends the string; a
+// control character (a newline would start a new gnuplot command) is refused.
 std::string gnuplotString(const std::string& text) {
+  for (const char c : text) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw UserError(fmt::format("'{}' holds a control character, which a figure's path or label cannot carry",
+                                  text.substr(0, 80)));
+    }
+  }
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);
   return q + "'";
@@ -57,6 +64,7 @@ std::string dataBlock(const std::string& name, const std::vector<std::vector<dou
 
 void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height) {
   const std::string png = base + ".png", svg = base + ".svg";
+  gnuplotString(base);  // refuses a path gnuplot cannot be given, before anything is written
   const std::string script = data +
                              fmt::format(
                                  "set terminal pngcairo size {},{} font 'sans,11' enhanced\n"
@@ -78,7 +86,11 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
     throw UserError(
         fmt::format("gnuplot failed on '{}.gp' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
   }
-  for (const auto& f : {png, svg}) std::filesystem::rename(f + ".partial", f);
+  for (const auto& f : {png, svg}) {
+    std::error_code ec;
+    std::filesystem::rename(f + ".partial", f, ec);
+    if (ec) throw UserError(fmt::format("gnuplot wrote no '{}.partial' ({}); see '{}.gp'", f, ec.message(), base));
+  }
 }
 
 void plotRunsFigure(const std::string& base, const RunsFigure& f) {

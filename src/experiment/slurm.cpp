@@ -66,6 +66,21 @@ void writeScript(const std::string& path, const std::string& text) {
   ::chmod(path.c_str(), 0755);
 }
 
+// A path that goes into a job script: no control character (a newline would end the #SBATCH block and
+// start a shell command), and for #SBATCH --output no whitespace or '%' (sbatch's own syntax).
+void checkScriptPath(const std::string& what, const std::string& path, bool in_sbatch_line) {
+  for (const char c : path) {
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      throw UserError(fmt::format("--slurm: {} '{}' holds a control character; Slurm scripts cannot carry it", what,
+                                  path.substr(0, 80)));
+    }
+    if (in_sbatch_line && (c == ' ' || c == '\t' || c == '%')) {
+      throw UserError(
+          fmt::format("--slurm: {} '{}' holds a space or '%', which an #SBATCH line cannot carry", what, path));
+    }
+  }
+}
+
 }  // namespace
 
 long long slurmShards(const SlurmOptions& o, long long items) {
@@ -104,8 +119,8 @@ std::string slurmJobScript(const SlurmOptions& o, const SlurmJob& job) {
   std::string s = "#!/bin/bash\n";
   s += fmt::format("# Written by gso {} ({}): {} runs in {} array tasks, task I running shard I/{}.\n", kVersion,
                    kGitDescribe, job.items, k, k);
-  s +=
-      "# Rerun a failed or preempted task I with: sbatch --array=I " + shellQuote(job.out_dir + "/slurm/job.sh") + "\n";
+  s += "# Rerun a failed or preempted task I: sbatch --parsable --array=I job.sh, then\n";
+  s += "# sbatch --dependency=afterany:<that job id> merge.sh (both in this directory).\n";
   s += "#SBATCH --job-name=" + jobName(job) + "\n";
   s += fmt::format("#SBATCH --array=1-{}{}\n", k, o.max_parallel > 0 ? fmt::format("%{}", o.max_parallel) : "");
   s += fmt::format("#SBATCH --cpus-per-task={}\n", o.cpus_per_task);
@@ -132,6 +147,9 @@ std::string slurmMergeScript(const SlurmOptions& o, const SlurmJob& job) {
 
 SlurmSubmission submitToSlurm(const SlurmOptions& o, const SlurmJob& job) {
   validateSlurm(o, job.items);
+  checkScriptPath("the output directory", job.out_dir, true);
+  for (const std::string& a : job.task_command) checkScriptPath("the argument", a, false);
+  for (const std::string& a : job.merge_command) checkScriptPath("the argument", a, false);
   const fs::path dir = fs::path(job.out_dir) / "slurm";
   ensureWritableDirectory(dir.string());
   SlurmSubmission sub;
@@ -147,12 +165,20 @@ SlurmSubmission submitToSlurm(const SlurmOptions& o, const SlurmJob& job) {
     return sub;
   }
   sub.array_job_id = submit(array_cmd);
+  const std::string record = (dir / "submitted.txt").string();
+  writeFileAtomically(record, fmt::format("array job {}\n", sub.array_job_id));
   std::vector<std::string> merge_cmd{"sbatch", "--parsable", "--dependency=afterany:" + sub.array_job_id,
                                      sub.merge_script};
   sub.commands.push_back(merge_cmd);
-  sub.merge_job_id = submit(merge_cmd);
-  writeFileAtomically((dir / "submitted.txt").string(),
-                      fmt::format("array job {}\nmerge job {}\n", sub.array_job_id, sub.merge_job_id));
+  try {
+    sub.merge_job_id = submit(merge_cmd);
+  } catch (const UserError& e) {
+    throw UserError(
+        fmt::format("{}; the array job {} was submitted: do not submit it again, but submit the merge "
+                    "once it is accepted: sbatch --dependency=afterany:{} {}",
+                    e.what(), sub.array_job_id, sub.array_job_id, shellQuote(sub.merge_script)));
+  }
+  writeFileAtomically(record, fmt::format("array job {}\nmerge job {}\n", sub.array_job_id, sub.merge_job_id));
   return sub;
 }
 

@@ -58,9 +58,23 @@ std::optional<json> readJsonFile(const fs::path& file) {
   return j;
 }
 
-// Refuses a different sweep in an existing directory, naming what changed.
-void checkSameSweep(const fs::path& file, const json& wanted) {
-  if (!fs::exists(file)) return;
+// Whether any cell of the recorded sweep holds a finished run.
+bool holdsRuns(const fs::path& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator cell(dir, ec), end; !ec && cell != end; cell.increment(ec)) {
+    if (!cell->is_directory(ec)) continue;
+    for (fs::directory_iterator run(cell->path(), ec); !ec && run != end; run.increment(ec)) {
+      if (run->path().filename().string().rfind("run-", 0) != 0) continue;
+      if (fs::exists(run->path() / "meta.json", ec) || fs::exists(run->path() / "error.json", ec)) return true;
+    }
+  }
+  return false;
+}
+
+// Refuses a different sweep in an existing directory, naming what changed; a record whose sweep has no
+// finished run protects nothing and may be replaced. Returns whether the record on disk is to be replaced.
+bool checkSameSweep(const fs::path& file, const json& wanted) {
+  if (!fs::exists(file)) return false;
   const std::optional<json> old = readJsonFile(file);
   if (!old)
     throw UserError("'" + file.string() +
@@ -71,10 +85,10 @@ void checkSameSweep(const fs::path& file, const json& wanted) {
     if (before != wanted[key])
       diffs.push_back(fmt::format("{} was {}, now {}", key, before.dump(), wanted[key].dump()));
   }
-  if (!diffs.empty()) {
-    throw UserError(fmt::format("'{}' holds a different sweep ({}: {}); use another output directory or remove it",
-                                file.parent_path().string(), kRecord, fmt::join(diffs, "; ")));
-  }
+  if (diffs.empty()) return false;
+  if (!holdsRuns(file.parent_path())) return true;
+  throw UserError(fmt::format("'{}' holds a different sweep ({}: {}); use another output directory or remove it",
+                              file.parent_path().string(), kRecord, fmt::join(diffs, "; ")));
 }
 
 BatchOptions cellBatch(const SweepOptions& o, const SweepCell& cell) {
@@ -196,7 +210,9 @@ SweepResult runSweep(const SweepOptions& o) {
   json full = record;
   full["cells"] = json::array();
   for (const SweepCell& c : cells) full["cells"].push_back({{"dir", c.dir}, {"values", c.values}});
-  if (!createFileExclusively((dir / kRecord).string(), full.dump(2) + "\n")) checkSameSweep(dir / kRecord, record);
+  if (!createFileExclusively((dir / kRecord).string(), full.dump(2) + "\n") && checkSameSweep(dir / kRecord, record)) {
+    writeFileAtomically((dir / kRecord).string(), full.dump(2) + "\n");
+  }
 
   const std::vector<std::string> stale{(dir / kRunsTable).string(), (dir / kCellsTable).string()};
   const std::vector<BatchResult> results = runBatches(batches, o.jobs, o.shard, o.progress, stale);

@@ -579,6 +579,14 @@ TEST(Sweep, TheReadmesSweepAndItsFigure) {
   EXPECT_FALSE(fs::exists(d / "PWNED"));
   EXPECT_TRUE(fs::exists(evil + ".png"));
 
+  // A newline would start a new gnuplot command: refused before anything is written.
+  // (the path is made by printf: /bin/sh has no $'...')
+  r = gso("figure sweep --in " + (d / "D").string() + " --x reward.scale --metric mean_speed --out \"$(printf '" +
+          d.string() + "/a\\nsystem \\\"touch " + d.string() + "/PWNED\\\"\\n#')\"");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds a control character"));
+  EXPECT_FALSE(fs::exists(d / "PWNED"));
+
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {"--x reward.nope --metric mean_speed", "--x 'reward.nope' is not a key of the sweep's grid (reward.scale)"},
            {"--x reward.scale --metric speed", "--metric 'speed': one of mean_speed, mean_abs_omega_z, distance"},
@@ -670,6 +678,16 @@ TEST(Slurm, ADryRunWritesTheScriptsAndPrintsTheCommands) {
   EXPECT_THAT(r.output, HasSubstr("dry run: nothing submitted"));
   EXPECT_FALSE(fs::exists(d / "B" / "batch.json")) << "the tasks create the batch";
   EXPECT_EQ(0, shell("bash -n " + (d / "B" / "slurm" / "job.sh").string()).status) << "valid shell";
+  // A path that would end the #SBATCH block and run as a command is refused; so is one sbatch cannot carry.
+  for (const auto& [out, message] : std::vector<std::pair<std::string, std::string>>{
+           {"\"$(printf '" + d.string() + "/b\\ntouch " + d.string() + "/PWNED\\n#')\"", "holds a control character"},
+           {"'" + d.string() + "/with space'", "holds a space or '%'"}}) {
+    const Result bad = gso("batch fig3_speed --runs 2 --set duration=3s --slurm --dry-run --out " + out);
+    EXPECT_EQ(bad.status, 2) << out << bad.output;
+    EXPECT_THAT(bad.output, HasSubstr(message)) << out;
+  }
+  EXPECT_FALSE(fs::exists(d / "PWNED"));
+  EXPECT_FALSE(fs::exists(d / "with space"));
 }
 
 }  // namespace

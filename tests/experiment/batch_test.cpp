@@ -442,5 +442,21 @@ TEST(Batch, AShardKilledAndRerunCompletes) {
   expectSameResults(d / "killed", d / "through", 6);
 }
 
+// A record in a directory without finished runs protects nothing: a corrected command replaces it (after a
+// refusal only the run could make, say) instead of being refused as another batch.
+TEST(Batch, ARecordWithoutRunsIsReplacedByACorrectedCommand) {
+  const fs::path d = tempDir("record_only");
+  const std::string scene = writeScene(d, kShortScene);
+  BatchOptions first = options(scene, d / "out", 1, 1);
+  first.shard = {2, 2};  // owns no run of a one-run batch: only batch.json is written
+  runBatch(first);
+  ASSERT_TRUE(fs::exists(d / "out" / "batch.json"));
+  BatchOptions corrected = options(scene, d / "out", 2, 1);
+  corrected.overrides = {"physics.contact.friction=0.8"};
+  EXPECT_TRUE(runBatch(corrected).summarised);
+  EXPECT_EQ(readJson(d / "out" / "batch.json")["overrides"][0], "physics.contact.friction=0.8");
+  EXPECT_THAT(userErrorOf([&] { runBatch(first); }), HasSubstr("holds a different batch")) << "now it has runs";
+}
+
 }  // namespace
 }  // namespace gso::experiment
