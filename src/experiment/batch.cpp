@@ -20,6 +20,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_digest.h"
 #include "core/file_lock.h"
 #include "experiment/progress.h"
 #include "experiment/run.h"
@@ -163,6 +164,25 @@ void createDirectory(Prepared& p) {
   if (old != record) writeFileAtomically(record_file.string(), text);
 }
 
+// Why a run whose meta.json says complete is not (its trace is not the one meta.json describes), or "".
+std::string traceProblem(const fs::path& run_dir, const json& meta) {
+  const json trace = meta.value("trace", json());
+  if (!trace.is_object() || !trace.value("bytes", json()).is_number_unsigned() ||
+      !trace.value("fnv1a64", json()).is_string()) {
+    return "its meta.json records no trace size and hash (written by an older gso)";
+  }
+  std::error_code ec;
+  const fs::path file = run_dir / "trace.csv";
+  if (!fs::is_regular_file(file, ec)) return "its trace.csv is missing";
+  if (fs::file_size(file, ec) != trace["bytes"].get<std::uint64_t>()) {
+    return "its trace.csv has another size than its meta.json records (damaged?)";
+  }
+  if (digestFile(file.string()).fnv1a64 != trace["fnv1a64"].get<std::string>()) {
+    return "its trace.csv has another hash than its meta.json records (damaged?)";
+  }
+  return "";
+}
+
 json paramsOfRun(const Prepared& p, long long index) {
   json params = p.params0;
   params["seed"] = p.o.seed0 + index;
@@ -193,11 +213,14 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   const auto scene = loadRunScene(o, o.seed0 + index);
   if (const std::optional<json> meta = readJson(dir / "meta.json")) {
     if (meta->value("status", "") == "complete" && meta->contains("params")) {
-      if ((*meta)["params"] == scene->table.toJson()) {
+      if ((*meta)["params"] != scene->table.toJson()) {
+        report.note = "its meta.json has other parameters than this batch; running it again";
+      } else if (const std::string problem = traceProblem(dir, *meta); !problem.empty()) {
+        report.note = problem + "; running it again";
+      } else {
         report.outcome = Outcome::Kept;
         return report;
       }
-      report.note = "its meta.json has other parameters than this batch; running it again";
     }
   }
   before_running();
@@ -240,10 +263,12 @@ std::vector<RunState> inspect(const Prepared& p) {
     const json want = paramsOfRun(p, i);
     const std::optional<json> meta = readJson(dir / "meta.json");
     if (meta && meta->value("status", "") == "complete") {
-      if (meta->value("params", json()) == want) {
-        st = {RunState::Complete, *meta, ""};
-      } else {
+      if (meta->value("params", json()) != want) {
         st.reason = "its meta.json is from other parameters";
+      } else if (const std::string problem = traceProblem(dir, *meta); !problem.empty()) {
+        st.reason = problem;
+      } else {
+        st = {RunState::Complete, *meta, ""};
       }
       continue;
     }

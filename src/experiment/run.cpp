@@ -14,6 +14,7 @@
 #include "control/reward.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_digest.h"
 #include "core/rng.h"
 #include "core/version.h"
 #include "experiment/loop.h"
@@ -176,7 +177,9 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
                   {"real_time_factor", s.real_time_factor},
                   {"physics_steps", s.physics_steps},
                   {"control_steps", s.control_steps}};
-  j["trace"] = {{"file", "trace.csv"}, {"rows", rows}};
+  // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
+  const FileDigest digest = digestFile((dir / "trace.csv").string());
+  j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
   writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   result.ok = true;
   result.summary = s;

@@ -458,5 +458,31 @@ TEST(Batch, ARecordWithoutRunsIsReplacedByACorrectedCommand) {
   EXPECT_THAT(userErrorOf([&] { runBatch(first); }), HasSubstr("holds a different batch")) << "now it has runs";
 }
 
+// A complete run whose trace was damaged afterwards (same size, one byte changed; or cut short) is not kept:
+// meta.json records the trace's size and hash.
+TEST(Batch, ARunWhoseTraceWasDamagedLaterIsRunAgain) {
+  const fs::path d = tempDir("damaged");
+  const std::string scene = writeScene(d, kShortScene);
+  BatchOptions o = options(scene, d / "out", 3, 2);
+  runBatch(o);
+  const std::string good = readFile(d / "out" / "run-001" / "trace.csv");
+  std::string bad = good;
+  bad[bad.size() / 2] = bad[bad.size() / 2] == '1' ? '2' : '1';
+  std::ofstream(d / "out" / "run-001" / "trace.csv", std::ios::binary) << bad;
+  fs::resize_file(d / "out" / "run-002" / "trace.csv", 50);
+  EXPECT_THAT(missingRuns(readBatchRecord((d / "out").string()))[0].reason, HasSubstr("another hash"));
+  o.progress = true;
+  ::testing::internal::CaptureStderr();
+  const BatchResult r = runBatch(o);
+  const std::string log = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.skipped_existing, 1);
+  EXPECT_THAT(log, HasSubstr("run-001: its trace.csv has another hash than its meta.json records (damaged?)"));
+  EXPECT_THAT(log, HasSubstr("run-002: its trace.csv has another size than its meta.json records (damaged?)"));
+  EXPECT_TRUE(readFile(d / "out" / "run-001" / "trace.csv") == good);
+  const nlohmann::json meta = readJson(d / "out" / "run-001" / "meta.json");
+  EXPECT_EQ(meta["trace"]["bytes"], good.size());
+  EXPECT_EQ(meta["trace"]["fnv1a64"].get<std::string>().size(), 16u);
+}
+
 }  // namespace
 }  // namespace gso::experiment
