@@ -5,6 +5,7 @@ add_library(gso_experiment STATIC
   csv.cpp
   figures.cpp
   golden_scenes.cpp
+  json_file.cpp
   loop.cpp
   progress.cpp
   record.cpp

@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "experiment/csv.h"
+#include "experiment/json_file.h"
 #include "experiment/record.h"
 #include "experiment/run_dirs.h"
 
@@ -21,13 +22,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json readJson(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw UserError("cannot read '" + file.string() + "'");
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) throw UserError("'" + file.string() + "' is not a JSON object");
-  return j;
-}
+json readJson(const fs::path& file) { return readJsonFile(file); }
 
 // The value at a dotted path ("physics.dt") of j.
 const json* find(const json& j, const std::string& path) {
@@ -181,7 +176,7 @@ GroupRuns collectGroup(const std::string& batch_dir) {
   const fs::path summary_file = dir / "summary.json";
   const json summary = readJson(summary_file);
   GroupRuns g;
-  g.runs = static_cast<long long>(number(summary, "runs", summary_file, "the batch summary"));
+  g.runs = integerField(summary, "runs", 1, 1000000, summary_file);
   if (summary.contains("failures") && summary["failures"].is_array()) {
     for (const json& f : summary["failures"]) {
       RunFailure r;
@@ -193,7 +188,10 @@ GroupRuns collectGroup(const std::string& batch_dir) {
   }
   for (long long i = 0; i < g.runs; ++i) {
     const fs::path meta_file = dir / runDirName(i, g.runs) / "meta.json";
-    if (!fs::exists(meta_file)) continue;
+    if (!fs::exists(meta_file)) {
+      ++g.missing;
+      continue;
+    }
     const json meta = readJson(meta_file);
     if (meta.value("status", "") != "complete") continue;
     const json s = meta.contains("summary") ? meta["summary"] : json::object();

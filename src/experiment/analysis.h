@@ -73,6 +73,7 @@ struct GroupRuns {
   std::vector<long long> index;  // run index of each complete run
   std::vector<double> mean_speed, std_speed, mean_abs_omega_z, std_abs_omega_z;
   std::vector<RunFailure> failures;
+  long long missing = 0;  // runs without a meta.json (neither complete nor failed)
 };
 // Throws UserError naming the file when summary.json or a complete run's meta.json lacks a field.
 GroupRuns collectGroup(const std::string& batch_dir);

@@ -22,6 +22,7 @@
 #include "core/error.h"
 #include "core/file_digest.h"
 #include "core/file_lock.h"
+#include "experiment/json_file.h"
 #include "experiment/progress.h"
 #include "experiment/run.h"
 #include "experiment/run_dirs.h"
@@ -50,15 +51,9 @@ std::unique_ptr<Scene> loadRunScene(const BatchOptions& o, long long seed) {
   return scene;
 }
 
-// A file that cannot be read or parsed counts as absent: run files are written atomically, so such a file
-// was damaged outside gso and the run is redone.
-std::optional<json> readJson(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return std::nullopt;
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;
-  return j;
-}
+// A run file that cannot be parsed counts as absent: run files are written atomically, so such a file was
+// damaged outside gso and the run is redone. A directory in its place is an error that names it.
+std::optional<json> readJson(const fs::path& path) { return readJsonFileIfValid(path); }
 
 }  // namespace
 

@@ -134,6 +134,13 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
                       const std::string& base) {
   const bool spin = metric == Metric::MeanAbsOmegaZ;
   const GroupRuns guided = collectGroup(guided_dir), unguided = collectGroup(unguided_dir);
+  for (const auto& [dir, g] : {std::pair{&guided_dir, &guided}, {&unguided_dir, &unguided}}) {
+    if (g->missing > 0) {
+      std::fprintf(stderr, "gso: %s: %lld of %lld runs have no meta.json; the figure shows the %zu complete ones\n",
+                   dir->c_str(), g->missing, g->runs, g->index.size());
+    }
+    if (g->index.empty()) throw UserError(*dir + ": no complete run to draw");
+  }
   RunsFigure f;
   f.title = spin ? "Fig. 4: mean |{/Symbol w}_z| per run, with and without spin reward"
                  : "Fig. 3: mean speed per run, with and without speed reward";

@@ -19,6 +19,7 @@
 #include "experiment/analysis.h"
 #include "experiment/batch.h"
 #include "experiment/figures.h"
+#include "experiment/json_file.h"
 #include "experiment/report.h"
 #include "experiment/run.h"
 #include "experiment/run_dirs.h"
@@ -42,14 +43,6 @@ struct Group {
   std::string name;   // directory under out_dir
   std::string scene;  // file in scenes_dir
 };
-
-json readJson(const fs::path& p) {
-  std::ifstream in(p);
-  if (!in) throw UserError("cannot read '" + p.string() + "'");
-  json j;
-  in >> j;
-  return j;
-}
 
 json comparisonJson(const GroupComparison& g) {
   const Comparison& c = g.stats;
@@ -207,8 +200,8 @@ long long reproducePaper(const ReproduceOptions& o) {
       const render::VideoParams& v = f.scene->params.video;
       f.scene->table.applyOverride(
           fmt::format("output.trace_from={}", std::max(0.0, clip_start - std::max(v.window, v.trail_seconds))));
-      f.current =
-          fs::exists(f.run_dir / "meta.json") && readJson(f.run_dir / "meta.json")["params"] == f.scene->table.toJson();
+      f.current = fs::exists(f.run_dir / "meta.json") &&
+                  readJsonFile(f.run_dir / "meta.json").value("params", json()) == f.scene->table.toJson();
     }
     // The runs are simulated side by side (each is independent and seeded), then filmed one after another:
     // filming keeps both cores busy by itself.

@@ -13,6 +13,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "experiment/json_file.h"
 #include "experiment/run_dirs.h"
 #include "experiment/scenes.h"
 
@@ -50,13 +51,7 @@ json sweepRecord(const SweepOptions& o) {
           {"runs", o.runs},           {"seed0", o.seed0}};
 }
 
-std::optional<json> readJsonFile(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return std::nullopt;
-  json j = json::parse(in, nullptr, false);
-  if (j.is_discarded() || !j.is_object()) return std::nullopt;
-  return j;
-}
+std::optional<json> readJsonOptional(const fs::path& file) { return readJsonFileIfValid(file); }
 
 // Whether any cell of the recorded sweep holds a finished run.
 bool holdsRuns(const fs::path& dir) {
@@ -75,7 +70,7 @@ bool holdsRuns(const fs::path& dir) {
 // finished run protects nothing and may be replaced. Returns whether the record on disk is to be replaced.
 bool checkSameSweep(const fs::path& file, const json& wanted) {
   if (!fs::exists(file)) return false;
-  const std::optional<json> old = readJsonFile(file);
+  const std::optional<json> old = readJsonOptional(file);
   if (!old)
     throw UserError("'" + file.string() +
                     "' is not a sweep record (unreadable JSON); remove it or use another directory");
@@ -122,7 +117,7 @@ void writeTables(const SweepOptions& o, const std::vector<SweepCell>& cells) {
     std::string line;
     if (!std::getline(in, line)) throw UserError("cannot read '" + (dir / "summary.csv").string() + "'");
     while (std::getline(in, line)) fmt::format_to(r, "{}{}\n", prefix, line);
-    const std::optional<json> summary = readJsonFile(dir / "summary.json");
+    const std::optional<json> summary = readJsonOptional(dir / "summary.json");
     if (!summary || !(*summary)["statistics"].is_object()) {
       throw UserError("cannot read '" + (dir / "summary.json").string() + "'");
     }
@@ -294,7 +289,7 @@ std::vector<CellStatistic> readCellsTable(const std::string& dir) {
 SweepOptions readSweepRecord(const std::string& dir) {
   const fs::path file = fs::path(dir) / kRecord;
   if (!fs::exists(file)) throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  const std::optional<json> j = readJsonFile(file);
+  const std::optional<json> j = readJsonOptional(file);
   SweepOptions o;
   try {
     if (!j || j->value("format", "") != "gso-sweep-1") throw UserError("");

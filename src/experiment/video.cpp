@@ -11,6 +11,7 @@
 
 #include "core/error.h"
 #include "experiment/csv.h"
+#include "experiment/json_file.h"
 #include "experiment/progress.h"
 #include "experiment/record.h"
 #include "experiment/scenes.h"
@@ -78,12 +79,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     throw UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
   }
   if (!fs::exists(dir / "trace.csv")) throw UserError("'" + run_dir + "' has meta.json but no trace.csv");
-  nlohmann::json meta;
-  try {
-    std::ifstream(meta_file) >> meta;
-  } catch (const std::exception& e) {
-    throw UserError(meta_file.string() + ": not valid JSON: " + e.what());
-  }
+  const nlohmann::json meta = readJsonFile(meta_file);
   if (!meta.contains("params") || meta.value("status", "") != "complete") {
     throw UserError(meta_file.string() + ": not the metadata of a complete gso run");
   }

@@ -1,0 +1,76 @@
+#include "experiment/json_file.h"
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include "core/error.h"
+#include "experiment/analysis.h"
+#include "support/test_files.h"
+
+namespace gso::experiment {
+namespace {
+
+namespace fs = std::filesystem;
+using ::testing::HasSubstr;
+const auto userErrorOf = testing_support::errorOf<UserError>;
+
+fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
+  std::ofstream(dir / name, std::ios::binary) << text;
+  return dir / name;
+}
+
+TEST(JsonFile, EveryBadFileIsNamedWithWhatIsWrong) {
+  const fs::path d = gso::testing_support::freshDir("gso_json_", "bad");
+  const std::string deep = std::string(100000, '[') + std::string(100000, ']');
+  EXPECT_EQ(userErrorOf([&] { readJsonFile(write(d, "deep.json", "{\"a\":" + deep + "}")); }),
+            "'" + (d / "deep.json").string() + "' is nested deeper than 64 levels: not a gso file");
+  EXPECT_THAT(userErrorOf([&] { readJsonFile(write(d, "cut.json", "{\"runs\": 4, \"fail")); }),
+              HasSubstr("cut.json' is not valid JSON (syntax error while parsing"));
+  EXPECT_THAT(userErrorOf([&] { readJsonFile(write(d, "empty.json", "")); }),
+              HasSubstr("empty.json' is not valid JSON"));
+  EXPECT_EQ(userErrorOf([&] { readJsonFile(write(d, "array.json", "[1]")); }),
+            "'" + (d / "array.json").string() + "' holds JSON, but not an object");
+  fs::create_directory(d / "dir.json");
+  EXPECT_EQ(userErrorOf([&] { readJsonFile(d / "dir.json"); }),
+            "'" + (d / "dir.json").string() + "' is a directory, not a JSON file");
+  EXPECT_THAT(userErrorOf([&] { readJsonFileIfValid(d / "dir.json"); }), HasSubstr("is a directory"));
+  EXPECT_FALSE(readJsonFileIfValid(d / "cut.json").has_value()) << "a damaged run file counts as absent";
+  EXPECT_FALSE(readJsonFileIfValid(d / "none.json").has_value());
+  // A string holding brackets is not nesting.
+  EXPECT_EQ(readJsonFile(write(d, "brackets.json", "{\"s\": \"" + std::string(1000, '[') + "\\\"\"}"))["s"]
+                .get<std::string>()
+                .size(),
+            1001u);
+}
+
+// gso figure on summaries that are truncated, empty, wrongly typed or absurd: a message, never a crash or hang.
+TEST(JsonFile, AGroupsSummaryIsCheckedFieldByField) {
+  const fs::path d = gso::testing_support::freshDir("gso_json_", "group");
+  for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
+           {"{\"runs\": 1e15}", "field 'runs' = 1e+15 is not an integer from 1 to 1000000"},
+           {"{\"runs\": 1000000000000000}", "field 'runs' = 1000000000000000 is not an integer from 1 to 1000000"},
+           {"{\"runs\": \"4\"}", "field 'runs' = \"4\" is not an integer"},
+           {"{}", "field 'runs' = (missing) is not an integer"},
+           {"{\"runs\": 2, \"failures\": [{\"run\": \"x\"}]}", "a failure has no number 'run'"},
+           {"{\"runs\": 2", "is not valid JSON"},
+       }) {
+    write(d, "summary.json", text);
+    EXPECT_THAT(userErrorOf([&] { collectGroup(d.string()); }), HasSubstr(message)) << text;
+  }
+  write(d, "summary.json", "{\"runs\": 2}");
+  fs::create_directories(d / "run-000");
+  write(d / "run-000", "meta.json", "{\"status\": \"complete\", \"summary\": {\"mean_speed\": \"fast\"}}");
+  EXPECT_THAT(userErrorOf([&] { collectGroup(d.string()); }), HasSubstr("the summary has no number 'mean_speed'"));
+  const GroupRuns none = [&] {
+    fs::remove(d / "run-000" / "meta.json");
+    return collectGroup(d.string());
+  }();
+  EXPECT_EQ(none.missing, 2);
+}
+
+}  // namespace
+}  // namespace gso::experiment
