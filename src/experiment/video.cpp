@@ -59,6 +59,18 @@ Recording readTrace(const fs::path& file, int sensors, int sliders) {
   r.phi = r.has_phi ? c[kPhi] : std::vector<double>(r.t.size(), 0.0);
   for (int i = 0; i < sensors; ++i) r.x.push_back(c[sensor(i)]);
   for (int i = 0; i < sliders; ++i) r.slider.push_back(c[slider(i)]);
+  // Frames are interpolated between rows by time and drawn from unit quaternions: check both.
+  for (size_t i = 0; i < r.t.size(); ++i) {
+    if (i > 0 && !(r.t[i] > r.t[i - 1])) {
+      throw UserError(fmt::format("{}: data row {}: t = {} s is not after the row before ({} s)", file.string(), i + 1,
+                                  r.t[i], r.t[i - 1]));
+    }
+    const double qn = std::sqrt(r.qw[i] * r.qw[i] + r.qx[i] * r.qx[i] + r.qy[i] * r.qy[i] + r.qz[i] * r.qz[i]);
+    if (!(qn > 0.5 && qn < 2.0)) {
+      throw UserError(fmt::format("{}: data row {} (t = {} s): the orientation quaternion has length {}, not 1",
+                                  file.string(), i + 1, r.t[i], qn));
+    }
+  }
   return r;
 }
 
@@ -85,7 +97,13 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   }
   const auto scene = newScene();
   scene->table.loadYamlString(meta["params"].dump(), meta_file.string());
-  for (const auto& o : options.overrides) scene->table.applyOverride(o);
+  // Filming never changes the run: only video.* keys may be set (robot.type=barrel would draw another robot).
+  for (const auto& o : options.overrides) {
+    if (o.rfind("video.", 0) != 0) {
+      throw UserError(fmt::format("--set '{}': only video.* keys can be set when filming a recorded run", o));
+    }
+    scene->table.applyOverride(o);
+  }
   const SceneParams& p = scene->params;
   const render::VideoParams& v = p.video;
   const nlohmann::json names = scene->table.toJson();
@@ -117,7 +135,15 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     throw UserError(
         fmt::format("video.end = {} s is before the first row of the recording ({} s)", v.end, rec.t.front()));
   }
-  const long long frames = static_cast<long long>(std::floor((t_end - t_start) * v.fps / v.playback_speed + 1e-9)) + 1;
+  constexpr double kMaxFrames = 1e6;  // 9 hours at 30 fps
+  const double frame_count = std::floor((t_end - t_start) * v.fps / v.playback_speed + 1e-9) + 1;
+  if (!(frame_count <= kMaxFrames)) {
+    throw UserError(
+        fmt::format("filming {} s to {} s at {} fps and playback speed {} would take {:.0f} frames, "
+                    "more than {:.0f}: set video.start and video.end, or video.playback_speed",
+                    t_start, t_end, v.fps, v.playback_speed, frame_count, kMaxFrames));
+  }
+  const long long frames = static_cast<long long>(frame_count);
   const bool spin = p.reward.type == control::RewardParams::Type::Spin;
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();

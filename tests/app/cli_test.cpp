@@ -11,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <vector>
 
 namespace {
@@ -364,6 +365,57 @@ TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("video.end = 0.5 s is before the first row of the recording (1 s)"));
   EXPECT_FALSE(fs::exists(d / "early.mp4"));
+}
+
+// A trace edited by hand or damaged: gso render says which row is wrong, and films nothing.
+TEST(Video, RenderRefusesTracesItCannotFilmAndKeysThatAreNotVideo) {
+  const fs::path d = tempDir("render_bad");
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 2s --out " + (d / "run").string()).status, 0);
+  const std::string good = readFile(d / "run" / "trace.csv");
+  // Rows as cells; the columns by name.
+  std::vector<std::vector<std::string>> rows;
+  {
+    std::istringstream in(good);
+    std::string line;
+    while (std::getline(in, line)) {
+      rows.emplace_back();
+      std::istringstream cells(line);
+      std::string c;
+      while (std::getline(cells, c, ',')) rows.back().push_back(c);
+    }
+  }
+  auto column = [&](const std::string& name) {
+    return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
+  };
+  auto writeWith = [&](size_t row, const std::vector<std::pair<std::string, std::string>>& cells) {
+    auto copy = rows;
+    for (const auto& [name, value] : cells) copy[row][column(name)] = value;
+    std::ofstream out(d / "run" / "trace.csv", std::ios::binary);
+    for (const auto& r : copy) {
+      for (size_t i = 0; i < r.size(); ++i) out << (i ? "," : "") << r[i];
+      out << "\n";
+    }
+  };
+  const std::string render = "render " + (d / "run").string() + " --out " + (d / "v.mp4").string() + kSmallVideo;
+  for (const auto& [cells, row, message] :
+       std::vector<std::tuple<std::vector<std::pair<std::string, std::string>>, size_t, std::string>>{
+           {{{"quat_w", "0"}, {"quat_x", "0"}, {"quat_y", "0"}, {"quat_z", "0"}},
+            5,
+            "data row 5 (t = 0.08 s): the orientation quaternion has length 0, not 1"},
+           {{{"t", "0.02"}}, 3, "data row 3: t = 0.02 s is not after the row before (0.02 s)"},
+           {{{"pos_x", "nan"}}, 4, "column 'pos_x' value 'nan' is not a finite number"},
+           {{{"t", "1e7"}}, rows.size() - 1, "more than 1000000: set video.start and video.end"}}) {
+    writeWith(row, cells);
+    const Result r = gso(render);
+    EXPECT_EQ(r.status, 2) << message << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message));
+    EXPECT_FALSE(fs::exists(d / "v.mp4"));
+  }
+  std::ofstream(d / "run" / "trace.csv", std::ios::binary) << good;
+  const Result r = gso(render + " --set robot.type=barrel");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--set 'robot.type=barrel': only video.* keys can be set"));
+  EXPECT_EQ(gso(render).status, 0) << "the intact trace films";
 }
 
 TEST(Video, RenderFilmsARecordedRunAgainAtAnotherSpeedAndCamera) {
