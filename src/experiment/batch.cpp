@@ -59,18 +59,42 @@ std::optional<json> readJson(const fs::path& path) { return readJsonFileIfValid(
 
 std::string recordedScenePath(const std::string& file) {
   std::error_code ec;
-  const fs::path abs = fs::absolute(file, ec);
-  return ec ? file : abs.lexically_normal().string();
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(file, ec), ec);
+  return ec ? file : canonical.lexically_normal().string();
+}
+
+std::map<std::string, std::string> overrideValues(const std::string& scene_file,
+                                                  const std::vector<std::string>& overrides) {
+  const auto scene = openScene(scene_file, overrides);
+  const json params = scene->table.toJson();
+  std::map<std::string, std::string> values;
+  for (const std::string& o : overrides) {
+    std::string key = o.substr(0, o.find('='));
+    key.erase(0, key.find_first_not_of(" \t"));
+    key.erase(key.find_last_not_of(" \t") + 1);
+    const json* node = &params;
+    size_t start = 0;
+    while (node && start <= key.size()) {
+      const size_t dot = key.find('.', start);
+      const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+      node = node->is_object() && node->contains(part) ? &(*node)[part] : nullptr;
+      if (dot == std::string::npos) break;
+      start = dot + 1;
+    }
+    values[key] = node ? node->dump() : std::string("null");
+  }
+  return values;
 }
 
 namespace {
 
+// What makes a batch the same batch: the scene file by its canonical path, and the values the overrides
+// give (so "a=1 b=2" and "b=2 a=1", or duration=300 and duration=5m, are one batch), runs and seed0. The
+// overrides as typed are kept for the record.
 json batchRecord(const BatchOptions& o) {
-  return {{"format", "gso-batch-1"},
-          {"scene_file", recordedScenePath(o.scene_file)},
-          {"overrides", o.overrides},
-          {"runs", o.runs},
-          {"seed0", o.seed0}};
+  return {{"format", "gso-batch-1"},  {"scene_file", recordedScenePath(o.scene_file)},
+          {"overrides", o.overrides}, {"override_values", overrideValues(o.scene_file, o.overrides)},
+          {"runs", o.runs},           {"seed0", o.seed0}};
 }
 
 // Whether the batch directory holds any finished run (complete or failed): a record without one protects
@@ -99,7 +123,9 @@ json checkSameBatch(const fs::path& file, const json& wanted) {
                     file.string()));
   }
   std::vector<std::string> diffs;
-  for (const char* key : {"scene_file", "overrides", "runs", "seed0"}) {
+  // Records of an older gso have no override_values: their overrides are compared as typed.
+  const char* overrides = old.contains("override_values") ? "override_values" : "overrides";
+  for (const char* key : {"scene_file", overrides, "runs", "seed0"}) {
     const json before = old.contains(key) ? old[key] : json();
     if (before != wanted[key]) {
       diffs.push_back(fmt::format("{} was {}, now {}", key, before.dump(), wanted[key].dump()));

@@ -4,6 +4,7 @@
 // directory, and `gso merge` writes the same summaries as one machine running it through.
 #pragma once
 
+#include <map>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -81,6 +82,11 @@ BatchResult runBatch(const BatchOptions& options);
 // The scene file as batch.json, sweep.json and the summaries record it: absolute and normalised, so that a
 // batch started from one directory (or by Slurm with absolute paths) is the same batch from another.
 std::string recordedScenePath(const std::string& file);
+
+// The value each override gives its key in the scene (as JSON text), by key: two spellings of the same
+// overrides, in any order, give the same map. Throws UserError for a bad scene or override.
+std::map<std::string, std::string> overrideValues(const std::string& scene_file,
+                                                  const std::vector<std::string>& overrides);
 
 // The checks runBatch makes before it writes anything (options, scene, overrides, an existing batch.json);
 // throws UserError.

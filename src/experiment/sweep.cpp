@@ -46,9 +46,13 @@ json gridJson(const std::vector<GridAxis>& grid) {
 }
 
 json sweepRecord(const SweepOptions& o) {
-  return {{"format", "gso-sweep-1"},  {"scene_file", recordedScenePath(o.scene_file)},
-          {"overrides", o.overrides}, {"grid", gridJson(o.grid)},
-          {"runs", o.runs},           {"seed0", o.seed0}};
+  return {{"format", "gso-sweep-1"},
+          {"scene_file", recordedScenePath(o.scene_file)},
+          {"override_values", overrideValues(o.scene_file, o.overrides)},
+          {"overrides", o.overrides},
+          {"grid", gridJson(o.grid)},
+          {"runs", o.runs},
+          {"seed0", o.seed0}};
 }
 
 std::optional<json> readJsonOptional(const fs::path& file) { return readJsonFileIfValid(file); }
@@ -75,7 +79,7 @@ bool checkSameSweep(const fs::path& file, const json& wanted) {
     throw UserError("'" + file.string() +
                     "' is not a sweep record (unreadable JSON); remove it or use another directory");
   std::vector<std::string> diffs;
-  for (const char* key : {"scene_file", "overrides", "grid", "runs", "seed0"}) {
+  for (const char* key : {"scene_file", "override_values", "grid", "runs", "seed0"}) {
     const json before = old->contains(key) ? (*old)[key] : json();
     if (before != wanted[key])
       diffs.push_back(fmt::format("{} was {}, now {}", key, before.dump(), wanted[key].dump()));

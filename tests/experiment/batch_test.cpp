@@ -284,7 +284,7 @@ TEST(Batch, BadInputIsRefusedBeforeAnythingIsWritten) {
   const std::string msg = userErrorOf([&] { runBatch(other); });
   EXPECT_THAT(msg, HasSubstr((d / "out").string()));
   EXPECT_THAT(msg, HasSubstr("different batch"));
-  EXPECT_THAT(msg, HasSubstr("overrides was [], now [\"physics.contact.friction=0.8\"]"));
+  EXPECT_THAT(msg, HasSubstr("override_values was {}, now {\"physics.contact.friction\":\"0.8\"}"));
   other = o;
   other.runs = 3;
   EXPECT_THAT(userErrorOf([&] { runBatch(other); }), HasSubstr("runs was 2, now 3"));
@@ -482,6 +482,22 @@ TEST(Batch, ARunWhoseTraceWasDamagedLaterIsRunAgain) {
   const nlohmann::json meta = readJson(d / "out" / "run-001" / "meta.json");
   EXPECT_EQ(meta["trace"]["bytes"], good.size());
   EXPECT_EQ(meta["trace"]["fnv1a64"].get<std::string>().size(), 16u);
+}
+
+// The same batch spelled otherwise (overrides in another order, a duration in other units, the scene by a
+// path through a symbolic link) is the same batch: it resumes instead of being refused.
+TEST(Batch, TheSameBatchSpelledOtherwiseResumes) {
+  const fs::path d = tempDir("spelling");
+  const std::string scene = writeScene(d, kShortScene);
+  fs::create_directory_symlink(d, d / "link");
+  BatchOptions o = options(scene, d / "out", 2, 2);
+  o.overrides = {"duration=120", "physics.contact.friction=0.8"};
+  runBatch(o);
+  BatchOptions again = options((d / "link" / fs::path(scene).filename()).string(), d / "out", 2, 2);
+  again.overrides = {"physics.contact.friction=0.80", "duration=2m"};
+  EXPECT_EQ(runBatch(again).skipped_existing, 2);
+  again.overrides = {"physics.contact.friction=0.8", "duration=1m"};
+  EXPECT_THAT(userErrorOf([&] { runBatch(again); }), HasSubstr("override_values was"));
 }
 
 }  // namespace
