@@ -134,6 +134,7 @@ class ParamTable::Loader {
       if (!inserted) fail(key_line, duplicateKey(path, first->second));
       key_line_ = key_line;
       staged_.emplace_back(it->second, leaf(t_.params_[it->second], n));
+      staged_lines_.push_back(with_lines_ ? key_line : 0);
       return;
     }
     if (!path.empty() && t_.sections_.count(path) == 0) fail(key_line, unknownKey(path));
@@ -162,7 +163,12 @@ class ParamTable::Loader {
   }
 
   void commit() const {
-    for (const auto& [index, value] : staged_) t_.store(t_.params_[index], value);
+    if (t_.origins_.size() < t_.params_.size()) t_.origins_.resize(t_.params_.size());
+    for (size_t i = 0; i < staged_.size(); ++i) {
+      const auto& [index, value] = staged_[i];
+      t_.store(t_.params_[index], value);
+      t_.origins_[index] = staged_lines_[i] > 0 ? fmt::format("{}:{}", source_, staged_lines_[i]) : source_;
+    }
   }
 
   std::string unknownKey(const std::string& path) const {
@@ -325,6 +331,7 @@ class ParamTable::Loader {
   int key_line_ = 0;                              // line of the key whose value is being converted
   std::map<std::string, int> assigned_;           // full leaf path -> line of its key
   std::vector<std::pair<size_t, Value>> staged_;  // param index -> validated value
+  std::vector<int> staged_lines_;                 // the line of each staged key (0: none)
 };
 
 // ---- registration
@@ -606,7 +613,10 @@ void ParamTable::loadYamlString(const std::string& text, const std::string& sour
   try {
     docs = YAML::LoadAll(text);
   } catch (const YAML::Exception& e) {
-    throw ParamError(where(source_name, e.mark.line + 1) + "YAML syntax error: " + e.msg);
+    // yaml-cpp says only "bad file" when it gives up on nesting (it caps recursion): say what it means.
+    const std::string msg =
+        e.msg == "bad file" ? "the YAML nests too deeply to be a scene (yaml-cpp: bad file)" : e.msg;
+    throw ParamError(where(source_name, e.mark.line + 1) + "YAML syntax error: " + msg);
   }
   if (docs.empty()) return;
   if (docs.size() > 1) {
@@ -800,6 +810,7 @@ std::string ParamTable::describe() const {
 }
 
 void ParamTable::resetToDefaults() {
+  origins_.clear();
   for (const auto& p : params_) store(p, p.def);
 }
 
@@ -807,6 +818,12 @@ nlohmann::json ParamTable::defaultsJson() const {
   nlohmann::json j = nlohmann::json::object();
   for (const auto& p : params_) j[pointerOf(p.path)] = valueJson(p.def);
   return j;
+}
+
+std::string ParamTable::origin(const std::string& path) const {
+  const auto it = index_.find(path);
+  if (it == index_.end() || it->second >= origins_.size()) return "";
+  return origins_[it->second];
 }
 
 }  // namespace gso

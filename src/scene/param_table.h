@@ -85,6 +85,8 @@ class ParamTable {
   void applyValue(const std::string& path, const std::string& value_text, const std::string& source_name);
 
   bool has(const std::string& path) const;
+  // Where the value in force came from: "FILE:LINE" for a scene file, "--set" (or the flag), "" for the default.
+  std::string origin(const std::string& path) const;
   // Registered keys in registration order.
   std::vector<std::string> keys() const;
   // True if the value in force equals the registered default. Throws std::logic_error for an unknown path.
@@ -141,8 +143,9 @@ class ParamTable {
   void store(const Param& p, const Value& v) const;
 
   std::vector<Param> params_;
-  std::map<std::string, size_t> index_;  // path -> position in params_
-  std::set<std::string> sections_;       // every proper prefix of a registered path ("physics")
+  mutable std::vector<std::string> origins_;  // by param index, set when a value is committed
+  std::map<std::string, size_t> index_;       // path -> position in params_
+  std::set<std::string> sections_;            // every proper prefix of a registered path ("physics")
 };
 
 template <typename E>

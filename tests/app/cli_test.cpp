@@ -179,6 +179,20 @@ TEST(Params, ListsEveryKeyWithUnitsAndOverrides) {
   EXPECT_THAT(r.output, HasSubstr("* physics.dt"));
 }
 
+// Checks across keys (the robot's geometry, a controller list against the robot's motors) are made when the
+// scene is opened, so gso params refuses what gso run would, naming where the value came from.
+TEST(Scenes, ChecksAcrossKeysNameTheFileAndLine) {
+  const fs::path d = tempDir("across");
+  std::ofstream(d / "stops.yaml") << "robot:\n  type: sphere\n  range: 0.45\ncontroller: {type: sine}\n";
+  Result r = gso("params " + (d / "stops.yaml").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr((d / "stops.yaml").string() + ":3: robot.range x robot.stop_factor puts the stops "
+                                                                "outside the shell"));
+  r = gso("params " + kScenes + "sphere_sine.yaml --set 'controller.amplitude=[0.1, 0.2]'");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("--set: controller.amplitude has 2 entries but the sphere has 3 motors"));
+}
+
 TEST(Scenes, ABareNameIsAShippedScene) {
   const fs::path d = tempDir("by_name");
   for (const char* name : {"sphere_sine", "fig3_speed.yaml"}) {
@@ -187,7 +201,8 @@ TEST(Scenes, ABareNameIsAShippedScene) {
     EXPECT_THAT(r.output, HasSubstr("robot.type"));
   }
   // A file in the working directory comes first; its name is its own.
-  std::ofstream(d / "sphere_sine.yaml") << "name: local_copy\nrobot:\n  type: barrel\n";
+  std::ofstream(d / "sphere_sine.yaml")
+      << "name: local_copy\nrobot:\n  type: barrel\ncontroller: {type: homeokinetic}\n";
   Result r = shell("cd " + d.string() + " && " + GSO_EXE + " params sphere_sine.yaml");
   EXPECT_EQ(r.status, 0) << r.output;
   EXPECT_THAT(r.output, HasSubstr("barrel"));
