@@ -1,15 +1,20 @@
-// The gso command line. User errors (bad scene, flag or path) print one message and exit 2; a run
+// The gso command line. User errors (bad scene, flag or path) and a machine that cannot run it (disk full,
+// out of memory) print one message and exit 2; a run
 // that diverged, or a batch or sweep that is not complete (`gso merge`), exits 3; a failure of the renderer
 // or the video encoder exits 4; internal invariant failures abort.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
 #include <cstdio>
+#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <optional>
 
 #include "core/error.h"
@@ -410,9 +415,28 @@ int cmdParams(const SceneFlags& f, bool json) {
   return 0;
 }
 
+// Running out of memory where no handler can catch it (a destructor, a library's own thread) would abort:
+// it is reported as any other out-of-memory, with exit status 2. Temporary files may stay behind; the next
+// run or resume removes them.
+[[noreturn]] void onTerminate() {
+  if (const std::exception_ptr e = std::current_exception()) {
+    try {
+      std::rethrow_exception(e);
+    } catch (const std::bad_alloc&) {
+      static const char msg[] =
+          "gso: error: out of memory (a memory limit such as ulimit -v); complete runs are kept\n";
+      [[maybe_unused]] const ssize_t n = ::write(2, msg, sizeof msg - 1);
+      ::_exit(kExitUserError);
+    } catch (...) {
+    }
+  }
+  std::abort();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
+  std::set_terminate(onTerminate);
   CLI::App app{"gso: guided self-organisation experiments, recorded"};
   app.set_version_flag("--version", std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")");
   app.require_subcommand(1);
@@ -554,6 +578,12 @@ int main(int argc, char** argv) {
     return kExitIncomplete;
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
+    return kExitUserError;
+  } catch (const std::bad_alloc&) {
+    // Like a full disk, a memory limit is the machine's, not a bug: say so, with what helps.
+    std::fprintf(stderr,
+                 "gso: error: out of memory (a memory limit such as ulimit -v, or too many --jobs for this "
+                 "machine); complete runs are kept, so rerunning with fewer jobs resumes\n");
     return kExitUserError;
   } catch (const gso::render::GlError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());

@@ -19,28 +19,31 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + 
   if (::unlink(tmp_.c_str()) != 0 && errno != ENOENT) {
     throw UserError("cannot remove the old temporary file '" + tmp_ + "': " + std::strerror(errno));
   }
-  const int fd = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-  if (fd < 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
-  ::close(fd);
-  out_.open(tmp_, std::ios::binary | std::ios::trunc);
-  if (!out_) {
-    throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
-  }
+  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  if (fd_ < 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
 }
 
 AtomicFile::~AtomicFile() {
   if (!committed_) {
-    out_.close();
-    std::remove(tmp_.c_str());
+    if (fd_ >= 0) ::close(fd_);
+    ::unlink(tmp_.c_str());
+  }
+}
+
+void AtomicFile::write(const char* data, size_t size) {
+  size_t done = 0;
+  while (done < size) {
+    const ssize_t w = ::write(fd_, data + done, size - done);
+    if (w < 0 && errno == EINTR) continue;
+    if (w <= 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(w < 0 ? errno : ENOSPC));
+    done += static_cast<size_t>(w);
   }
 }
 
 void AtomicFile::commit() {
-  errno = 0;
-  out_.flush();
-  if (!out_) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno ? errno : EIO));
-  out_.close();
-  if (!out_) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno ? errno : EIO));
+  const int fd = fd_;
+  fd_ = -1;
+  if (::close(fd) != 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
   if (std::rename(tmp_.c_str(), path_.c_str()) != 0) {
     throw UserError("cannot rename '" + tmp_ + "' to '" + path_ + "': " + std::strerror(errno));
   }

@@ -2,7 +2,7 @@
 // when complete, so a reader never sees a half-written file and a killed run leaves only *.tmp.
 #pragma once
 
-#include <fstream>
+#include <cstddef>
 #include <string>
 
 namespace gso {
@@ -16,15 +16,16 @@ class AtomicFile {
   // Removes the temporary file unless commit() was called.
   ~AtomicFile();
 
-  std::ofstream& stream() { return out_; }
-  // Flushes, closes and renames to the final path; throws UserError on any I/O failure.
+  // Appends the bytes; throws UserError with the system's reason ("No space left on device") on failure.
+  void write(const char* data, size_t size);
+  // Closes and renames to the final path; throws UserError on any I/O failure.
   void commit();
   const std::string& path() const { return path_; }
 
  private:
   std::string path_;
   std::string tmp_;
-  std::ofstream out_;
+  int fd_ = -1;
   bool committed_ = false;
 };
 

@@ -427,7 +427,9 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
       global_stale_removed = true;
     }
   };
-  auto worker = [&] {
+  // Everything a worker does is inside the try: an exception (bad_alloc under a memory limit, say) that
+  // left the thread would terminate gso.
+  auto loop = [&] {
     while (!stop.load()) {
       const long long k = next.fetch_add(1);
       if (k >= total) return;
@@ -480,15 +482,28 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
       bar.update(static_cast<double>(done), failed_total > 0 ? fmt::format("{} failed", failed_total) : "");
     }
   };
+  auto worker = [&] {
+    try {
+      loop();
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mu);
+      if (!error) error = std::current_exception();
+      stop = true;
+    }
+  };
   std::vector<std::thread> pool;
+  pool.reserve(static_cast<size_t>(jobs));  // no reallocation below: a vector of running threads never unwinds
   for (long long k = 0; k < jobs; ++k) {
+    // Fewer workers than asked still finish the batch; none at all is an error.
     try {
       pool.emplace_back(worker);
     } catch (const std::system_error& e) {
-      // Fewer workers than asked still finish the batch; none at all is an error.
       if (pool.empty()) throw UserError(fmt::format("cannot start a worker thread: {}", e.what()));
       std::lock_guard<std::mutex> lock(mu);
       std::fprintf(stderr, "gso: could start only %zu of %lld worker threads (%s)\n", pool.size(), jobs, e.what());
+      break;
+    } catch (const std::bad_alloc&) {
+      if (pool.empty()) throw;
       break;
     }
   }

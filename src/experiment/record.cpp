@@ -185,6 +185,18 @@ void CsvSink::handOver() {
 }
 
 void CsvSink::formatInBackground() {
+  try {
+    formatQueue();
+  } catch (...) {  // out of memory outside format(): reported by commit(), never a terminate
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (!error_) error_ = std::current_exception();
+    queue_.clear();
+    closing_ = true;
+  }
+  changed_.notify_all();
+}
+
+void CsvSink::formatQueue() {
   for (;;) {
     std::vector<double> chunk;
     {
@@ -210,7 +222,7 @@ void CsvSink::formatInBackground() {
 }
 
 void CsvSink::flush() {
-  file_.stream().write(buf_.data(), static_cast<std::streamsize>(buf_.size()));
+  file_.write(buf_.data(), buf_.size());
   buf_.clear();
 }
 

@@ -110,6 +110,7 @@ class CsvSink final : public RecordSink {
   void flush();
   void handOver();
   void formatInBackground();
+  void formatQueue();
   void stopThread(bool discard);
 
   AtomicFile file_;

@@ -163,24 +163,31 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   s.real_time_factor = s.wall_time > 0 ? s.simulated_time / s.wall_time : 0.0;
 
   trace.commit();
-
-  nlohmann::json j = provenance(scene, started_utc);
-  j["status"] = "complete";
-  j["wall_time_s"] = s.wall_time;
-  j["summary"] = {{"mean_speed", s.mean_speed},
-                  {"std_speed", s.std_speed},
-                  {"mean_abs_omega_z", s.mean_abs_omega_z},
-                  {"std_abs_omega_z", omega_z.stddev()},
-                  {"distance", s.distance},
-                  {"displacement", s.displacement},
-                  {"simulated_time", s.simulated_time},
-                  {"real_time_factor", s.real_time_factor},
-                  {"physics_steps", s.physics_steps},
-                  {"control_steps", s.control_steps}};
-  // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
-  const FileDigest digest = digestFile((dir / "trace.csv").string());
-  j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
-  writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
+  // A trace under its final name stands only with its meta.json: if that cannot be written (a full disk,
+  // out of memory), the trace goes too.
+  try {
+    nlohmann::json j = provenance(scene, started_utc);
+    j["status"] = "complete";
+    j["wall_time_s"] = s.wall_time;
+    j["summary"] = {{"mean_speed", s.mean_speed},
+                    {"std_speed", s.std_speed},
+                    {"mean_abs_omega_z", s.mean_abs_omega_z},
+                    {"std_abs_omega_z", omega_z.stddev()},
+                    {"distance", s.distance},
+                    {"displacement", s.displacement},
+                    {"simulated_time", s.simulated_time},
+                    {"real_time_factor", s.real_time_factor},
+                    {"physics_steps", s.physics_steps},
+                    {"control_steps", s.control_steps}};
+    // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
+    const FileDigest digest = digestFile((dir / "trace.csv").string());
+    j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
+    writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
+  } catch (...) {
+    std::error_code ec;
+    fs::remove(dir / "trace.csv", ec);
+    throw;
+  }
   result.ok = true;
   result.summary = s;
   return result;

@@ -757,4 +757,70 @@ TEST(Slurm, ADryRunWritesTheScriptsAndPrintsTheCommands) {
   EXPECT_FALSE(fs::exists(d / "with space"));
 }
 
+// A small tmpfs stands for a full disk: every command says why it failed and leaves no file under its final
+// name. Skipped where the test cannot mount one (not root, or in a container without the capability).
+TEST(Failure, AFullDiskIsReportedAndLeavesNoFinalFile) {
+  const fs::path d = tempDir("full_disk");
+  fs::create_directories(d / "disk");
+  if (shell("mount -t tmpfs -o size=256k tmpfs " + (d / "disk").string()).status != 0) {
+    GTEST_SKIP() << "cannot mount a tmpfs here (needs root and CAP_SYS_ADMIN)";
+  }
+  struct Unmount {
+    fs::path p;
+    ~Unmount() { shell("umount " + p.string()); }
+  } unmount{d / "disk"};
+  Result r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 60s --out " + (d / "disk" / "run").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("trace.csv.tmp': No space left on device"));
+  EXPECT_TRUE(fs::is_empty(d / "disk" / "run")) << "no trace.csv, meta.json or temporary";
+
+  r = gso("batch " + kScenes + "sphere_homeokinetic.yaml --runs 3 --set duration=30s --out " +
+          (d / "disk" / "batch").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("No space left on device"));
+  EXPECT_FALSE(fs::exists(d / "disk" / "batch" / "summary.csv"));
+  EXPECT_FALSE(fs::exists(d / "disk" / "batch" / "run-000" / "trace.csv"));
+
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 3s --out " + (d / "run").string()).status, 0);
+  r = gso("render " + (d / "run").string() + " --set video.width=640 --set video.height=480 --out " +
+          (d / "disk" / "v.mp4").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("No space left on device"));
+  EXPECT_FALSE(fs::exists(d / "disk" / "v.mp4"));
+}
+
+// Under memory limits from too small to enough, a batch either completes, or stops with the reason (never a
+// signal or an internal error), keeps its complete runs, and resumes without the limit.
+// Where the limit bites depends on the C library's arenas, so a range of limits is tried.
+TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
+  const fs::path d = tempDir("ulimit");
+  int out_of_memory = 0;
+  for (int mb = 450; mb <= 700; mb += 25) {
+    SCOPED_TRACE(mb);
+    const fs::path out = d / std::to_string(mb);
+    const std::string batch = "batch " + kScenes + "sphere_sine.yaml --runs 16 --set duration=1s --out " + out.string();
+    const Result r =
+        shell("ulimit -v " + std::to_string(mb * 1000) + " && " + std::string(GSO_EXE) + " " + batch + " --jobs 8");
+    if (r.status == 127) continue;  // the dynamic loader could not map gso's libraries: gso never ran
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("internal error"))) << r.output;
+    ASSERT_TRUE(r.status == 0 || r.status == 2) << r.status << r.output;
+    if (r.status == 2) {
+      ++out_of_memory;
+      EXPECT_THAT(r.output, HasSubstr("out of memory"));
+      EXPECT_FALSE(fs::exists(out / "summary.csv"));
+      // Nothing half-written under a final name: a trace.csv is whole (a run killed between its trace and
+      // its meta.json is incomplete, and redone on resume).
+      for (const auto& e : fs::recursive_directory_iterator(out)) {
+        if (e.path().filename() != "trace.csv") continue;
+        const std::string trace = readFile(e.path());
+        EXPECT_TRUE(!trace.empty() && trace.back() == '\n') << e.path();
+      }
+      const Result again = gso(batch + " --jobs 2");
+      EXPECT_EQ(again.status, 0) << again.output;
+      EXPECT_TRUE(fs::exists(out / "summary.csv"));
+    }
+  }
+  if (out_of_memory == 0) GTEST_SKIP() << "no limit from 450 to 700 MB made this batch run out of memory here";
+}
+
 }  // namespace

@@ -42,7 +42,7 @@ TEST(AtomicFile, ALinkAtTheTemporaryNameIsNotFollowed) {
   std::ofstream(d / "victim") << "keep me";
   fs::create_symlink(d / "victim", d / "trace.csv.tmp");
   AtomicFile f((d / "trace.csv").string());
-  f.stream() << "data";
+  f.write("data", 4);
   f.commit();
   EXPECT_EQ(read(d / "victim"), "keep me");
   EXPECT_EQ(read(d / "trace.csv"), "data");
