@@ -137,8 +137,57 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"", "--set nope=1", "--set: unknown key 'nope'"},
         BadInput{"", "--seed -1", "--seed: key 'seed' = -1 is out of range"},
         BadInput{"", "--duration 5x", "--duration: key 'duration'"},
-        BadInput{"", "--bogus", "The following argument was not expected: --bogus"}),
+        BadInput{"", "--bogus", "The following argument was not expected: --bogus"},
+        // Issue 12: input that used to be misread or to escape the output directory.
+        BadInput{"", "--set name=../../escaped", "key 'name' = '../../escaped' is not a plain name"},
+        BadInput{"", "--set name=..", "key 'name' = '..' is not a plain name"},
+        BadInput{"name: caf\xE9\n", "", "key 'name' is not valid UTF-8 text"},
+        BadInput{"", "--seed ''", "--seed: key 'seed' expects an integer, got ''"},
+        BadInput{"", "--duration ''", "--duration: key 'duration' expects a duration"},
+        BadInput{"", "--set \"$(printf 'duration=1\\n---\\n2')\"", "holds 2 YAML documents, expects one"},
+        BadInput{"robot:\n  type: sphere\n  range: 0.45\n", "", "scene.yaml:3: robot.range x robot.stop_factor"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return "case" + std::to_string(info.index); });
+
+// A run into a directory that holds an earlier run removes that run's files first, and says which: a run
+// directory never mixes two runs (an old trace.csv beside a new error.json).
+TEST(Run, AnEarlierRunsFilesAreRemovedFirstAndNamed) {
+  const fs::path d = tempDir("stale");
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string()).status, 0);
+  std::ofstream(d / "run" / "trace.csv.tmp") << "a killed run's";
+  const Result r =
+      gso("run " + kScenes + "sphere_sine.yaml --duration 1s --set physics.max_energy=1 --out " + (d / "run").string());
+  EXPECT_EQ(r.status, 3) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("held an earlier run: removed its meta.json, trace.csv, trace.csv.tmp first"));
+  EXPECT_TRUE(fs::exists(d / "run" / "error.json"));
+  EXPECT_FALSE(fs::exists(d / "run" / "trace.csv"));
+  EXPECT_FALSE(fs::exists(d / "run" / "meta.json"));
+  // The scene argument is a path or a shipped scene's name, never empty.
+  const Result empty = gso("run '' --out " + (d / "empty").string());
+  EXPECT_EQ(empty.status, 2);
+  EXPECT_THAT(empty.output, HasSubstr("scene: the argument is empty"));
+  EXPECT_FALSE(fs::exists(d / "empty"));
+}
+
+TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
+  const fs::path d = tempDir("numbers");
+  for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
+           {"reproduce --duration nan --no-video",
+            "--duration: a positive number of simulated seconds up to 1e6, got nan"},
+           {"reproduce --duration -5 --no-video", "--duration: a positive number"},
+           {"reproduce --barrel-duration nan --no-video", "--barrel-duration: a positive number"},
+           {"reproduce --runs -3 --no-video", "--runs: reproduce needs 2 to 10000 runs per group, got -3"},
+           {"reproduce --runs 0 --no-video", "--runs: reproduce needs 2 to 10000 runs per group, got 0"},
+           {"batch sphere_sine --runs 99999999999999999999", "--runs must be at most 1000000"},
+           {"batch sphere_sine --runs 2000000", "--runs must be at most 1000000, got 2000000"}}) {
+    const Result r = gso(args + " --out " + (d / "out").string());
+    EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << args;
+    EXPECT_FALSE(fs::exists(d / "out")) << args;
+  }
+  // Thousands of jobs are bounded by the runs and the machine, not started.
+  const Result r = gso("batch sphere_sine --runs 3 --jobs 2000 --set duration=1s --out " + (d / "jobs").string());
+  EXPECT_EQ(r.status, 0) << r.output;
+}
 
 TEST(Run, MissingSceneFileIsNamed) {
   const Result r = gso("run /nonexistent/scene.yaml");
