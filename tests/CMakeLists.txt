@@ -5,8 +5,8 @@
 include(GoogleTest)
 function(gso_test name)
   cmake_parse_arguments(T "" "LABEL;SLOW" "SOURCES;LIBS" ${ARGN})
-  if(NOT T_LABEL MATCHES "^(unit|physics|render)$")
-    message(FATAL_ERROR "gso_test(${name}): LABEL must be unit, physics or render (got '${T_LABEL}')")
+  if(NOT T_LABEL MATCHES "^(unit|physics|render|fuzz)$")
+    message(FATAL_ERROR "gso_test(${name}): LABEL must be unit, physics, render or fuzz (got '${T_LABEL}')")
   endif()
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main)
@@ -30,6 +30,7 @@ foreach(module core scene control physics experiment render)
   endif()
 endforeach()
 add_subdirectory(app)
+add_subdirectory(fuzz)
 add_subdirectory(install)
 
 # The include rules of GUIDE.md on the real tree, and proof that the check catches a violation.

@@ -112,16 +112,17 @@ bool holdsRuns(const fs::path& dir) {
 // which only reruns the affected runs. Returns the record on disk, or null when there is none (or when it
 // differs but the directory holds no finished run, so there is nothing to protect).
 json checkSameBatch(const fs::path& file, const json& wanted) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) return json();
+  std::error_code ec;
+  if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return json();
   if (!holdsRuns(file.parent_path())) return json();
-  const json old = json::parse(in, nullptr, false);
-  if (old.is_discarded() || !old.is_object()) {
+  const std::optional<json> read = readJsonFileIfValid(file);  // a directory in its place is named
+  if (!read) {
     throw UserError(
         fmt::format("'{}' is not a batch record (unreadable JSON); remove it or use another "
                     "output directory",
                     file.string()));
   }
+  const json& old = *read;
   std::vector<std::string> diffs;
   // Records of an older gso have no override_values: their overrides are compared as typed.
   const char* overrides = old.contains("override_values") ? "override_values" : "overrides";

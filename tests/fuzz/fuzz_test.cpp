@@ -1,0 +1,304 @@
+// The fuzz test (label `fuzz`): gso run as a careless or hostile user would, on seeded mutations of scene
+// files, flags, sensor CSVs and run directories. For every case: an exit status of 0, 2, 3 or 4 with a
+// message, no signal, no hang, no file under a final name unless the command succeeded, nothing written
+// outside the case's directory. The cases are the same on every run (one seed per class); a failure names
+// the case, its seed and the command, so it can be replayed by hand.
+#include <gmock/gmock.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "support/test_files.h"
+
+namespace {
+
+namespace fs = std::filesystem;
+using gso::testing_support::readFile;
+
+const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
+
+// Shell-quoted; a NUL is dropped, since no argument of a real command line can hold one.
+std::string quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) {
+    if (c == '\0') continue;
+    q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  }
+  return q + "'";
+}
+
+// Everything under `dir`, as relative paths.
+std::set<std::string> listing(const fs::path& dir) {
+  std::set<std::string> out;
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    out.insert(fs::relative(it->path(), dir).string());
+  }
+  return out;
+}
+
+struct Fuzzer {
+  std::mt19937_64 rng;
+  explicit Fuzzer(std::uint64_t seed) : rng(seed) {}
+  size_t below(size_t n) { return n == 0 ? 0 : static_cast<size_t>(rng() % n); }
+  template <class T>
+  const T& pick(const std::vector<T>& v) {
+    return v[below(v.size())];
+  }
+
+  // One random edit of a text: the classes of damage the issue lists.
+  std::string mutate(std::string t) {
+    static const std::vector<std::string> values{"nan",
+                                                 "inf",
+                                                 "-inf",
+                                                 "-1",
+                                                 "0",
+                                                 "1e308",
+                                                 "-1e308",
+                                                 "99999999999999999999",
+                                                 "''",
+                                                 "\"\"",
+                                                 "[]",
+                                                 "{}",
+                                                 "[1, 2",
+                                                 "\"\\xff\"",
+                                                 "~",
+                                                 "null",
+                                                 "true",
+                                                 "0x10",
+                                                 "1e-400",
+                                                 "é",
+                                                 std::string("\0", 1),
+                                                 "\t",
+                                                 "a: b"};
+    static const std::vector<std::string> bytes{
+        std::string("\0", 1), "\xff", "\xc3", "\n", ":", "[", "{", "-", "#", "'", "\"", "\r", ",", " ", "\xef\xbb\xbf"};
+    if (t.empty()) return pick(bytes);
+    switch (below(8)) {
+      case 0:  // cut short
+        return t.substr(0, below(t.size()));
+      case 1:  // a byte gone
+        return t.erase(below(t.size()), 1);
+      case 2:  // a byte added
+        return t.insert(below(t.size()), pick(bytes));
+      case 3: {  // a number (or any word) replaced by an extreme or odd value
+        std::vector<size_t> starts;
+        for (size_t i = 0; i < t.size(); ++i) {
+          if ((std::isdigit(static_cast<unsigned char>(t[i])) != 0) &&
+              (i == 0 || !std::isalnum(static_cast<unsigned char>(t[i - 1]))))
+            starts.push_back(i);
+        }
+        if (starts.empty()) return t + pick(values);
+        const size_t s = pick(starts);
+        size_t e = s;
+        while (e < t.size() && (std::isalnum(static_cast<unsigned char>(t[e])) != 0 || t[e] == '.' || t[e] == '-')) ++e;
+        return t.replace(s, e - s, pick(values));
+      }
+      case 4: {  // a line duplicated
+        const size_t a = t.rfind('\n', below(t.size()));
+        const size_t start = a == std::string::npos ? 0 : a + 1;
+        const size_t end = t.find('\n', start);
+        const std::string line = t.substr(start, end == std::string::npos ? std::string::npos : end - start + 1);
+        return t.insert(start, line);
+      }
+      case 5:  // deep nesting
+        return t.insert(below(t.size()), std::string(below(300) + 1, pick(std::vector<char>{'[', '{'})));
+      case 6:  // a letter changed (keys misspelt)
+      {
+        const size_t i = below(t.size());
+        t[i] = static_cast<char>('a' + below(26));
+        return t;
+      }
+      default:  // the whole file swapped for garbage
+        std::string g;
+        for (size_t i = below(200); i > 0; --i) g += static_cast<char>(rng() & 0xff);
+        return g;
+    }
+  }
+};
+
+struct Outcome {
+  int status;
+  std::string output;
+};
+
+// Runs `args` (already quoted) from inside `dir` with a timeout; checks the contract and returns the result.
+Outcome check(const fs::path& dir, const std::string& args, const std::string& what,
+              std::set<int> allowed = {0, 2, 3}) {
+  const std::set<std::string> before = listing(dir.parent_path());
+  const gso::testing_support::CommandResult r = gso::testing_support::runCommand(
+      "cd " + quote(dir.string()) + " && timeout 60 " + std::string(GSO_EXE) + " " + args + " 2>&1");
+  EXPECT_NE(r.status, 124) << what << ": hung (60 s)\n" << args;
+  EXPECT_TRUE(r.status >= 0 && r.status < 128) << what << ": killed by a signal (" << r.status << ")\n" << args;
+  EXPECT_TRUE(allowed.count(r.status)) << what << ": exit " << r.status << "\n" << args << "\n" << r.output;
+  EXPECT_THAT(r.output, ::testing::Not(::testing::HasSubstr("internal error"))) << what << "\n" << args;
+  if (r.status != 0) {
+    EXPECT_FALSE(r.output.empty()) << what << ": failed without a message\n" << args;
+  }
+  // Nothing outside the case's own directory.
+  std::set<std::string> after = listing(dir.parent_path());
+  for (const std::string& p : after) {
+    const bool inside = p.rfind(dir.filename().string(), 0) == 0;
+    EXPECT_TRUE(inside || before.count(p)) << what << ": wrote '" << p << "' outside its directory\n" << args;
+  }
+  return {r.status, r.output};
+}
+
+TEST(Fuzz, SceneFiles) {
+  Fuzzer f(20261215);
+  const std::vector<std::string> bases{readFile(kScenes + "sphere_sine.yaml"), readFile(kScenes + "fig3_speed.yaml"),
+                                       readFile(kScenes + "barrel_homeokinetic.yaml"),
+                                       "robot: {type: sphere}\ncontroller: {type: constant, motors: [0.5, 0, 0]}\n"};
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "scenes");
+  for (int i = 0; i < 110; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d);
+    std::string text = f.pick(bases);
+    for (size_t k = f.below(3) + 1; k > 0; --k) text = f.mutate(text);
+    std::ofstream(d / "scene.yaml", std::ios::binary) << text;
+    const Outcome o = check(d, "run scene.yaml --duration 0.3s --out out", "scene case " + std::to_string(i));
+    if (o.status == 2) {
+      EXPECT_FALSE(fs::exists(d / "out")) << "case " << i << ": refused but wrote\n" << text;
+    }
+    if (o.status != 0) {
+      EXPECT_FALSE(fs::exists(d / "out" / "trace.csv")) << "case " << i;
+    }
+    if (o.status == 0) {
+      EXPECT_TRUE(fs::exists(d / "out" / "meta.json")) << "case " << i;
+    }
+  }
+}
+
+TEST(Fuzz, Flags) {
+  Fuzzer f(7);
+  const std::vector<std::string> keys{"physics.dt",
+                                      "duration",
+                                      "seed",
+                                      "robot.type",
+                                      "robot.range",
+                                      "name",
+                                      "controller.amplitude",
+                                      "reward.scale",
+                                      "noise.strength",
+                                      "video.fps",
+                                      "output.trace_every",
+                                      "output.trace_from",
+                                      "physics",
+                                      "nope",
+                                      "",
+                                      "robot."};
+  const std::vector<std::string> values{"0.01",
+                                        "nan",
+                                        "-1",
+                                        "1e308",
+                                        "",
+                                        "[1,2,3]",
+                                        "[",
+                                        "../x",
+                                        "..",
+                                        "/tmp/x",
+                                        "a\nb",
+                                        "1\n---\n2",
+                                        "\xff",
+                                        "sphere",
+                                        "barrel",
+                                        "1h",
+                                        "-0",
+                                        "{dt: 0.01}",
+                                        std::string(3000, '9'),
+                                        "0.3s",
+                                        "true"};
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "flags");
+  for (int i = 0; i < 80; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d);
+    std::string args = "run " + quote(kScenes + "sphere_sine.yaml") + " --duration 0.3s --out out";
+    for (size_t k = f.below(3) + 1; k > 0; --k) {
+      switch (f.below(4)) {
+        case 0:
+          args += " --set " + quote(f.pick(keys) + "=" + f.pick(values));
+          break;
+        case 1:
+          args += " --seed " + quote(f.pick(values));
+          break;
+        case 2:
+          args += " --duration " + quote(f.pick(values));
+          break;
+        default:
+          args += " --set " + quote(f.mutate(f.pick(keys) + "=" + f.pick(values)));
+      }
+    }
+    const Outcome o = check(d, args, "flags case " + std::to_string(i));
+    if (o.status == 2) {
+      EXPECT_FALSE(fs::exists(d / "out")) << "case " << i << ": refused but wrote\n" << args;
+    }
+  }
+}
+
+TEST(Fuzz, SensorFiles) {
+  Fuzzer f(99);
+  std::string base = "t,x0,x1,x2,r\n";
+  for (int i = 0; i < 20; ++i) base += std::to_string(i * 0.02) + ",0.1,-0.2,0.3,0\n";
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "sensors");
+  for (int i = 0; i < 70; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d);
+    std::string text = base;
+    for (size_t k = f.below(3) + 1; k > 0; --k) text = f.mutate(text);
+    if (f.below(10) == 0) text = "x0," + std::string(5000, ',') + "\n";  // too wide
+    std::ofstream(d / "sensors.csv", std::ios::binary) << text;
+    const Outcome o =
+        check(d, "replay sensors.csv --scene " + quote(kScenes + "sphere_homeokinetic.yaml") + " --out out",
+              "sensor case " + std::to_string(i));
+    if (o.status != 0) {
+      EXPECT_FALSE(fs::exists(d / "out" / "meta.json")) << "case " << i;
+    }
+    if (o.status != 0) {
+      EXPECT_FALSE(fs::exists(d / "out" / "trace.csv")) << "case " << i;
+    }
+  }
+}
+
+TEST(Fuzz, RunDirectories) {
+  Fuzzer f(4242);
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "rundirs");
+  const fs::path good = root / "good";
+  ASSERT_EQ(gso::testing_support::runCommand(std::string(GSO_EXE) + " batch " + quote(kScenes + "sphere_sine.yaml") +
+                                             " --runs 2 --set duration=1s --out " + quote(good.string()) + " 2>&1")
+                .status,
+            0);
+  const std::vector<std::string> files{"run-000/meta.json", "run-000/trace.csv", "batch.json", "summary.json"};
+  const std::string video = " --set video.width=64 --set video.height=48 --set video.fps=5 --set video.msaa=0";
+  for (int i = 0; i < 60; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::copy(good, d, fs::copy_options::recursive);
+    const std::string file = f.pick(files);
+    std::string text = readFile(d / file);
+    for (size_t k = f.below(3) + 1; k > 0; --k) text = f.mutate(text);
+    if (f.below(12) == 0) {
+      fs::remove(d / file);
+      fs::create_directory(d / file);  // a directory where a file belongs
+    } else {
+      std::ofstream(d / file, std::ios::binary) << text;
+    }
+    const std::string what = "run-directory case " + std::to_string(i) + " (" + file + ")";
+    const Outcome r = check(d, "render run-000 --out v.mp4" + video, what + ": render", {0, 2, 4});
+    if (r.status != 0) {
+      EXPECT_FALSE(fs::exists(d / "v.mp4")) << what;
+    }
+    const Outcome m = check(d, "merge .", what + ": merge");
+    (void)m;
+    const Outcome b = check(d, "batch " + quote(kScenes + "sphere_sine.yaml") + " --runs 2 --set duration=1s --out .",
+                            what + ": resume");
+    if (b.status == 0) {
+      EXPECT_EQ(readFile(d / "summary.csv"), readFile(good / "summary.csv")) << what;
+    }
+  }
+}
+
+}  // namespace
