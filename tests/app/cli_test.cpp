@@ -168,6 +168,19 @@ TEST(Run, AnEarlierRunsFilesAreRemovedFirstAndNamed) {
   EXPECT_FALSE(fs::exists(d / "empty"));
 }
 
+// gso figure on run data that is damaged: a message, never a crash (a header-only Barrel trace segfaulted).
+TEST(Cli, AFigureOfDamagedRunsSaysWhatIsWrong) {
+  const fs::path d = tempDir("figure_damaged");
+  const fs::path barrel = d / "paper" / "fig2_barrel" / "run-000";
+  ASSERT_EQ(gso("run " + kScenes + "barrel_homeokinetic.yaml --duration 3s --out " + barrel.string()).status, 0);
+  const std::string trace = readFile(barrel / "trace.csv");
+  std::ofstream(barrel / "trace.csv", std::ios::binary) << trace.substr(0, trace.find('\n') + 1);
+  const Result r = gso("figure fig2 --in " + (d / "paper").string() + " --out " + (d / "f2").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("trace.csv: no rows"));
+  EXPECT_FALSE(fs::exists(d / "f2.png"));
+}
+
 TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
   const fs::path d = tempDir("numbers");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
