@@ -122,6 +122,41 @@ std::vector<double> velocityReversals(const std::vector<double>& t, const std::v
   return times;
 }
 
+std::vector<RollingPhase> rollingPhases(const std::vector<double>& t, const std::vector<double>& roll_smooth,
+                                        const BarrelRule& rule) {
+  std::vector<RollingPhase> phases;
+  size_t i = 0;
+  while (i < t.size()) {
+    const int sign = roll_smooth[i] >= rule.sustained_rate ? 1 : roll_smooth[i] <= -rule.sustained_rate ? -1 : 0;
+    if (sign == 0) {
+      ++i;
+      continue;
+    }
+    size_t j = i;
+    while (j + 1 < t.size() && sign * roll_smooth[j + 1] >= rule.sustained_rate) ++j;
+    if (t[j] - t[i] >= rule.sustained_hold_s) phases.push_back({t[i], t[j], sign});
+    i = j + 1;
+  }
+  return phases;
+}
+
+std::vector<double> sustainedReversals(const std::vector<double>& t, const std::vector<double>& roll_smooth,
+                                       const std::vector<RollingPhase>& phases, const BarrelRule& rule) {
+  std::vector<double> times;
+  for (size_t k = 0; k + 1 < phases.size(); ++k) {
+    const RollingPhase &a = phases[k], &b = phases[k + 1];
+    if (a.sign == b.sign || b.start_s - a.end_s > rule.sustained_gap_s) continue;
+    const size_t from = static_cast<size_t>(std::lower_bound(t.begin(), t.end(), a.end_s) - t.begin());
+    for (size_t i = from; i < t.size() && t[i] <= b.start_s; ++i) {
+      if (b.sign * roll_smooth[i] > 0) {
+        times.push_back(t[i]);
+        break;
+      }
+    }
+  }
+  return times;
+}
+
 BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, const BarrelRule& rule) {
   const std::vector<double>& t = b.t;
   const size_t n = t.size();
@@ -136,8 +171,28 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
     if (a.first_reversal_s < 0 && r > rule.lead_s) a.first_reversal_s = r;
   }
   const double t_end = t[n - 1];
-  a.window_start_s = a.first_reversal_s > 0 ? std::max(0.0, a.first_reversal_s - rule.lead_s)
-                                            : std::max(0.0, std::min(rule.fallback_start_s, t_end - rule.window_s));
+  a.phases = rollingPhases(t, a.roll_smooth, rule);
+  if (!a.phases.empty()) a.first_sustained_rolling_s = a.phases.front().start_s;
+  a.sustained_reversal_times = sustainedReversals(t, a.roll_smooth, a.phases, rule);
+  a.sustained_reversals_per_10min =
+      t_end > 0 ? static_cast<double>(a.sustained_reversal_times.size()) * 600.0 / t_end : 0.0;
+  if (!a.sustained_reversal_times.empty()) {
+    const double r = a.sustained_reversal_times.front();
+    a.window_start_s = std::max(0.0, std::min(r - 0.5 * rule.window_s, t_end - rule.window_s));
+    a.window_rule = fmt::format(
+        "centred on the first sustained reversal ({:.0f} s): |roll rate| >= {} rad/s for {} s in one direction, "
+        "then in the other within {} s",
+        r, rule.sustained_rate, rule.sustained_hold_s, rule.sustained_gap_s);
+  } else if (a.first_reversal_s > 0) {
+    a.window_start_s = std::max(0.0, a.first_reversal_s - rule.lead_s);
+    a.window_rule = fmt::format(
+        "no sustained reversal: from {} s before the first sign change of the roll rate "
+        "beyond {} rad/s",
+        rule.lead_s, rule.min_roll_rate);
+  } else {
+    a.window_start_s = std::max(0.0, std::min(rule.fallback_start_s, t_end - rule.window_s));
+    a.window_rule = "no reversal at all: the paper's span";
+  }
   a.window_end_s = std::min(t_end, a.window_start_s + rule.window_s);
 
   double phi_min = INFINITY, phi_max = -INFINITY;

@@ -28,7 +28,27 @@ struct BarrelRule {
   double lead_s = 30.0;           // [s] the figure's window starts this long before the first reversal after it
   double window_s = 60.0;         // [s] length of the figure's window
   double fallback_start_s = 100;  // [s] window start without a reversal: the paper's 100-160 s
+  // Sustained rolling: the smoothed roll rate beyond sustained_rate in one direction for at least
+  // sustained_hold_s. A sustained reversal: two such phases in opposite directions, the second starting
+  // within sustained_gap_s of the first's end (the paper's "decreases to zero and increases again with
+  // inverted sign"). The figure's window is centred on the first one.
+  double sustained_rate = 2.0;     // [rad/s]
+  double sustained_hold_s = 10.0;  // [s]
+  double sustained_gap_s = 60.0;   // [s]
 };
+
+// A span of sustained rolling in one direction.
+struct RollingPhase {
+  double start_s = 0, end_s = 0;  // first and last row beyond the rate
+  int sign = 0;                   // +1 or -1
+};
+// The phases of sustained rolling, in time order.
+std::vector<RollingPhase> rollingPhases(const std::vector<double>& t, const std::vector<double>& roll_smooth,
+                                        const BarrelRule& rule);
+// The times [s] of the sustained reversals: the first row after one phase where the smoothed roll rate has the
+// sign of the next, opposite phase.
+std::vector<double> sustainedReversals(const std::vector<double>& t, const std::vector<double>& roll_smooth,
+                                       const std::vector<RollingPhase>& phases, const BarrelRule& rule);
 
 // The columns of a Barrel trace the analysis reads.
 struct BarrelTrace {
@@ -56,6 +76,11 @@ struct BarrelAnalysis {
   double phi_range = 0.0;                           // [rad] max - min of the unwrapped phi up to counting_s
   bool phi_full_turn = false;                       // phi_range >= 2 pi
   double residual_median = 0.0;                     // median of phi_residual up to counting_s (nan values left out)
+  std::vector<RollingPhase> phases;                 // sustained rolling over the whole run
+  double first_sustained_rolling_s = -1.0;          // start of the first phase; -1: none
+  std::vector<double> sustained_reversal_times;     // [s] over the whole run
+  double sustained_reversals_per_10min = 0.0;       // over the whole run
+  std::string window_rule;                          // how the figure's window was chosen, for the caption
 };
 // Throws UserError for a trace without rows.
 BarrelAnalysis analyseBarrel(const BarrelTrace& trace, const TraceTiming& timing, const BarrelRule& rule = {});

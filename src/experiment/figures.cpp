@@ -187,7 +187,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
     win[8].push_back(a.roll_smooth[i]);
   }
   std::string body = fmt::format(
-      "set multiplot layout 1,2 title 'Fig. 2: the Barrel, {:.0f}-{:.0f} s'\nset xlabel 'time [s]'\n"
+      "set multiplot layout 1,2 title {} noenhanced\nset xlabel 'time [s]'\n"
       "set key top left\nset ylabel 'x_1, h_1'\nset y2label 'roll rate [rad/s]'\nset y2tics\nset ytics nomirror\n"
       "plot $w using 1:2 with lines lc rgb '#2c3e50' title 'x_1', $w using 1:3 with lines lw 2 lc rgb '#c0392b' "
       "title 'h_1', $w using 1:9 axes x1y2 with lines dt 2 lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n"
@@ -195,7 +195,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
       "plot $w using 1:4 with lines title 'C_{{11}}', $w using 1:5 with lines title 'C_{{12}}', "
       "$w using 1:6 with lines title 'C_{{21}}', $w using 1:7 with lines title 'C_{{22}}', "
       "$w using 1:8 axes x1y2 with lines lw 2 lc rgb 'black' title '{{/Symbol f}}'\n",
-      w0, w1);
+      gnuplotString(fmt::format("Fig. 2: the Barrel, {:.0f}-{:.0f} s, a window {}", w0, w1, a.window_rule)));
   plotFigure(base, dataBlock("w", win), body, 1400, 560);
   // The whole run at about 10 rows per second is plenty for a 1400-pixel-wide plot.
   const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / a.timing.rowInterval())));

@@ -154,6 +154,13 @@ Document buildReport(const json& s) {
        {text(fmt::format("{} reversals; figure window {}-{} s", count(at(f2, "velocity_reversals_first_10min")),
                          fmtNum(num(w0), 0), fmtNum(num(w1), 0)))}},
   }));
+  const json& sustained = at(f2, "sustained_reversals_s");
+  d.push_back(paragraph({text(fmt::format(
+      "Sustained rolling first from {} s; {} sustained reversals over the run ({} per 10 minutes). Window: {}.",
+      num(at(f2, "first_sustained_rolling_s")) < 0 ? std::string("never")
+                                                   : fmtNum(num(at(f2, "first_sustained_rolling_s")), 0),
+      sustained.is_array() ? std::to_string(sustained.size()) : std::string("n/a"),
+      fmtNum(num(at(f2, "sustained_reversals_per_10min")), 2), str(at(f2, "window_rule"))))}));
 
   d.push_back(section({text("Failed runs")}));
   const json& failures = at(s, "failures");

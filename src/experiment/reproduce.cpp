@@ -58,7 +58,13 @@ json comparisonJson(const GroupComparison& g) {
 }
 
 json barrelJson(const BarrelAnalysis& a) {
+  json reversals = json::array();
+  for (const double r : a.sustained_reversal_times) reversals.push_back(r);
   return {{"window_s", {a.window_start_s, a.window_end_s}},
+          {"window_rule", a.window_rule},
+          {"first_sustained_rolling_s", a.first_sustained_rolling_s},
+          {"sustained_reversals_s", reversals},
+          {"sustained_reversals_per_10min", a.sustained_reversals_per_10min},
           {"first_reversal_s", a.first_reversal_s},
           {"velocity_reversals_first_10min", a.reversals_counted},
           {"phi_range_first_10min_rad", a.phi_range},

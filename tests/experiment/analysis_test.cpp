@@ -75,13 +75,72 @@ TEST(Analysis, FindsTheBarrelsReversalsAtTheirTimesAtAnyRowRate) {
     }
     EXPECT_EQ(a.reversals_counted, 3);
     EXPECT_EQ(a.first_reversal_s, a.reversal_times[0]);
-    EXPECT_DOUBLE_EQ(a.window_start_s, a.first_reversal_s - 30.0);
-    EXPECT_DOUBLE_EQ(a.window_end_s, a.first_reversal_s + 30.0);
+    // Each flip is between two phases of 2 rad/s lasting tens of seconds: sustained, and the window is
+    // centred on the first, where the smoothed rate takes the new sign (within half the mean's span).
+    ASSERT_EQ(a.sustained_reversal_times.size(), 3u);
+    for (size_t i = 0; i < flips.size(); ++i)
+      EXPECT_NEAR(a.sustained_reversal_times[i], flips[i], 0.5 + a.timing.rowInterval());
+    EXPECT_DOUBLE_EQ(a.window_start_s, a.sustained_reversal_times[0] - 30.0);
+    EXPECT_DOUBLE_EQ(a.window_end_s, a.sustained_reversal_times[0] + 30.0);
+    EXPECT_THAT(a.window_rule, HasSubstr("centred on the first sustained reversal"));
+    EXPECT_DOUBLE_EQ(a.first_sustained_rolling_s, 0.0);
+    EXPECT_NEAR(a.sustained_reversals_per_10min, 3 * 600.0 / 240.0, 1e-9);
     EXPECT_NEAR(a.phi_range, 0.03 * 240.0, 1e-9);
     EXPECT_TRUE(a.phi_full_turn);
     EXPECT_EQ(a.residual_median, 0.3) << "the inf of the first row is a value like any other";
     ASSERT_EQ(a.roll_smooth.size(), static_cast<size_t>(std::llround(240.0 / a.timing.rowInterval())) + 1);
   }
+}
+
+// A made-up roll rate, sampled at 5 rows per second, as phases of (end time, rate).
+std::vector<double> piecewise(const std::vector<std::pair<double, double>>& pieces, std::vector<double>& t) {
+  std::vector<double> v;
+  t.clear();
+  for (int k = 0; 0.2 * k <= pieces.back().first + 1e-9; ++k) {
+    const double x = 0.2 * k;
+    t.push_back(x);
+    double rate = 0;
+    for (const auto& [end, r] : pieces) {
+      if (x <= end) {
+        rate = r;
+        break;
+      }
+    }
+    v.push_back(rate);
+  }
+  return v;
+}
+
+// Sustained rolling is rolling beyond the rate for the hold time; a reversal between two such phases in
+// opposite directions counts when the second starts within the gap; short or weak phases never count.
+TEST(Analysis, SustainedReversalsNeedLongPhasesInOppositeDirectionsCloseTogether) {
+  BarrelRule rule;                 // 2 rad/s, 10 s, 60 s
+  const double kRow = 0.2 + 1e-9;  // a boundary row may fall on either side
+  std::vector<double> t;
+  const std::vector<double> roll = piecewise({{30, 0.5},    // slow: no rolling
+                                              {50, 3.0},    // 20 s forward: a phase from 30.2 s
+                                              {70, 0.0},    // stopped for 20 s
+                                              {85, -2.5},   // 15 s back: a phase, and a sustained reversal
+                                              {90, 2.5},    // 5 s forward: too short
+                                              {100, -2.5},  // 9.8 s back: too short
+                                              {200, 1.5},   // rolling, but slower than the rate
+                                              {215, 3.0}},  // forward, 115 s after: too far for a reversal
+                                             t);
+  const std::vector<RollingPhase> phases = rollingPhases(t, roll, rule);
+  ASSERT_EQ(phases.size(), 3u);
+  EXPECT_NEAR(phases[0].start_s, 30.2, kRow);
+  EXPECT_NEAR(phases[0].end_s, 50.0, kRow);
+  EXPECT_EQ(phases[0].sign, 1);
+  EXPECT_EQ(phases[1].sign, -1);
+  EXPECT_NEAR(phases[1].start_s, 70.2, kRow);
+  EXPECT_NEAR(phases[1].end_s, 85.0, kRow);
+  EXPECT_EQ(phases[2].sign, 1);
+  EXPECT_NEAR(phases[2].start_s, 200.2, kRow);
+  const std::vector<double> reversals = sustainedReversals(t, roll, phases, rule);
+  ASSERT_EQ(reversals.size(), 1u) << "forward 30-50 s, back from 70 s; the last phase starts 115 s later";
+  EXPECT_NEAR(reversals[0], 70.2, kRow) << "the first row with the new direction's sign";
+  rule.sustained_gap_s = 10.0;
+  EXPECT_TRUE(sustainedReversals(t, roll, phases, rule).empty()) << "20 s stopped is longer than a 10-s gap";
 }
 
 TEST(Analysis, CountsReversalsUpToTheCountingTimeAndDropsShortWobbles) {
