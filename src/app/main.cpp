@@ -331,12 +331,13 @@ int cmdSweep(CLI::App* cmd, gso::experiment::SweepOptions opt, const std::vector
 }
 
 int cmdFigure(const std::string& name, std::string in, std::string out, const std::string& x, const std::string& metric,
-              const std::string& by) {
+              const std::string& by, const std::vector<std::string>& where) {
   const bool sweep = name == "sweep";
   if (!sweep) {
     for (const auto& [flag, value] : {std::pair{"--x", &x}, {"--metric", &metric}, {"--by", &by}}) {
       if (!value->empty()) throw gso::UserError(std::string(flag) + " is for gso figure sweep");
     }
+    if (!where.empty()) throw gso::UserError("--where is for gso figure sweep");
     if (out.empty()) throw gso::UserError("gso figure " + name + ": --out BASE is required");
     if (in.empty()) in = "outputs/paper";
   } else {
@@ -350,7 +351,7 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
     if (out.size() > 4 && out.compare(out.size() - 4, 4, ext) == 0) out.resize(out.size() - 4);
   }
   if (sweep) {
-    gso::experiment::plotSweepFigure(in, x, metric, by, out);
+    gso::experiment::plotSweepFigure(in, x, metric, by, out, where);
   } else {
     gso::experiment::drawFigure(name, in, out);
   }
@@ -495,6 +496,12 @@ int main(int argc, char** argv) {
   sweep->add_option("--set", sweep_opt.overrides, "override a parameter in every cell: key.path=value (repeatable)");
   addShardAndSlurmFlags(sweep, sweep_slurm);
 
+  std::string analyse_what, analyse_dir;
+  CLI::App* analyse =
+      app.add_subcommand("analyse", "measure every run of a sweep (barrel: rolling, reversals, C, phi)");
+  analyse->add_option("what", analyse_what, "barrel")->required();
+  analyse->add_option("dir", analyse_dir, "the sweep directory")->required();
+
   std::string merge_dir;
   CLI::App* merge = app.add_subcommand("merge", "write a sharded batch's or sweep's summaries once every run is done");
   merge->add_option("dir", merge_dir, "the batch or sweep directory")->required();
@@ -532,6 +539,8 @@ int main(int argc, char** argv) {
   figure->add_option("--x", figure_x, "sweep: the grid key on the x axis");
   figure->add_option("--metric", figure_metric, "sweep: mean_speed, mean_abs_omega_z or distance");
   figure->add_option("--by", figure_by, "sweep: one line per value of this grid key");
+  std::vector<std::string> figure_where;
+  figure->add_option("--where", figure_where, "sweep: KEY=VALUE, only the cells with this value (repeatable)");
 
   bool golden_update = false;
   std::string golden_dir;
@@ -558,13 +567,21 @@ int main(int argc, char** argv) {
       repro.videos = !repro_no_video;
       return cmdReproduce(repro);
     }
-    if (*figure) return cmdFigure(figure_name, figure_in, figure_out, figure_x, figure_metric, figure_by);
+    if (*figure) return cmdFigure(figure_name, figure_in, figure_out, figure_x, figure_metric, figure_by, figure_where);
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
     if (*columns) return cmdColumns(columns_flags, columns_markdown);
     if (*batch) return cmdBatch(batch, batch_opt, batch_slurm);
     if (*sweep) return cmdSweep(sweep, sweep_opt, sweep_grid, sweep_slurm);
     if (*merge) return cmdMerge(merge_dir);
+    if (*analyse) {
+      if (analyse_what != "barrel")
+        throw gso::UserError("gso analyse: unknown measure set '" + analyse_what + "' (barrel)");
+      const long long n = gso::experiment::writeBarrelTables(analyse_dir);
+      std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n,
+                   analyse_dir.c_str());
+      return 0;
+    }
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
   } catch (const gso::experiment::IncompleteError& e) {
     std::fprintf(stderr, "gso: %s:\n", e.what());

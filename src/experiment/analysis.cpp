@@ -176,6 +176,14 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
   a.sustained_reversal_times = sustainedReversals(t, a.roll_smooth, a.phases, rule);
   a.sustained_reversals_per_10min =
       t_end > 0 ? static_cast<double>(a.sustained_reversal_times.size()) * 600.0 / t_end : 0.0;
+  if (a.sustained_reversal_times.size() >= 3) {
+    std::vector<double> intervals;
+    for (size_t k = 1; k < a.sustained_reversal_times.size(); ++k) {
+      intervals.push_back(a.sustained_reversal_times[k] - a.sustained_reversal_times[k - 1]);
+    }
+    const SampleStats st = describe(intervals);
+    a.reversal_interval_cv = st.std / st.mean;
+  }
   if (!a.sustained_reversal_times.empty()) {
     const double r = a.sustained_reversal_times.front();
     a.window_start_s = std::max(0.0, std::min(r - 0.5 * rule.window_s, t_end - rule.window_s));

@@ -3,6 +3,7 @@
 // computed from run directories alone: trace.csv, meta.json and a batch's summary.json.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -80,6 +81,8 @@ struct BarrelAnalysis {
   double first_sustained_rolling_s = -1.0;          // start of the first phase; -1: none
   std::vector<double> sustained_reversal_times;     // [s] over the whole run
   double sustained_reversals_per_10min = 0.0;       // over the whole run
+  double reversal_interval_cv = NAN;                // std / mean of the intervals between sustained reversals
+                                                    // (how regularly the sweep repeats); NaN below 3
   std::string window_rule;                          // how the figure's window was chosen, for the caption
 };
 // Throws UserError for a trace without rows.

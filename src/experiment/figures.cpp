@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -215,7 +216,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
 }
 
 void plotSweepFigure(const std::string& dir, const std::string& x_key, const std::string& metric,
-                     const std::string& by_key, const std::string& base) {
+                     const std::string& by_key, const std::string& base, const std::vector<std::string>& where) {
   const SweepOptions sweep = readSweepRecord(dir);
   const GridAxis* x = nullptr;
   const GridAxis* by = nullptr;
@@ -229,16 +230,36 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   if (!by_key.empty() && !by)
     throw UserError(fmt::format("--by '{}' is not a key of the sweep's grid ({})", by_key, keys));
   if (by == x) throw UserError("--by must be another key than --x");
+  std::map<std::string, std::string> fixed;
+  for (const std::string& w : where) {
+    const size_t eq = w.find('=');
+    const std::string key = w.substr(0, eq), value = eq == std::string::npos ? "" : w.substr(eq + 1);
+    const auto axis =
+        std::find_if(sweep.grid.begin(), sweep.grid.end(), [&](const GridAxis& a) { return a.key == key; });
+    if (eq == std::string::npos || axis == sweep.grid.end() ||
+        std::find(axis->values.begin(), axis->values.end(), value) == axis->values.end()) {
+      throw UserError(
+          fmt::format("--where '{}': expected KEY=VALUE with a key and one of its values from the grid ({})", w, keys));
+    }
+    if (&*axis == x || &*axis == by) throw UserError(fmt::format("--where '{}': that key is --x or --by", w));
+    fixed[key] = value;
+  }
   for (const GridAxis& a : sweep.grid) {
-    if (&a != x && &a != by && a.values.size() > 1) {
-      throw UserError(fmt::format("the grid also varies '{}' ({} values): choose it as --by", a.key, a.values.size()));
+    if (&a != x && &a != by && a.values.size() > 1 && !fixed.count(a.key)) {
+      throw UserError(fmt::format("the grid also varies '{}' ({} values): choose it as --by or fix it with --where",
+                                  a.key, a.values.size()));
     }
   }
+  // The run metrics are in cells.csv; the Barrel's measures, once gso analyse barrel has run, in
+  // barrel_cells.csv.
   const std::vector<std::string>& metrics = cellMetrics();
-  if (std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
-    throw UserError(fmt::format("--metric '{}': one of {}", metric, fmt::join(metrics, ", ")));
+  const std::vector<std::string>& barrel = barrelMetrics();
+  const bool is_barrel = std::find(barrel.begin(), barrel.end(), metric) != barrel.end();
+  if (!is_barrel && std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+    throw UserError(fmt::format("--metric '{}': one of {} (or, after gso analyse barrel, {})", metric,
+                                fmt::join(metrics, ", "), fmt::join(barrel, ", ")));
   }
-  const std::vector<CellStatistic> rows = readCellsTable(dir);
+  const std::vector<CellStatistic> rows = readCellsTable(dir, is_barrel ? "barrel_cells.csv" : "cells.csv");
   // Numeric x values are placed at their values; words at 1, 2, ... with their names as tics.
   bool numeric = true;
   std::vector<double> xs;
@@ -262,6 +283,9 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
     for (size_t i = 0; i < x->values.size(); ++i) {
       for (const CellStatistic& c : rows) {
         if (c.metric != metric || c.values.at(x->key) != x->values[i]) continue;
+        if (std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return c.values.at(f.first) != f.second; })) {
+          continue;
+        }
         if (by && c.values.at(by->key) != lines[l]) continue;
         if (std::isnan(c.mean)) continue;
         px.push_back(xs[i]);
@@ -281,17 +305,18 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   const double pad = hi > lo ? 0.08 * (hi - lo) : 0.5;
   const std::string metric_label = metric == "mean_speed"         ? "mean speed |v| per run [m/s]"
                                    : metric == "mean_abs_omega_z" ? "mean |ω_z| per run [rad/s]"
-                                                                  : "distance rolled per run [m]";
+                                   : metric == "distance"         ? "distance rolled per run [m]"
+                                                                  : metric;
   const std::string seeds = n_min == n_max ? fmt::format("{}", n_max) : fmt::format("{}-{}", n_min, n_max);
   std::string body = fmt::format(
       "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset xrange [{}:{}]\n"
       "set xtics ({}) noenhanced\n"
-      "set grid ytics lc rgb '#dddddd'\nset key outside right top\nplot {}\n",
-      gnuplotString(
-          fmt::format("{} against {}: mean and standard deviation over {} seeds per cell", metric, x->key, seeds)),
+      "set grid ytics lc rgb '#dddddd'\nset key outside bottom center horizontal\nplot {}\n",
+      gnuplotString(fmt::format("{} vs {}, mean ± std over {} seeds per cell{}", metric, x->key, seeds,
+                                fixed.empty() ? std::string() : fmt::format("; {}", fmt::join(where, ", ")))),
       gnuplotString(x->key), gnuplotString(metric_label), lo - pad, hi + pad, tics, plot);
   ensureWritableDirectory(fs::path(base).parent_path().empty() ? "." : fs::path(base).parent_path().string());
-  plotFigure(base, data, body, 900, 560);
+  plotFigure(base, data, body, 1100, 560);
 }
 
 }  // namespace gso::experiment

@@ -33,9 +33,11 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
                       const std::string& base);
 
 // A sweep's metric against one grid key (x), mean +- std over each cell's seeds, one line per value of another
-// key (by; empty: one line). Every other grid key must have a single value. Reads DIR/cells.csv.
+// key (by; empty: one line). Every other grid key must have a single value, or be fixed by `where`
+// ("key=value", each a value of the grid). Reads DIR/cells.csv, or DIR/barrel_cells.csv for the Barrel's
+// measures.
 void plotSweepFigure(const std::string& sweep_dir, const std::string& x_key, const std::string& metric,
-                     const std::string& by_key, const std::string& base);
+                     const std::string& by_key, const std::string& base, const std::vector<std::string>& where = {});
 
 // Fig. 2 from the Barrel's run directory and its analysis: x_1, h_1, C and phi in the analysis's window
 // (base.*), and phi with the smoothed roll rate over the whole run (base_phi.*).

@@ -68,8 +68,19 @@ struct CellStatistic {
   double mean = 0, std = 0;  // NaN where cells.csv has none (no complete run; one run for std)
 };
 
-// dir/cells.csv as written by a complete sweep; throws UserError when it is missing or malformed.
-std::vector<CellStatistic> readCellsTable(const std::string& dir);
+// dir/cells.csv (or another table of that layout, such as barrel_cells.csv) as written for a complete sweep;
+// throws UserError when it is missing or malformed.
+std::vector<CellStatistic> readCellsTable(const std::string& dir, const std::string& table = "cells.csv");
+
+// The Barrel's measures (analysis.h) of every complete run of a sweep over Barrel scenes:
+// dir/barrel_runs.csv (one row per run) and dir/barrel_cells.csv (n, mean, std per cell and measure, in
+// cells.csv's layout, so gso figure sweep draws them). A run without sustained rolling counts the run's
+// duration as its time to it (censored); a measure a run does not have (the regularity with fewer than three
+// reversals) is left empty and out of the cell's statistics. Returns the number of runs analysed.
+long long writeBarrelTables(const std::string& dir);
+
+// The measures barrel_cells.csv has.
+const std::vector<std::string>& barrelMetrics();
 
 // The metrics cells.csv has, in its order.
 const std::vector<std::string>& cellMetrics();

@@ -719,7 +719,11 @@ TEST(Sweep, TheReadmesSweepAndItsFigure) {
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
            {"--x reward.nope --metric mean_speed", "--x 'reward.nope' is not a key of the sweep's grid (reward.scale)"},
            {"--x reward.scale --metric speed", "--metric 'speed': one of mean_speed, mean_abs_omega_z, distance"},
-           {"--x reward.scale --metric mean_speed --by reward.scale", "--by must be another key than --x"}}) {
+           {"--x reward.scale --metric mean_speed --by reward.scale", "--by must be another key than --x"},
+           {"--x reward.scale --metric mean_speed --where reward.scale=3", "--where 'reward.scale=3': that key is --x"},
+           {"--x reward.scale --metric mean_speed --where reward.nope=3",
+            "--where 'reward.nope=3': expected KEY=VALUE"},
+           {"--x reward.scale --metric first_sustained_rolling_s", "barrel_cells.csv' does not exist"}}) {
     r = gso("figure sweep --in " + (d / "D").string() + " " + args);
     EXPECT_EQ(r.status, 2) << args << r.output;
     EXPECT_THAT(r.output, HasSubstr(message)) << args;

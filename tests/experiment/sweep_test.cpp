@@ -1,5 +1,7 @@
 #include "experiment/sweep.h"
 
+#include "experiment/analysis.h"
+
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -194,6 +196,44 @@ TEST(Sweep, AnIncompleteSweepIsNotMergedAndAChangedOneIsRefused) {
   changed = options(scene, d / "out");
   changed.runs = 3;
   EXPECT_THAT(userErrorOf([&] { runSweep(changed); }), HasSubstr("runs was 2, now 3"));
+}
+
+// gso analyse barrel on a real (short) Barrel sweep: one row per run with the analysis's own numbers, and
+// cells.csv's layout for the cells, which gso figure sweep reads.
+TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
+  const fs::path d = tempDir("barrel");
+  const std::string scene = writeScene(d,
+                                       "robot: {type: barrel, range: 0.3, shell_mass: 1}\n"
+                                       "controller: {type: homeokinetic, model_s: none}\n"
+                                       "duration: 30s\n");
+  SweepOptions o;
+  o.scene_file = scene;
+  o.grid = {parseGridAxis("controller.c_init=1,0.5")};
+  o.runs = 2;
+  o.out_dir = (d / "out").string();
+  runSweep(o);
+  EXPECT_EQ(writeBarrelTables(o.out_dir), 4);
+  const auto runs = lines(readFile(d / "out" / "barrel_runs.csv"));
+  ASSERT_EQ(runs.size(), 5u);
+  EXPECT_EQ(runs[0],
+            "controller.c_init,run,seed,first_sustained_rolling_s,sustained_reversals_per_10min,residual_median_10min,"
+            "phi_range_10min_rad,reversal_interval_cv");
+  const BarrelAnalysis a = analyseBarrelRun((d / "out" / "controller.c_init=0.5" / "run-001").string());
+  std::istringstream row(runs[4]);
+  std::vector<std::string> cells;
+  for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+  ASSERT_GE(cells.size(), 7u);
+  EXPECT_EQ(cells[0], "0.5");
+  EXPECT_EQ(cells[2], "1");
+  const double last_row = a.timing.rowInterval() * static_cast<double>(a.roll_smooth.size() - 1);
+  EXPECT_DOUBLE_EQ(std::stod(cells[3]), a.first_sustained_rolling_s >= 0 ? a.first_sustained_rolling_s : last_row)
+      << "never rolling counts as rolling at the end (censored)";
+  EXPECT_EQ(std::stod(cells[5]), a.residual_median);
+  EXPECT_EQ(std::stod(cells[6]), a.phi_range);
+  const auto stats = readCellsTable(o.out_dir, "barrel_cells.csv");
+  ASSERT_EQ(stats.size(), 2 * barrelMetrics().size());
+  EXPECT_EQ(stats[0].metric, "first_sustained_rolling_s");
+  EXPECT_EQ(stats[0].values.at("controller.c_init"), "1");
 }
 
 }  // namespace
