@@ -355,7 +355,7 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
   } else {
     gso::experiment::drawFigure(name, in, out);
   }
-  std::fprintf(stderr, "gso: wrote %s.png and %s.svg\n", out.c_str(), out.c_str());
+  std::fprintf(stderr, "gso: wrote %s.png, %s.svg and %s.pdf\n", out.c_str(), out.c_str(), out.c_str());
   return 0;
 }
 
@@ -534,7 +534,7 @@ int main(int argc, char** argv) {
   figure->add_option("--in", figure_in,
                      "an earlier gso reproduce's directory (default: outputs/paper), or the sweep's directory");
   figure->add_option("--out", figure_out,
-                     "output file base name: writes BASE.png, BASE.svg, BASE.gp (a sweep's default: "
+                     "output file base name: writes BASE.png, BASE.svg, BASE.pdf, BASE.gp (a sweep's default: "
                      "IN/figures/METRIC-vs-X[-by-BY])");
   figure->add_option("--x", figure_x, "sweep: the grid key on the x axis");
   figure->add_option("--metric", figure_metric, "sweep: mean_speed, mean_abs_omega_z or distance");

@@ -64,30 +64,30 @@ std::string dataBlock(const std::string& name, const std::vector<std::vector<dou
 }
 
 void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height) {
-  const std::string png = base + ".png", svg = base + ".svg";
+  const std::string png = base + ".png", svg = base + ".svg", pdf = base + ".pdf";
   gnuplotString(base);  // refuses a path gnuplot cannot be given, before anything is written
+  // The same body three times: PNG for the report, SVG for the web, PDF (vector, at 100 px per inch) for LaTeX.
   const std::string script = data +
-                             fmt::format(
-                                 "set terminal pngcairo size {},{} font 'sans,11' enhanced\n"
-                                 "set output {}\n",
-                                 width, height, gnuplotString(png + ".partial")) +
+                             fmt::format("set terminal pngcairo size {},{} font 'sans,11' enhanced\nset output {}\n",
+                                         width, height, gnuplotString(png + ".partial")) +
                              body + "unset multiplot\nset output\n" +
-                             fmt::format(
-                                 "set terminal svg size {},{} font 'sans,11' enhanced dynamic\n"
-                                 "set output {}\n",
-                                 width, height, gnuplotString(svg + ".partial")) +
+                             fmt::format("set terminal svg size {},{} font 'sans,11' enhanced dynamic\nset output {}\n",
+                                         width, height, gnuplotString(svg + ".partial")) +
+                             body + "unset multiplot\nset output\n" +
+                             fmt::format("set terminal pdfcairo size {}in,{}in font 'sans,8' enhanced\nset output {}\n",
+                                         width / 100.0, height / 100.0, gnuplotString(pdf + ".partial")) +
                              body + "unset multiplot\nset output\n";
   writeFileAtomically(base + ".gp", script);
   // gnuplot gets the script's name as one argument: no shell sees any path.
   const ProcessResult r = runProcess({"gnuplot", base + ".gp"});
   if (r.exit_status != 0) {
-    for (const auto& f : {png, svg}) std::filesystem::remove(f + ".partial");
+    for (const auto& f : {png, svg, pdf}) std::filesystem::remove(f + ".partial");
     std::string why = r.err;
     while (!why.empty() && why.back() == '\n') why.pop_back();
     throw UserError(
         fmt::format("gnuplot failed on '{}.gp' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
   }
-  for (const auto& f : {png, svg}) {
+  for (const auto& f : {png, svg, pdf}) {
     std::error_code ec;
     std::filesystem::rename(f + ".partial", f, ec);
     if (ec) throw UserError(fmt::format("gnuplot wrote no '{}.partial' ({}); see '{}.gp'", f, ec.message(), base));

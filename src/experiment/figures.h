@@ -1,6 +1,6 @@
 // Figures drawn with gnuplot from run data: each figure is a gnuplot script with the data inline, kept
-// beside the images (so anyone can restyle it), rendered to PNG (pngcairo) and SVG. All of gso's gnuplot
-// script text is here.
+// beside the images (so anyone can restyle it), rendered to PNG (pngcairo), SVG and PDF (pdfcairo). All of
+// gso's gnuplot script text is here.
 #pragma once
 
 #include <string>
@@ -13,8 +13,8 @@ namespace gso::experiment {
 // A gnuplot datablock: "$name << EOD\n rows \nEOD\n".
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns);
 
-// Writes base.gp and renders base.png and base.svg (size in pixels); each output appears only when
-// complete. Throws UserError if gnuplot is missing or fails.
+// Writes base.gp and renders base.png, base.svg and base.pdf (size in pixels; the PDF at 100 px per inch);
+// each output appears only when complete. Throws UserError if gnuplot is missing or fails.
 void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height);
 
 // Per-run mean +- std of a metric, guided beside unguided, with the "all" point; and the traces of the

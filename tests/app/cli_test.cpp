@@ -639,7 +639,7 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
       gso("reproduce --runs 2 --duration 20 --barrel-duration 30 --no-video --jobs 2 --out " + (d / "paper").string());
   ASSERT_EQ(r.status, 0) << r.output;
   for (const char* f : {"fig2", "fig2_phi", "fig3", "fig4"}) {
-    for (const char* ext : {".png", ".svg", ".gp"}) {
+    for (const char* ext : {".png", ".svg", ".pdf", ".gp"}) {
       const fs::path p = d / "paper" / "figures" / (std::string(f) + ext);
       EXPECT_TRUE(fs::exists(p)) << p;
       EXPECT_GT(fs::file_size(p), 1000u) << p;
@@ -686,7 +686,7 @@ TEST(Sweep, TheReadmesSweepAndItsFigure) {
   EXPECT_EQ(std::count(runs.begin(), runs.end(), '\n'), 9);
   r = gso("figure sweep --in " + (d / "D").string() + " --x reward.scale --metric mean_speed");
   ASSERT_EQ(r.status, 0) << r.output;
-  for (const char* ext : {".png", ".svg", ".gp"}) {
+  for (const char* ext : {".png", ".svg", ".pdf", ".gp"}) {
     const fs::path f = d / "D" / "figures" / (std::string("mean_speed-vs-reward.scale") + ext);
     EXPECT_TRUE(fs::exists(f)) << f;
     EXPECT_GT(fs::file_size(f), 1000u) << f;
