@@ -120,10 +120,10 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
       "$allg using 1:2:3 with yerrorbars pt 13 ps 2 lw 2 lc rgb '#c0392b' notitle, "
       "$allu using 1:2:3 with yerrorbars pt 3 ps 2 lw 2 lc rgb '#2c3e50' notitle\n",
       all_x + 1, f.ylabel, n, all_x);
-  body += "set xtics autofreq\nunset grid\nset xlabel 'time [min]'\nset autoscale x\n";
+  body += "set xtics autofreq\nunset grid\nset xlabel 'time [min]'\nset autoscale xfix\n";
   for (size_t k = 0; k < f.guided_t.size(); ++k) {
     body += fmt::format(
-        "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel '{}'\nset key top right\n"
+        "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel '{}'\nset key outside top center horizontal\n"
         "plot $tg{} using 1:2 with lines lw 1 lc rgb '#c0392b' title 'run {} with reward', "
         "$tu{} using 1:2 with lines lw 1 dt 2 lc rgb '#2c3e50' title 'run {} without reward'\n",
         k == 0 ? 0.46 : 0.0, f.trace_ylabel, k, f.trace_runs[k] + 1, k, f.trace_runs[k] + 1);
@@ -188,15 +188,16 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
     win[8].push_back(a.roll_smooth[i]);
   }
   std::string body = fmt::format(
-      "set multiplot layout 1,2 title {} noenhanced\nset xlabel 'time [s]'\n"
-      "set key top left\nset ylabel 'x_1, h_1'\nset y2label 'roll rate [rad/s]'\nset y2tics\nset ytics nomirror\n"
+      "set multiplot layout 1,2 title {} noenhanced\nset xlabel 'time [s]'\nset xrange [{}:{}]\n"
+      "set key below horizontal\nset ylabel 'x_1, h_1'\nset y2label 'roll rate [rad/s]'\nset y2tics\nset ytics "
+      "nomirror\n"
       "plot $w using 1:2 with lines lc rgb '#2c3e50' title 'x_1', $w using 1:3 with lines lw 2 lc rgb '#c0392b' "
       "title 'h_1', $w using 1:9 axes x1y2 with lines dt 2 lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n"
       "set key below horizontal\nset ylabel 'C_{{ij}}'\nset y2label '{{/Symbol f}} [rad]'\n"
       "plot $w using 1:4 with lines title 'C_{{11}}', $w using 1:5 with lines title 'C_{{12}}', "
       "$w using 1:6 with lines title 'C_{{21}}', $w using 1:7 with lines title 'C_{{22}}', "
       "$w using 1:8 axes x1y2 with lines lw 2 lc rgb 'black' title '{{/Symbol f}}'\n",
-      gnuplotString(fmt::format("Fig. 2: the Barrel, {:.0f}-{:.0f} s, a window {}", w0, w1, a.window_rule)));
+      gnuplotString(fmt::format("Fig. 2: the Barrel, {:.0f}-{:.0f} s, a window {}", w0, w1, a.window_rule)), w0, w1);
   plotFigure(base, dataBlock("w", win), body, 1400, 560);
   // The whole run at about 10 rows per second is plenty for a 1400-pixel-wide plot.
   const size_t stride = std::max<size_t>(1, static_cast<size_t>(std::lround(0.1 / a.timing.rowInterval())));
@@ -209,7 +210,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
   plotFigure(base + "_phi", dataBlock("p", {tm, phi, rs}),
              "set title 'The Barrel: rotation angle {/Symbol f} of C (unwrapped) over the whole run'\n"
              "set xlabel 'time [min]'\nset ylabel '{/Symbol f} [rad]'\nset y2label 'roll rate [rad/s]'\n"
-             "set y2tics\nset ytics nomirror\nset key top left\n"
+             "set y2tics\nset ytics nomirror\nset key below horizontal\nset autoscale xfix\n"
              "plot $p using 1:2 with lines lw 2 lc rgb 'black' title '{/Symbol f}', "
              "$p using 1:3 axes x1y2 with lines lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n",
              1400, 480);
