@@ -120,7 +120,7 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
       "$allg using 1:2:3 with yerrorbars pt 13 ps 2 lw 2 lc rgb '#c0392b' notitle, "
       "$allu using 1:2:3 with yerrorbars pt 3 ps 2 lw 2 lc rgb '#2c3e50' notitle\n",
       all_x + 1, f.ylabel, n, all_x);
-  body += "set xtics autofreq\nunset grid\nset xlabel 'time [min]'\nset autoscale xfix\n";
+  body += "set xtics autofreq\nunset grid\nset xlabel 'time [min]'\nset autoscale x\nset autoscale xfix\n";
   for (size_t k = 0; k < f.guided_t.size(); ++k) {
     body += fmt::format(
         "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel '{}'\nset key outside top center horizontal\n"
