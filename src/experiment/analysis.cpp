@@ -22,24 +22,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-json readJson(const fs::path& file) { return readJsonFile(file); }
-
-// The value at a dotted path ("physics.dt") of j.
-const json* find(const json& j, const std::string& path) {
-  const json* node = &j;
-  size_t start = 0;
-  for (;;) {
-    const size_t dot = path.find('.', start);
-    const std::string key = path.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (!node->is_object() || !node->contains(key)) return nullptr;
-    node = &(*node)[key];
-    if (dot == std::string::npos) return node;
-    start = dot + 1;
-  }
-}
-
 double number(const json& j, const std::string& path, const fs::path& file, const std::string& where) {
-  const json* v = find(j, path);
+  const json* v = findPath(j, path);
   if (!v || !v->is_number()) throw UserError(fmt::format("{}: {} has no number '{}'", file.string(), where, path));
   return v->get<double>();
 }
@@ -48,7 +32,7 @@ double number(const json& j, const std::string& path, const fs::path& file, cons
 
 TraceTiming readTraceTiming(const std::string& run_dir) {
   const fs::path file = fs::path(run_dir) / "meta.json";
-  const json meta = readJson(file);
+  const json meta = readJsonFile(file);
   if (!meta.contains("params") || !meta["params"].is_object()) {
     throw UserError(file.string() + ": no 'params' object (not the metadata of a gso run)");
   }
@@ -237,7 +221,7 @@ BarrelAnalysis analyseBarrelRun(const std::string& run_dir, const BarrelRule& ru
 GroupRuns collectGroup(const std::string& batch_dir) {
   const fs::path dir(batch_dir);
   const fs::path summary_file = dir / "summary.json";
-  const json summary = readJson(summary_file);
+  const json summary = readJsonFile(summary_file);
   GroupRuns g;
   g.runs = integerField(summary, "runs", 1, 1000000, summary_file);
   if (summary.contains("failures") && summary["failures"].is_array()) {
@@ -255,7 +239,7 @@ GroupRuns collectGroup(const std::string& batch_dir) {
       ++g.missing;
       continue;
     }
-    const json meta = readJson(meta_file);
+    const json meta = readJsonFile(meta_file);
     if (meta.value("status", "") != "complete") continue;
     const json s = meta.contains("summary") ? meta["summary"] : json::object();
     g.mean_speed.push_back(number(s, "mean_speed", meta_file, "the summary"));

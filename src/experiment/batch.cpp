@@ -51,16 +51,21 @@ std::unique_ptr<Scene> loadRunScene(const BatchOptions& o, long long seed) {
   return scene;
 }
 
-// A run file that cannot be parsed counts as absent: run files are written atomically, so such a file was
-// damaged outside gso and the run is redone. A directory in its place is an error that names it.
-std::optional<json> readJson(const fs::path& path) { return readJsonFileIfValid(path); }
-
 }  // namespace
 
 std::string recordedScenePath(const std::string& file) {
   std::error_code ec;
   const fs::path canonical = fs::weakly_canonical(fs::absolute(file, ec), ec);
   return ec ? file : canonical.lexically_normal().string();
+}
+
+bool holdsFinishedRuns(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind("run-", 0) != 0) continue;
+    if (fs::exists(it->path() / "meta.json", ec) || fs::exists(it->path() / "error.json", ec)) return true;
+  }
+  return false;
 }
 
 std::map<std::string, std::string> overrideValues(const std::string& scene_file,
@@ -72,15 +77,7 @@ std::map<std::string, std::string> overrideValues(const std::string& scene_file,
     std::string key = o.substr(0, o.find('='));
     key.erase(0, key.find_first_not_of(" \t"));
     key.erase(key.find_last_not_of(" \t") + 1);
-    const json* node = &params;
-    size_t start = 0;
-    while (node && start <= key.size()) {
-      const size_t dot = key.find('.', start);
-      const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-      node = node->is_object() && node->contains(part) ? &(*node)[part] : nullptr;
-      if (dot == std::string::npos) break;
-      start = dot + 1;
-    }
+    const json* node = findPath(params, key);
     values[key] = node ? node->dump() : std::string("null");
   }
   return values;
@@ -97,24 +94,13 @@ json batchRecord(const BatchOptions& o) {
           {"runs", o.runs},           {"seed0", o.seed0}};
 }
 
-// Whether the batch directory holds any finished run (complete or failed): a record without one protects
-// nothing, so a corrected command may replace it.
-bool holdsRuns(const fs::path& dir) {
-  std::error_code ec;
-  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().filename().string().rfind("run-", 0) != 0) continue;
-    if (fs::exists(it->path() / "meta.json", ec) || fs::exists(it->path() / "error.json", ec)) return true;
-  }
-  return false;
-}
-
 // Refuses to mix two different batches in one directory; the params may differ (an edited scene file),
 // which only reruns the affected runs. Returns the record on disk, or null when there is none (or when it
 // differs but the directory holds no finished run, so there is nothing to protect).
 json checkSameBatch(const fs::path& file, const json& wanted) {
   std::error_code ec;
   if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return json();
-  if (!holdsRuns(file.parent_path())) return json();
+  if (!holdsFinishedRuns(file.parent_path().string())) return json();
   const std::optional<json> read = readJsonFileIfValid(file);  // a directory in its place is named
   if (!read) {
     throw UserError(
@@ -233,7 +219,7 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
     return report;
   }
   const auto scene = loadRunScene(o, o.seed0 + index);
-  if (const std::optional<json> meta = readJson(dir / "meta.json")) {
+  if (const std::optional<json> meta = readJsonFileIfValid(dir / "meta.json")) {
     if (meta->value("status", "") == "complete" && meta->contains("params")) {
       if ((*meta)["params"] != scene->table.toJson()) {
         report.note = "its meta.json has other parameters than this batch; running it again";
@@ -283,7 +269,7 @@ std::vector<RunState> inspect(const Prepared& p) {
     RunState& st = states[static_cast<size_t>(i)];
     const fs::path dir = fs::path(p.o.out_dir) / runDirName(i, p.o.runs);
     const json want = paramsOfRun(p, i);
-    const std::optional<json> meta = readJson(dir / "meta.json");
+    const std::optional<json> meta = readJsonFileIfValid(dir / "meta.json");
     if (meta && meta->value("status", "") == "complete") {
       if (meta->value("params", json()) != want) {
         st.reason = "its meta.json is from other parameters";
@@ -294,7 +280,7 @@ std::vector<RunState> inspect(const Prepared& p) {
       }
       continue;
     }
-    const std::optional<json> err = readJson(dir / "error.json");
+    const std::optional<json> err = readJsonFileIfValid(dir / "error.json");
     if (err) {
       if (err->value("params", json()) == want) {
         st = {RunState::Failed, *err, ""};
@@ -579,7 +565,7 @@ BatchResult runBatch(const BatchOptions& o) {
 BatchOptions readBatchRecord(const std::string& dir) {
   const fs::path file = fs::path(dir) / "batch.json";
   if (!fs::exists(file)) throw UserError("'" + dir + "' holds no batch (no batch.json)");
-  const std::optional<json> j = readJson(file);
+  const std::optional<json> j = readJsonFileIfValid(file);
   if (!j || j->value("format", "") != "gso-batch-1" || !(*j)["overrides"].is_array() ||
       !(*j)["runs"].is_number_integer() || !(*j)["seed0"].is_number_integer() || !(*j)["scene_file"].is_string() ||
       !(*j)["params"].is_object()) {
@@ -598,7 +584,7 @@ BatchOptions readBatchRecord(const std::string& dir) {
 namespace {
 
 Prepared preparedFromRecord(const BatchOptions& o) {
-  const std::optional<json> j = readJson(fs::path(o.out_dir) / "batch.json");
+  const std::optional<json> j = readJsonFileIfValid(fs::path(o.out_dir) / "batch.json");
   GSO_CHECK(j.has_value(), "a batch record that readBatchRecord accepted");
   return {o, (*j)["params"]};
 }

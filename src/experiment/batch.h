@@ -83,6 +83,10 @@ BatchResult runBatch(const BatchOptions& options);
 // batch started from one directory (or by Slurm with absolute paths) is the same batch from another.
 std::string recordedScenePath(const std::string& file);
 
+// Whether the batch directory holds a finished run (a run directory with meta.json or error.json): a record
+// without one protects nothing, so a corrected command may replace it.
+bool holdsFinishedRuns(const std::string& dir);
+
 // The value each override gives its key in the scene (as JSON text), by key: two spellings of the same
 // overrides, in any order, give the same map. Throws UserError for a bad scene or override.
 std::map<std::string, std::string> overrideValues(const std::string& scene_file,

@@ -106,6 +106,19 @@ std::optional<json> readJsonFileIfValid(const std::filesystem::path& file) {
   }
 }
 
+const json* findPath(const json& j, const std::string& dotted) {
+  const json* node = &j;
+  size_t start = 0;
+  for (;;) {
+    const size_t dot = dotted.find('.', start);
+    const std::string key = dotted.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!node->is_object() || !node->contains(key)) return nullptr;
+    node = &(*node)[key];
+    if (dot == std::string::npos) return node;
+    start = dot + 1;
+  }
+}
+
 long long integerField(const json& j, const std::string& key, long long lo, long long hi,
                        const std::filesystem::path& file) {
   const json v = j.is_object() ? j.value(key, json()) : json();

@@ -19,6 +19,9 @@ nlohmann::json readJsonFile(const std::filesystem::path& file);
 // treats such a run file as damaged, and redoes the run). A directory in its place is still an error.
 std::optional<nlohmann::json> readJsonFileIfValid(const std::filesystem::path& file);
 
+// The value at a dotted path ("physics.dt") of j, or nullptr when there is none.
+const nlohmann::json* findPath(const nlohmann::json& j, const std::string& dotted);
+
 // The integer at `key` of `j`, in [lo, hi]; throws UserError naming the file and the field otherwise.
 long long integerField(const nlohmann::json& j, const std::string& key, long long lo, long long hi,
                        const std::filesystem::path& file);

@@ -58,17 +58,11 @@ json sweepRecord(const SweepOptions& o) {
           {"seed0", o.seed0}};
 }
 
-std::optional<json> readJsonOptional(const fs::path& file) { return readJsonFileIfValid(file); }
-
 // Whether any cell of the recorded sweep holds a finished run.
 bool holdsRuns(const fs::path& dir) {
   std::error_code ec;
   for (fs::directory_iterator cell(dir, ec), end; !ec && cell != end; cell.increment(ec)) {
-    if (!cell->is_directory(ec)) continue;
-    for (fs::directory_iterator run(cell->path(), ec); !ec && run != end; run.increment(ec)) {
-      if (run->path().filename().string().rfind("run-", 0) != 0) continue;
-      if (fs::exists(run->path() / "meta.json", ec) || fs::exists(run->path() / "error.json", ec)) return true;
-    }
+    if (cell->is_directory(ec) && holdsFinishedRuns(cell->path().string())) return true;
   }
   return false;
 }
@@ -77,7 +71,7 @@ bool holdsRuns(const fs::path& dir) {
 // finished run protects nothing and may be replaced. Returns whether the record on disk is to be replaced.
 bool checkSameSweep(const fs::path& file, const json& wanted) {
   if (!fs::exists(file)) return false;
-  const std::optional<json> old = readJsonOptional(file);
+  const std::optional<json> old = readJsonFileIfValid(file);
   if (!old)
     throw UserError("'" + file.string() +
                     "' is not a sweep record (unreadable JSON); remove it or use another directory");
@@ -124,7 +118,7 @@ void writeTables(const SweepOptions& o, const std::vector<SweepCell>& cells) {
     std::string line;
     if (!std::getline(in, line)) throw UserError("cannot read '" + (dir / "summary.csv").string() + "'");
     while (std::getline(in, line)) fmt::format_to(r, "{}{}\n", prefix, line);
-    const std::optional<json> summary = readJsonOptional(dir / "summary.json");
+    const std::optional<json> summary = readJsonFileIfValid(dir / "summary.json");
     if (!summary || !(*summary)["statistics"].is_object()) {
       throw UserError("cannot read '" + (dir / "summary.json").string() + "'");
     }
@@ -262,7 +256,7 @@ long long writeBarrelTables(const std::string& dir) {
     std::vector<std::vector<double>> columns(barrelMetrics().size());
     for (long long i = 0; i < o.runs; ++i) {
       const fs::path run = fs::path(dir) / cell.dir / runDirName(i, o.runs);
-      const std::optional<json> meta = readJsonOptional(run / "meta.json");
+      const std::optional<json> meta = readJsonFileIfValid(run / "meta.json");
       if (!meta || meta->value("status", "") != "complete") continue;
       const BarrelAnalysis a = analyseBarrelRun(run.string());
       const double duration = a.roll_smooth.empty() ? 0.0 : a.timing.rowInterval() * (a.roll_smooth.size() - 1);
@@ -344,7 +338,7 @@ std::vector<CellStatistic> readCellsTable(const std::string& dir, const std::str
 SweepOptions readSweepRecord(const std::string& dir) {
   const fs::path file = fs::path(dir) / kRecord;
   if (!fs::exists(file)) throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  const std::optional<json> j = readJsonOptional(file);
+  const std::optional<json> j = readJsonFileIfValid(file);
   SweepOptions o;
   try {
     if (!j || j->value("format", "") != "gso-sweep-1") throw UserError("");
