@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "experiment/analysis.h"
+#include "experiment/csv.h"
 #include "experiment/json_file.h"
 #include "experiment/run_dirs.h"
 #include "experiment/scenes.h"
@@ -284,52 +285,31 @@ long long writeBarrelTables(const std::string& dir) {
 std::vector<CellStatistic> readCellsTable(const std::string& dir, const std::string& table) {
   const SweepOptions o = readSweepRecord(dir);
   const fs::path file = fs::path(dir) / table;
-  std::ifstream in(file, std::ios::binary);
-  if (!in) {
+  if (!fs::exists(file)) {
     throw UserError(fmt::format("'{}' does not exist: the sweep is not complete (gso merge {} says what is missing)",
                                 file.string(), dir));
   }
-  auto split = [](const std::string& line) {
-    std::vector<std::string> f;
-    std::stringstream ss(line);
-    std::string x;
-    while (std::getline(ss, x, ',')) f.push_back(x);
-    if (!line.empty() && line.back() == ',') f.push_back("");
-    return f;
+  CsvReader csv(file.string());
+  std::vector<std::string> want;
+  for (const GridAxis& a : o.grid) want.push_back(a.key);
+  for (const char* c : {"metric", "n", "mean", "std"}) want.emplace_back(c);
+  if (csv.header() != want) {
+    throw UserError(fmt::format("'{}': header '{}', expected '{}'", file.string(), fmt::join(csv.header(), ","),
+                                fmt::join(want, ",")));
+  }
+  const int keys = static_cast<int>(o.grid.size());
+  // An empty mean or std is a cell without one (no complete run; a single run for std).
+  auto number = [&](int column) {
+    return csv.cell(column).empty() ? std::nan("") : csv.number(column, NonFinite::Reject);
   };
-  const size_t keys = o.grid.size();
-  std::string line;
-  std::getline(in, line);
-  std::string want;
-  for (const GridAxis& a : o.grid) want += a.key + ",";
-  want += "metric,n,mean,std";
-  if (line != want) throw UserError(fmt::format("'{}': header '{}', expected '{}'", file.string(), line, want));
   std::vector<CellStatistic> rows;
-  long long row = 1;
-  while (std::getline(in, line)) {
-    ++row;
-    const std::vector<std::string> f = split(line);
-    auto number = [&](const std::string& t) {
-      if (t.empty()) return std::nan("");
-      size_t used = 0;
-      double v = 0;
-      try {
-        v = std::stod(t, &used);
-      } catch (const std::exception&) {
-        used = 0;
-      }
-      if (used != t.size()) throw UserError(fmt::format("'{}' row {}: '{}' is not a number", file.string(), row, t));
-      return v;
-    };
-    if (f.size() != keys + 4) {
-      throw UserError(fmt::format("'{}' row {}: {} fields, expected {}", file.string(), row, f.size(), keys + 4));
-    }
+  while (csv.next()) {
     CellStatistic c;
-    for (size_t k = 0; k < keys; ++k) c.values[o.grid[k].key] = f[k];
-    c.metric = f[keys];
-    c.n = static_cast<long long>(number(f[keys + 1]));
-    c.mean = number(f[keys + 2]);
-    c.std = number(f[keys + 3]);
+    for (int k = 0; k < keys; ++k) c.values[o.grid[static_cast<size_t>(k)].key] = std::string(csv.cell(k));
+    c.metric = std::string(csv.cell(keys));
+    c.n = static_cast<long long>(csv.number(keys + 1, NonFinite::Reject));
+    c.mean = number(keys + 2);
+    c.std = number(keys + 3);
     rows.push_back(std::move(c));
   }
   return rows;
