@@ -46,6 +46,7 @@ constexpr int kExitRenderFailed = 4;
 // Where gso finds its data: relative to its own executable, so an installed tree can be moved. No source path
 // is compiled in; a gso in its build directory finds the source tree through a file CMake writes beside it.
 struct Locations {
+  fs::path exe;  // this gso's own path; empty when /proc/self/exe cannot be read
   fs::path exe_dir;
   fs::path source_tree;  // empty unless this gso runs from its build directory
   fs::path scenes;       // empty when neither layout has one
@@ -56,6 +57,7 @@ struct Locations {
     std::error_code ec;
     const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
     if (ec) return l;
+    l.exe = exe;
     l.exe_dir = exe.parent_path();
     std::ifstream recorded(l.exe_dir / "gso-source-tree");
     std::string line;
@@ -215,25 +217,6 @@ void addShardAndSlurmFlags(CLI::App* cmd, SlurmFlags& f) {
 
 fs::path absolute(const std::string& p) { return fs::absolute(p).lexically_normal(); }
 
-std::string selfExe() {
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (ec) throw gso::UserError("--slurm: cannot find this gso's own path (/proc/self/exe): " + ec.message());
-  return exe.string();
-}
-
-// Slurm flags without --slurm are a mistake worth saying.
-void checkSlurmFlagsNeedSlurm(CLI::App* cmd, const SlurmFlags& f) {
-  if (f.enabled) {
-    if (!f.shard.empty()) throw gso::UserError("--shard and --slurm: --slurm makes the shards itself");
-    return;
-  }
-  for (const char* flag :
-       {"--partition", "--time", "--cpus-per-task", "--max-parallel", "--shards", "--sbatch-arg", "--dry-run"}) {
-    if (cmd->count(flag) > 0) throw gso::UserError(std::string(flag) + " needs --slurm");
-  }
-}
-
 int submitted(const gso::experiment::SlurmSubmission& sub, const std::string& dir, bool dry_run) {
   std::fprintf(stderr, "gso: wrote %s (%lld array tasks) and %s\n", sub.job_script.c_str(), sub.shards,
                sub.merge_script.c_str());
@@ -251,6 +234,55 @@ int submitted(const gso::experiment::SlurmSubmission& sub, const std::string& di
   return 0;
 }
 
+// Writes and submits the Slurm scripts for `task` (gso's arguments without --out, --shard and --jobs), the
+// tasks and the merge calling this gso by its absolute path.
+int submitJob(const SlurmFlags& slurm, const std::string& out_dir, long long items, std::vector<std::string> task) {
+  gso::experiment::validateSlurm(slurm.options, items);
+  const fs::path exe = locations().exe;
+  if (exe.empty()) throw gso::UserError("--slurm: cannot find this gso's own path (/proc/self/exe)");
+  gso::experiment::SlurmJob job;
+  job.name = fs::path(out_dir).filename().string();
+  job.out_dir = out_dir;
+  job.items = items;
+  job.task_command = {exe.string()};
+  job.task_command.insert(job.task_command.end(), task.begin(), task.end());
+  job.task_command.insert(job.task_command.end(), {"--out", out_dir});
+  job.merge_command = {exe.string(), "merge", out_dir};
+  return submitted(gso::experiment::submitToSlurm(slurm.options, job), out_dir, slurm.options.dry_run);
+}
+
+// The last words of a batch or sweep run here: what was written, or what is left to gso merge, and the exit
+// status.
+int finished(bool summarised, long long busy, long long failed, const std::string& out_dir, const char* written,
+             const char* left_to_merge) {
+  if (summarised) {
+    std::fprintf(stderr, " -> %s/%s\n", out_dir.c_str(), written);
+  } else if (busy > 0) {
+    std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", busy,
+                 out_dir.c_str());
+    return kExitIncomplete;
+  } else {
+    std::fprintf(stderr, "; the %s: gso merge %s once every shard is done\n", left_to_merge, out_dir.c_str());
+  }
+  return failed > 0 ? kExitDiverged : 0;
+}
+
+std::string shardText(const gso::experiment::Shard& s) {
+  return s.whole() ? "" : fmt::format(" shard {}/{}", s.index, s.count);
+}
+
+// Slurm flags without --slurm are a mistake worth saying.
+void checkSlurmFlagsNeedSlurm(CLI::App* cmd, const SlurmFlags& f) {
+  if (f.enabled) {
+    if (!f.shard.empty()) throw gso::UserError("--shard and --slurm: --slurm makes the shards itself");
+    return;
+  }
+  for (const char* flag :
+       {"--partition", "--time", "--cpus-per-task", "--max-parallel", "--shards", "--sbatch-arg", "--dry-run"}) {
+    if (cmd->count(flag) > 0) throw gso::UserError(std::string(flag) + " needs --slurm");
+  }
+}
+
 int cmdBatch(CLI::App* cmd, gso::experiment::BatchOptions opt, const SlurmFlags& slurm) {
   checkSlurmFlagsNeedSlurm(cmd, slurm);
   opt.progress = true;
@@ -260,32 +292,15 @@ int cmdBatch(CLI::App* cmd, gso::experiment::BatchOptions opt, const SlurmFlags&
     opt.scene_file = absolute(opt.scene_file).string();
     opt.out_dir = absolute(opt.out_dir).string();
     gso::experiment::validateBatch(opt);
-    gso::experiment::validateSlurm(slurm.options, opt.runs);
-    gso::experiment::SlurmJob job;
-    job.name = fs::path(opt.out_dir).filename().string();
-    job.out_dir = opt.out_dir;
-    job.items = opt.runs;
-    job.task_command = {
-        selfExe(), "batch", opt.scene_file, "--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)};
-    for (const auto& o : opt.overrides) job.task_command.insert(job.task_command.end(), {"--set", o});
-    job.task_command.insert(job.task_command.end(), {"--out", opt.out_dir});
-    job.merge_command = {selfExe(), "merge", opt.out_dir};
-    return submitted(gso::experiment::submitToSlurm(slurm.options, job), opt.out_dir, slurm.options.dry_run);
+    std::vector<std::string> task{"batch",   opt.scene_file,           "--runs", std::to_string(opt.runs),
+                                  "--seed0", std::to_string(opt.seed0)};
+    for (const auto& o : opt.overrides) task.insert(task.end(), {"--set", o});
+    return submitJob(slurm, opt.out_dir, opt.runs, task);
   }
   const auto r = gso::experiment::runBatch(opt);
-  const std::string shard = opt.shard.whole() ? "" : fmt::format(" shard {}/{}", opt.shard.index, opt.shard.count);
   std::fprintf(stderr, "gso: batch %s%s: %lld complete (%lld kept from before), %lld failed", opt.scene_file.c_str(),
-               shard.c_str(), r.complete, r.skipped_existing, r.failed);
-  if (r.summarised) {
-    std::fprintf(stderr, " -> %s/summary.csv\n", opt.out_dir.c_str());
-  } else if (r.busy > 0) {
-    std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", r.busy,
-                 opt.out_dir.c_str());
-    return kExitIncomplete;
-  } else {
-    std::fprintf(stderr, "; the summaries: gso merge %s once every shard is done\n", opt.out_dir.c_str());
-  }
-  return r.failed > 0 ? kExitDiverged : 0;
+               shardText(opt.shard).c_str(), r.complete, r.skipped_existing, r.failed);
+  return finished(r.summarised, r.busy, r.failed, opt.out_dir, "summary.csv", "summaries");
 }
 
 int cmdSweep(CLI::App* cmd, gso::experiment::SweepOptions opt, const std::vector<std::string>& grid,
@@ -299,35 +314,17 @@ int cmdSweep(CLI::App* cmd, gso::experiment::SweepOptions opt, const std::vector
     opt.scene_file = absolute(opt.scene_file).string();
     opt.out_dir = absolute(opt.out_dir).string();
     gso::experiment::validateSweep(opt);
-    const long long items = opt.runs * static_cast<long long>(gso::experiment::sweepCells(opt.grid).size());
-    gso::experiment::validateSlurm(slurm.options, items);
-    gso::experiment::SlurmJob job;
-    job.name = fs::path(opt.out_dir).filename().string();
-    job.out_dir = opt.out_dir;
-    job.items = items;
-    job.task_command = {selfExe(), "sweep", opt.scene_file};
-    for (const auto& g : grid) job.task_command.insert(job.task_command.end(), {"--grid", g});
-    job.task_command.insert(job.task_command.end(),
-                            {"--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)});
-    for (const auto& o : opt.overrides) job.task_command.insert(job.task_command.end(), {"--set", o});
-    job.task_command.insert(job.task_command.end(), {"--out", opt.out_dir});
-    job.merge_command = {selfExe(), "merge", opt.out_dir};
-    return submitted(gso::experiment::submitToSlurm(slurm.options, job), opt.out_dir, slurm.options.dry_run);
+    std::vector<std::string> task{"sweep", opt.scene_file};
+    for (const auto& g : grid) task.insert(task.end(), {"--grid", g});
+    task.insert(task.end(), {"--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)});
+    for (const auto& o : opt.overrides) task.insert(task.end(), {"--set", o});
+    return submitJob(slurm, opt.out_dir,
+                     opt.runs * static_cast<long long>(gso::experiment::sweepCells(opt.grid).size()), task);
   }
   const auto r = gso::experiment::runSweep(opt);
-  const std::string shard = opt.shard.whole() ? "" : fmt::format(" shard {}/{}", opt.shard.index, opt.shard.count);
   std::fprintf(stderr, "gso: sweep%s of %lld cells: %lld runs complete (%lld kept from before), %lld failed",
-               shard.c_str(), r.cells, r.complete, r.kept, r.failed);
-  if (r.summarised) {
-    std::fprintf(stderr, " -> %s/runs.csv, cells.csv\n", opt.out_dir.c_str());
-  } else if (r.busy > 0) {
-    std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", r.busy,
-                 opt.out_dir.c_str());
-    return kExitIncomplete;
-  } else {
-    std::fprintf(stderr, "; the tables: gso merge %s once every shard is done\n", opt.out_dir.c_str());
-  }
-  return r.failed > 0 ? kExitDiverged : 0;
+               shardText(opt.shard).c_str(), r.cells, r.complete, r.kept, r.failed);
+  return finished(r.summarised, r.busy, r.failed, opt.out_dir, "runs.csv, cells.csv", "tables");
 }
 
 int cmdFigure(const std::string& name, std::string in, std::string out, const std::string& x, const std::string& metric,
