@@ -167,18 +167,21 @@ TEST(Batch, ChangedSceneFileRerunsEveryRun) {
   EXPECT_EQ(readJson(d / "out" / "run-000" / "meta.json")["params"]["physics"]["contact"]["rolling_friction"], 0.3);
 }
 
-TEST(Batch, SigkillLosesOnlyTheRunsInFlight) {
-  const fs::path d = tempDir("sigkill");
-  // 60 s runs write more than one trace buffer (1 MB), so a run in flight has a partial trace.csv.tmp.
-  const std::string scene =
-      writeScene(d,
-                 "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
-                 "duration: 60s\n");
-  const BatchOptions o = options(scene, d / "killed", 6, 2);
+// 60 s runs write more than one trace buffer (1 MB), so a run in flight has a partial trace.csv.tmp.
+const char* kMinuteScene =
+    "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
+    "duration: 60s\n";
 
+// Runs the batch in a child process and kills it with SIGKILL at 1.5 times the time `done` took to become
+// true, whatever this machine's speed or load: some runs are then complete and others in flight. A 10 s cap
+// keeps a broken child from hanging the test. Returns the child's wait status.
+int killBatchPartWay(const BatchOptions& o, const std::function<bool()>& done) {
   const auto t0 = std::chrono::steady_clock::now();
   const pid_t pid = fork();
-  ASSERT_NE(pid, -1);
+  if (pid == -1) {
+    ADD_FAILURE() << "fork failed";
+    return -1;  // never kill(-1, ...)
+  }
   if (pid == 0) {
     try {
       runBatch(o);
@@ -187,21 +190,25 @@ TEST(Batch, SigkillLosesOnlyTheRunsInFlight) {
     }
     _exit(0);
   }
-  // Kill at 1.5 times the first finished run's duration, whatever this machine's speed or load: some runs
-  // are then complete and others in flight. A 10 s cap keeps a broken child from hanging the test.
-  auto anyComplete = [&] {
-    for (int i = 0; i < 6; ++i) {
-      if (fs::exists(d / "killed" / runDir(i) / "meta.json")) return true;
-    }
-    return false;
-  };
-  while (!anyComplete() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
+  while (!done() && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
     std::this_thread::sleep_for(std::chrono::milliseconds(1));
   }
   std::this_thread::sleep_for((std::chrono::steady_clock::now() - t0) / 2);
   ::kill(pid, SIGKILL);
   int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  EXPECT_EQ(::waitpid(pid, &status, 0), pid);
+  return status;
+}
+
+TEST(Batch, SigkillLosesOnlyTheRunsInFlight) {
+  const fs::path d = tempDir("sigkill");
+  const BatchOptions o = options(writeScene(d, kMinuteScene), d / "killed", 6, 2);
+  const int status = killBatchPartWay(o, [&] {
+    for (int i = 0; i < 6; ++i) {
+      if (fs::exists(d / "killed" / runDir(i) / "meta.json")) return true;
+    }
+    return false;
+  });
   EXPECT_TRUE(WIFSIGNALED(status)) << "the batch finished before the kill";
 
   int complete_at_kill = 0;
@@ -403,31 +410,10 @@ TEST(Batch, ARunLockedByAnotherProcessIsLeftToIt) {
 // A shard killed with SIGKILL and started again completes its share; the merge is the whole batch's.
 TEST(Batch, AShardKilledAndRerunCompletes) {
   const fs::path d = tempDir("shard_kill");
-  const std::string scene =
-      writeScene(d,
-                 "robot: {type: sphere, initial: {orientation: random}}\ncontroller: {type: sine}\n"
-                 "duration: 60s\n");
+  const std::string scene = writeScene(d, kMinuteScene);
   BatchOptions o = options(scene, d / "killed", 6, 1);
   o.shard = {2, 2};  // runs 1, 3, 5
-  const auto t0 = std::chrono::steady_clock::now();
-  const pid_t pid = fork();
-  ASSERT_NE(pid, -1);
-  if (pid == 0) {
-    try {
-      runBatch(o);
-    } catch (...) {
-      _exit(1);
-    }
-    _exit(0);
-  }
-  while (!fs::exists(d / "killed" / "run-001" / "meta.json") &&
-         std::chrono::steady_clock::now() - t0 < std::chrono::seconds(10)) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(1));
-  }
-  std::this_thread::sleep_for((std::chrono::steady_clock::now() - t0) / 2);
-  ::kill(pid, SIGKILL);
-  int status = 0;
-  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  const int status = killBatchPartWay(o, [&] { return fs::exists(d / "killed" / "run-001" / "meta.json"); });
   EXPECT_TRUE(WIFSIGNALED(status)) << "the shard finished before the kill";
   EXPECT_THAT(userErrorOf([&] { mergeBatch(readBatchRecord((d / "killed").string())); }), HasSubstr("are not done"));
 
