@@ -38,6 +38,7 @@ void AtomicFile::write(const char* data, size_t size) {
     if (w <= 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(w < 0 ? errno : ENOSPC));
     done += static_cast<size_t>(w);
   }
+  digester_.add(data, size);
 }
 
 void AtomicFile::commit() {

@@ -5,6 +5,8 @@
 #include <cstddef>
 #include <string>
 
+#include "core/file_digest.h"
+
 namespace gso {
 
 class AtomicFile {
@@ -20,6 +22,8 @@ class AtomicFile {
   void write(const char* data, size_t size);
   // Closes and renames to the final path; throws UserError on any I/O failure.
   void commit();
+  // The size and hash of everything written so far.
+  FileDigest digest() const { return digester_.digest(); }
   const std::string& path() const { return path_; }
 
  private:
@@ -27,6 +31,7 @@ class AtomicFile {
   std::string tmp_;
   int fd_ = -1;
   bool committed_ = false;
+  Digester digester_;
 };
 
 // Writes `content` to `path` atomically, through a temporary file of a unique name (created exclusively) in the

@@ -3,6 +3,7 @@
 // FNV-1a is not cryptographic: it guards against accidents, not against an adversary.
 #pragma once
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 
@@ -11,6 +12,23 @@ namespace gso {
 struct FileDigest {
   std::uint64_t bytes = 0;
   std::string fnv1a64;  // 16 lower-case hex digits
+};
+
+// The digest of bytes as they pass: a writer keeps one, so that a file's digest needs no second read.
+class Digester {
+ public:
+  void add(const char* data, size_t size) {
+    for (size_t i = 0; i < size; ++i) {
+      hash_ ^= static_cast<unsigned char>(data[i]);
+      hash_ *= 1099511628211ULL;  // FNV prime
+    }
+    bytes_ += size;
+  }
+  FileDigest digest() const;
+
+ private:
+  std::uint64_t hash_ = 14695981039346656037ULL;  // FNV-1a 64 offset basis
+  std::uint64_t bytes_ = 0;
 };
 
 // Throws UserError naming the file when it cannot be read.

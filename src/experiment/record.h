@@ -104,6 +104,8 @@ class CsvSink final : public RecordSink {
   CsvSink& operator=(const CsvSink&) = delete;
   void write(const double* row) override;
   void commit() override;
+  // The size and hash of the file, once committed (what meta.json records).
+  FileDigest digest() const { return file_.digest(); }
 
  private:
   void format(const double* rows, size_t count);

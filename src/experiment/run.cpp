@@ -180,7 +180,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
                     {"physics_steps", s.physics_steps},
                     {"control_steps", s.control_steps}};
     // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
-    const FileDigest digest = digestFile((dir / "trace.csv").string());
+    const FileDigest digest = trace.digest();
     j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
     writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   } catch (...) {

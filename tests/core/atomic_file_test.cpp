@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "core/error.h"
+#include "core/file_digest.h"
 #include "core/file_lock.h"
 
 namespace gso {
@@ -47,6 +48,24 @@ TEST(AtomicFile, ALinkAtTheTemporaryNameIsNotFollowed) {
   EXPECT_EQ(read(d / "victim"), "keep me");
   EXPECT_EQ(read(d / "trace.csv"), "data");
   EXPECT_FALSE(fs::exists(d / "trace.csv.tmp"));
+}
+
+// The digest kept while writing is the digest of the file read back, so meta.json needs no second read.
+TEST(AtomicFile, TheDigestKeptWhileWritingIsTheFilesOwn) {
+  const fs::path d = fresh("digest");
+  AtomicFile f((d / "trace.csv").string());
+  std::string text;
+  for (int i = 0; i < 5000; ++i) text += std::to_string(i * 0.37) + ",";
+  f.write(text.data(), text.size() / 2);
+  f.write(text.data() + text.size() / 2, text.size() - text.size() / 2);
+  f.commit();
+  const FileDigest kept = f.digest(), read = digestFile((d / "trace.csv").string());
+  EXPECT_EQ(kept.bytes, text.size());
+  EXPECT_EQ(kept.bytes, read.bytes);
+  EXPECT_EQ(kept.fnv1a64, read.fnv1a64);
+  EXPECT_EQ(digestFile((d / "trace.csv").string()).fnv1a64.size(), 16u);
+  std::ofstream(d / "empty") << "";
+  EXPECT_EQ(digestFile((d / "empty").string()).fnv1a64, "cbf29ce484222325") << "FNV-1a 64 of no bytes";
 }
 
 TEST(AtomicFile, ConcurrentWritersOfOnePathNeverShareATemporary) {
