@@ -24,3 +24,18 @@ gso_module_headers(gso_experiment experiment ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_experiment
   PUBLIC gso_scene nlohmann_json::nlohmann_json  # report.h takes a summary as JSON
   PRIVATE gso_physics gso_control gso_render fmt::fmt)
+
+# The figures' shared gnuplot style (figure_style.gp) is built in, so gso draws the same figures from any working
+# directory; editing the file reconfigures and rebuilds.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figure_style.gp)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/figure_style.gp gso_figure_style)
+string(FIND "${gso_figure_style}" ")gso_gp\"" gso_bad_delimiter)
+if(NOT gso_bad_delimiter EQUAL -1)
+  message(FATAL_ERROR "figure_style.gp contains the raw-string delimiter")
+endif()
+set(gso_figure_style_header ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/figure_style.h)
+set(gso_figure_style_text "// Generated from src/experiment/figure_style.gp; do not edit.\n#pragma once\n\n")
+string(APPEND gso_figure_style_text "namespace gso::experiment {\ninline constexpr const char* kFigureStyle = ")
+string(APPEND gso_figure_style_text "R\"gso_gp(${gso_figure_style})gso_gp\";\n}  // namespace gso::experiment\n")
+file(CONFIGURE OUTPUT ${gso_figure_style_header} CONTENT "${gso_figure_style_text}" @ONLY)
+target_include_directories(gso_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -13,6 +13,7 @@
 #include "core/error.h"
 #include "core/process.h"
 #include "experiment/csv.h"
+#include "experiment/figure_style.h"
 #include "experiment/record.h"
 #include "experiment/run_dirs.h"
 #include "experiment/stats.h"
@@ -66,17 +67,19 @@ std::string dataBlock(const std::string& name, const std::vector<std::vector<dou
 void plotFigure(const std::string& base, const std::string& data, const std::string& body, int width, int height) {
   const std::string png = base + ".png", svg = base + ".svg", pdf = base + ".pdf";
   gnuplotString(base);  // refuses a path gnuplot cannot be given, before anything is written
-  // The same body three times: PNG for the report, SVG for the web, PDF (vector, at 100 px per inch) for LaTeX.
+  // The same figure three times: PNG for the report, SVG for the web, PDF (vector, at 100 px per inch) for
+  // LaTeX. Each starts from gnuplot's defaults and the shared style (figure_style.gp).
+  const std::string figure = std::string("reset\n") + kFigureStyle + body + "unset multiplot\nset output\n";
   const std::string script = data +
-                             fmt::format("set terminal pngcairo size {},{} font 'sans,11' enhanced\nset output {}\n",
-                                         width, height, gnuplotString(png + ".partial")) +
-                             body + "unset multiplot\nset output\n" +
-                             fmt::format("set terminal svg size {},{} font 'sans,11' enhanced dynamic\nset output {}\n",
-                                         width, height, gnuplotString(svg + ".partial")) +
-                             body + "unset multiplot\nset output\n" +
-                             fmt::format("set terminal pdfcairo size {}in,{}in font 'sans,8' enhanced\nset output {}\n",
+                             fmt::format("set terminal pngcairo size {},{} font 'sans,11'\nset output {}\n", width,
+                                         height, gnuplotString(png + ".partial")) +
+                             figure +
+                             fmt::format("set terminal svg size {},{} font 'sans,11' dynamic\nset output {}\n", width,
+                                         height, gnuplotString(svg + ".partial")) +
+                             figure +
+                             fmt::format("set terminal pdfcairo size {}in,{}in font 'sans,8'\nset output {}\n",
                                          width / 100.0, height / 100.0, gnuplotString(pdf + ".partial")) +
-                             body + "unset multiplot\nset output\n";
+                             figure;
   writeFileAtomically(base + ".gp", script);
   // gnuplot gets the script's name as one argument: no shell sees any path.
   const ProcessResult r = runProcess({"gnuplot", base + ".gp"});
@@ -111,22 +114,32 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
     data += dataBlock(fmt::format("tg{}", k), {f.guided_t[k], f.guided_v[k]});
     data += dataBlock(fmt::format("tu{}", k), {f.unguided_t[k], f.unguided_v[k]});
   }
-  std::string body = "set multiplot title '" + f.title + "'\n";
+  // The left panel's y range is fitted to the error bars (mean +- std) of every point, the "all" points too.
+  double lo = std::min(g.mean - g.std, u.mean - u.std), hi = std::max(g.mean + g.std, u.mean + u.std);
+  for (size_t i = 0; i < n; ++i) {
+    lo = std::min({lo, f.guided_mean[i] - f.guided_std[i], f.unguided_mean[i] - f.unguided_std[i]});
+    hi = std::max({hi, f.guided_mean[i] + f.guided_std[i], f.unguided_mean[i] + f.unguided_std[i]});
+  }
+  const double pad = 0.04 * std::max(hi - lo, 1e-9);
+  std::string body = "set multiplot title " + gnuplotString(f.title) + ".\"\\n\"\n";
   body += fmt::format(
-      "set size 0.48,0.92\nset origin 0.0,0.0\nset xrange [0:{}]\nset xlabel 'run'\nset ylabel '{}'\n"
-      "set xtics 1,1,{} add ('all' {})\nset key top left\nset grid ytics lc rgb '#dddddd'\n"
-      "plot $guided using 1:2:3 with yerrorbars pt 13 ps 1.3 lc rgb '#c0392b' title 'with reward', "
-      "$unguided using 1:2:3 with yerrorbars pt 3 ps 1.3 lc rgb '#2c3e50' title 'without reward', "
-      "$allg using 1:2:3 with yerrorbars pt 13 ps 2 lw 2 lc rgb '#c0392b' notitle, "
-      "$allu using 1:2:3 with yerrorbars pt 3 ps 2 lw 2 lc rgb '#2c3e50' notitle\n",
-      all_x + 1, f.ylabel, n, all_x);
-  body += "set xtics autofreq\nunset grid\nset xlabel 'time [min]'\nset autoscale x\nset autoscale xfix\n";
+      "set size 0.48,0.92\nset origin 0.0,0.0\nset xrange [0:{}]\nset yrange [{}:{}]\nset xlabel 'run'\n"
+      "set ylabel {}\nset xtics 1,1,{} add ('all' {})\nunset mxtics\nset grid noxtics ytics\n"
+      "plot $guided using 1:2:3 with yerrorbars lt 1 title 'with reward', "
+      "$unguided using 1:2:3 with yerrorbars lt 2 title 'without reward', "
+      "$allg using 1:2:3 with yerrorbars lt 1 ps 2 lw 2 notitle, "
+      "$allu using 1:2:3 with yerrorbars lt 2 ps 2 lw 2 notitle\n",
+      all_x + 1, lo - pad, hi + pad, gnuplotString(f.ylabel), n, all_x);
+  // The traces of |v| or |omega_z| are non-negative: their axes start at 0.
+  body +=
+      "set xtics autofreq\nset mxtics\nset grid xtics ytics\nset xlabel 'time [min]'\nset autoscale x\n"
+      "set yrange [0:*]\n";
   for (size_t k = 0; k < f.guided_t.size(); ++k) {
     body += fmt::format(
-        "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel '{}'\nset key outside top center horizontal\n"
-        "plot $tg{} using 1:2 with lines lw 1 lc rgb '#c0392b' title 'run {} with reward', "
-        "$tu{} using 1:2 with lines lw 1 dt 2 lc rgb '#2c3e50' title 'run {} without reward'\n",
-        k == 0 ? 0.46 : 0.0, f.trace_ylabel, k, f.trace_runs[k] + 1, k, f.trace_runs[k] + 1);
+        "set size 0.52,0.46\nset origin 0.48,{}\nset ylabel {}\n"
+        "plot $tg{} using 1:2 with lines lt 1 lw 1 title 'run {} with reward', "
+        "$tu{} using 1:2 with lines lt 2 lw 1 title 'run {} without reward'\n",
+        k == 0 ? 0.46 : 0.0, gnuplotString(f.trace_ylabel), k, f.trace_runs[k] + 1, k, f.trace_runs[k] + 1);
   }
   plotFigure(base, data, body, 1400, 600);
 }
@@ -143,9 +156,9 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
     if (g->index.empty()) throw UserError(*dir + ": no complete run to draw");
   }
   RunsFigure f;
-  f.title = spin ? "Fig. 4: mean |{/Symbol w}_z| per run, with and without spin reward"
-                 : "Fig. 3: mean speed per run, with and without speed reward";
-  f.ylabel = spin ? "|{/Symbol w}_z| [rad/s]" : "|v| [m/s]";
+  f.title = spin ? "Fig. 4: mean |ω_z| per run, with and without spin reward"
+                 : "Fig. 3: mean speed |v| per run, with and without speed reward";
+  f.ylabel = spin ? "|ω_z| [rad/s]" : "|v| [m/s]";
   f.trace_ylabel = f.ylabel;
   f.guided_mean = runMeans(guided, metric);
   f.guided_std = runStds(guided, metric);
@@ -188,15 +201,14 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
     win[8].push_back(a.roll_smooth[i]);
   }
   std::string body = fmt::format(
-      "set multiplot layout 1,2 title {} noenhanced\nset xlabel 'time [s]'\nset xrange [{}:{}]\n"
-      "set key below horizontal\nset ylabel 'x_1, h_1'\nset y2label 'roll rate [rad/s]'\nset y2tics\nset ytics "
-      "nomirror\n"
-      "plot $w using 1:2 with lines lc rgb '#2c3e50' title 'x_1', $w using 1:3 with lines lw 2 lc rgb '#c0392b' "
-      "title 'h_1', $w using 1:9 axes x1y2 with lines dt 2 lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n"
-      "set key below horizontal\nset ylabel 'C_{{ij}}'\nset y2label '{{/Symbol f}} [rad]'\n"
-      "plot $w using 1:4 with lines title 'C_{{11}}', $w using 1:5 with lines title 'C_{{12}}', "
-      "$w using 1:6 with lines title 'C_{{21}}', $w using 1:7 with lines title 'C_{{22}}', "
-      "$w using 1:8 axes x1y2 with lines lw 2 lc rgb 'black' title '{{/Symbol f}}'\n",
+      "set multiplot layout 1,2 title {}.\"\\n\" noenhanced\nset xlabel 'time [s]'\nset xrange [{}:{}]\n"
+      "set ytics nomirror\nset y2tics\nset ylabel 'x_1, h_1'\nset y2label 'roll rate, 1-s mean [rad/s]'\n"
+      "plot $w using 1:2 with lines lt 2 dt 1 lw 0.8 title 'x_1', $w using 1:3 with lines lt 1 lw 2 title 'h_1', "
+      "$w using 1:9 axes x1y2 with lines lt 6 lw 1.5 title 'roll rate'\n"
+      "set ylabel 'C_{{ij}}'\nset y2label 'φ [rad]'\n"
+      "plot $w using 1:4 with lines lt 1 title 'C_{{11}}', $w using 1:5 with lines lt 3 title 'C_{{12}}', "
+      "$w using 1:6 with lines lt 4 title 'C_{{21}}', $w using 1:7 with lines lt 5 title 'C_{{22}}', "
+      "$w using 1:8 axes x1y2 with lines lt 7 title 'φ'\n",
       gnuplotString(fmt::format("Fig. 2: the Barrel, {:.0f}-{:.0f} s, a window {}", w0, w1, a.window_rule)), w0, w1);
   plotFigure(base, dataBlock("w", win), body, 1400, 560);
   // The whole run at about 10 rows per second is plenty for a 1400-pixel-wide plot.
@@ -208,11 +220,11 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
     rs.push_back(a.roll_smooth[i]);
   }
   plotFigure(base + "_phi", dataBlock("p", {tm, phi, rs}),
-             "set title 'The Barrel: rotation angle {/Symbol f} of C (unwrapped) over the whole run'\n"
-             "set xlabel 'time [min]'\nset ylabel '{/Symbol f} [rad]'\nset y2label 'roll rate [rad/s]'\n"
-             "set y2tics\nset ytics nomirror\nset key below horizontal\nset autoscale xfix\n"
-             "plot $p using 1:2 with lines lw 2 lc rgb 'black' title '{/Symbol f}', "
-             "$p using 1:3 axes x1y2 with lines lc rgb '#7f8c8d' title 'roll rate (1-s mean)'\n",
+             "set title 'The Barrel: rotation angle φ of C (unwrapped) over the whole run'\n"
+             "set xlabel 'time [min]'\nset ylabel 'φ [rad]'\nset y2label 'roll rate [rad/s]'\n"
+             "set y2tics\nset ytics nomirror\n"
+             "plot $p using 1:2 with lines lt 7 title 'φ', "
+             "$p using 1:3 axes x1y2 with lines lt 6 dt 1 lw 0.8 title 'roll rate (1-s mean)'\n",
              1400, 480);
 }
 
@@ -278,7 +290,6 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   const std::vector<std::string> lines = by ? by->values : std::vector<std::string>{""};
   std::string data, plot;
   long long n_min = -1, n_max = 0;
-  const char* colours[] = {"#c0392b", "#2c3e50", "#27ae60", "#8e44ad", "#d35400", "#16a085", "#7f8c8d"};
   for (size_t l = 0; l < lines.size(); ++l) {
     std::vector<double> px, pm, ps;
     for (size_t i = 0; i < x->values.size(); ++i) {
@@ -298,24 +309,33 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
     }
     data += dataBlock(fmt::format("line{}", l), {px, pm, ps});
     const std::string title = by ? gnuplotString(by->key + " = " + lines[l]) + " noenhanced" : std::string("notitle");
-    plot += fmt::format("{}$line{} using 1:2:3 with yerrorlines lw 2 pt 7 lc rgb '{}' {}{}", l ? ", " : "", l,
-                        colours[l % std::size(colours)], by ? "title " : "", title);
+    // Line types 1-5 of the shared style, solid, one per --by value.
+    plot += fmt::format("{}$line{} using 1:2:3 with yerrorlines lt {} dt 1 lw 2 {}{}", l ? ", " : "", l, l % 5 + 1,
+                        by ? "title " : "", title);
   }
   if (n_max == 0) throw UserError(fmt::format("'{}/cells.csv' has no complete cell for metric '{}'", dir, metric));
   const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
   const double pad = hi > lo ? 0.08 * (hi - lo) : 0.5;
-  const std::string metric_label = metric == "mean_speed"         ? "mean speed |v| per run [m/s]"
-                                   : metric == "mean_abs_omega_z" ? "mean |ω_z| per run [rad/s]"
-                                   : metric == "distance"         ? "distance rolled per run [m]"
-                                                                  : metric;
+  // The known metrics get a label in the paper's symbols (enhanced text); any other is written as it is named.
+  const std::map<std::string, std::string> labels = {
+      {"mean_speed", "mean speed |v| per run [m/s]"},
+      {"mean_abs_omega_z", "mean |ω_z| per run [rad/s]"},
+      {"distance", "distance rolled per run [m]"},
+      {"first_sustained_rolling_s", "time to the first sustained rolling [s]"},
+      {"sustained_reversals_per_10min", "sustained reversals per 10 min"},
+      {"residual_median_10min", "C's non-rotational part / rotational part (median, 0-10 min)"},
+      {"phi_range_10min_rad", "range of φ over 0-10 min [rad]"},
+      {"reversal_interval_cv", "coefficient of variation of the intervals between reversals"}};
+  const auto label = labels.find(metric);
+  const std::string metric_label =
+      label == labels.end() ? gnuplotString(metric) + " noenhanced" : gnuplotString(label->second);
   const std::string seeds = n_min == n_max ? fmt::format("{}", n_max) : fmt::format("{}-{}", n_min, n_max);
   std::string body = fmt::format(
-      "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {} noenhanced\nset xrange [{}:{}]\n"
-      "set xtics ({}) noenhanced\n"
-      "set grid ytics lc rgb '#dddddd'\nset key outside bottom center horizontal\nplot {}\n",
+      "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {}\nset xrange [{}:{}]\n"
+      "set xtics ({}) noenhanced\nunset mxtics\nset grid noxtics ytics\nplot {}\n",
       gnuplotString(fmt::format("{} vs {}, mean ± std over {} seeds per cell{}", metric, x->key, seeds,
                                 fixed.empty() ? std::string() : fmt::format("; {}", fmt::join(where, ", ")))),
-      gnuplotString(x->key), gnuplotString(metric_label), lo - pad, hi + pad, tics, plot);
+      gnuplotString(x->key), metric_label, lo - pad, hi + pad, tics, plot);
   ensureWritableDirectory(fs::path(base).parent_path().empty() ? "." : fs::path(base).parent_path().string());
   plotFigure(base, data, body, 1100, 560);
 }
