@@ -56,7 +56,7 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(Threads REQUIRED)
-find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs freetype)
 find_package(PkgConfig REQUIRED)
 # The video encoder talks to FFmpeg's libraries directly: OpenCV's writer cannot set H.264's preset, rate
 # factor or keyframe interval, nor put the MP4 index in front, nor report a failed write.

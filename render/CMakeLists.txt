@@ -7,6 +7,7 @@ add_library(gso_render STATIC
   golden.cpp
   mesh.cpp
   overlay.cpp
+  text.cpp
   render_params.cpp
   video_encoder.cpp)
 gso_module_headers(gso_render render ${CMAKE_CURRENT_SOURCE_DIR})

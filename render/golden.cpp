@@ -21,15 +21,16 @@ TrailPoints goldenTrail() {
 
 OverlayData goldenOverlayData() {
   OverlayData d;
-  d.header = "scene: sphere_speed   seed: 42\nt = 42.00 s   reward (speed): 0.873 m/s";
-  d.t_now = 42.0;
+  d.header = "scene: sphere_speed   seed: 42\nt = 60.00 s   reward (speed): 0.873 m/s";
+  d.t_now = 60.0;  // a tick and its label at the right edge
   d.window_s = 30.0;
   Chart sensors{"sensors", "x_i [m]", -0.25, 0.25, {}};
   const std::array<std::array<uint8_t, 3>, 3> colors{{{235, 80, 60}, {90, 200, 100}, {90, 140, 245}}};
   for (int i = 0; i < 3; ++i) sensors.series.push_back({"x_" + std::to_string(i + 1), colors[i], {}, {}});
-  Chart phi{"phi", "[rad]", 0.0, 0.0, {{"phi", {240, 200, 60}, {}, {}}}};
-  Chart speed{"speed", "[m/s]", 0.0, 0.0, {{"|v|", {230, 230, 230}, {}, {}}, {"mean", {200, 120, 230}, {}, {}}}};
-  for (int k = 0; k <= 42 * 20; ++k) {
+  Chart phi{"φ of C", "[rad]", 0.0, 0.0, {{"φ", {240, 200, 60}, {}, {}}}};
+  Chart speed{
+      "spin", "|ω_z| [rad/s]", 0.0, 0.0, {{"|ω_z|", {230, 230, 230}, {}, {}}, {"mean", {200, 120, 230}, {}, {}}}};
+  for (int k = 0; k <= 60 * 20; ++k) {
     const double t = k / 20.0;
     for (int i = 0; i < 3; ++i) {
       sensors.series[i].t.push_back(t);

@@ -7,32 +7,31 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "render/text.h"
 
 namespace gso::render {
 namespace {
 
-// Sizes are designed at 720p and scaled with the frame height; below 0.7 Hershey text stops being legible,
-// so smaller frames keep that size and the panel takes a larger share of the width instead.
+// Sizes are designed at 720p and scaled with the frame height; below 0.7 the tick labels (9 px) stop being
+// legible, so smaller frames keep that size and the panel takes a larger share of the width instead.
 double uiScale(int height) { return std::clamp(height / 720.0, 0.7, 4.0); }
 
 const cv::Scalar kText(236, 238, 240);
 const cv::Scalar kDimText(170, 176, 184);
 const cv::Scalar kAxis(150, 156, 164);
 const cv::Scalar kGrid(70, 76, 84);
-constexpr int kFont = cv::FONT_HERSHEY_SIMPLEX;
-constexpr int kHeaderFont = cv::FONT_HERSHEY_DUPLEX;
 constexpr double kPanelOpacity = 0.62;  // dark enough for text over a bright sky, light enough to see through
 constexpr double kPanelGrey = 22.0;
 
 struct Style {
   double s;
-  double label_font, tick_font, header_font;
+  int label_font, tick_font, header_font;  // [px] font sizes (em heights)
   int thickness, margin, pad;
   explicit Style(int height)
       : s(uiScale(height)),
-        label_font(0.5 * s),
-        tick_font(0.42 * s),
-        header_font(0.58 * s),
+        label_font(static_cast<int>(std::lround(16 * s))),
+        tick_font(static_cast<int>(std::lround(13 * s))),
+        header_font(static_cast<int>(std::lround(18 * s))),
         thickness(s >= 1.6 ? 2 : 1),
         margin(static_cast<int>(std::lround(10 * s))),
         pad(static_cast<int>(std::lround(8 * s))) {}
@@ -46,23 +45,23 @@ std::vector<std::string> splitLines(const std::string& text) {
   return lines;
 }
 
-cv::Size textSize(const std::string& text, int font, double scale, int thickness, int* baseline = nullptr) {
-  int b = 0;
-  const cv::Size sz = cv::getTextSize(text, font, scale, thickness, &b);
-  if (baseline) *baseline = b;
-  return sz;
+// (advance, ascent) of `text`, and its descent in `baseline`, as cv::getTextSize reports them.
+cv::Size textSize(const std::string& text, int size, int* baseline = nullptr) {
+  const TextExtent e = measureText(text, size, Markup::Subscripts);
+  if (baseline) *baseline = e.descent;
+  return {e.width, e.ascent};
 }
 
 PixelRect headerRect(int width, int height, const OverlayData& data) {
   const Style st(height);
   const auto lines = splitLines(data.header);
   if (lines.empty()) return {};
+  // Every line is as high as the font's "Ag|", so the box does not jitter as the numbers in it change.
+  const TextExtent line = measureText("Ag|", st.header_font);
   int w = 0, h = 0;
   for (const auto& l : lines) {
-    int b = 0;
-    const cv::Size sz = textSize(l, kHeaderFont, st.header_font, st.thickness, &b);
-    w = std::max(w, sz.width);
-    h += sz.height + b + st.pad / 2;
+    w = std::max(w, measureText(l, st.header_font).width);
+    h += line.ascent + line.descent + st.pad / 2;
   }
   PixelRect r{st.margin, st.margin, w + 2 * st.pad, h + st.pad};
   r.width = std::min(r.width, width - 2 * st.margin);
@@ -130,21 +129,21 @@ void visibleRange(const Chart& c, double t0, double t1, double& lo, double& hi) 
 void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const OverlayData& data, const Style& st,
                bool last) {
   int base = 0;
-  const cv::Size label_sz = textSize("Ag", kFont, st.label_font, st.thickness, &base);
-  const cv::Size tick_sz = textSize("0", kFont, st.tick_font, 1);
+  const cv::Size label_sz = textSize("Ag", st.label_font, &base);
+  const cv::Size tick_sz = textSize("0", st.tick_font);
   const int line_h = label_sz.height + base + st.pad / 2;
   int y = box.y + label_sz.height + st.pad / 2;
-  cv::putText(frame, chart.title, {box.x + st.pad, y}, kFont, st.label_font, kText, st.thickness, cv::LINE_AA);
-  const int title_w = textSize(chart.title, kFont, st.label_font, st.thickness).width;
-  cv::putText(frame, chart.y_label, {box.x + st.pad + title_w + 2 * st.pad, y}, kFont, st.label_font, kDimText, 1,
-              cv::LINE_AA);
+  drawText(frame, chart.title, {box.x + st.pad, y}, st.label_font, kText, Markup::Subscripts);
+  const int title_w = textSize(chart.title, st.label_font).width;
+  drawText(frame, chart.y_label, {box.x + st.pad + title_w + 2 * st.pad, y}, st.label_font, kDimText,
+           Markup::Subscripts);
 
   // Legend: one row of coloured line samples with names, wrapped when the panel is narrow.
   y += line_h;
   int x = box.x + st.pad;
   const int sample = static_cast<int>(18 * st.s);
   for (const Series& s : chart.series) {
-    const int w = sample + st.pad / 2 + textSize(s.name, kFont, st.tick_font, 1).width + st.pad * 2;
+    const int w = sample + st.pad / 2 + textSize(s.name, st.tick_font).width + st.pad * 2;
     if (x + w > box.x + box.width && x > box.x + st.pad) {
       x = box.x + st.pad;
       y += line_h;
@@ -152,7 +151,7 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
     const cv::Scalar col(s.color[0], s.color[1], s.color[2]);
     cv::line(frame, {x, y - tick_sz.height / 2}, {x + sample, y - tick_sz.height / 2}, col, st.thickness + 1,
              cv::LINE_AA);
-    cv::putText(frame, s.name, {x + sample + st.pad / 2, y}, kFont, st.tick_font, kText, 1, cv::LINE_AA);
+    drawText(frame, s.name, {x + sample + st.pad / 2, y}, st.tick_font, kText, Markup::Subscripts);
     x += w;
   }
 
@@ -162,7 +161,7 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
   const double ystep = niceStep(hi - lo, 4);
   int ytick_w = 0;
   for (double v = std::ceil(lo / ystep) * ystep; v <= hi + 1e-9 * ystep; v += ystep) {
-    ytick_w = std::max(ytick_w, textSize(formatTick(v, ystep), kFont, st.tick_font, 1).width);
+    ytick_w = std::max(ytick_w, textSize(formatTick(v, ystep), st.tick_font).width);
   }
   const int plot_x = box.x + st.pad + ytick_w + st.pad;
   const int plot_y = y + st.pad;
@@ -178,9 +177,8 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
     cv::line(frame, {plot.x, yy}, {plot.x + plot.width, yy}, kGrid, 1, cv::LINE_AA);
     cv::line(frame, {plot.x - st.pad / 2, yy}, {plot.x, yy}, kAxis, 1, cv::LINE_AA);
     const std::string label = formatTick(v, ystep);
-    const int lw = textSize(label, kFont, st.tick_font, 1).width;
-    cv::putText(frame, label, {plot.x - st.pad - lw, yy + tick_sz.height / 2}, kFont, st.tick_font, kDimText, 1,
-                cv::LINE_AA);
+    const int lw = textSize(label, st.tick_font).width;
+    drawText(frame, label, {plot.x - st.pad - lw, yy + tick_sz.height / 2}, st.tick_font, kDimText);
   }
   const double tstep = niceStep(data.window_s, 5);
   for (double t = std::ceil(t0 / tstep) * tstep; t <= t1 + 1e-9 * tstep; t += tstep) {
@@ -189,15 +187,16 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
     cv::line(frame, {xx, plot.y}, {xx, plot.y + plot.height}, kGrid, 1, cv::LINE_AA);
     cv::line(frame, {xx, plot.y + plot.height}, {xx, plot.y + plot.height + st.pad / 2}, kAxis, 1, cv::LINE_AA);
     const std::string label = formatTick(t, tstep);
-    const int lw = textSize(label, kFont, st.tick_font, 1).width;
-    cv::putText(frame, label, {xx - lw / 2, plot.y + plot.height + st.pad / 2 + tick_sz.height + 2}, kFont,
-                st.tick_font, kDimText, 1, cv::LINE_AA);
+    // Centred under its tick, but kept inside the chart's box: the last label of a window ending at a round
+    // time ("1800") would otherwise be cut at the panel's edge.
+    const int lw = textSize(label, st.tick_font).width;
+    const int lx = std::clamp(xx - lw / 2, box.x, box.x + box.width - 1 - lw);
+    drawText(frame, label, {lx, plot.y + plot.height + st.pad / 2 + tick_sz.height + 2}, st.tick_font, kDimText);
   }
   if (last) {
     const std::string unit = "t [s]";
-    const int uw = textSize(unit, kFont, st.tick_font, 1).width;
-    cv::putText(frame, unit, {plot.x + plot.width - uw, plot.y - st.pad / 2}, kFont, st.tick_font, kDimText, 1,
-                cv::LINE_AA);
+    const int uw = textSize(unit, st.tick_font).width;
+    drawText(frame, unit, {plot.x + plot.width - uw, plot.y - st.pad / 2}, st.tick_font, kDimText);
   }
   cv::rectangle(frame, plot, kAxis, 1, cv::LINE_AA);
 
@@ -278,13 +277,12 @@ void drawOverlay(Image& image, const OverlayData& data) {
   const PixelRect header = headerRect(image.width, image.height, data);
   if (header.width > 0) {
     shadePanel(frame, header);
+    const TextExtent line_extent = measureText("Ag|", st.header_font);
     int y = header.y + st.pad / 2;
     for (const auto& line : splitLines(data.header)) {
-      int base = 0;
-      const cv::Size sz = textSize(line, kHeaderFont, st.header_font, st.thickness, &base);
-      y += sz.height + st.pad / 2;
-      cv::putText(frame, line, {header.x + st.pad, y}, kHeaderFont, st.header_font, kText, st.thickness, cv::LINE_AA);
-      y += base;
+      y += line_extent.ascent + st.pad / 2;
+      drawText(frame, line, {header.x + st.pad, y}, st.header_font, kText);
+      y += line_extent.descent;
     }
   }
   if (data.charts.empty()) return;

@@ -1,4 +1,4 @@
-// Strip charts and a header line drawn into a frame with OpenCV (anti-aliased lines, Hershey fonts).
+// Strip charts and a header line drawn into a frame with OpenCV (anti-aliased lines) and DejaVu Sans (text.h).
 // The charts read the same recorded series as the figures, so an overlay is regenerable from run data.
 #pragma once
 

@@ -215,16 +215,16 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       }
       if (rec.has_phi) {
         render::Chart& phi = od.charts[1];
-        phi.title = "phi of C";
+        phi.title = "φ of C";
         phi.y_label = "[rad]";
         phi.series.resize(1);
-        fillSeries(phi.series[0], "phi", {240, 200, 60}, rec.t, rec.phi, first, row, max_points);
+        fillSeries(phi.series[0], "φ", {240, 200, 60}, rec.t, rec.phi, first, row, max_points);
       }
       render::Chart& motion = od.charts.back();
       motion.title = spin ? "spin" : "speed";
-      motion.y_label = spin ? "|w_z| [rad/s]" : "|v| [m/s]";
+      motion.y_label = spin ? "|ω_z| [rad/s]" : "|v| [m/s]";
       motion.series.resize(1);
-      fillSeries(motion.series[0], spin ? "|w_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed,
+      fillSeries(motion.series[0], spin ? "|ω_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed,
                  first, row, max_points, spin);
     }
     encoder.submit(frame);

@@ -1,0 +1,180 @@
+#include "render/text.h"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <opencv2/freetype.hpp>
+#include <opencv2/imgproc.hpp>
+#include <unordered_map>
+#include <vector>
+
+#include "core/error.h"
+
+namespace gso::render {
+namespace {
+
+// A subscript is drawn at 70 % of the size, its baseline lowered by 22 % of the size.
+constexpr double kSubScale = 0.7;
+constexpr double kSubDrop = 0.22;
+
+struct Piece {
+  std::string text;
+  bool sub = false;
+};
+
+// Splits "ω_z [rad/s]" into "ω", sub "z", " [rad/s]"; "C_{11}" into "C", sub "11". A '_' at the end stays.
+std::vector<Piece> pieces(const std::string& s, Markup markup) {
+  if (markup == Markup::Plain) return {{s, false}};
+  std::vector<Piece> out(1);
+  for (size_t i = 0; i < s.size();) {
+    if (s[i] == '_' && i + 1 < s.size()) {
+      size_t begin = i + 1, end;
+      if (s[begin] == '{' && s.find('}', begin) != std::string::npos) {
+        end = s.find('}', begin);
+        ++begin;
+        i = end + 1;
+      } else {
+        // One UTF-8 character: its lead byte gives its length.
+        const auto lead = static_cast<unsigned char>(s[begin]);
+        const size_t len = lead < 0x80 ? 1 : (lead >> 5) == 0x6 ? 2 : (lead >> 4) == 0xe ? 3 : 4;
+        end = std::min(s.size(), begin + len);
+        i = end;
+      }
+      out.push_back({s.substr(begin, end - begin), true});
+      out.push_back({});
+      continue;
+    }
+    out.back().text += s[i++];
+  }
+  out.erase(std::remove_if(out.begin(), out.end(), [](const Piece& p) { return p.text.empty(); }), out.end());
+  return out;
+}
+
+// One shaped string: its coverage (0-255) cropped to the ink, placed relative to the pen position.
+struct Shaped {
+  cv::Mat coverage;     // CV_8UC1, empty for a string without ink (spaces)
+  cv::Point offset;     // top left of `coverage` relative to the origin on the baseline
+  int advance = 0;      // [px]
+  int ascent = 0;       // [px] ink above the baseline
+  int descent = 0;      // [px] ink below it
+};
+
+class Font {
+ public:
+  Font() {
+    if (!std::ifstream(kOverlayFontPath)) {
+      throw UserError(std::string("the overlay's font '") + kOverlayFontPath +
+                      "' cannot be read: install Debian's fonts-dejavu-core (scripts/setup does)");
+    }
+    ft_ = cv::freetype::createFreeType2();
+    ft_->loadFontData(kOverlayFontPath, 0);
+  }
+
+  const Shaped& shaped(const std::string& text, int size) {
+    std::string key = text;
+    key += '\0';
+    key += std::to_string(size);
+    const auto it = cache_.find(key);
+    if (it != cache_.end()) return it->second;
+    if (cache_.size() >= 4096) cache_.clear();  // strings that change every frame (the header) must not pile up
+    return cache_.emplace(std::move(key), shape(text, size)).first->second;
+  }
+
+ private:
+  // FreeType2::putText places its origin at the text's top, by a size-dependent amount; the baseline's row
+  // is found once per size from the bottom of an "H" drawn at the same origin.
+  int baselineBelowOrigin(int size) {
+    const auto it = baseline_.find(size);
+    if (it != baseline_.end()) return it->second;
+    const int m = size;
+    cv::Mat canvas(3 * size + 2 * m, 2 * size + 2 * m, CV_8UC3, cv::Scalar::all(0));
+    ft_->putText(canvas, "H", {m, m}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
+    std::vector<cv::Point> ink;
+    cv::Mat gray;
+    cv::extractChannel(canvas, gray, 0);
+    cv::findNonZero(gray > 127, ink);
+    int bottom = m;
+    for (const cv::Point& p : ink) bottom = std::max(bottom, p.y + 1);
+    return baseline_[size] = bottom - m;
+  }
+
+  Shaped shape(const std::string& text, int size) {
+    Shaped s;
+    int base = 0;
+    const cv::Size sz = ft_->getTextSize(text, size, -1, &base);
+    s.advance = sz.width;
+    const int m = size;  // room for overhangs on every side
+    const int baseline = m + baselineBelowOrigin(size);
+    cv::Mat canvas(sz.height + base + 2 * m + size, sz.width + 2 * m, CV_8UC3, cv::Scalar::all(0));
+    ft_->putText(canvas, text, {m, m}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
+    cv::Mat gray;
+    cv::extractChannel(canvas, gray, 0);
+    const cv::Rect ink = cv::boundingRect(gray);
+    if (ink.area() == 0) return s;
+    s.coverage = gray(ink).clone();
+    s.offset = {ink.x - m, ink.y - baseline};
+    s.ascent = std::max(0, baseline - ink.y);
+    s.descent = std::max(0, ink.y + ink.height - baseline);
+    return s;
+  }
+
+  cv::Ptr<cv::freetype::FreeType2> ft_;
+  std::unordered_map<std::string, Shaped> cache_;
+  std::map<int, int> baseline_;
+};
+
+Font& threadFont() {
+  thread_local Font font;
+  return font;
+}
+
+int subSize(int size) { return std::max(1, static_cast<int>(std::lround(kSubScale * size))); }
+int subDrop(int size) { return static_cast<int>(std::lround(kSubDrop * size)); }
+
+// dst += (color - dst) * coverage / 255, per channel, over the part of `s` at `pen` that lies in the frame.
+void blend(cv::Mat& frame, const Shaped& s, cv::Point pen, const cv::Scalar& color) {
+  if (s.coverage.empty()) return;
+  const cv::Rect at(pen + s.offset, s.coverage.size());
+  const cv::Rect clip = at & cv::Rect(0, 0, frame.cols, frame.rows);
+  if (clip.area() == 0) return;
+  const int c[3] = {static_cast<int>(color[0]), static_cast<int>(color[1]), static_cast<int>(color[2])};
+  for (int y = clip.y; y < clip.y + clip.height; ++y) {
+    const uint8_t* a = s.coverage.ptr<uint8_t>(y - at.y) + (clip.x - at.x);
+    uint8_t* d = frame.ptr<uint8_t>(y) + 3 * clip.x;
+    for (int x = 0; x < clip.width; ++x, d += 3) {
+      const int w = a[x];
+      if (w == 0) continue;
+      for (int k = 0; k < 3; ++k) d[k] = static_cast<uint8_t>((d[k] * (255 - w) + c[k] * w + 127) / 255);
+    }
+  }
+}
+
+}  // namespace
+
+TextExtent measureText(const std::string& text, int size_px, Markup markup) {
+  Font& font = threadFont();
+  TextExtent e;
+  for (const Piece& p : pieces(text, markup)) {
+    const Shaped& s = font.shaped(p.text, p.sub ? subSize(size_px) : size_px);
+    const int drop = p.sub ? subDrop(size_px) : 0;
+    e.width += s.advance;
+    e.ascent = std::max(e.ascent, s.ascent - drop);
+    e.descent = std::max(e.descent, s.descent + drop);
+  }
+  return e;
+}
+
+void drawText(cv::Mat& frame, const std::string& text, cv::Point origin, int size_px, const cv::Scalar& color,
+              Markup markup) {
+  GSO_CHECK(frame.type() == CV_8UC3, "drawText needs an 8-bit, 3-channel frame");
+  Font& font = threadFont();
+  cv::Point pen = origin;
+  for (const Piece& p : pieces(text, markup)) {
+    const Shaped& s = font.shaped(p.text, p.sub ? subSize(size_px) : size_px);
+    blend(frame, s, pen + cv::Point(0, p.sub ? subDrop(size_px) : 0), color);
+    pen.x += s.advance;
+  }
+}
+
+}  // namespace gso::render
