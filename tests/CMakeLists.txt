@@ -49,3 +49,9 @@ set_tests_properties(format PROPERTIES LABELS unit)
 # Sweeps through a real single-node Slurm (scripts/slurm-local), compared with the same sweep run locally.
 add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:gso> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
+
+# A small reproduction's report.html, copied elsewhere and opened in headless Chromium: every figure loads, every
+# video decodes, no link is broken (tests/browser/report_browser_test.py). The screenshot is build/browser/report.png.
+add_test(NAME browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py
+                              $<TARGET_FILE:gso> ${CMAKE_BINARY_DIR}/browser/report.png)
+set_tests_properties(browser PROPERTIES LABELS browser SKIP_RETURN_CODE 77 TIMEOUT 240)

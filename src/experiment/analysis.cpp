@@ -186,6 +186,9 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
     a.window_rule = "no reversal at all: the paper's span";
   }
   a.window_end_s = std::min(t_end, a.window_start_s + rule.window_s);
+  a.window_holds_sustained_reversal =
+      std::any_of(a.sustained_reversal_times.begin(), a.sustained_reversal_times.end(),
+                  [&](double r) { return r >= a.window_start_s && r <= a.window_end_s; });
 
   double phi_min = INFINITY, phi_max = -INFINITY;
   std::vector<double> residual;
@@ -249,6 +252,7 @@ GroupRuns collectGroup(const std::string& batch_dir) {
     g.std_abs_omega_z.push_back(s.contains("std_abs_omega_z") ? number(s, "std_abs_omega_z", meta_file, "the summary")
                                                               : 0.0);
     g.index.push_back(i);
+    g.seed.push_back(static_cast<long long>(number(meta, "seed", meta_file, "the run's record")));
   }
   return g;
 }

@@ -84,6 +84,7 @@ struct BarrelAnalysis {
   double reversal_interval_cv = NAN;                // std / mean of the intervals between sustained reversals
                                                     // (how regularly the sweep repeats); NaN below 3
   std::string window_rule;                          // how the figure's window was chosen, for the caption
+  bool window_holds_sustained_reversal = false;     // a sustained reversal lies in [window_start_s, window_end_s]
 };
 // Throws UserError for a trace without rows.
 BarrelAnalysis analyseBarrel(const BarrelTrace& trace, const TraceTiming& timing, const BarrelRule& rule = {});
@@ -99,6 +100,7 @@ struct RunFailure {
 struct GroupRuns {
   long long runs = 0;            // of the batch (names its run directories)
   std::vector<long long> index;  // run index of each complete run
+  std::vector<long long> seed;   // its seed, from its meta.json
   std::vector<double> mean_speed, std_speed, mean_abs_omega_z, std_abs_omega_z;
   std::vector<RunFailure> failures;
   long long missing = 0;  // runs without a meta.json (neither complete nor failed)

@@ -18,10 +18,10 @@ using nlohmann::json;
 // The document: blocks of inline spans. Text is plain text in both outputs; every span is escaped by the
 // writer of each format, so a run name or path containing markup characters stays text.
 struct Span {
-  enum class Kind { Text, Strong, Code, Link, Image };
+  enum class Kind { Text, Strong, Code, Link, Image, Video };
   Kind kind = Kind::Text;
-  std::string text;    // what is shown; an image's alternative text
-  std::string target;  // a link's or image's address
+  std::string text;    // what is shown; an image's alternative text; a video's link text where it cannot play
+  std::string target;  // a link's, image's or video's address, relative to the report's folder
 };
 using Spans = std::vector<Span>;
 
@@ -30,6 +30,7 @@ Span strong(std::string s) { return {Span::Kind::Strong, std::move(s), {}}; }
 Span code(std::string s) { return {Span::Kind::Code, std::move(s), {}}; }
 Span link(std::string s, std::string target) { return {Span::Kind::Link, std::move(s), std::move(target)}; }
 Span image(std::string alt, std::string src) { return {Span::Kind::Image, std::move(alt), std::move(src)}; }
+Span video(std::string name, std::string src) { return {Span::Kind::Video, std::move(name), std::move(src)}; }
 
 struct Block {
   enum class Kind { Title, Section, Paragraph, List, Table };
@@ -104,7 +105,31 @@ std::vector<std::vector<Spans>> comparisonTable(const json& f, const std::string
 }
 
 Spans figureLine(const std::string& alt, const std::string& name) {
-  return {image(alt, "figures/" + name + ".png"), text(" ("), link("SVG", "figures/" + name + ".svg"), text(")")};
+  return {image(alt, "figures/" + name + ".png"),  text(" ("), link("SVG", "figures/" + name + ".svg"), text(", "),
+          link("PDF", "figures/" + name + ".pdf"), text(")")};
+}
+
+// Every run of the reproduction, group by group, with a link to its meta.json (summary.json's "runs").
+std::vector<std::vector<Spans>> runsTable(const json& runs) {
+  std::vector<std::vector<Spans>> rows{{{text("group")},
+                                        {text("run")},
+                                        {text("seed")},
+                                        {text("mean |v| [m/s]")},
+                                        {text("mean |ω_z| [rad/s]")},
+                                        {text("record")}}};
+  if (!runs.is_object()) return rows;
+  for (const auto& [group, list] : runs.items()) {
+    if (!list.is_array()) continue;
+    for (const json& r : list) {
+      rows.push_back({{text(group)},
+                      {text(count(at(r, "run")))},
+                      {text(count(at(r, "seed")))},
+                      {text(fmtNum(num(at(r, "mean_speed")), 3))},
+                      {text(fmtNum(num(at(r, "mean_abs_omega_z")), 3))},
+                      {link("meta.json", str(at(r, "meta")))}});
+    }
+  }
+  return rows;
 }
 
 Document buildReport(const json& s) {
@@ -153,6 +178,10 @@ Document buildReport(const json& s) {
        {text("yes (100-160 s)")},
        {text(fmt::format("{} reversals; figure window {}-{} s", count(at(f2, "velocity_reversals_first_10min")),
                          fmtNum(num(w0), 0), fmtNum(num(w1), 0)))}},
+      {{text("the figure shows a reversal between rolling in opposite directions")},
+       {text("yes: \"slows down and then inverts its velocity\"")},
+       {text("a sustained reversal in the window (checked by the analysis): "),
+        strong(yesNo(at(f2, "window_holds_sustained_reversal")))}},
   }));
   const json& sustained = at(f2, "sustained_reversals_s");
   d.push_back(paragraph({text(fmt::format(
@@ -182,10 +211,14 @@ Document buildReport(const json& s) {
   } else {
     std::vector<Spans> items;
     for (const auto& [name, v] : videos.items()) {
-      items.push_back({link(name, str(at(v, "file"))), text(": " + str(at(v, "what")))});
+      items.push_back(
+          {video(name, str(at(v, "file"))), link(name, str(at(v, "file"))), text(": " + str(at(v, "what")))});
     }
     d.push_back(list(std::move(items)));
   }
+
+  d.push_back(section({text("Every run")}));
+  d.push_back(table(runsTable(at(s, "runs"))));
 
   d.push_back(section({text("Parameters")}));
   Spans params{text("Every parameter of every run is in its "), code("meta.json"), text("; the scenes are ")};
@@ -279,6 +312,8 @@ std::string markdown(const Spans& spans, bool in_table) {
       case Span::Kind::Image:
         o += "![" + mdText(s.text) + "](" + mdTarget(s.target) + ")";
         break;
+      case Span::Kind::Video:  // Markdown has no video; the link beside it remains
+        break;
     }
   }
   return o;
@@ -371,6 +406,10 @@ std::string html(const Spans& spans) {
       case Span::Kind::Image:
         o += "<img alt='" + html(s.text) + "' src='" + html(s.target) + "'>";
         break;
+      case Span::Kind::Video:
+        o += "<video controls preload='metadata' width='640' title='" + html(s.text) + "' src='" + html(s.target) +
+             "'></video><br>";
+        break;
     }
   }
   return o;
@@ -380,7 +419,8 @@ std::string html(const Document& doc) {
   std::string o =
       "<!DOCTYPE html>\n<html lang='en'>\n<head>\n<meta charset='utf-8'>\n<title>gso reproduction</title>\n"
       "<style>body{font-family:sans-serif;max-width:1100px;margin:2em auto}table{border-collapse:collapse}"
-      "td,th{border:1px solid #ccc;padding:4px 8px;text-align:left}img{max-width:100%}</style>\n</head>\n<body>\n";
+      "td,th{border:1px solid #ccc;padding:4px "
+      "8px;text-align:left}img,video{max-width:100%}video{display:block}</style>\n</head>\n<body>\n";
   for (const Block& b : doc) {
     switch (b.kind) {
       case Block::Kind::Title:

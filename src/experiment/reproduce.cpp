@@ -62,6 +62,7 @@ json barrelJson(const BarrelAnalysis& a) {
   for (const double r : a.sustained_reversal_times) reversals.push_back(r);
   return {{"window_s", {a.window_start_s, a.window_end_s}},
           {"window_rule", a.window_rule},
+          {"window_holds_sustained_reversal", a.window_holds_sustained_reversal},
           {"first_sustained_rolling_s", a.first_sustained_rolling_s},
           {"sustained_reversals_s", reversals},
           {"sustained_reversals_per_10min", a.sustained_reversals_per_10min},
@@ -70,6 +71,20 @@ json barrelJson(const BarrelAnalysis& a) {
           {"phi_range_first_10min_rad", a.phi_range},
           {"phi_full_turn_first_10min", a.phi_full_turn},
           {"nonrotational_residual_median_first_10min", a.residual_median}};
+}
+
+// One row per complete run of a group: what the report's table of runs shows, with the run's meta.json as a
+// path relative to the reproduction's directory (so the report's links work wherever the folder is copied).
+json runTableJson(const GroupRuns& g, const std::string& group_dir) {
+  json rows = json::array();
+  for (size_t k = 0; k < g.index.size(); ++k) {
+    rows.push_back({{"run", g.index[k]},
+                    {"seed", g.seed[k]},
+                    {"mean_speed", g.mean_speed[k]},
+                    {"mean_abs_omega_z", g.mean_abs_omega_z[k]},
+                    {"meta", group_dir + "/" + runDirName(g.index[k], g.runs) + "/meta.json"}});
+  }
+  return rows;
 }
 
 }  // namespace
@@ -159,6 +174,10 @@ long long reproducePaper(const ReproduceOptions& o) {
   s["fig4"]["metric"] = "mean |omega_z| [rad/s] per run";
   s["fig4"]["paper_ratio"] = "\"tremendous\"";
   s["fig2"] = barrelJson(barrel);
+  s["runs"] = {{kSpeedDir, runTableJson(speed, kSpeedDir)},
+               {kSpinDir, runTableJson(spin, kSpinDir)},
+               {kUnguidedDir, runTableJson(unguided, kUnguidedDir)},
+               {kBarrelDir, runTableJson(collectGroup((out / kBarrelDir).string()), kBarrelDir)}};
 
   plotGroupsFigure((out / kSpeedDir).string(), (out / kUnguidedDir).string(), Metric::MeanSpeed,
                    (fig_dir / "fig3").string());
@@ -237,7 +256,7 @@ long long reproducePaper(const ReproduceOptions& o) {
       s["videos"][p.name] = {
           {"file", fs::relative(vo.out_file, out).string()},
           {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, f.run,
-                               p.metric == Metric::MeanAbsOmegaZ ? "mean |w_z|" : "mean speed", clip_start, clip_end)}};
+                               p.metric == Metric::MeanAbsOmegaZ ? "mean |ω_z|" : "mean speed", clip_start, clip_end)}};
     }
   }
   const auto t_end = std::chrono::steady_clock::now();

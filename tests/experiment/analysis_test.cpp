@@ -83,6 +83,7 @@ TEST(Analysis, FindsTheBarrelsReversalsAtTheirTimesAtAnyRowRate) {
     EXPECT_DOUBLE_EQ(a.window_start_s, a.sustained_reversal_times[0] - 30.0);
     EXPECT_DOUBLE_EQ(a.window_end_s, a.sustained_reversal_times[0] + 30.0);
     EXPECT_THAT(a.window_rule, HasSubstr("centred on the first sustained reversal"));
+    EXPECT_TRUE(a.window_holds_sustained_reversal);
     EXPECT_DOUBLE_EQ(a.first_sustained_rolling_s, 0.0);
     EXPECT_NEAR(a.sustained_reversals_per_10min, 3 * 600.0 / 240.0, 1e-9);
     EXPECT_NEAR(a.phi_range, 0.03 * 240.0, 1e-9);
@@ -155,6 +156,7 @@ TEST(Analysis, CountsReversalsUpToTheCountingTimeAndDropsShortWobbles) {
   EXPECT_EQ(a.first_reversal_s, -1.0);
   EXPECT_DOUBLE_EQ(a.window_start_s, 60.0) << "without a reversal: 100-160 s, moved inside the 120-s run";
   EXPECT_DOUBLE_EQ(a.window_end_s, 120.0);
+  EXPECT_FALSE(a.window_holds_sustained_reversal);
 }
 
 TEST(Analysis, RollRateIsAboutTheBarrelsOwnAxis) {
@@ -193,7 +195,9 @@ TEST(Analysis, RefusesATraceThatDoesNotMatchItsMetadata) {
 
 void writeRun(const fs::path& batch, const std::string& run, const nlohmann::json& summary) {
   fs::create_directories(batch / run);
-  std::ofstream(batch / run / "meta.json") << nlohmann::json{{"status", "complete"}, {"summary", summary}}.dump();
+  const long long seed = std::stoll(run.substr(run.find('-') + 1));
+  std::ofstream(batch / run / "meta.json")
+      << nlohmann::json{{"status", "complete"}, {"seed", seed}, {"summary", summary}}.dump();
 }
 
 nlohmann::json runSummary(double speed, double omega) {

@@ -38,9 +38,30 @@ json summary() {
   s["failures"] = {{{"run", 3}, {"seed", 3}, {"error", "diverged at <t> & 'x'"}}};
   s["fig3"] = comparison(3.731, 1.834, 2.0343, 3.05e-9, true);
   s["fig4"] = comparison(4.002, 0.646, 6.2, 1e-6, true);
-  s["fig2"] = {{"window_s", {11.72, 71.72}},           {"first_reversal_s", 41.72},
-               {"velocity_reversals_first_10min", 32}, {"phi_range_first_10min_rad", 12.735},
-               {"phi_full_turn_first_10min", true},    {"nonrotational_residual_median_first_10min", 0.3592}};
+  s["fig2"] = {{"window_s", {11.72, 71.72}},
+               {"first_reversal_s", 41.72},
+               {"velocity_reversals_first_10min", 32},
+               {"phi_range_first_10min_rad", 12.735},
+               {"phi_full_turn_first_10min", true},
+               {"nonrotational_residual_median_first_10min", 0.3592},
+               {"window_holds_sustained_reversal", true}};
+  s["runs"] = {{"fig3_speed",
+                {{{"run", 0},
+                  {"seed", 0},
+                  {"mean_speed", 3.25},
+                  {"mean_abs_omega_z", 0.5},
+                  {"meta", "fig3_speed/run-00/meta.json"}},
+                 {{"run", 1},
+                  {"seed", 7},
+                  {"mean_speed", 4.0},
+                  {"mean_abs_omega_z", 0.25},
+                  {"meta", "fig3_speed/run-01/meta.json"}}}},
+               {"unguided",
+                {{{"run", 0},
+                  {"seed", 0},
+                  {"mean_speed", nullptr},
+                  {"mean_abs_omega_z", 0.125},
+                  {"meta", "un guided/run-00/meta.json"}}}}};
   s["videos"] = {{"x<y", {{"file", "videos/a&b's.mp4"}, {"what", "run 'one' <&>"}}}};
   return s;
 }
@@ -49,7 +70,9 @@ TEST(Report, EscapesRunNamesAndPathsInTheHtml) {
   const std::string h = reportHtml(summary());
   EXPECT_THAT(h, HasSubstr("<code>gso reproduce --out /tmp/a&lt;b&amp;c&#39;d</code>"));
   EXPECT_THAT(h, HasSubstr("<li>run 3 (seed 3): diverged at &lt;t&gt; &amp; &#39;x&#39;</li>"));
-  EXPECT_THAT(h, HasSubstr("<li><a href='videos/a&amp;b&#39;s.mp4'>x&lt;y</a>: run &#39;one&#39; &lt;&amp;&gt;</li>"));
+  EXPECT_THAT(h, HasSubstr("<li><video controls preload='metadata' width='640' title='x&lt;y' "
+                           "src='videos/a&amp;b&#39;s.mp4'></video><br><a href='videos/a&amp;b&#39;s.mp4'>x&lt;y</a>: "
+                           "run &#39;one&#39; &lt;&amp;&gt;</li>"));
   for (const char* raw : {"a<b", "<t>", "'one'", "x<y", "a&b"}) EXPECT_THAT(h, Not(HasSubstr(raw))) << raw;
 }
 
@@ -68,15 +91,22 @@ TEST(Report, EscapesRunNamesAndPathsInTheMarkdown) {
 TEST(Report, HasTheSameTablesImagesAndNumbersInBothFormats) {
   const std::string md = reportMarkdown(summary());
   const std::string h = reportHtml(summary());
-  EXPECT_THAT(md, HasSubstr("![Fig. 3](figures/fig3.png) ([SVG](figures/fig3.svg))\n"));
-  EXPECT_THAT(h, HasSubstr("<p><img alt='Fig. 3' src='figures/fig3.png'> (<a href='figures/fig3.svg'>SVG</a>)</p>"));
+  EXPECT_THAT(md, HasSubstr("![Fig. 3](figures/fig3.png) ([SVG](figures/fig3.svg), [PDF](figures/fig3.pdf))\n"));
+  EXPECT_THAT(h, HasSubstr("<p><img alt='Fig. 3' src='figures/fig3.png'> (<a href='figures/fig3.svg'>SVG</a>, "
+                           "<a href='figures/fig3.pdf'>PDF</a>)</p>"));
   EXPECT_THAT(md, HasSubstr("| ratio guided / unguided | about 2 | **2.03** |\n"));
   EXPECT_THAT(h, HasSubstr("<tr><td>ratio guided / unguided</td><td>about 2</td><td><strong>2.03</strong></td></tr>"));
   EXPECT_THAT(md, HasSubstr("t = 7.73, df = 37.1, p = **3.05e-09**"));
   EXPECT_THAT(md, HasSubstr("| velocity reverses | yes (100-160 s) | 32 reversals; figure window 12-72 s |\n"));
+  EXPECT_THAT(md, HasSubstr("a sustained reversal in the window (checked by the analysis): **yes** |\n"));
+  // The table of every run: one row per run, group by group, each linking its meta.json by a relative path.
+  EXPECT_THAT(md, HasSubstr("| fig3\\_speed | 1 | 7 | 4.000 | 0.250 | [meta.json](fig3_speed/run-01/meta.json) |\n"));
+  EXPECT_THAT(md, HasSubstr("| unguided | 0 | 0 | n/a | 0.125 | [meta.json](<un guided/run-00/meta.json>) |\n"));
+  EXPECT_THAT(h, HasSubstr("<tr><td>fig3_speed</td><td>0</td><td>0</td><td>3.250</td><td>0.500</td>"
+                           "<td><a href='fig3_speed/run-00/meta.json'>meta.json</a></td></tr>"));
   size_t tables = 0;
   for (size_t at = h.find("<table>"); at != std::string::npos; at = h.find("<table>", at + 1)) ++tables;
-  EXPECT_EQ(tables, 3u);
+  EXPECT_EQ(tables, 4u);
   EXPECT_EQ(h.rfind("</body>\n</html>\n"), h.size() - 16);
   EXPECT_EQ(md.substr(md.size() - 2), ".\n") << "one newline at the end";
 }
