@@ -53,11 +53,11 @@ std::vector<Piece> pieces(const std::string& s, Markup markup) {
 
 // One shaped string: its coverage (0-255) cropped to the ink, placed relative to the pen position.
 struct Shaped {
-  cv::Mat coverage;     // CV_8UC1, empty for a string without ink (spaces)
-  cv::Point offset;     // top left of `coverage` relative to the origin on the baseline
-  int advance = 0;      // [px]
-  int ascent = 0;       // [px] ink above the baseline
-  int descent = 0;      // [px] ink below it
+  cv::Mat coverage;  // CV_8UC1, empty for a string without ink (spaces)
+  cv::Point offset;  // top left of `coverage` relative to the origin on the baseline
+  int advance = 0;   // [px]
+  int ascent = 0;    // [px] ink above the baseline
+  int descent = 0;   // [px] ink below it
 };
 
 class Font {

@@ -222,7 +222,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
   plotFigure(base + "_phi", dataBlock("p", {tm, phi, rs}),
              "set title 'The Barrel: rotation angle φ of C (unwrapped) over the whole run'\n"
              "set xlabel 'time [min]'\nset ylabel 'φ [rad]'\nset y2label 'roll rate [rad/s]'\n"
-             "set y2tics\nset ytics nomirror\n"
+             "set y2tics\nset ytics nomirror\nset key below\n"
              "plot $p using 1:2 with lines lt 7 title 'φ', "
              "$p using 1:3 axes x1y2 with lines lt 6 dt 1 lw 0.8 title 'roll rate (1-s mean)'\n",
              1400, 480);
@@ -330,12 +330,15 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   const std::string metric_label =
       label == labels.end() ? gnuplotString(metric) + " noenhanced" : gnuplotString(label->second);
   const std::string seeds = n_min == n_max ? fmt::format("{}", n_max) : fmt::format("{}-{}", n_min, n_max);
+  // The title names what is plotted; a second line, the cells held fixed. The key goes below the x label here,
+  // as a plot title and a key both above the plot would push each other out of the frame.
+  const std::string title =
+      gnuplotString(fmt::format("{} vs {}, mean ± std over {} seeds per cell", metric, x->key, seeds)) +
+      (fixed.empty() ? std::string() : ".\"\\n\"." + gnuplotString(fmt::format("{}", fmt::join(where, ", "))));
   std::string body = fmt::format(
       "set title {} noenhanced\nset xlabel {} noenhanced\nset ylabel {}\nset xrange [{}:{}]\n"
-      "set xtics ({}) noenhanced\nunset mxtics\nset grid noxtics ytics\nplot {}\n",
-      gnuplotString(fmt::format("{} vs {}, mean ± std over {} seeds per cell{}", metric, x->key, seeds,
-                                fixed.empty() ? std::string() : fmt::format("; {}", fmt::join(where, ", ")))),
-      gnuplotString(x->key), metric_label, lo - pad, hi + pad, tics, plot);
+      "set xtics ({}) noenhanced\nunset mxtics\nset grid noxtics ytics\nset key below\nplot {}\n",
+      title, gnuplotString(x->key), metric_label, lo - pad, hi + pad, tics, plot);
   ensureWritableDirectory(fs::path(base).parent_path().empty() ? "." : fs::path(base).parent_path().string());
   plotFigure(base, data, body, 1100, 560);
 }
