@@ -25,7 +25,7 @@ cd /
 [ -f "$tmp/run/meta.json" ] || fail "no meta.json"
 grep -q "\"file\": \"$p/share/gso/scenes/fig2_barrel.yaml\"" "$tmp/run/meta.json" || fail "meta.json does not name the installed scene"
 rows=$(wc -l < "$tmp/run/trace.csv")
-[ "$rows" = 101 ] || fail "trace.csv has $rows lines, expected 100 rows at 50 Hz and a header"
+[ "$rows" = 51 ] || fail "trace.csv has $rows lines, expected 50 rows (2 s at fig2_barrel's 25 Hz) and a header"
 "$p/bin/gso" params sphere_sine > "$tmp/params.txt" || fail "gso params sphere_sine failed"
 grep -q "robot.type" "$tmp/params.txt" || fail "gso params sphere_sine lists no robot.type"
 
