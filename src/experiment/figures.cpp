@@ -5,6 +5,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <map>
 
 #include <fmt/format.h>
@@ -52,6 +53,26 @@ std::string gnuplotString(const std::string& text) {
   return q + "'";
 }
 
+// Cairo stamps a PDF with the time it was written (it ignores SOURCE_DATE_EPOCH), so the same data would give
+// a different file each time. The date is set to the epoch in place: the same length, so the PDF's byte offsets
+// stay valid.
+void fixPdfCreationDate(const std::string& pdf) {
+  std::fstream f(pdf, std::ios::in | std::ios::out | std::ios::binary);
+  std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
+  const std::string key = "/CreationDate (D:";
+  const size_t at = text.find(key);
+  if (at == std::string::npos || at + key.size() + 15 > text.size()) return;
+  const size_t date = at + key.size();
+  for (size_t i = 0; i < 14; ++i) {
+    if (!std::isdigit(static_cast<unsigned char>(text[date + i]))) return;
+  }
+  if (text[date + 14] != 'Z') return;
+  f.clear();
+  f.seekp(static_cast<std::streamoff>(date));
+  f.write("19700101000000", 14);
+  if (!f) throw UserError(fmt::format("'{}': cannot fix its creation date", pdf));
+}
+
 }  // namespace
 
 std::string dataBlock(const std::string& name, const std::vector<std::vector<double>>& columns) {
@@ -90,6 +111,7 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
     throw UserError(
         fmt::format("gnuplot failed on '{}.gp' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
   }
+  if (std::filesystem::exists(pdf + ".partial")) fixPdfCreationDate(pdf + ".partial");
   for (const auto& f : {png, svg, pdf}) {
     std::error_code ec;
     std::filesystem::rename(f + ".partial", f, ec);

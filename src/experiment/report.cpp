@@ -159,7 +159,7 @@ Document buildReport(const json& s) {
 
   d.push_back(section({text("Fig. 2: the Barrel's sweep")}));
   d.push_back(paragraph(figureLine("Fig. 2", "fig2")));
-  d.push_back(paragraph({image("phi over the run", "figures/fig2_phi.png")}));
+  d.push_back(paragraph({image("φ over the whole run", "figures/fig2_phi.png")}));
   const json& window = at(f2, "window_s");
   const json& w0 = window.is_array() && window.size() == 2 ? window[0] : json();
   const json& w1 = window.is_array() && window.size() == 2 ? window[1] : json();

@@ -265,11 +265,14 @@ long long reproducePaper(const ReproduceOptions& o) {
                  std::chrono::duration<double>(t_end - t_videos).count(),
                  std::chrono::duration<double>(t_end - t0).count());
   }
-  s["timing"] = {{"wall_time_s", std::chrono::duration<double>(t_end - t0).count()},
-                 {"videos_wall_time_s", std::chrono::duration<double>(t_end - t_videos).count()}};
   writeFileAtomically((out / "report.md").string(), reportMarkdown(s));
   writeFileAtomically((out / "report.html").string(), reportHtml(s));
   writeFileAtomically((out / "summary.json").string(), s.dump(2) + "\n");
+  // The times differ from one identical reproduction to the next (and a resumed one reuses runs): they go to
+  // timing.json, so that summary.json and the reports hold only results, as a batch's summary.json does.
+  const json timing = {{"wall_time_s", std::chrono::duration<double>(t_end - t0).count()},
+                       {"videos_wall_time_s", std::chrono::duration<double>(t_end - t_videos).count()}};
+  writeFileAtomically((out / "timing.json").string(), timing.dump(2) + "\n");
   return failed;
 }
 

@@ -673,6 +673,24 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
   EXPECT_GT(fs::file_size(d / "again.png"), 1000u);
   EXPECT_GT(fs::file_size(d / "again.svg"), 1000u);
   EXPECT_EQ(gso("figure fig9 --out " + (d / "x.png").string()).status, 2);
+  // The same runs draw the same files, byte for byte: the PDF's creation date is set to the epoch.
+  for (const char* ext : {".png", ".svg", ".pdf"}) {
+    EXPECT_EQ(readFile(d / (std::string("again") + ext)),
+              readFile(d / "paper" / "figures" / (std::string("fig4") + ext)))
+        << ext;
+  }
+  EXPECT_THAT(readFile(d / "again.pdf"), HasSubstr("/CreationDate (D:19700101000000Z)"));
+  // The times are in timing.json; summary.json holds only results, so a resumed reproduction writes it again
+  // byte for byte.
+  EXPECT_FALSE(s.contains("timing"));
+  EXPECT_TRUE(nlohmann::json::parse(readFile(d / "paper" / "timing.json"))["wall_time_s"].is_number());
+  const std::string summary = readFile(d / "paper" / "summary.json");
+  ASSERT_EQ(
+      gso("reproduce --runs 2 --duration 20 --barrel-duration 30 --no-video --jobs 2 --out " + (d / "paper").string())
+          .status,
+      0);
+  EXPECT_EQ(readFile(d / "paper" / "summary.json"), summary);
+  EXPECT_EQ(readFile(d / "paper" / "report.md"), md);
 }
 
 // The README's sweep, as a user types it on a fresh clone, then its figure.
