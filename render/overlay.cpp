@@ -190,7 +190,7 @@ void drawChart(cv::Mat& frame, const Chart& chart, const cv::Rect& box, const Ov
     // Centred under its tick, but kept inside the chart's box: the last label of a window ending at a round
     // time ("1800") would otherwise be cut at the panel's edge.
     const int lw = textSize(label, st.tick_font).width;
-    const int lx = std::clamp(xx - lw / 2, box.x, box.x + box.width - 1 - lw);
+    const int lx = std::max(box.x, std::min(xx - lw / 2, box.x + box.width - 1 - lw));  // wider than the box: left
     drawText(frame, label, {lx, plot.y + plot.height + st.pad / 2 + tick_sz.height + 2}, st.tick_font, kDimText);
   }
   if (last) {

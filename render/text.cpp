@@ -77,8 +77,15 @@ class Font {
     key += std::to_string(size);
     const auto it = cache_.find(key);
     if (it != cache_.end()) return it->second;
-    if (cache_.size() >= 4096) cache_.clear();  // strings that change every frame (the header) must not pile up
-    return cache_.emplace(std::move(key), shape(text, size)).first->second;
+    // Strings that change every frame (the header's time) must not pile up: the cache is emptied at 4096
+    // strings or 8 MiB of masks, whichever comes first (a 2160p header line is about 80 kB).
+    if (cache_.size() >= 4096 || bytes_ > (8u << 20)) {
+      cache_.clear();
+      bytes_ = 0;
+    }
+    Shaped shaped = shape(text, size);
+    bytes_ += shaped.coverage.total();
+    return cache_.emplace(std::move(key), std::move(shaped)).first->second;
   }
 
  private:
@@ -99,14 +106,22 @@ class Font {
     return baseline_[size] = bottom - m;
   }
 
+  // The pen's advance over `text`, side bearings and spaces included: the distance it moves a glyph after it.
+  // (getTextSize alone gives the ink's width, and for a string of spaces a negative height.)
+  int advance(const std::string& text, int size) {
+    int base = 0;
+    return ft_->getTextSize("|" + text + "|", size, -1, &base).width - ft_->getTextSize("||", size, -1, &base).width;
+  }
+
   Shaped shape(const std::string& text, int size) {
     Shaped s;
+    s.advance = std::max(0, advance(text, size));
     int base = 0;
-    const cv::Size sz = ft_->getTextSize(text, size, -1, &base);
-    s.advance = sz.width;
+    const cv::Size bars = ft_->getTextSize("|" + text + "|", size, -1, &base);
     const int m = size;  // room for overhangs on every side
     const int baseline = m + baselineBelowOrigin(size);
-    cv::Mat canvas(sz.height + base + 2 * m + size, sz.width + 2 * m, CV_8UC3, cv::Scalar::all(0));
+    cv::Mat canvas(std::max(bars.height, 0) + std::max(base, 0) + 2 * m + size, s.advance + 2 * m + 2 * size, CV_8UC3,
+                   cv::Scalar::all(0));
     ft_->putText(canvas, text, {m, m}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
     cv::Mat gray;
     cv::extractChannel(canvas, gray, 0);
@@ -121,6 +136,7 @@ class Font {
 
   cv::Ptr<cv::freetype::FreeType2> ft_;
   std::unordered_map<std::string, Shaped> cache_;
+  size_t bytes_ = 0;  // of the masks in cache_
   std::map<int, int> baseline_;
 };
 
@@ -129,7 +145,8 @@ Font& threadFont() {
   return font;
 }
 
-int subSize(int size) { return std::max(1, static_cast<int>(std::lround(kSubScale * size))); }
+// At least 9 px (or the text's own size below that): smaller, a subscript z is a dash.
+int subSize(int size) { return std::max(static_cast<int>(std::lround(kSubScale * size)), std::min(size, 9)); }
 int subDrop(int size) { return static_cast<int>(std::lround(kSubDrop * size)); }
 
 // dst += (color - dst) * coverage / 255, per channel, over the part of `s` at `pen` that lies in the frame.

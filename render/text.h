@@ -6,7 +6,7 @@
 // Shaping a string with FreeType and HarfBuzz costs about 40 µs, ten times a Hershey string, and an overlay
 // draws some 40 strings a frame; nearly all of them (titles, ticks, legends) repeat from frame to frame, so
 // each (string, size) is shaped once into a coverage mask and later drawn by blending that mask. The cache is
-// per thread, as FreeType's objects are not thread-safe.
+// per thread, as FreeType's objects are not thread-safe, and bounded (4096 strings, 8 MiB of masks).
 #pragma once
 
 #include <opencv2/core.hpp>

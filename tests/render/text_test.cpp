@@ -60,6 +60,12 @@ TEST(Text, AnUnderscoreIsASubscriptOnlyWithMarkup) {
   // A braced group is one subscript; a trailing underscore stays.
   EXPECT_EQ(measureText("C_{11}", 20, Markup::Subscripts).width,
             measureText("C", 20).width + measureText("11", 14).width);
+  // Spaces have an advance and no ink, alone or after a subscript; a subscript is at least 9 px.
+  EXPECT_GT(measureText(" ", 16).width, 0);
+  EXPECT_EQ(measureText(" ", 16).ascent, 0);
+  EXPECT_GT(measureText("a b", 16).width, measureText("ab", 16).width);
+  EXPECT_GT(measureText("ω_z ", 16, Markup::Subscripts).width, measureText("ω_z", 16, Markup::Subscripts).width);
+  EXPECT_EQ(measureText("x_1", 10, Markup::Subscripts).width, measureText("x", 10).width + measureText("1", 9).width);
   EXPECT_EQ(measureText("a_", 20, Markup::Subscripts).width, measureText("a_", 20).width);
 }
 
