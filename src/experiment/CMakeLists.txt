@@ -37,5 +37,11 @@ set(gso_figure_style_header ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/fig
 set(gso_figure_style_text "// Generated from src/experiment/figure_style.gp; do not edit.\n#pragma once\n\n")
 string(APPEND gso_figure_style_text "namespace gso::experiment {\ninline constexpr const char* kFigureStyle = ")
 string(APPEND gso_figure_style_text "R\"gso_gp(${gso_figure_style})gso_gp\";\n}  // namespace gso::experiment\n")
-file(CONFIGURE OUTPUT ${gso_figure_style_header} CONTENT "${gso_figure_style_text}" @ONLY)
+# Written only when the text changed (file(CONFIGURE) would also replace any @NAME@ in the style).
+if(EXISTS ${gso_figure_style_header})
+  file(READ ${gso_figure_style_header} gso_figure_style_old)
+endif()
+if(NOT "${gso_figure_style_old}" STREQUAL "${gso_figure_style_text}")
+  file(WRITE ${gso_figure_style_header} "${gso_figure_style_text}")
+endif()
 target_include_directories(gso_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

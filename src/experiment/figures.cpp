@@ -61,15 +61,28 @@ void fixPdfCreationDate(const std::string& pdf) {
   std::string text((std::istreambuf_iterator<char>(f)), std::istreambuf_iterator<char>());
   const std::string key = "/CreationDate (D:";
   const size_t at = text.find(key);
-  if (at == std::string::npos || at + key.size() + 15 > text.size()) return;
+  if (at == std::string::npos) return;
   const size_t date = at + key.size();
-  for (size_t i = 0; i < 14; ++i) {
-    if (!std::isdigit(static_cast<unsigned char>(text[date + i]))) return;
+  // D:YYYYMMDDHHmmSS, then Z (UTC) or the local time's offset +HH'mm' / -HH'mm'.
+  const auto digits = [&](size_t from, size_t count) {
+    if (from + count > text.size()) return false;
+    for (size_t i = from; i < from + count; ++i) {
+      if (!std::isdigit(static_cast<unsigned char>(text[i]))) return false;
+    }
+    return true;
+  };
+  if (!digits(date, 14) || date + 15 > text.size()) return;
+  std::string epoch = "19700101000000";
+  const char zone = text[date + 14];
+  if (zone == '+' || zone == '-') {
+    if (!digits(date + 15, 2) || date + 20 > text.size() || text[date + 17] != '\'' || !digits(date + 18, 2)) return;
+    epoch += "+00'00";
+  } else if (zone != 'Z') {
+    return;
   }
-  if (text[date + 14] != 'Z') return;
   f.clear();
   f.seekp(static_cast<std::streamoff>(date));
-  f.write("19700101000000", 14);
+  f.write(epoch.data(), static_cast<std::streamsize>(epoch.size()));
   if (!f) throw UserError(fmt::format("'{}': cannot fix its creation date", pdf));
 }
 
@@ -103,7 +116,14 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
                              figure;
   writeFileAtomically(base + ".gp", script);
   // gnuplot gets the script's name as one argument: no shell sees any path.
-  const ProcessResult r = runProcess({"gnuplot", base + ".gp"});
+  if (findOnPath("gnuplot").empty()) {
+    throw UserError(
+        fmt::format("cannot draw '{}': gnuplot is not on PATH (Debian's gnuplot-nox; scripts/setup "
+                    "installs it)",
+                    base));
+  }
+  // In UTC (env, not a shell), so that the PDF's date has the same form in every time zone before it is fixed.
+  const ProcessResult r = runProcess({"env", "TZ=UTC0", "gnuplot", base + ".gp"});
   if (r.exit_status != 0) {
     for (const auto& f : {png, svg, pdf}) std::filesystem::remove(f + ".partial");
     std::string why = r.err;
@@ -120,12 +140,25 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
 }
 
 void plotRunsFigure(const std::string& base, const RunsFigure& f) {
-  const size_t n = f.guided_mean.size();
-  std::vector<double> xg, xu;
-  for (size_t i = 0; i < n; ++i) {
-    xg.push_back(static_cast<double>(i) + 1 - 0.15);
-    xu.push_back(static_cast<double>(i) + 1 + 0.15);
+  GSO_CHECK(f.guided_mean.size() == f.guided_std.size() && f.unguided_mean.size() == f.unguided_std.size() &&
+                (f.guided_index.empty() || f.guided_index.size() == f.guided_mean.size()) &&
+                (f.unguided_index.empty() || f.unguided_index.size() == f.unguided_mean.size()),
+            "a runs figure's columns differ in length");
+  // Each group at its runs' own numbers (1-based), so a group with a missing run keeps the others in place.
+  const auto positions = [](const std::vector<double>& means, const std::vector<long long>& index, double shift) {
+    std::vector<double> x;
+    for (size_t i = 0; i < means.size(); ++i) {
+      x.push_back(static_cast<double>(index.empty() ? static_cast<long long>(i) : index[i]) + 1 + shift);
+    }
+    return x;
+  };
+  const std::vector<double> xg = positions(f.guided_mean, f.guided_index, -0.15),
+                            xu = positions(f.unguided_mean, f.unguided_index, 0.15);
+  double last = 0;
+  for (const auto* x : {&xg, &xu}) {
+    for (double v : *x) last = std::max(last, std::round(v));
   }
+  const size_t n = static_cast<size_t>(last);
   const SampleStats g = describe(f.guided_mean), u = describe(f.unguided_mean);
   const double all_x = static_cast<double>(n) + 2;
   std::string data = dataBlock("guided", {xg, f.guided_mean, f.guided_std}) +
@@ -138,9 +171,11 @@ void plotRunsFigure(const std::string& base, const RunsFigure& f) {
   }
   // The left panel's y range is fitted to the error bars (mean +- std) of every point, the "all" points too.
   double lo = std::min(g.mean - g.std, u.mean - u.std), hi = std::max(g.mean + g.std, u.mean + u.std);
-  for (size_t i = 0; i < n; ++i) {
-    lo = std::min({lo, f.guided_mean[i] - f.guided_std[i], f.unguided_mean[i] - f.unguided_std[i]});
-    hi = std::max({hi, f.guided_mean[i] + f.guided_std[i], f.unguided_mean[i] + f.unguided_std[i]});
+  for (const auto& [mean, std] : {std::pair{&f.guided_mean, &f.guided_std}, {&f.unguided_mean, &f.unguided_std}}) {
+    for (size_t i = 0; i < mean->size(); ++i) {
+      lo = std::min(lo, (*mean)[i] - (*std)[i]);
+      hi = std::max(hi, (*mean)[i] + (*std)[i]);
+    }
   }
   const double pad = 0.04 * std::max(hi - lo, 1e-9);
   std::string body = "set multiplot title " + gnuplotString(f.title) + ".\"\\n\"\n";
@@ -186,6 +221,8 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
   f.guided_std = runStds(guided, metric);
   f.unguided_mean = runMeans(unguided, metric);
   f.unguided_std = runStds(unguided, metric);
+  f.guided_index = guided.index;
+  f.unguided_index = unguided.index;
   const char* trace_column = spin ? column::kOmega[2] : column::kSpeed;
   for (int k = 0; k < 2; ++k) {
     std::vector<double> t, v;
@@ -331,9 +368,10 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
     }
     data += dataBlock(fmt::format("line{}", l), {px, pm, ps});
     const std::string title = by ? gnuplotString(by->key + " = " + lines[l]) + " noenhanced" : std::string("notitle");
-    // Line types 1-5 of the shared style, solid, one per --by value.
-    plot += fmt::format("{}$line{} using 1:2:3 with yerrorlines lt {} dt 1 lw 2 {}{}", l ? ", " : "", l, l % 5 + 1,
-                        by ? "title " : "", title);
+    // The shared style's curve line types (not 6 and 7, the secondary and phi lines), solid, one per --by value.
+    constexpr int kCurveTypes[] = {1, 2, 3, 4, 5, 8, 9};
+    plot += fmt::format("{}$line{} using 1:2:3 with yerrorlines lt {} dt 1 lw 2 {}{}", l ? ", " : "", l,
+                        kCurveTypes[l % std::size(kCurveTypes)], by ? "title " : "", title);
   }
   if (n_max == 0) throw UserError(fmt::format("'{}/cells.csv' has no complete cell for metric '{}'", dir, metric));
   const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());

@@ -680,6 +680,12 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
         << ext;
   }
   EXPECT_THAT(readFile(d / "again.pdf"), HasSubstr("/CreationDate (D:19700101000000Z)"));
+  // ... in any time zone (a POSIX TZ, so no zoneinfo file is needed).
+  ASSERT_EQ(shell("TZ=CET-1 " + std::string(GSO_EXE) + " figure fig4 --in " + (d / "paper").string() + " --out " +
+                  (d / "tz.png").string())
+                .status,
+            0);
+  EXPECT_EQ(readFile(d / "tz.pdf"), readFile(d / "again.pdf"));
   // The times are in timing.json; summary.json holds only results, so a resumed reproduction writes it again
   // byte for byte.
   EXPECT_FALSE(s.contains("timing"));
@@ -691,6 +697,16 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
       0);
   EXPECT_EQ(readFile(d / "paper" / "summary.json"), summary);
   EXPECT_EQ(readFile(d / "paper" / "report.md"), md);
+
+  // A group with a run missing is drawn from its complete runs, each at its own run number.
+  fs::remove(d / "paper" / "unguided" / "run-000" / "meta.json");
+  const Result m = gso("figure fig3 --in " + (d / "paper").string() + " --out " + (d / "missing").string());
+  ASSERT_EQ(m.status, 0) << m.output;
+  EXPECT_THAT(m.output, HasSubstr("1 of 2 runs have no meta.json"));
+  const std::string gp = readFile(d / "missing.gp");
+  const std::string unguided = gp.substr(gp.find("$unguided << EOD\n"), gp.find("$allg") - gp.find("$unguided"));
+  EXPECT_EQ(std::count(unguided.begin(), unguided.end(), '\n'), 3) << unguided;  // header, one row, EOD
+  EXPECT_THAT(unguided, HasSubstr("\n2.15 ")) << "run 2 (index 1) at its own place";
 }
 
 // The README's sweep, as a user types it on a fresh clone, then its figure.
