@@ -15,6 +15,12 @@ FileDigest Digester::digest() const {
   return {bytes_, hex};
 }
 
+std::string fnv1a64Of(const std::string& text) {
+  Digester d;
+  d.add(text.data(), text.size());
+  return d.digest().fnv1a64;
+}
+
 FileDigest digestFile(const std::string& path) {
   std::FILE* f = std::fopen(path.c_str(), "rb");
   if (!f) throw UserError("cannot read '" + path + "': " + std::strerror(errno));

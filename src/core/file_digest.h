@@ -34,4 +34,8 @@ class Digester {
 // Throws UserError naming the file when it cannot be read.
 FileDigest digestFile(const std::string& path);
 
+// The FNV-1a hash of a string (16 lower-case hex digits): meta.json records one of its own summary, so that an
+// edited or damaged summary is not kept on resume either.
+std::string fnv1a64Of(const std::string& text);
+
 }  // namespace gso

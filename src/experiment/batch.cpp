@@ -172,8 +172,15 @@ void createDirectory(Prepared& p) {
   if (old != record) writeFileAtomically(record_file.string(), text);
 }
 
-// Why a run whose meta.json says complete is not (its trace is not the one meta.json describes), or "".
+// Why a run whose meta.json says complete is not (its trace is not the one meta.json describes, or its summary
+// is not the one it was written with), or "".
 std::string traceProblem(const fs::path& run_dir, const json& meta) {
+  if (!meta.value("summary_fnv1a64", json()).is_string() || !meta.value("summary", json()).is_object()) {
+    return "its meta.json records no summary hash (written by an older gso)";
+  }
+  if (fnv1a64Of(meta["summary"].dump()) != meta["summary_fnv1a64"].get<std::string>()) {
+    return "its meta.json's summary has another hash than it records (edited or damaged?)";
+  }
   const json trace = meta.value("trace", json());
   if (!trace.is_object() || !trace.value("bytes", json()).is_number_unsigned() ||
       !trace.value("fnv1a64", json()).is_string()) {

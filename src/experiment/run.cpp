@@ -182,6 +182,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
     // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
     const FileDigest digest = trace.digest();
     j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
+    // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
+    j["summary_fnv1a64"] = fnv1a64Of(j["summary"].dump());
     writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   } catch (...) {
     std::error_code ec;

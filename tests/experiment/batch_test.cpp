@@ -470,6 +470,28 @@ TEST(Batch, ARunWhoseTraceWasDamagedLaterIsRunAgain) {
   EXPECT_EQ(meta["trace"]["fnv1a64"].get<std::string>().size(), 16u);
 }
 
+// A run whose meta.json's summary was changed later (a digit lost, as the fuzz test once did it) is run again,
+// so that the batch's summaries are the same as a clean batch's.
+TEST(Batch, ARunWhoseSummaryWasEditedLaterIsRunAgain) {
+  const fs::path d = tempDir("edited");
+  const std::string scene = writeScene(d, kShortScene);
+  BatchOptions o = options(scene, d / "out", 2, 2);
+  runBatch(o);
+  const std::string summary = readFile(d / "out" / "summary.csv");
+  nlohmann::json meta = readJson(d / "out" / "run-001" / "meta.json");
+  meta["summary"]["distance"] = meta["summary"]["distance"].get<double>() * 0.9;
+  std::ofstream(d / "out" / "run-001" / "meta.json") << meta.dump(2);
+  EXPECT_THAT(missingRuns(readBatchRecord((d / "out").string()))[0].reason,
+              HasSubstr("its meta.json's summary has another hash than it records"));
+  o.progress = true;
+  ::testing::internal::CaptureStderr();
+  const BatchResult r = runBatch(o);
+  const std::string log = ::testing::internal::GetCapturedStderr();
+  EXPECT_EQ(r.skipped_existing, 1);
+  EXPECT_THAT(log, HasSubstr("run-001: its meta.json's summary has another hash than it records (edited or damaged?)"));
+  EXPECT_EQ(readFile(d / "out" / "summary.csv"), summary);
+}
+
 // The same batch spelled otherwise (overrides in another order, a duration in other units, the scene by a
 // path through a symbolic link) is the same batch: it resumes instead of being refused.
 TEST(Batch, TheSameBatchSpelledOtherwiseResumes) {
