@@ -36,6 +36,7 @@ if(GSO_WITH_OSMESA)
     COMMAND ${CMAKE_COMMAND} -DSHADER_DIR=${GSO_SHADER_SOURCE_DIR} -DSHADERS=${gso_shader_arg}
             -DOUTPUT=${gso_embedded} -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
     DEPENDS ${gso_shader_paths} ${CMAKE_CURRENT_SOURCE_DIR}/embed_shaders.cmake
+            ${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake
     COMMENT "Embedding GLSL shaders" VERBATIM)
   target_sources(gso_render PRIVATE gl_program.cpp osmesa_renderer.cpp ${gso_embedded})
   target_compile_definitions(gso_render PUBLIC GSO_HAVE_OSMESA PRIVATE GL_GLEXT_PROTOTYPES=1)

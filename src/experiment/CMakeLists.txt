@@ -29,19 +29,9 @@ target_link_libraries(gso_experiment
 # directory; editing the file reconfigures and rebuilds.
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/figure_style.gp)
 file(READ ${CMAKE_CURRENT_SOURCE_DIR}/figure_style.gp gso_figure_style)
-string(FIND "${gso_figure_style}" ")gso_gp\"" gso_bad_delimiter)
-if(NOT gso_bad_delimiter EQUAL -1)
-  message(FATAL_ERROR "figure_style.gp contains the raw-string delimiter")
-endif()
-set(gso_figure_style_header ${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/figure_style.h)
-set(gso_figure_style_text "// Generated from src/experiment/figure_style.gp; do not edit.\n#pragma once\n\n")
-string(APPEND gso_figure_style_text "namespace gso::experiment {\ninline constexpr const char* kFigureStyle = ")
-string(APPEND gso_figure_style_text "R\"gso_gp(${gso_figure_style})gso_gp\";\n}  // namespace gso::experiment\n")
-# Written only when the text changed (file(CONFIGURE) would also replace any @NAME@ in the style).
-if(EXISTS ${gso_figure_style_header})
-  file(READ ${gso_figure_style_header} gso_figure_style_old)
-endif()
-if(NOT "${gso_figure_style_old}" STREQUAL "${gso_figure_style_text}")
-  file(WRITE ${gso_figure_style_header} "${gso_figure_style_text}")
-endif()
+include(${PROJECT_SOURCE_DIR}/cmake/EmbedText.cmake)
+gso_raw_string(gso_figure_style_literal "${gso_figure_style}" gso_gp figure_style.gp)
+gso_write_if_changed(${CMAKE_CURRENT_BINARY_DIR}/generated/experiment/figure_style.h
+  "// Generated from src/experiment/figure_style.gp; do not edit.\n#pragma once\n\nnamespace gso::experiment {\n\
+inline constexpr const char* kFigureStyle = ${gso_figure_style_literal};\n}  // namespace gso::experiment\n")
 target_include_directories(gso_experiment PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
