@@ -89,37 +89,40 @@ class Font {
   }
 
  private:
-  // FreeType2::putText places its origin at the text's top, by a size-dependent amount; the baseline's row
-  // is found once per size from the bottom of an "H" drawn at the same origin.
-  int baselineBelowOrigin(int size) {
-    const auto it = baseline_.find(size);
-    if (it != baseline_.end()) return it->second;
-    const int m = size;
-    cv::Mat canvas(3 * size + 2 * m, 2 * size + 2 * m, CV_8UC3, cv::Scalar::all(0));
-    ft_->putText(canvas, "H", {m, m}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
-    std::vector<cv::Point> ink;
+  // What depends on the size alone, found once per size.
+  struct SizeMetrics {
+    // FreeType2::putText places its origin at the text's top, by a size-dependent amount: the baseline's row
+    // is the bottom of an "H" drawn at the same origin.
+    int baseline_below_origin = 0;
+    // The advance over a string is measured between two bars: getTextSize alone gives the ink's width (no
+    // side bearings, and for a string of spaces a negative height), so the bars' own width is subtracted.
+    int bars_width = 0;
+  };
+
+  const SizeMetrics& metrics(int size) {
+    const auto it = metrics_.find(size);
+    if (it != metrics_.end()) return it->second;
+    SizeMetrics m;
+    const int margin = size;
+    cv::Mat canvas(3 * size + 2 * margin, 2 * size + 2 * margin, CV_8UC3, cv::Scalar::all(0));
+    ft_->putText(canvas, "H", {margin, margin}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
     cv::Mat gray;
     cv::extractChannel(canvas, gray, 0);
-    cv::findNonZero(gray > 127, ink);
-    int bottom = m;
-    for (const cv::Point& p : ink) bottom = std::max(bottom, p.y + 1);
-    return baseline_[size] = bottom - m;
-  }
-
-  // The pen's advance over `text`, side bearings and spaces included: the distance it moves a glyph after it.
-  // (getTextSize alone gives the ink's width, and for a string of spaces a negative height.)
-  int advance(const std::string& text, int size) {
+    const cv::Rect h = cv::boundingRect(gray > 127);
+    m.baseline_below_origin = std::max(margin, h.y + h.height) - margin;
     int base = 0;
-    return ft_->getTextSize("|" + text + "|", size, -1, &base).width - ft_->getTextSize("||", size, -1, &base).width;
+    m.bars_width = ft_->getTextSize("||", size, -1, &base).width;
+    return metrics_[size] = m;
   }
 
   Shaped shape(const std::string& text, int size) {
+    const SizeMetrics& sm = metrics(size);
     Shaped s;
-    s.advance = std::max(0, advance(text, size));
     int base = 0;
     const cv::Size bars = ft_->getTextSize("|" + text + "|", size, -1, &base);
+    s.advance = std::max(0, bars.width - sm.bars_width);
     const int m = size;  // room for overhangs on every side
-    const int baseline = m + baselineBelowOrigin(size);
+    const int baseline = m + sm.baseline_below_origin;
     cv::Mat canvas(std::max(bars.height, 0) + std::max(base, 0) + 2 * m + size, s.advance + 2 * m + 2 * size, CV_8UC3,
                    cv::Scalar::all(0));
     ft_->putText(canvas, text, {m, m}, size, cv::Scalar::all(255), -1, cv::LINE_AA, false);
@@ -137,7 +140,7 @@ class Font {
   cv::Ptr<cv::freetype::FreeType2> ft_;
   std::unordered_map<std::string, Shaped> cache_;
   size_t bytes_ = 0;  // of the masks in cache_
-  std::map<int, int> baseline_;
+  std::map<int, SizeMetrics> metrics_;
 };
 
 Font& threadFont() {
