@@ -140,23 +140,19 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
 }
 
 void plotRunsFigure(const std::string& base, const RunsFigure& f) {
-  GSO_CHECK(f.guided_mean.size() == f.guided_std.size() && f.unguided_mean.size() == f.unguided_std.size() &&
-                (f.guided_index.empty() || f.guided_index.size() == f.guided_mean.size()) &&
-                (f.unguided_index.empty() || f.unguided_index.size() == f.unguided_mean.size()),
+  GSO_CHECK(f.guided_mean.size() == f.guided_std.size() && f.guided_index.size() == f.guided_mean.size() &&
+                f.unguided_mean.size() == f.unguided_std.size() && f.unguided_index.size() == f.unguided_mean.size(),
             "a runs figure's columns differ in length");
   // Each group at its runs' own numbers (1-based), so a group with a missing run keeps the others in place.
-  const auto positions = [](const std::vector<double>& means, const std::vector<long long>& index, double shift) {
+  const auto positions = [](const std::vector<long long>& index, double shift) {
     std::vector<double> x;
-    for (size_t i = 0; i < means.size(); ++i) {
-      x.push_back(static_cast<double>(index.empty() ? static_cast<long long>(i) : index[i]) + 1 + shift);
-    }
+    for (const long long i : index) x.push_back(static_cast<double>(i) + 1 + shift);
     return x;
   };
-  const std::vector<double> xg = positions(f.guided_mean, f.guided_index, -0.15),
-                            xu = positions(f.unguided_mean, f.unguided_index, 0.15);
-  double last = 0;
-  for (const auto* x : {&xg, &xu}) {
-    for (double v : *x) last = std::max(last, std::round(v));
+  const std::vector<double> xg = positions(f.guided_index, -0.15), xu = positions(f.unguided_index, 0.15);
+  long long last = 0;  // the highest run number of either group
+  for (const auto* index : {&f.guided_index, &f.unguided_index}) {
+    for (const long long i : *index) last = std::max(last, i + 1);
   }
   const size_t n = static_cast<size_t>(last);
   const SampleStats g = describe(f.guided_mean), u = describe(f.unguided_mean);

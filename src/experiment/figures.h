@@ -22,7 +22,7 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
 struct RunsFigure {
   std::string title, ylabel, trace_ylabel;
   std::vector<double> guided_mean, guided_std, unguided_mean, unguided_std;
-  std::vector<long long> guided_index, unguided_index;  // run index (0-based) of each mean; empty: 0, 1, ...
+  std::vector<long long> guided_index, unguided_index;                          // run index (0-based) of each mean
   std::vector<std::vector<double>> guided_t, guided_v, unguided_t, unguided_v;  // 2 traces each [min], value
   std::vector<int> trace_runs;  // run indices (0-based, = seed) of the traces; drawn 1-based like the x axis
 };
