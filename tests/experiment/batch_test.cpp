@@ -50,6 +50,15 @@ nlohmann::json summaryOf(const fs::path& dir) {
   return j;
 }
 
+// Runs the batch with its progress on (off a terminal: one line per run) and returns its result and what it
+// printed.
+std::pair<BatchResult, std::string> runBatchLogged(BatchOptions o) {
+  o.progress = true;
+  ::testing::internal::CaptureStderr();
+  const BatchResult r = runBatch(o);
+  return {r, ::testing::internal::GetCapturedStderr()};
+}
+
 std::string runDir(int i) {
   char buf[16];
   std::snprintf(buf, sizeof buf, "run-%03d", i);
@@ -137,11 +146,7 @@ TEST(Batch, ResumeRedoesOnlyIncompleteRuns) {
   fs::remove_all(d / "out" / "run-004");
   fs::resize_file(d / "out" / "run-003" / "trace.csv", 100);
   fs::remove(d / "out" / "run-003" / "meta.json");
-  BatchOptions again = o;
-  again.progress = true;  // off a terminal: one line per run
-  ::testing::internal::CaptureStderr();
-  const BatchResult r = runBatch(again);
-  const std::string log = ::testing::internal::GetCapturedStderr();
+  const auto [r, log] = runBatchLogged(o);
   EXPECT_THAT(log, HasSubstr("run-003 (seed 3): complete"));
   EXPECT_THAT(log, HasSubstr("kept 3 complete runs"));
   EXPECT_THAT(log, ::testing::Not(HasSubstr("run-001")));
@@ -457,10 +462,7 @@ TEST(Batch, ARunWhoseTraceWasDamagedLaterIsRunAgain) {
   std::ofstream(d / "out" / "run-001" / "trace.csv", std::ios::binary) << bad;
   fs::resize_file(d / "out" / "run-002" / "trace.csv", 50);
   EXPECT_THAT(missingRuns(readBatchRecord((d / "out").string()))[0].reason, HasSubstr("another hash"));
-  o.progress = true;
-  ::testing::internal::CaptureStderr();
-  const BatchResult r = runBatch(o);
-  const std::string log = ::testing::internal::GetCapturedStderr();
+  const auto [r, log] = runBatchLogged(o);
   EXPECT_EQ(r.skipped_existing, 1);
   EXPECT_THAT(log, HasSubstr("run-001: its trace.csv has another hash than its meta.json records (damaged?)"));
   EXPECT_THAT(log, HasSubstr("run-002: its trace.csv has another size than its meta.json records (damaged?)"));
@@ -483,10 +485,7 @@ TEST(Batch, ARunWhoseSummaryWasEditedLaterIsRunAgain) {
   std::ofstream(d / "out" / "run-001" / "meta.json") << meta.dump(2);
   EXPECT_THAT(missingRuns(readBatchRecord((d / "out").string()))[0].reason,
               HasSubstr("its meta.json's summary has another hash than it records"));
-  o.progress = true;
-  ::testing::internal::CaptureStderr();
-  const BatchResult r = runBatch(o);
-  const std::string log = ::testing::internal::GetCapturedStderr();
+  const auto [r, log] = runBatchLogged(o);
   EXPECT_EQ(r.skipped_existing, 1);
   EXPECT_THAT(log, HasSubstr("run-001: its meta.json's summary has another hash than it records (edited or damaged?)"));
   EXPECT_EQ(readFile(d / "out" / "summary.csv"), summary);
