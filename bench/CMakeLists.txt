@@ -3,3 +3,12 @@ add_executable(gso_bench_physics bench_physics.cpp)
 target_link_libraries(gso_bench_physics PRIVATE gso_physics)
 add_executable(gso_bench_render bench_render.cpp)
 target_link_libraries(gso_bench_render PRIVATE gso_render gso_physics)
+# The ODE check (bench/ode-check, docs/model.md §3): the April-2007 Sphere in gso, and in ODE 0.16 when Debian's
+# libode-dev is installed (bench/ode-check installs it).
+add_executable(gso_bench_ode_check ode_check/gso_2007.cpp)
+target_link_libraries(gso_bench_ode_check PRIVATE gso_physics gso_scene)
+pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
+if(ODE_FOUND)
+  add_executable(gso_ode_2007 ode_check/ode_2007.cpp)
+  target_link_libraries(gso_ode_2007 PRIVATE PkgConfig::ODE)
+endif()

@@ -15,8 +15,9 @@ int solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, do
       const ImpulseBlock& b = p.blocks[k];
       if (b.kind == ImpulseBlock::Kind::Friction) {
         const int r = b.row;
-        const Eigen::Vector2d residual = p.v.segment<2>(r) + p.W.middleRows<2>(r) * lambda;
-        const Eigen::Matrix2d Wii = p.W.block<2, 2>(r, r);
+        const Eigen::Vector2d residual =
+            p.v.segment<2>(r) + p.W.middleRows<2>(r) * lambda + b.compliance * lambda.segment<2>(r);
+        const Eigen::Matrix2d Wii = p.W.block<2, 2>(r, r) + b.compliance * Eigen::Matrix2d::Identity();
         const Eigen::Vector2d old = lambda.segment<2>(r);
         Eigen::Vector2d next = old - Wii.ldlt().solve(residual);
         const double bound = b.normal_row >= 0 ? b.mu * lambda[b.normal_row] : b.bound;
@@ -36,7 +37,8 @@ int solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, do
         const double residual = p.v[r] + p.W.row(r).dot(lambda) - b.target;
         const double old = lambda[r];
         double next = old - residual / p.W(r, r);
-        next = b.kind == ImpulseBlock::Kind::UpperLimit ? std::min(0.0, next) : std::max(0.0, next);
+        if (b.kind == ImpulseBlock::Kind::UpperLimit) next = std::min(0.0, next);
+        if (b.kind == ImpulseBlock::Kind::LowerLimit) next = std::max(0.0, next);
         lambda[r] = next;
         change = std::max(change, std::abs(next - old));
       }

@@ -14,18 +14,23 @@ using RowMatrix = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxI
 
 struct ImpulseBlock {
   enum class Kind {
-    Friction,    // two rows (tangential x, y): want v = 0, |lambda| <= bound (= mu N dt), or <= mu lambda_n
+    // two rows (tangential x, y): want v + compliance lambda = 0 (0: no slip; > 0: ODE's force-dependent slip),
+    // |lambda| <= bound (= mu N dt), or <= mu lambda_n
+    Friction,
     UpperLimit,  // one row: want v <= target, lambda <= 0, lambda != 0 only where v = target
     LowerLimit,  // one row: want v >= target, lambda >= 0
     Normal,      // one row, a compliant contact: v + compliance lambda = target where lambda > 0, lambda >= 0
+    Equality,    // one row: want v = target, lambda free (a slider welded where its two stops meet)
   };
   Kind kind;
-  int row;                  // first row of the block
-  double bound;             // Friction: radius of the friction disc [N s] when normal_row < 0
-  double target;            // limits: velocity bound [m/s]; Normal: the velocity the spring-damper asks for [m/s]
-  double compliance = 0.0;  // Normal: [m/s per N s], the implicit spring-damper's softness
-  int normal_row = -1;      // Friction: the row of its contact's normal impulse, whose mu times bounds it
-  double mu = 0.0;          // Friction with normal_row: the Coulomb coefficient
+  int row;        // first row of the block
+  double bound;   // Friction: radius of the friction disc [N s] when normal_row < 0
+  double target;  // limits, Equality: velocity bound [m/s]; Normal: the velocity the spring-damper asks for [m/s]
+  // Normal: [m/s per N s], the implicit spring-damper's softness; Friction: the force-dependent slip
+  // (slip / step: the point creeps at slip x tangential force inside the cone)
+  double compliance = 0.0;
+  int normal_row = -1;  // Friction: the row of its contact's normal impulse, whose mu times bounds it
+  double mu = 0.0;      // Friction with normal_row: the Coulomb coefficient
 };
 
 struct ImpulseProblem {

@@ -99,6 +99,10 @@ struct ContactParams {
   double stiffness = 2.0e4;  // [N/m] normal penalty spring per contact point
   double damping = 100.0;    // [N s/m] normal damper per contact point
   double friction = 1.6;     // Coulomb coefficient (April 2007: foam roughness 2 x plastic 0.8)
+  // [m/(N s)] force-dependent slip, as ODE's dContactSlip1/2 in both tangential directions: inside the friction
+  // cone the contact point slides at slip x the tangential force, a tangential damper of 1/slip N s/m. 0: no
+  // slip inside the cone. April 2007: foam 0.1 + plastic 0.01 = 0.11.
+  double slip = 0.0;
   // [N m s] viscous torque -c_r w on the shell while it touches the ground. The 2007 code had none
   // (energy went into soft-contact slip); later lpzrobots scenes use tau = -0.1 w ("rolling friction").
   double rolling_friction = 0.1;

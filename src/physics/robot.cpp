@@ -74,7 +74,8 @@ struct Robot::Impl {
   std::array<ContactPoint, kMaxContacts> contacts{};
   int num_contacts = 0;
   int last_sweeps = 0;
-  bool momentum_valid = false;  // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
+  ContactObservation contact_state;  // of the last step's impulse solve
+  bool momentum_valid = false;       // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
   long long step_count = 0;
   double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
 
@@ -96,6 +97,8 @@ struct Robot::Impl {
   int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
   void applyForces();
   void solveImpulses();
+  template <typename Rows>
+  void observeContacts(const Rows& J, int contact_blocks);
   void factorShellInertia();
   void addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
   void integratePositions();
@@ -316,6 +319,8 @@ void Robot::Impl::solveImpulses() {
                             0.0};
       friction.normal_row = normal_row;
       friction.mu = pp.contact.friction;
+      // Force-dependent slip: v + (slip / h) lambda = 0, i.e. the point slides at slip x the force lambda / h.
+      friction.compliance = pp.contact.slip / dt;
       problem.blocks[problem.num_blocks++] = friction;
       addRow(contacts[c].offset, 0);
       addRow(contacts[c].offset, 1);
@@ -357,15 +362,18 @@ void Robot::Impl::solveImpulses() {
       if (forced[i] == 0 && std::abs(predicted) < stop - 1e-3) continue;
       const bool upper = forced[i] != 0 ? forced[i] > 0 : predicted > 0;
       const double target = ((upper ? stop : -stop) - qi) / dt;
-      problem.blocks[problem.num_blocks++] =
-          ImpulseBlock{upper ? ImpulseBlock::Kind::UpperLimit : ImpulseBlock::Kind::LowerLimit, rows, 0.0, target};
+      // Stops that meet at the centre (robot.range 0) weld the mass there: one two-sided row.
+      const ImpulseBlock::Kind kind = stop <= 0.0 ? ImpulseBlock::Kind::Equality
+                                      : upper     ? ImpulseBlock::Kind::UpperLimit
+                                                  : ImpulseBlock::Kind::LowerLimit;
+      problem.blocks[problem.num_blocks++] = ImpulseBlock{kind, rows, 0.0, target};
       column = 0;
       column[slider_u[i]] = 1;
       matter.multiplyByMInv(state, column, columns[rows]);
       slider_row[i] = rows;
       ++rows;
     }
-    if (rows == 0) return;
+    if (rows == 0) break;
 
     // W = J M^-1 J^T and v* = J u*.
     problem.W.resize(rows, rows);
@@ -427,7 +435,38 @@ void Robot::Impl::solveImpulses() {
         violated = true;
       }
     }
-    if (!violated) return;
+    if (!violated) break;
+  }
+  observeContacts(J, contact_blocks);
+}
+
+// What the step's contact did, from the impulses just solved and the velocities they left (u_star).
+template <typename Rows>
+void Robot::Impl::observeContacts(const Rows& J, int contact_blocks) {
+  ContactObservation& o = contact_state;
+  o = ContactObservation{};
+  o.points = num_contacts;
+  Eigen::Matrix<double, 6, 1> V;
+  for (int k = 0; k < 3; ++k) {
+    V[k] = u_star[shell_w + k];
+    V[3 + k] = u_star[shell_v + k];
+  }
+  const bool implicit = pp.contact.normal == NormalContact::Implicit;
+  for (int c = 0; c < num_contacts; ++c) o.normal_force += implicit ? 0.0 : contacts[c].normal;
+  for (int k = 0; k < contact_blocks; ++k) {
+    const ImpulseBlock& b = problem.blocks[k];
+    if (b.kind == ImpulseBlock::Kind::Normal) {
+      o.normal_force += lambda[b.row] / h;
+      continue;
+    }
+    const Eigen::Vector2d force = lambda.segment<2>(b.row) / h;
+    const Eigen::Vector2d v(J.row(b.row).dot(V), J.row(b.row + 1).dot(V));
+    o.friction_force[0] += force[0];
+    o.friction_force[1] += force[1];
+    o.slip_speed = std::max(o.slip_speed, v.norm());
+    o.slip_power -= force.dot(v);
+    const double bound = b.normal_row >= 0 ? b.mu * lambda[b.normal_row] : b.bound;
+    if (bound > 0.0 && lambda.segment<2>(b.row).norm() >= (1.0 - 1e-9) * bound) o.sliding = true;
   }
 }
 
@@ -642,6 +681,7 @@ Observation Robot::observe() const {
   }
   for (int k = 0; k < 4; ++k) o.quaternion[k] = quat[k];
   for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = m.sliders[i].getOneQ(m.state, 0);
+  o.contact = m.contact_state;
   o.kinetic_energy = m.system.calcKineticEnergy(m.state);
   o.potential_energy = m.potentialEnergy();
   return o;

@@ -26,6 +26,16 @@
 
 namespace gso::physics {
 
+// What the last physics step's contact with the ground did, summed over its points (world frame, SI units).
+struct ContactObservation {
+  int points = 0;                          // points touching the ground
+  double normal_force = 0.0;               // [N]
+  std::array<double, 2> friction_force{};  // [N] tangential force on the shell, world x and y
+  double slip_speed = 0.0;                 // [m/s] the fastest touching material point's tangential speed
+  double slip_power = 0.0;                 // [W] taken out by friction: -F_t . v_t summed over the points
+  bool sliding = false;                    // a point's friction is at its Coulomb bound
+};
+
 // What the rest of the program may know about the robot after a step: world frame, SI units.
 struct Observation {
   double time = 0.0;                   // [s]
@@ -36,6 +46,7 @@ struct Observation {
   std::array<double, 3> sliders{};     // mass positions along their axes [m] (unused entries 0)
   double kinetic_energy = 0.0;         // [J]
   double potential_energy = 0.0;       // [J] gravity (relative to z = 0) and contact springs
+  ContactObservation contact;          // of the last physics step
   double energy() const { return kinetic_energy + potential_energy; }
 };
 

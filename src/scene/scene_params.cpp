@@ -74,11 +74,19 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
               {{"implicit", NormalContact::Implicit}, {"explicit", NormalContact::Explicit}},
               "normal contact: implicit (a compliant constraint in the impulse solve, ODE's ERP/CFM) or explicit "
               "(the spring-damper force at the step's start)");
+  t.addChoice("physics.contact.preset", &p.contact_preset,
+              {{"none", ContactPreset::None}, {"ode_foam_2007_04", ContactPreset::OdeFoam2007April}},
+              "a named contact: none (the physics.contact keys as they stand), or ode_foam_2007_04 (the April-2007 "
+              "program's soft foam contact: 952 N/m, 9.76 N s/m, friction 1.6, slip 0.11, no rolling friction); "
+              "keys set explicitly win over the preset");
   t.addReal("physics.contact.stiffness", &c.stiffness, 10.0, 1e6, "N/m",
             "normal penalty spring per contact point (1.6 mm static sinking for the sphere)");
   t.addReal("physics.contact.damping", &c.damping, 0.0, 1e4, "N s/m", "normal damper per contact point");
   t.addReal("physics.contact.friction", &c.friction, 0.0, 100.0, "",
             "Coulomb friction coefficient (April 2007: foam 2 x plastic 0.8 = 1.6); 0 = frictionless");
+  t.addReal("physics.contact.slip", &c.slip, 0.0, 10.0, "m/(N s)",
+            "force-dependent slip (ODE's dContactSlip1/2): inside the friction cone the contact point slides at "
+            "slip x tangential force (April 2007: 0.11; 0 = no slip)");
   t.addReal("physics.contact.rolling_friction", &c.rolling_friction, 0.0, 100.0, "N m s",
             "rolling friction: torque -c*w on the shell while in contact (2007 code: none; later lpzrobots: 0.1)");
   t.addChoice("physics.contact.rolling_axes", &c.rolling_axes,
@@ -259,10 +267,40 @@ void checkStrings(const nlohmann::json& j, const std::string& path, const std::s
 
 }  // namespace
 
+std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPreset preset) {
+  if (preset == ContactPreset::None) return {};
+  // lpzrobots' substances of April 2007 (osg/substance.cpp, 81514274), the Sphere's foam(0.1) on the ground's
+  // plastic(0.8): kp = 100 h1 h2 / (h1 + h2) = 100 x 0.1 x 2 / 2.1 and kd = 10 ((1 - e1) h2 + (1 - e2) h1) /
+  // (h1 + h2) = 10 x (2 + 0.5 x 0.1) / 2.1, soft_erp = kp / (kp + kd), soft_cfm = 1 / (kp + kd). ODE's soft
+  // contact is the spring k = erp / (dt cfm) = kp / dt and the damper c = (1 - erp) / cfm = kd; at the program's
+  // dt of 0.01 s that is 952.38 N/m and 9.762 N s/m. mu = roughness 2 x 0.8; slip = foam 0.1 + plastic 0.01.
+  const double kp = 100.0 * 0.1 * 2.0 / 2.1;
+  const double kd = 10.0 * (1.0 * 2.0 + 0.5 * 0.1) / 2.1;
+  return {{"physics.contact.normal", "implicit"},
+          {"physics.contact.stiffness", fmt::format("{}", kp / 0.01)},
+          {"physics.contact.damping", fmt::format("{}", kd)},
+          {"physics.contact.friction", fmt::format("{}", 2.0 * 0.8)},
+          {"physics.contact.slip", fmt::format("{}", 0.1 + 0.01)},
+          {"physics.contact.rolling_friction", "0"},
+          {"physics.contact.spin_damping", "0"}};
+}
+
+namespace {
+
+// Each key of the scene's contact preset that neither the file nor an override set takes the preset's value.
+void applyContactPreset(Scene& scene) {
+  for (const auto& [key, value] : contactPresetValues(scene.params.contact_preset)) {
+    if (scene.table.origin(key).empty()) scene.table.applyValue(key, value, "physics.contact.preset");
+  }
+}
+
+}  // namespace
+
 void loadScene(Scene& scene, const std::string& file, const std::vector<std::string>& overrides) {
   scene.file = file;
   if (!file.empty()) scene.table.loadYamlFile(file);
   for (const auto& o : overrides) scene.table.applyOverride(o);
+  applyContactPreset(scene);
   if (scene.params.name.empty() && !file.empty()) {
     scene.params.name = std::filesystem::path(file).stem().string();
   }

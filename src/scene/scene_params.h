@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "control/params.h"
@@ -18,8 +19,16 @@ struct OutputParams {
   double trace_from = 0.0;    // [s] simulated time of the first row written (the summary still uses every step)
 };
 
+// A named set of physics.contact.* values that a scene names instead of writing them out; a key the scene (or
+// --set) gives explicitly wins over the preset (loadScene; docs/model.md §3).
+enum class ContactPreset {
+  None,              // the keys as they stand
+  OdeFoam2007April,  // the April-2007 program's foam-on-plastic ODE contact in SI units (contactPresetValues)
+};
+
 struct SceneParams {
   std::string name;  // from the file name unless set
+  ContactPreset contact_preset = ContactPreset::None;
   physics::RobotParams robot;
   physics::PhysicsParams physics;
   control::ControllerParams controller;
@@ -52,6 +61,9 @@ class Scene {
   ParamTable table;
   std::string file;
 };
+
+// The keys and values a contact preset stands for, in the order they are applied.
+std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPreset preset);
 
 // Loads the scene file (if not empty) over the defaults, then each "key=value" override in order.
 // Throws ParamError with file, line, key and value named.

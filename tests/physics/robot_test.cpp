@@ -545,3 +545,86 @@ TEST(Sphere, AFastPirouetteGainsNoEnergy) {
 
 }  // namespace
 }  // namespace gso::physics
+
+namespace gso::physics {
+namespace {
+
+// The April-2007 contact (physics.contact.preset ode_foam_2007_04, src/scene/scene_params.cpp): soft foam on
+// plastic with force-dependent slip, no rolling friction.
+Config foamContact(double dt) {
+  Config s;
+  s.physics.dt = dt;
+  s.physics.contact.stiffness = 100.0 * 0.1 * 2.0 / 2.1 / 0.01;
+  s.physics.contact.damping = 10.0 * 2.05 / 2.1;
+  s.physics.contact.friction = 1.6;
+  s.physics.contact.slip = 0.11;
+  s.physics.contact.rolling_friction = 0.0;
+  return s;
+}
+
+// Inside the friction cone the contact point slides at slip x the tangential force (ODE's force-dependent slip,
+// docs/model.md §3), and the friction takes out slip x |F_t|^2, at any step. Checked at every physics step of a
+// sine drive in which the force is not at its Coulomb bound and exceeds 0.05 N: to 1 % (measured: 1e-9).
+TEST(Sphere, SlipsAtSlipTimesTheTangentialForce) {
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    const Config s = foamContact(dt);
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    int checked = 0;
+    const int steps = static_cast<int>(std::lround(20.0 / dt));
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * dt;
+      const double y[3] = {0.8 * std::sin(2 * M_PI * 0.25 * t), 0.8 * std::sin(2 * M_PI * 0.15 * t + 1),
+                           0.8 * std::sin(2 * M_PI * 0.2 * t + 2)};
+      r.setMotors(y);
+      r.step();
+      const ContactObservation c = r.observe().contact;
+      ASSERT_EQ(c.points, 1) << "dt " << dt << ", t " << t;
+      const double force = std::hypot(c.friction_force[0], c.friction_force[1]);
+      if (c.sliding || force < 0.05) continue;
+      ++checked;
+      ASSERT_NEAR(c.slip_speed, 0.11 * force, 0.01 * 0.11 * force) << "dt " << dt << ", t " << t;
+      ASSERT_NEAR(c.slip_power, 0.11 * force * force, 0.01 * 0.11 * force * force) << "dt " << dt << ", t " << t;
+    }
+    EXPECT_GT(checked, steps / 2) << "dt " << dt;
+  }
+}
+
+// Slip costs nothing while nothing pushes sideways: a Sphere whose masses are welded at its centre (robot.range 0)
+// coasts at its speed on the slipping contact, as in ODE (bench/ode-check: 1-5 m/s kept to 2e-5 over 60 s), at
+// any step. Measured: energy and speed kept to round-off, the masses at 0 to 1e-17 m.
+TEST(Sphere, CoastsWithoutLossOnTheSlippingContactWithFixedMasses) {
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    Config s = foamContact(dt);
+    s.robot.range = 0.0;
+    s.robot.servo.enabled = false;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    r.setShellVelocity({3.0, 0, 0}, {0, 6.0, 0});
+    const double e0 = r.observe().energy();
+    run(r, 60.0, {0, 0, 0});
+    const Observation o = r.observe();
+    EXPECT_NEAR(o.energy(), e0, 1e-6 * e0) << "dt " << dt;
+    EXPECT_NEAR(norm3(o.velocity), 3.0, 1e-6) << "dt " << dt;
+    EXPECT_LT(o.contact.slip_speed, 1e-6) << "dt " << dt;
+    for (int i = 0; i < 3; ++i) EXPECT_LT(std::abs(o.sliders[i]), 1e-12) << "dt " << dt;
+  }
+}
+
+// The soft contact carries the 3.3-kg Sphere at weight / k = 3.40 cm below its radius at rest (ODE adds its
+// 1-mm surface layer: 3.50 cm), and the Sphere stays there; the rolling radius stays R, as the friction acts on
+// the material point straight under the centre (docs/model.md §3).
+TEST(Sphere, SinksIntoTheFoamContactByItsWeightOverTheStiffness) {
+  const Config s = foamContact(0.01);
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  const double sink = 3.3 * 9.81 / s.physics.contact.stiffness;
+  EXPECT_NEAR(sink, 0.0340, 5e-5);
+  EXPECT_NEAR(r.observe().position[2], 0.5 - sink, 1e-12);
+  run(r, 10.0, {0, 0, 0});
+  EXPECT_NEAR(r.observe().position[2], 0.5 - sink, 1e-4);
+  EXPECT_NEAR(r.observe().contact.normal_force, 3.3 * 9.81, 0.05);
+}
+
+}  // namespace
+}  // namespace gso::physics

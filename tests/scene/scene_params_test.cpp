@@ -131,5 +131,29 @@ TEST(SceneParams, DefaultsAreTheOriginalExperiment) {
   EXPECT_GT(s.table.keys().size(), 30u);
 }
 
+// The April-2007 contact as one named setup: the preset fills each of its keys that the scene does not set,
+// a key set in the file or by --set wins, and meta.json's values load back to the same contact.
+TEST(SceneParams, TheContactPresetFillsTheKeysTheSceneLeavesOpen) {
+  Scene s(kRobots);
+  loadScene(s, "", {"physics.contact.preset=ode_foam_2007_04", "physics.contact.friction=2"});
+  const physics::ContactParams& c = s.params.physics.contact;
+  EXPECT_NEAR(c.stiffness, 952.38, 0.01);  // ODE's erp / (dt cfm) at dt 0.01 s
+  EXPECT_NEAR(c.damping, 9.762, 0.001);    // (1 - erp) / cfm
+  EXPECT_DOUBLE_EQ(c.slip, 0.11);
+  EXPECT_EQ(c.rolling_friction, 0.0);
+  EXPECT_EQ(c.friction, 2.0) << "the explicit key wins";
+  EXPECT_EQ(s.table.origin("physics.contact.slip"), "physics.contact.preset");
+  EXPECT_EQ(s.table.origin("physics.contact.friction"), "--set");
+
+  Scene b(kRobots);
+  b.table.loadYamlString(s.table.toJson().dump(), "meta.json");
+  EXPECT_EQ(b.table.toJson(), s.table.toJson());
+
+  Scene none(kRobots);
+  loadScene(none, "", {});
+  EXPECT_EQ(none.params.physics.contact.stiffness, physics::ContactParams{}.stiffness);
+  EXPECT_EQ(none.params.physics.contact.slip, 0.0);
+}
+
 }  // namespace
 }  // namespace gso

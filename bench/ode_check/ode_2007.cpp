@@ -1,0 +1,204 @@
+// The April-2007 Sphere in ODE 0.16 (Debian's libode-dev), set up as lpzrobots set it up for the paper's
+// experiment (docs/model.md §10: L-exp, L-sphere, L-servo, L-contact, L-sim): dWorldStep at 0.01 s, world ERP
+// 0.9 and CFM 1e-4, contact surface layer 1 mm; shell 0.3 kg solid sphere of radius 0.5 m, three 1 kg masses on
+// sliders along the body axes (joint CFM 0.001, stops at +-0.195 m with StopERP 0.9, StopCFM 0.1); the foam on
+// plastic contact (Slip1|Slip2|SoftERP|SoftCFM|Approx1, mu 1.6, slip 0.11, soft ERP and CFM from the substance
+// formula); the April servo F = clip(150 (e + I + 10 (e - e_prev)), +-150), I += 0.05 (e - I), every physics step.
+// Runs the manoeuvres of manoeuvres.h; written for gso, sharing nothing with lpzrobots but its numbers.
+//   usage: gso_ode_2007 [coast|sine|all] [phases]
+#include <ode/ode.h>
+
+#include <cstdlib>
+#include <cstring>
+
+#include "manoeuvres.h"
+
+namespace {
+
+using namespace ode_check;
+
+constexpr double kGravity = 9.81;
+constexpr double kShellMass = 0.3, kMass = 1.0, kMassRadius = 1.0 / 14.0, kStop = 0.195;
+// osg/substance.cpp of April 2007, foam(0.1) on plastic(0.8).
+const double kKp = 100.0 * 0.1 * 2.0 / 2.1;
+const double kKd = 10.0 * (1.0 * 2.0 + 0.5 * 0.1) / 2.1;
+const double kSoftErp = kKp / (kKp + kKd), kSoftCfm = 1.0 / (kKp + kKd);
+constexpr double kSurfaceLayer = 0.001;
+
+class OdeSphere : public Engine {
+ public:
+  OdeSphere() { dInitODE2(0); }
+  ~OdeSphere() override {
+    destroy();
+    dCloseODE();
+  }
+
+  void reset(bool fixed_masses) override {
+    destroy();
+    fixed_ = fixed_masses;
+    world_ = dWorldCreate();
+    dWorldSetGravity(world_, 0, 0, -kGravity);
+    dWorldSetERP(world_, 0.9);
+    dWorldSetCFM(world_, 1e-4);
+    dWorldSetContactMaxCorrectingVel(world_, 1000);
+    dWorldSetContactSurfaceLayer(world_, kSurfaceLayer);
+    dWorldSetAutoDisableFlag(world_, 0);
+    space_ = dSimpleSpaceCreate(0);
+    contacts_ = dJointGroupCreate(0);
+    ground_ = dCreatePlane(space_, 0, 0, 1, 0);
+    // At rest at its resting depth: the soft spring k = erp / (dt cfm) carries the weight, plus the surface layer.
+    const double k = kSoftErp / (kDt * kSoftCfm);
+    const double z = kRadius - (kShellMass + 3 * kMass) * kGravity / k - kSurfaceLayer;
+    dMass m;
+    shell_ = dBodyCreate(world_);
+    dMassSetSphereTotal(&m, kShellMass, kRadius);
+    dBodySetMass(shell_, &m);
+    dBodySetPosition(shell_, 0, 0, z);
+    ball_ = dCreateSphere(space_, kRadius);
+    dGeomSetBody(ball_, shell_);
+    for (int i = 0; i < 3; ++i) {
+      mass_[i] = dBodyCreate(world_);
+      dMassSetSphereTotal(&m, kMass, kMassRadius);
+      dBodySetMass(mass_[i], &m);
+      dBodySetPosition(mass_[i], 0, 0, z);
+      if (fixed_) {
+        joint_[i] = dJointCreateFixed(world_, 0);
+        dJointAttach(joint_[i], mass_[i], shell_);
+        dJointSetFixed(joint_[i]);
+        continue;
+      }
+      joint_[i] = dJointCreateSlider(world_, 0);
+      dJointAttach(joint_[i], mass_[i], shell_);
+      dJointSetSliderAxis(joint_[i], i == 0, i == 1, i == 2);
+      dJointSetSliderParam(joint_[i], dParamLoStop, -kStop);
+      dJointSetSliderParam(joint_[i], dParamHiStop, kStop);
+      dJointSetSliderParam(joint_[i], dParamStopERP, 0.9);
+      dJointSetSliderParam(joint_[i], dParamStopCFM, 0.1);
+      dJointSetSliderParam(joint_[i], dParamCFM, 0.001);
+      integral_[i] = 0;
+      first_[i] = true;
+    }
+    targets_ = {0, 0, 0};
+  }
+
+  void setRolling(double speed) override {
+    for (dBodyID b : {shell_, mass_[0], mass_[1], mass_[2]}) {
+      dBodySetLinearVel(b, speed, 0, 0);
+      dBodySetAngularVel(b, 0, speed / kRadius, 0);
+    }
+  }
+
+  void setTargets(const std::array<double, 3>& t) override { targets_ = t; }
+
+  StepState step() override {
+    if (!fixed_) {
+      for (int i = 0; i < 3; ++i) {
+        const double e = targets_[i] - dJointGetSliderPosition(joint_[i]);
+        if (first_[i]) previous_[i] = e;
+        first_[i] = false;
+        integral_[i] += 0.05 * (1.0 * e - integral_[i]);
+        const double force = std::clamp(150.0 * (e + integral_[i] + 10.0 * (e - previous_[i])), -150.0, 150.0);
+        previous_[i] = e;
+        dJointAddSliderForce(joint_[i], force);
+      }
+    }
+    touching_ = false;
+    dSpaceCollide(space_, this, &OdeSphere::nearCallback);
+    dWorldStep(world_, kDt);
+    dJointGroupEmpty(contacts_);
+
+    StepState s;
+    const dReal* v = dBodyGetLinearVel(shell_);
+    const dReal* w = dBodyGetAngularVel(shell_);
+    const dReal* p = dBodyGetPosition(shell_);
+    for (int k = 0; k < 3; ++k) {
+      s.velocity[k] = v[k];
+      s.omega[k] = w[k];
+    }
+    s.touching = touching_;
+    if (touching_) {
+      // The shell's material point straight under its centre (where ODE's sphere-plane contact acts).
+      const double vx = v[0] - w[1] * kRadius, vy = v[1] + w[0] * kRadius;  // v + w x (-R z)
+      s.slip_speed = std::hypot(vx, vy);
+      s.slip_power = -(feedback_.f1[0] * vx + feedback_.f1[1] * vy);
+    }
+    double energy = 0;
+    for (dBodyID b : {shell_, mass_[0], mass_[1], mass_[2]}) {
+      dMass m;
+      dBodyGetMass(b, &m);
+      const dReal* bv = dBodyGetLinearVel(b);
+      const dReal* bw = dBodyGetAngularVel(b);
+      const dReal* R = dBodyGetRotation(b);
+      // I in the world frame: R I_body R^T; the rotational energy 1/2 w^T I w.
+      double wb[3];
+      for (int i = 0; i < 3; ++i) wb[i] = R[0 * 4 + i] * bw[0] + R[1 * 4 + i] * bw[1] + R[2 * 4 + i] * bw[2];
+      double rot = 0;
+      for (int i = 0; i < 3; ++i) {
+        for (int j = 0; j < 3; ++j) rot += wb[i] * m.I[i * 4 + j] * wb[j];
+      }
+      energy += 0.5 * m.mass * (bv[0] * bv[0] + bv[1] * bv[1] + bv[2] * bv[2]) + 0.5 * rot;
+      energy += m.mass * kGravity * dBodyGetPosition(b)[2];
+    }
+    const double depth = kRadius - p[2] - kSurfaceLayer;
+    if (depth > 0) energy += 0.5 * kSoftErp / (kDt * kSoftCfm) * depth * depth;
+    s.energy = energy;
+    return s;
+  }
+
+ private:
+  static void nearCallback(void* data, dGeomID g1, dGeomID g2) {
+    auto* self = static_cast<OdeSphere*>(data);
+    dContact c[80];
+    const int n = dCollide(g1, g2, 80, &c[0].geom, sizeof(dContact));
+    for (int i = 0; i < n; ++i) {
+      c[i].surface.mode = dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
+      c[i].surface.mu = 2.0 * 0.8;
+      c[i].surface.slip1 = c[i].surface.slip2 = 0.1 + 0.01;
+      c[i].surface.soft_erp = kSoftErp;
+      c[i].surface.soft_cfm = kSoftCfm;
+      dJointID j = dJointCreateContact(self->world_, self->contacts_, &c[i]);
+      dJointAttach(j, self->shell_, nullptr);
+      dJointSetFeedback(j, &self->feedback_);
+      self->touching_ = true;
+    }
+  }
+
+  void destroy() {
+    if (!world_) return;
+    dJointGroupDestroy(contacts_);
+    dSpaceDestroy(space_);
+    dWorldDestroy(world_);
+    world_ = nullptr;
+  }
+
+  dWorldID world_ = nullptr;
+  dSpaceID space_ = nullptr;
+  dJointGroupID contacts_ = nullptr;
+  dGeomID ground_ = nullptr, ball_ = nullptr;
+  dBodyID shell_ = nullptr;
+  dBodyID mass_[3] = {};
+  dJointID joint_[3] = {};
+  dJointFeedback feedback_{};
+  bool fixed_ = false, touching_ = false;
+  std::array<double, 3> targets_{};
+  double integral_[3] = {}, previous_[3] = {};
+  bool first_[3] = {true, true, true};
+};
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  const std::string what = argc > 1 ? argv[1] : "all";
+  const int phases = argc > 2 ? std::atoi(argv[2]) : 8;
+  if ((what != "coast" && what != "sine" && what != "all") || phases < 1) {
+    std::fprintf(stderr, "usage: gso_ode_2007 [coast|sine|all] [phases >= 1]\n");
+    return 2;
+  }
+  OdeSphere sphere;
+  if (what != "sine") {
+    coastDown(sphere, true, "ode");
+    coastDown(sphere, false, "ode");
+  }
+  if (what != "coast") sineDrive(sphere, phases, "ode");
+  return 0;
+}
