@@ -2,8 +2,8 @@
 // physics.contact.preset = ode_foam_2007_04 and the April servo (the defaults), at dt 0.01 s. The masses are
 // "fixed" by stops at the centre (robot.range 0, servo off). Extra --set style overrides follow the mode.
 //   usage: gso_bench_ode_check [coast|sine|all] [phases] [key=value ...]
+#include <algorithm>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <string>
 #include <vector>
@@ -68,19 +68,11 @@ class GsoSphere : public Engine {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string what = argc > 1 ? argv[1] : "all";
-  const int phases = argc > 2 ? std::atoi(argv[2]) : 8;
-  if ((what != "coast" && what != "sine" && what != "all") || phases < 1) {
-    std::fprintf(stderr, "usage: gso_bench_ode_check [coast|sine|all] [phases >= 1] [key=value ...]\n");
-    return 2;
-  }
+  Selection selection;
+  if (!parseSelection(argc, argv, "gso_bench_ode_check", selection)) return 2;
   try {
     GsoSphere sphere(std::vector<std::string>(argv + std::min(argc, 3), argv + argc));
-    if (what != "sine") {
-      coastDown(sphere, true, "gso");
-      coastDown(sphere, false, "gso");
-    }
-    if (what != "coast") sineDrive(sphere, phases, "gso");
+    runSelection(sphere, selection, "gso");
   } catch (const std::exception& e) {
     std::fprintf(stderr, "gso_bench_ode_check: %s\n", e.what());
     return 2;

@@ -7,6 +7,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 #include <vector>
 
@@ -90,6 +91,29 @@ inline void sineDrive(Engine& e, int phases, const char* engine_name) {
         engine_name, k, speed / steps, spin / steps, power / steps, slip_speed / steps,
         static_cast<double>(slipping) / steps, static_cast<double>(airborne) / steps);
   }
+}
+
+// The command line both programs share: [coast|sine|all] [phases]; false (after the usage on stderr) when wrong.
+struct Selection {
+  std::string what = "all";
+  int phases = 8;
+};
+
+inline bool parseSelection(int argc, char** argv, const char* program, Selection& s) {
+  if (argc > 1) s.what = argv[1];
+  if (argc > 2) s.phases = std::atoi(argv[2]);
+  if ((s.what == "coast" || s.what == "sine" || s.what == "all") && s.phases >= 1) return true;
+  std::fprintf(stderr, "usage: %s [coast|sine|all] [phases >= 1]%s\n", program,
+               std::string(program) == "gso_bench_ode_check" ? " [key=value ...]" : "");
+  return false;
+}
+
+inline void runSelection(Engine& e, const Selection& s, const char* engine_name) {
+  if (s.what != "sine") {
+    coastDown(e, true, engine_name);
+    coastDown(e, false, engine_name);
+  }
+  if (s.what != "coast") sineDrive(e, s.phases, engine_name);
 }
 
 }  // namespace ode_check

@@ -8,9 +8,6 @@
 //   usage: gso_ode_2007 [coast|sine|all] [phases]
 #include <ode/ode.h>
 
-#include <cstdlib>
-#include <cstring>
-
 #include "manoeuvres.h"
 
 namespace {
@@ -188,17 +185,9 @@ class OdeSphere : public Engine {
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::string what = argc > 1 ? argv[1] : "all";
-  const int phases = argc > 2 ? std::atoi(argv[2]) : 8;
-  if ((what != "coast" && what != "sine" && what != "all") || phases < 1) {
-    std::fprintf(stderr, "usage: gso_ode_2007 [coast|sine|all] [phases >= 1]\n");
-    return 2;
-  }
+  Selection selection;
+  if (!parseSelection(argc, argv, "gso_ode_2007", selection)) return 2;
   OdeSphere sphere;
-  if (what != "sine") {
-    coastDown(sphere, true, "ode");
-    coastDown(sphere, false, "ode");
-  }
-  if (what != "coast") sineDrive(sphere, phases, "ode");
+  runSelection(sphere, selection, "ode");
   return 0;
 }
