@@ -1,6 +1,7 @@
 // The April-2007 Sphere in gso, through the manoeuvres of manoeuvres.h, beside gso_ode_2007: the scene keys
-// physics.contact.preset = ode_foam_2007_04 and the April servo (the defaults), at dt 0.01 s. The masses are
-// "fixed" by stops at the centre (robot.range 0, servo off). Extra --set style overrides follow the mode.
+// physics.contact.preset = ode_foam_2007_04 and the April servo (the defaults), at physics.dt (0.01 s unless an
+// override sets it; the targets change every 0.02 s at any step). The masses are welded by stops at the centre
+// (robot.range 0, servo off). Extra key=value overrides, as --set takes them, follow.
 //   usage: gso_bench_ode_check [coast|sine|all] [phases] [key=value ...]
 #include <algorithm>
 #include <cstdio>
@@ -45,6 +46,8 @@ class GsoSphere : public Engine {
     for (int i = 0; i < 3; ++i) y[i] = travel > 0 ? t[i] / travel : 0.0;
     robot_->setMotors(y);
   }
+
+  double dt() const override { return scene_->params.physics.dt; }
 
   StepState step() override {
     robot_->step();

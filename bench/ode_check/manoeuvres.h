@@ -13,11 +13,11 @@
 
 namespace ode_check {
 
-constexpr double kDt = 0.01;            // [s] the April-2007 program's physics step
-constexpr int kControlInterval = 2;     // physics steps per control step (50 Hz)
-constexpr double kRadius = 0.5;         // [m]
-constexpr double kTravel = 0.15;        // [m] range 0.15 x diameter 1
-constexpr double kSlipThreshold = 0.1;  // [m/s] a contact point sliding faster than this counts as slipping
+constexpr double kDt = 0.01;             // [s] the April-2007 program's physics step
+constexpr double kControlPeriod = 0.02;  // [s] targets change at 50 Hz
+constexpr double kRadius = 0.5;          // [m]
+constexpr double kTravel = 0.15;         // [m] range 0.15 x diameter 1
+constexpr double kSlipThreshold = 0.1;   // [m/s] a contact point sliding faster than this counts as slipping
 
 // What an engine reports after each physics step.
 struct StepState {
@@ -38,6 +38,7 @@ class Engine {
   virtual void setRolling(double speed) = 0;  // rolling along +x without slip: v = (speed, 0, 0), w_y = speed / R
   virtual void setTargets(const std::array<double, 3>& targets) = 0;  // [m] servo targets
   virtual StepState step() = 0;
+  virtual double dt() const = 0;  // [s] the physics step
 };
 
 inline double speedOf(const std::array<double, 3>& v) { return std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
@@ -50,11 +51,12 @@ inline void coastDown(Engine& e, bool fixed_masses, const char* engine_name) {
     e.setRolling(speed);
     StepState s = e.step();
     const double e0 = s.energy;
-    const int steps = static_cast<int>(std::lround(60.0 / kDt));
+    const double dt = e.dt();
+    const int steps = static_cast<int>(std::lround(60.0 / dt));
     double slip_energy = 0.0;
     for (int k = 1; k < steps; ++k) {
       s = e.step();
-      slip_energy += s.slip_power * kDt;
+      slip_energy += s.slip_power * dt;
     }
     std::printf("RESULT|%s|coast_%s|v0=%g|speed_60s=%.5f|energy_change_J=%.5f|slip_loss_J=%.5f\n", engine_name,
                 fixed_masses ? "fixed" : "servo", speed, speedOf(s.velocity), s.energy - e0, slip_energy);
@@ -67,12 +69,14 @@ inline void sineDrive(Engine& e, int phases, const char* engine_name) {
   const double f[3] = {0.25, 0.15, 0.2}, phi0[3] = {0.0, 1.0, 2.0}, d[3] = {0.9, 1.7, 2.3};
   for (int k = 0; k < phases; ++k) {
     e.reset(false);
-    const int steps = static_cast<int>(std::lround(600.0 / kDt));
+    const double dt = e.dt();
+    const int steps = static_cast<int>(std::lround(600.0 / dt));
+    const int control_interval = std::max(1, static_cast<int>(std::lround(kControlPeriod / dt)));
     double speed = 0, spin = 0, power = 0, slip_speed = 0;
     long slipping = 0, airborne = 0;
     for (int n = 0; n < steps; ++n) {
-      if (n % kControlInterval == 0) {
-        const double t = n * kDt;
+      if (n % control_interval == 0) {
+        const double t = n * dt;
         std::array<double, 3> target{};
         for (int i = 0; i < 3; ++i) target[i] = 0.8 * std::sin(2 * M_PI * f[i] * t + phi0[i] + k * d[i]) * kTravel;
         e.setTargets(target);

@@ -86,6 +86,7 @@ class OdeSphere : public Engine {
   }
 
   void setTargets(const std::array<double, 3>& t) override { targets_ = t; }
+  double dt() const override { return kDt; }
 
   StepState step() override {
     if (!fixed_) {
