@@ -58,15 +58,18 @@ struct Robot::Impl {
   std::array<double, kMaxSliders> targets{};
   std::array<double, kMaxSliders> servo_force{};  // [N] held over the physics step
   double h = 0.01;                                // [s] the current substep
+  double total_mass = 0.0;                        // [kg]
   int first_quaternion_q = 0;
   int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
   int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
   std::array<int, kMaxSliders> slider_u{};
 
   // Work space, allocated once.
-  Vector mobility_forces, udot, u_star, u_free, qdot, generalized, column, momentum, momentum_force, impulse;
+  Vector mobility_forces, udot, u_star, u_free, u_predicted, u_start, qdot, generalized, column, momentum,
+      momentum_force, impulse;
   Vector_<SpatialVec> body_forces, body_accelerations;
-  std::vector<Vector> columns;  // M^-1 J^T for each impulse row
+  std::vector<Vector> columns;                         // M^-1 J^T for each impulse row
+  std::array<Vector, kMaxSliders> projection_columns;  // projectOntoConstraints' M^-1 e_i for the stopped sliders
   ImpulseProblem problem;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> shell_abi;  // of the shell's articulated-body inertia P
   bool shell_abi_valid = false;                       // for the current positions
@@ -107,6 +110,9 @@ struct Robot::Impl {
   void momentumStep();
   void stepServos();
   void calcMomentumForce(Vector& g) const;
+  Vec3 centreOfMassOffset() const;
+  void transportMomentum(const Vec3& offset_before, Vector& u, Eigen::Matrix<double, 6, 1>* shift);
+  void projectOntoConstraints(Vector& u);
   void checkFinite() const;
   double potentialEnergy() const;
 };
@@ -141,6 +147,7 @@ void Robot::Impl::build(Rng& rng) {
   body_mass.assign(matter.getNumBodies(), 0.0);
   body_mass[shell.getMobilizedBodyIndex()] = def.shell_mass;
   for (auto& s : sliders) body_mass[s.getMobilizedBodyIndex()] = def.mass;
+  total_mass = def.shell_mass + num_sliders * def.mass;
 
   state = system.realizeTopology();
   system.realizeModel(state);
@@ -149,7 +156,6 @@ void Robot::Impl::build(Rng& rng) {
   const Rotation3 R =
       rp.initial_orientation == InitialOrientation::Random ? def.random_orientation(rng) : def.rest_orientation;
   const Rotation R_GB(Mat33(R[0], R[1], R[2], R[3], R[4], R[5], R[6], R[7], R[8]), true);
-  const double total_mass = def.shell_mass + num_sliders * def.mass;
   const int points_down = cylinder ? 2 : 1;
   const double sink = total_mass * pp.gravity / (points_down * pp.contact.stiffness);
   const double x0 = rp.initial_position.size() > 0 ? rp.initial_position[0] : 0.0;
@@ -168,6 +174,8 @@ void Robot::Impl::build(Rng& rng) {
   udot.resize(nu);
   u_star.resize(nu);
   u_free.resize(nu);
+  u_predicted.resize(nu);
+  u_start.resize(nu);
   momentum.resize(nu);
   momentum_force.resize(nu);
   impulse.resize(nu);
@@ -177,6 +185,7 @@ void Robot::Impl::build(Rng& rng) {
   body_forces.resize(matter.getNumBodies());
   body_accelerations.resize(matter.getNumBodies());
   columns.assign(kMaxImpulseRows, Vector(nu, 0.0));
+  for (Vector& c : projection_columns) c.resize(nu);
   system.realize(state, Stage::Velocity);
 }
 
@@ -545,65 +554,180 @@ void Robot::Impl::substep() {
 }
 
 // The momentum scheme's rate g of the generalized momentum p = M u apart from the applied forces and the
-// coupling terms it takes exactly (momentumStep). d/dt (M u) = f + dM/dt u - c(q, u); with p = sum_b J_b^T h_b
-// over the bodies b (h_b their angular momentum about their centre of mass and their linear momentum, J_b their
-// Jacobians) and Newton-Euler for each body, dM/dt u - c = sum_b dJ_b/dt^T h_b. For the shell on Translation +
-// Ball with the masses on sliders through its centre (each body's centre of mass at its origin; r_i = q_i a_i
-// from the shell's centre along the world axis a_i):
+// coupling terms it takes exactly over the drift (momentumStep). d/dt (M u) = f + dM/dt u - c(q, u); with
+// p = sum_b J_b^T h_b over the bodies b (h_b their angular momentum about their centre of mass and their linear
+// momentum, J_b their Jacobians) and Newton-Euler for each body, dM/dt u - c = sum_b dJ_b/dt^T h_b. For the shell
+// on Translation + Ball with the masses on sliders through its centre (each body's centre of mass at its origin;
+// r_i = q_i a_i from the shell's centre along the world axis a_i):
 //   translation speeds: their Jacobian columns are constant: 0;
-//   rotation speeds (every body turns with omega): sum_i m_i dr_i/dt x v_shell, which vanishes whenever the
-//     shell's centre is at rest: the angular momentum about it is then exchanged between shell and masses
-//     exactly;
+//   rotation speeds: sum_i m_i dr_i/dt x v_shell = dr_G/dt x P (r_G the offset of the centre of mass G from the
+//     shell's centre, P the linear momentum): the angular momentum about the moving centre changes because G moves
+//     relative to it. momentumStep takes this exactly over the drift (transportMomentum), so g holds 0 here;
 //   slider i: m_i (omega x a_i) . (v_shell + omega x r_i + qdot_i a_i) = m_i (omega x a_i) . v_shell (the rate of
-//     the coupling m_i a_i . v_shell in p_i, which momentumStep takes exactly over the drift instead) plus
+//     the coupling m_i a_i . v_shell in p_i, which momentumStep also takes exactly over the drift) plus
 //     m_i q_i |omega x a_i|^2, the centrifugal force, which is what g holds.
 void Robot::Impl::calcMomentumForce(Vector& g) const {
   g = 0;
-  const Vector& u = state.getU();
   const Vec3 w = shellAngularVelocity();
-  const Vec3 v = shellLinearVelocity();
-  Vec3 gw(0);
   for (int i = 0; i < num_sliders; ++i) {
-    const Vec3 a = sliderAxis(i);
-    const double qi = sliders[i].getOneQ(state, 0);
-    const Vec3 rdot = cross(w, qi * a) + u[slider_u[i]] * a;
-    gw += def.mass * cross(rdot, v);
-    g[slider_u[i]] = def.mass * qi * cross(w, a).normSqr();
+    g[slider_u[i]] = def.mass * sliders[i].getOneQ(state, 0) * cross(w, sliderAxis(i)).normSqr();
   }
-  for (int k = 0; k < 3; ++k) g[shell_w + k] = gw[k];
 }
 
-// One step of the momentum scheme (PhysicsParams::Integrator::Momentum): symplectic Euler's "drift, then kick"
-// ordering on the generalized momentum p = M u. Entered and left with the state realised through Stage::Position.
-//   q+ = q + dt N(q) u                                 the drift, with the step's velocities
-//   u~ = M(q+)^-1 p~                                   the velocities at q+ that carry the momentum p~:
-//        p~ = M(q) u for the shell's speeds, p~ = M(q+) u for the sliders'
-//   u* = u~ + dt M(q+)^-1 (f(q+, u~) + g(q+, u~))      the kick: applied forces, servo and g (calcMomentumForce)
-//   impulses at q+ give u+ (contacts, friction, stops; solveImpulses)
-// What the forces and impulses change is the shell's momentum, so that a speed in which M and the forces are
-// symmetric (the spin about the vertical while the shell's centre rests) keeps its momentum to round-off
-// whatever the masses do; each force is taken at the new configuration with the velocities that belong to it
-// there (for a slider, the centrifugal force at the new radius and spin), symplectic Euler's order (the step is
-// not exactly symplectic: the drift takes N(q) u at the old q, and the sliders' rows are carried as below). A
-// slider's momentum m_i (qdot_i + a_i . v_shell) is carried as M(q+) u, i.e. its coupling to the shell's
-// velocity is taken exactly over the turn of its axis a_i; carried as M(q) u plus dt times that coupling's rate,
-// the O(dt^2) mismatch per step slowed a rolling Barrel by 16 % in 10 s at dt 0.01 (docs/model.md §4).
-void Robot::Impl::momentumStep() {
-  // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
-  if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
-  drift(state.getU());
-  system.realize(state, Stage::Position);
-  // u~ = u + M(q+)^-1 (p~ - M(q+) u). With p~ = M(q+) u on the sliders' rows, the right-hand side acts on the
-  // shell's speeds alone, so that the closed form applies; the sliders' rows of `momentum` are not read.
-  matter.multiplyByM(state, state.getU(), column);
+// r_G: the offset of the robot's centre of mass from the shell's centre, ground frame (valid at Stage::Position).
+Vec3 Robot::Impl::centreOfMassOffset() const {
+  Vec3 sum(0);
+  for (int i = 0; i < num_sliders; ++i) sum += def.mass * sliders[i].getOneQ(state, 0) * sliderAxis(i);
+  return sum / total_mass;
+}
+
+// The velocities u at the current (drifted) positions that carry the step's momentum p = `momentum` there.
+// Over a force-free drift the linear momentum P and the angular momentum about the centre of mass, H_G, stay
+// exactly what they were (the servo and the slider constraints are internal), whatever the masses do. The shell's
+// rotation rows of p are the angular momentum about the shell's centre, H_c = H_G + r_G x P, so at the new
+// positions they are H_c + (r_G+ - r_G) x P; its translation rows are P. The sliders' rows are carried as
+// M(q+) u: each mass keeps its velocity along its slider, which takes the coupling m_i a_i . v_shell exactly over
+// the turn of the axis a_i. With those rows, u = u_now + M(q+)^-1 (p~ - M(q+) u_now) acts through the shell's
+// speeds alone, in closed form (addShellResponse). `shift`, if given, receives the change of the shell's rows
+// of p, (r_G+ - r_G) x P and 0.
+void Robot::Impl::transportMomentum(const Vec3& offset_before, Vector& u, Eigen::Matrix<double, 6, 1>* shift) {
+  const Vec3 P(momentum[shell_v], momentum[shell_v + 1], momentum[shell_v + 2]);
+  const Vec3 dH = cross(centreOfMassOffset() - offset_before, P);
+  u = state.getU();
+  matter.multiplyByM(state, u, column);
   factorShellInertia();
   Eigen::Matrix<double, 6, 1> dp;
   for (int k = 0; k < 3; ++k) {
-    dp[k] = momentum[shell_w + k] - column[shell_w + k];
+    dp[k] = momentum[shell_w + k] + dH[k] - column[shell_w + k];
     dp[3 + k] = momentum[shell_v + k] - column[shell_v + k];
   }
-  u_free = state.getU();
-  addShellResponse(shell_abi.solve(dp), u_free);
+  addShellResponse(shell_abi.solve(dp), u);
+  if (shift) *shift << dH[0], dH[1], dH[2], 0, 0, 0;
+}
+
+// u := the velocity nearest to u in the kinetic metric M(q) that keeps the constraints which hold at q as
+// equalities: a slider on its stop (within 1 um) stays there, and a touching contact point does not move
+// (normal: the implicit contact; tangential: with friction, without force-dependent slip, and unless the last
+// step slid at the Coulomb bound). Only the momentum step's predictor uses it (momentumStep): the angular
+// velocity a step ends with is that of the constrained motion, and this is its estimate before the forces.
+void Robot::Impl::projectOntoConstraints(Vector& u) {
+  // Rows: each touching point's tangential x, y (no slip) and normal, as the spatial rows [(r x e)^T, e^T] on the
+  // shell's speeds (a unit force e at the offset r), then each slider on its stop. As in solveImpulses, the
+  // contact rows' M^-1 J^T is P^-1 J^T from the shell's articulated-body inertia, and only a stop row needs an
+  // O(n) M^-1 solve.
+  constexpr int kMaxContactRows = 3 * kMaxContacts;
+  Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, kMaxContactRows, 6> J(kMaxContactRows, 6);
+  int contact_rows = 0;
+  const bool tangential = pp.contact.friction > 0.0 && pp.contact.slip == 0.0 && !contact_state.sliding;
+  const bool normal = pp.contact.normal == NormalContact::Implicit;
+  std::array<Vec3, kMaxContacts> points;
+  const int candidates = contactCandidates(points);
+  const Vec3 centre = shell.getBodyOriginLocation(state);
+  for (int c = 0; c < candidates; ++c) {
+    if (points[c][2] >= 0.0) continue;
+    const Vec3 r = points[c] - centre;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (axis < 2 ? !tangential : !normal) continue;
+      Vec3 e(0);
+      e[axis] = 1;
+      const Vec3 moment = cross(r, e);
+      J.row(contact_rows++) << moment[0], moment[1], moment[2], e[0], e[1], e[2];
+    }
+  }
+  J.conservativeResize(contact_rows, 6);
+  std::array<int, kMaxSliders> stopped{};
+  int stop_rows = 0;
+  for (int i = 0; i < num_sliders; ++i) {
+    if (stop > 0.0 && std::abs(sliders[i].getOneQ(state, 0)) < stop - 1e-6) continue;
+    column = 0;
+    column[slider_u[i]] = 1;
+    matter.multiplyByMInv(state, column, projection_columns[stop_rows]);
+    stopped[stop_rows++] = i;
+  }
+  const int n = contact_rows + stop_rows;
+  if (n == 0) return;
+  auto shellSpeeds = [&](const Vector& x) {
+    Eigen::Matrix<double, 6, 1> V;
+    for (int k = 0; k < 3; ++k) {
+      V[k] = x[shell_w + k];
+      V[3 + k] = x[shell_v + k];
+    }
+    return V;
+  };
+  Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxContactRows> X(6, contact_rows);
+  if (contact_rows > 0) {
+    factorShellInertia();
+    X = shell_abi.solve(J.transpose());
+  }
+  constexpr int kMaxRows = kMaxContactRows + kMaxSliders;
+  Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows> W(n, n);
+  Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1> rhs(n);
+  W.topLeftCorner(contact_rows, contact_rows) = J * X;
+  rhs.head(contact_rows) = -(J * shellSpeeds(u));
+  for (int b = 0; b < stop_rows; ++b) {
+    const Vector& col = projection_columns[b];
+    const int row = contact_rows + b;
+    if (contact_rows > 0) {
+      W.block(0, row, contact_rows, 1) = J * shellSpeeds(col);
+      W.block(row, 0, 1, contact_rows) = W.block(0, row, contact_rows, 1).transpose();
+    }
+    for (int a = 0; a < stop_rows; ++a) W(contact_rows + a, row) = col[slider_u[stopped[a]]];
+    rhs[row] = -u[slider_u[stopped[b]]];
+  }
+  // W is positive semi-definite; the Barrel's two rims give dependent rows. A regularisation far below W's scale
+  // picks the least-norm impulses among those that satisfy the rows.
+  W = 0.5 * (W + W.transpose()).eval();
+  W.diagonal().array() += 1e-12 * W.diagonal().cwiseAbs().maxCoeff();
+  const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1> mu = W.ldlt().solve(rhs);
+  if (contact_rows > 0) addShellResponse(X * mu.head(contact_rows), u);
+  for (int b = 0; b < stop_rows; ++b) {
+    const Vector& col = projection_columns[b];
+    const double m = mu[contact_rows + b];
+    for (int k = 0; k < u.size(); ++k) u[k] += m * col[k];
+  }
+}
+
+// One step of the momentum scheme (PhysicsParams::Integrator::Momentum): symplectic Euler's "drift, then kick"
+// ordering on the generalized momentum p = M u, with the drift's rotation taken at the step's mean angular
+// velocity. Entered and left with the state realised through Stage::Position.
+//   predictor: q1 = q + dt N(q) u; u1 = the velocities carrying p at q1 (transportMomentum), on the constraints
+//              holding there (projectOntoConstraints)
+//   drift:     q+ = q + dt N(q) u with the shell's angular velocity (w + w1) / 2 in place of w
+//   transport: u~ = the velocities carrying p at q+; g as calcMomentumForce holds it
+//   kick:      u* = u~ + dt M(q+)^-1 (f(q+, u~) + g(q+, u~))  (applied forces, servo, the sliders' centrifugal force)
+//   impulses at q+ give u+ (contacts, friction, stops; solveImpulses)
+// The transport keeps the linear momentum and the angular momentum about the centre of mass exactly over the
+// drift, so that a freely moving robot keeps both to round-off whatever its masses do, and a spin about the
+// vertical exchanged with moving masses keeps its momentum. The rotation at the mean angular velocity makes the
+// drift of the orientation second order: with the angular velocity of the step's start (the drift's first form)
+// a tumbling or rocking robot gained or lost energy in proportion to the step (a freely tumbling one at 5 rad/s
+// lost 73 % in 60 s at dt 0.01, the rocking Sphere of docs/model.md §4 gained), and with it neither does; the
+// predictor's angular velocity is that of the constrained motion (a mass on its stop turns with the shell, a
+// rolling shell keeps its contact point still), as the step's own will be (docs/model.md §4).
+void Robot::Impl::momentumStep() {
+  // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
+  if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
+  u_start = state.getU();
+  const Vec3 offset = centreOfMassOffset();
+  const int k0 = first_quaternion_q;
+  const Vec4 quaternion(state.getQ()[k0], state.getQ()[k0 + 1], state.getQ()[k0 + 2], state.getQ()[k0 + 3]);
+  drift(u_start);
+  Vec4 quaternion_rate(qdot[k0], qdot[k0 + 1], qdot[k0 + 2], qdot[k0 + 3]);
+  system.realize(state, Stage::Position);
+  transportMomentum(offset, u_predicted, nullptr);
+  projectOntoConstraints(u_predicted);
+  // The same drift with the mean angular velocity: only the orientation differs (N(q) is linear in the speeds).
+  const Vec3 dw = 0.5 * (Vec3(u_predicted[shell_w], u_predicted[shell_w + 1], u_predicted[shell_w + 2]) -
+                         Vec3(u_start[shell_w], u_start[shell_w + 1], u_start[shell_w + 2]));
+  quaternion_rate += Rotation::calcUnnormalizedNForQuaternion(quaternion) * dw;
+  const Vec4 q_new = (quaternion + h * quaternion_rate).normalize();
+  Vector& q = state.updQ();
+  for (int k = 0; k < 4; ++k) q[k0 + k] = q_new[k];
+  shell_abi_valid = false;
+  system.realize(state, Stage::Position);
+  Eigen::Matrix<double, 6, 1> shift;
+  transportMomentum(offset, u_free, &shift);
+  for (int k = 0; k < 3; ++k) momentum[shell_w + k] += shift[k];
   state.updU() = u_free;
   stepServos();
   applyForces();

@@ -220,10 +220,11 @@ double spinWithCirclingMasses(Integrator integrator, double dt) {
 }
 
 TEST(Sphere, TheSpinExchangedWithMovingMassesIsTheSameAtAnyStep) {
-  // The momentum integrator exchanges the angular momentum about the shell's centre exactly (robot.cpp,
-  // momentumStep). Measured w_z after 2 s: 3.948 rad/s at dt 0.01, 3.912 at 0.005, 3.883 at 0.001 (1.7 % from
-  // dt 0.01 to 0.001, first order). The velocity integrator loses spin in proportion to dt: 3.609, 3.715 and
-  // 3.841 (6 %). Tolerance 2.5 %.
+  // The momentum integrator keeps the angular momentum about the centre of mass exactly over each drift and turns
+  // the shell at the step's mean angular velocity (robot.cpp, momentumStep). Measured w_z after 2 s: 3.870 rad/s
+  // at dt 0.01 and 0.005, 3.872 at 0.0025, 3.874 at 0.001 (0.1 %; the drift at the start's angular velocity gave
+  // 3.948, 3.912 and 3.883 at dt 0.01, 0.005, 0.001). The velocity integrator loses spin in proportion to dt:
+  // 3.609, 3.715 and 3.841 (6 %). Tolerance 2.5 %.
   const double fine = spinWithCirclingMasses(Integrator::Momentum, 0.001);
   EXPECT_NEAR(spinWithCirclingMasses(Integrator::Momentum, 0.01), fine, 0.025 * fine);
   EXPECT_NEAR(spinWithCirclingMasses(Integrator::Momentum, 0.005), fine, 0.0125 * fine);
@@ -314,9 +315,8 @@ EnergyChange energyChange(double dt, double seconds, NormalContact contact, doub
 TEST(Sphere, ConservesEnergyWithoutFrictionAndDampingExplicitContact) {
   // The explicit spring-damper with symplectic Euler keeps the energy error bounded (no drift) and shrinking
   // with dt. The initial energy is ~16 J, mostly potential; errors are relative to it. Measured (momentum
-  // integrator): 0.34 % over 5 s and 0.56 % over 10 s at dt = 0.01 (bounded, not drifting), 0.030 % at
-  // dt = 0.001; the velocity integrator gave 0.40 %, 0.43 % and 0.027 %. Bounds: about twice those. It gains as
-  // often as it loses.
+  // integrator): 0.44 % over 5 s and 0.62 % over 10 s at dt = 0.01 (bounded, not drifting), 0.032 % at
+  // dt = 0.001; the velocity integrator gave 0.40 %, 0.43 % and 0.027 %. Bounds: up to twice those.
   const auto ex = NormalContact::Explicit;
   const double coarse = energyChange(0.01, 5.0, ex, 0.001).worst();
   const double coarse_long = energyChange(0.01, 10.0, ex, 0.001).worst();
@@ -330,9 +330,9 @@ TEST(Sphere, ConservesEnergyWithoutFrictionAndDampingExplicitContact) {
 TEST(Sphere, NeverGainsEnergyWithoutFrictionAndDamping) {
   // The implicit contact (the default) is a compliant constraint integrated by implicit Euler: with its
   // damper off it still takes energy out of the contact's vibration, at a rate about proportional to dt, and
-  // puts none in. From rest depth, 10 s, measured (momentum integrator): at dt 0.01 the largest loss 0.26 % and
+  // puts none in. From rest depth, 10 s, measured (momentum integrator): at dt 0.01 the largest loss 0.21 % and
   // the largest gain 0.16 % (the bounded error of symplectic Euler in the other modes, which the explicit
-  // contact shows too, 0.3-0.6 %); at dt 0.001 a loss of 0.042 % and a gain of 1.1e-4, first order in dt like
+  // contact shows too, 0.4-0.6 %); at dt 0.001 a loss of 0.038 % and a gain of 1.2e-4, first order in dt like
   // the coarse one (the velocity integrator: 0.33 % and 0.16 %, 0.05 % and 7e-6). Bounds: gains 0.4 % and
   // 2.5e-4, losses 1 % and 0.2 %, and both shrink with dt.
   const auto im = NormalContact::Implicit;
@@ -422,7 +422,7 @@ TEST(Barrel, RollsWithoutSlipOrBouncing) {
 
 // The April servo's leaky integral lags the masses' weight, which turns in the body frame at the roll rate,
 // and so feeds energy into the rolling (docs/model.md §2): set rolling at 1 m/s with nothing to drive it, the
-// Barrel speeds up (measured 1.14 m/s after 10 s). Without the integral the servo is a damped spring and
+// Barrel speeds up (measured 1.13 m/s after 10 s). Without the integral the servo is a damped spring and
 // takes energy out (0.47 m/s). This is the law's, not the numerics': it is the same at dt 0.005.
 TEST(Barrel, TheServosLeakyIntegralFeedsEnergyIntoRolling) {
   double slip = 0, highest = 0, vz_rms = 0;
@@ -434,7 +434,7 @@ TEST(Barrel, TheServosLeakyIntegralFeedsEnergyIntoRolling) {
 
 // The Barrel rolling at 1 m/s with the April servo, at dt 0.01 against 0.001. The momentum integrator carries
 // each slider's momentum m_i (qdot_i + a_i . v) to the new configuration as M(q+) u, which takes its coupling to
-// the rolling shell exactly over the turn of the slider's axis. Measured after 10 s: 1.119, 1.129 and 1.138 m/s
+// the rolling shell exactly over the turn of the slider's axis. Measured after 10 s: 1.129, 1.134 and 1.139 m/s
 // at dt 0.01, 0.005 and 0.001 (the velocity integrator: 1.138-1.140); a version that carried it as M(q) u plus
 // dt times the coupling's rate gave 0.953 at dt 0.01. Tolerance 2.5 %.
 TEST(Barrel, RollsAtTheSameSpeedAtAnyStep) {
@@ -535,8 +535,8 @@ double spinEnergyGain(Integrator integrator, double max_rotation_per_step) {
 TEST(Sphere, AFastPirouetteGainsNoEnergy) {
   // Nothing drives the spin; contact, stops and servo can only take energy out. At 40 rad/s the shell
   // turns 0.4 rad per 0.01-s step. The momentum integrator (the default) takes the step whole and gains
-  // nothing (measured: 0). The velocity integrator pumps energy in unsplit (measured: +93 % in 5 s), and
-  // split at 0.05 rad per substep it does not (measured: 0).
+  // 0.09 % at most (measured; the spin is still 36 rad/s after 5 s, 33 at dt 0.001). The velocity integrator
+  // pumps energy in unsplit (measured: +93 % in 5 s), and split at 0.05 rad per substep it does not (0).
   EXPECT_LT(spinEnergyGain(Integrator::Momentum, 10.0), 0.01);  // the split does not apply to it
   EXPECT_LT(spinEnergyGain(Integrator::Velocity, 0.05), 0.01);
   EXPECT_GT(spinEnergyGain(Integrator::Velocity, 10.0), 0.05)
@@ -624,6 +624,120 @@ TEST(Sphere, SinksIntoTheFoamContactByItsWeightOverTheStiffness) {
   run(r, 10.0, {0, 0, 0});
   EXPECT_NEAR(r.observe().position[2], 0.5 - sink, 1e-4);
   EXPECT_NEAR(r.observe().contact.normal_force, 3.3 * 9.81, 0.05);
+}
+
+}  // namespace
+}  // namespace gso::physics
+
+namespace gso::physics {
+namespace {
+
+// The mean energy over [10, 30] s and over [130, 150] s of a passive robot: servo off, a random orientation, no
+// rolling torque, on the firm no-slip ground. Its masses settle on their stops and it rocks as one rigid body,
+// rolling without slip; nothing can give it energy.
+std::pair<double, double> passiveEnergy(const std::string& type, double dt, std::uint64_t seed) {
+  Config s;
+  s.robot.type = type;
+  if (type == "barrel") {
+    s.robot.shell_mass = 1.0;
+    s.robot.range = 0.3;
+  }
+  s.robot.servo.enabled = false;
+  s.robot.initial_orientation = InitialOrientation::Random;
+  s.physics.dt = dt;
+  s.physics.contact.rolling_friction = 0.0;
+  Rng rng(seed);
+  Robot r(s.robot, s.physics, rng);
+  run(r, 0.0, {0, 0, 0});
+  double early = 0.0, late = 0.0;
+  int n_early = 0, n_late = 0;
+  const int steps = static_cast<int>(std::lround(150.0 / dt));
+  for (int k = 1; k <= steps; ++k) {
+    r.step();
+    const double t = k * dt;
+    if (t >= 10.0 && t < 30.0) early += r.observe().energy(), ++n_early;
+    if (t >= 130.0) late += r.observe().energy(), ++n_late;
+  }
+  return {early / n_early, late / n_late};
+}
+
+// docs/model.md §4: the momentum integrator's drift turns the shell at the step's mean angular velocity, and its
+// transport keeps the angular momentum about the centre of mass. Before, the rotation took the angular velocity of
+// the step's start and the rocking Sphere gained energy in proportion to the step (seeds 4, 7, 8: +0.05 to
+// +0.08 J over 300 s at dt 0.01, +0.013 to +0.04 at 0.0025, and the masses were thrown off their stops within
+// 10 minutes). Measured now over [10, 30] s against [130, 150] s: every seed loses (Sphere, seeds 1-8: 0.0003 to
+// 0.03 J; the loss shrinks with the step).
+TEST(Sphere, APassiveRigidSphereRollingWithoutSlipNeverGainsEnergy) {
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+      const auto [early, late] = passiveEnergy("sphere", dt, seed);
+      EXPECT_LE(late, early + 1e-5) << "dt " << dt << ", seed " << seed;
+    }
+  }
+}
+
+TEST(Barrel, APassiveRigidBarrelRollingWithoutSlipNeverGainsEnergy) {
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    for (std::uint64_t seed = 1; seed <= 6; ++seed) {
+      const auto [early, late] = passiveEnergy("barrel", dt, seed);
+      EXPECT_LE(late, early + 1e-5) << "dt " << dt << ", seed " << seed;
+    }
+  }
+}
+
+// Nothing acts on a robot tumbling in free space but its own stops: it keeps its energy. Its masses are pressed
+// onto their stops by the spin (5 rad/s about a tilted axis). Measured at dt 0.01 over 60 s: 4e-5 (the drift at
+// the start's angular velocity lost 14 % and, with the angular momentum about the shell's centre carried instead,
+// 73 %).
+TEST(Sphere, AFreelyTumblingRobotKeepsItsEnergy) {
+  Config s;
+  s.physics.gravity = 0.0;
+  s.robot.servo.enabled = false;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  r.setShellPosition({0, 0, 5});
+  r.setSliders({0.195, 0.195, -0.195}, {0, 0, 0});
+  r.setShellVelocity({0.1, 0, 0}, {0.3, -0.2, 5.0});
+  run(r, 1.0, {0, 0, 0});  // the masses settle on their stops
+  const double e1 = r.observe().energy();
+  run(r, 59.0, {0, 0, 0});
+  EXPECT_NEAR(r.observe().energy(), e1, 1e-3 * e1);
+}
+
+// The open-loop sine drive of scenes/sphere_sine.yaml without rolling torque, as the mean over 16 sets of
+// phases (phi_i + k d_i, as bench/ode-check drives it) of the 600-s mean speed, sampled at the 50-Hz control
+// steps: the same within 2 % at dt 0.005 and 0.0025 s. Measured: 1.925, 1.989 and 2.018 m/s at dt 0.01, 0.005
+// and 0.0025 (standard error over the phases 0.012-0.029); the drift at the start's angular velocity gave 1.545,
+// 1.713, 1.863 and 1.995 at dt 0.01, 0.005, 0.0025 and 0.001 (8 phases).
+double sineDriveSpeed(double dt) {
+  const double f[3] = {0.25, 0.15, 0.2}, phi0[3] = {0.0, 1.0, 2.0}, d[3] = {0.9, 1.7, 2.3};
+  double total = 0.0;
+  const int phases = 16;
+  for (int k = 0; k < phases; ++k) {
+    Config s;
+    s.physics.dt = dt;
+    s.physics.contact.rolling_friction = 0.0;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    const int interval = static_cast<int>(std::lround(0.02 / dt));
+    const int control_steps = static_cast<int>(std::lround(600.0 / 0.02));
+    double speed = 0.0;
+    for (int n = 0; n < control_steps; ++n) {
+      double y[3];
+      for (int i = 0; i < 3; ++i) y[i] = 0.8 * std::sin(2 * M_PI * f[i] * n * 0.02 + phi0[i] + k * d[i]);
+      r.setMotors(y);
+      for (int j = 0; j < interval; ++j) r.step();
+      speed += norm3(r.observe().velocity);
+    }
+    total += speed / control_steps;
+  }
+  return total / phases;
+}
+
+TEST(Sphere, TheSineDriveRollsAtTheSameSpeedAtAnyStep) {
+  const double fine = sineDriveSpeed(0.0025);
+  EXPECT_NEAR(sineDriveSpeed(0.005), fine, 0.02 * fine);
+  EXPECT_GT(fine, 1.0) << "the drive should roll the Sphere";
 }
 
 }  // namespace
