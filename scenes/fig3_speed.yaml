@@ -22,9 +22,9 @@ reward:
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
   # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
   # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 2.24 m/s with the momentum integrator (1.61 with the velocity integrator, 1.53 before
-  # issue 9), so scale = 2.2. With the paper's literal 3 the effect is smaller (see README).
-  scale: 2.2
+  # figure's 0..19) is 1.82 m/s with the momentum integrator's mean-angular-velocity drift (2.24 with its
+  # first form, 1.61 with the velocity integrator), so scale = 1.8 (docs/model.md §7).
+  scale: 1.8
   offset: 1.0
 duration: 60m
 output:
