@@ -106,6 +106,11 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   std::vector<double> x(n), xn(n), y(m, 0.0);
   Moments speed, omega_z;
   Summary s;
+  long long airborne = 0, slipping = 0, contact_samples = 0;
+  double slip_energy = 0.0;   // [W] the friction's power summed over the control steps after the first
+  double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
+  long long window_steps = 0;
+  long long window = 0;  // the current minute's index
   const physics::Observation start = robot.observe();
   double last_xy[2] = {start.position[0], start.position[1]};
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), p.duration / 60.0, "min");
@@ -125,6 +130,23 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
             std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] + o.velocity[2] * o.velocity[2]);
         speed.add(v_abs);
         omega_z.add(std::abs(o.omega[2]));
+        if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
+          ++contact_samples;
+          if (o.contact.points == 0) ++airborne;
+          if (o.contact.points > 0 && o.contact.slip_speed > Summary::kSlipSpeed) ++slipping;
+          slip_energy += o.contact.slip_power;
+        }
+        const long long minute = static_cast<long long>(std::floor(o.time / Summary::kRollingWindow + 1e-9));
+        if (minute != window) {
+          if (s.first_rolling < 0 && window_steps > 0 && window_speed / window_steps > Summary::kRollingSpeed) {
+            s.first_rolling = window * Summary::kRollingWindow;
+          }
+          window = minute;
+          window_speed = 0.0;
+          window_steps = 0;
+        }
+        window_speed += v_abs;
+        ++window_steps;
         s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
         last_xy[0] = o.position[0];
         last_xy[1] = o.position[1];
@@ -160,6 +182,16 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   s.mean_abs_omega_z = omega_z.mean;
   s.displacement = std::hypot(end.position[0] - start.position[0], end.position[1] - start.position[1]);
   s.simulated_time = end.time;
+  if (contact_samples > 0) {
+    s.airborne_fraction = static_cast<double>(airborne) / contact_samples;
+    s.slip_fraction = static_cast<double>(slipping) / contact_samples;
+    s.mean_slip_power = slip_energy / contact_samples;
+  }
+  // The last minute counts only when whole.
+  if (s.first_rolling < 0 && window_steps > 0 && (window + 1) * Summary::kRollingWindow <= end.time + 1e-9 &&
+      window_speed / window_steps > Summary::kRollingSpeed) {
+    s.first_rolling = window * Summary::kRollingWindow;
+  }
   s.real_time_factor = s.wall_time > 0 ? s.simulated_time / s.wall_time : 0.0;
 
   trace.commit();
@@ -178,7 +210,11 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
                     {"simulated_time", s.simulated_time},
                     {"real_time_factor", s.real_time_factor},
                     {"physics_steps", s.physics_steps},
-                    {"control_steps", s.control_steps}};
+                    {"control_steps", s.control_steps},
+                    {"airborne_fraction", s.airborne_fraction},
+                    {"slip_fraction", s.slip_fraction},
+                    {"mean_slip_power", s.mean_slip_power},
+                    {"first_rolling_s", s.first_rolling >= 0 ? nlohmann::json(s.first_rolling) : nlohmann::json()}};
     // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
     const FileDigest digest = trace.digest();
     j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};

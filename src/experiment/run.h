@@ -22,6 +22,18 @@ struct Summary {
   double real_time_factor = 0.0;  // simulated_time / wall_time
   long long physics_steps = 0;
   long long control_steps = 0;
+  // The contact at the control steps after the first (physics::ContactObservation of the physics step before):
+  // the fraction with no point on the ground, the fraction with a touching point sliding faster than kSlipSpeed,
+  // and the friction's mean power.
+  double airborne_fraction = 0.0;
+  double slip_fraction = 0.0;
+  double mean_slip_power = 0.0;  // [W]
+  // [s] the start of the first whole minute whose mean |v| exceeds kRollingSpeed (when the robot first rolls), or
+  // a negative value when no minute does.
+  double first_rolling = -1.0;
+  static constexpr double kSlipSpeed = 0.01;      // [m/s]
+  static constexpr double kRollingSpeed = 0.5;    // [m/s]
+  static constexpr double kRollingWindow = 60.0;  // [s]
 };
 
 struct RunOptions {
