@@ -26,6 +26,17 @@ Rotation sliderFrame(int i) {
   return Rotation(-Pi / 2, YAxis);
 }
 
+// A contact row: a unit force along world axis `axis` at the offset r from the shell's origin, as the spatial row
+// [(r x e)^T, e^T] on the shell's six speeds (moment about the origin, force).
+Eigen::Matrix<double, 1, 6> contactRow(const Vec3& r, int axis) {
+  Vec3 e(0);
+  e[axis] = 1;
+  const Vec3 moment = cross(r, e);
+  Eigen::Matrix<double, 1, 6> row;
+  row << moment[0], moment[1], moment[2], e[0], e[1], e[2];
+  return row;
+}
+
 }  // namespace
 
 struct ContactPoint {
@@ -92,6 +103,15 @@ struct Robot::Impl {
   Vec3 shellLinearVelocity() const {
     const Vector& u = state.getU();
     return Vec3(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
+  }
+  // The shell's six speeds (angular, then linear) of a vector of generalized speeds.
+  Eigen::Matrix<double, 6, 1> shellSpeeds(const Vector& u) const {
+    Eigen::Matrix<double, 6, 1> V;
+    for (int k = 0; k < 3; ++k) {
+      V[k] = u[shell_w + k];
+      V[3 + k] = u[shell_v + k];
+    }
+    return V;
   }
   // Slider i's axis in the ground frame (valid at Stage::Position).
   Vec3 sliderAxis(int i) const {
@@ -303,13 +323,7 @@ void Robot::Impl::solveImpulses() {
   // The contact blocks go first in problem.blocks, the same in every pass; each pass appends its stop blocks.
   problem.num_blocks = 0;
   auto addRow = [&](const Vec3& r, int axis) {
-    Vec3 e(0);
-    e[axis] = 1;
-    const Vec3 moment = cross(r, e);
-    for (int k = 0; k < 3; ++k) {
-      J(contact_rows, k) = moment[k];
-      J(contact_rows, 3 + k) = e[k];
-    }
+    J.row(contact_rows) = contactRow(r, axis);
     return contact_rows++;
   };
   for (int c = 0; c < num_contacts; ++c) {
@@ -346,15 +360,6 @@ void Robot::Impl::solveImpulses() {
       X.col(r) = shell_abi.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
     }
   }
-  auto shellSpeeds = [&](const Vector& u) {
-    Eigen::Matrix<double, 6, 1> V;
-    for (int k = 0; k < 3; ++k) {
-      V[k] = u[shell_w + k];
-      V[3 + k] = u[shell_v + k];
-    }
-    return V;
-  };
-
   u_free = u_star;
   const Eigen::Matrix<double, 6, 1> V_free = shellSpeeds(u_free);
   std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
@@ -455,13 +460,10 @@ void Robot::Impl::observeContacts(const Rows& J, int contact_blocks) {
   ContactObservation& o = contact_state;
   o = ContactObservation{};
   o.points = num_contacts;
-  Eigen::Matrix<double, 6, 1> V;
-  for (int k = 0; k < 3; ++k) {
-    V[k] = u_star[shell_w + k];
-    V[3 + k] = u_star[shell_v + k];
+  const Eigen::Matrix<double, 6, 1> V = shellSpeeds(u_star);
+  if (pp.contact.normal == NormalContact::Explicit) {
+    for (int c = 0; c < num_contacts; ++c) o.normal_force += contacts[c].normal;
   }
-  const bool implicit = pp.contact.normal == NormalContact::Implicit;
-  for (int c = 0; c < num_contacts; ++c) o.normal_force += implicit ? 0.0 : contacts[c].normal;
   for (int k = 0; k < contact_blocks; ++k) {
     const ImpulseBlock& b = problem.blocks[k];
     if (b.kind == ImpulseBlock::Kind::Normal) {
@@ -628,10 +630,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
     const Vec3 r = points[c] - centre;
     for (int axis = 0; axis < 3; ++axis) {
       if (axis < 2 ? !tangential : !normal) continue;
-      Vec3 e(0);
-      e[axis] = 1;
-      const Vec3 moment = cross(r, e);
-      J.row(contact_rows++) << moment[0], moment[1], moment[2], e[0], e[1], e[2];
+      J.row(contact_rows++) = contactRow(r, axis);
     }
   }
   J.conservativeResize(contact_rows, 6);
@@ -646,14 +645,6 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   }
   const int n = contact_rows + stop_rows;
   if (n == 0) return;
-  auto shellSpeeds = [&](const Vector& x) {
-    Eigen::Matrix<double, 6, 1> V;
-    for (int k = 0; k < 3; ++k) {
-      V[k] = x[shell_w + k];
-      V[3 + k] = x[shell_v + k];
-    }
-    return V;
-  };
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxContactRows> X(6, contact_rows);
   if (contact_rows > 0) {
     factorShellInertia();
