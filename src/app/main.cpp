@@ -28,6 +28,7 @@
 #include "experiment/run.h"
 #include "experiment/scenes.h"
 #include "experiment/slurm.h"
+#include "experiment/sphere_study.h"
 #include "experiment/sweep.h"
 #include "experiment/video.h"
 #include "render/frame_renderer.h"
@@ -494,10 +495,11 @@ int main(int argc, char** argv) {
   addShardAndSlurmFlags(sweep, sweep_slurm);
 
   std::string analyse_what, analyse_dir;
-  CLI::App* analyse =
-      app.add_subcommand("analyse", "measure every run of a sweep (barrel: rolling, reversals, C, phi)");
-  analyse->add_option("what", analyse_what, "barrel")->required();
-  analyse->add_option("dir", analyse_dir, "the sweep directory")->required();
+  CLI::App* analyse = app.add_subcommand(
+      "analyse", "measure every run of a study (barrel: rolling, reversals, C, phi; sphere: ratios, p, g)");
+  analyse->add_option("what", analyse_what, "barrel (a Barrel sweep) or sphere (bench/sphere-study's directory)")
+      ->required();
+  analyse->add_option("dir", analyse_dir, "the sweep or study directory")->required();
 
   std::string merge_dir;
   CLI::App* merge = app.add_subcommand("merge", "write a sharded batch's or sweep's summaries once every run is done");
@@ -572,8 +574,14 @@ int main(int argc, char** argv) {
     if (*sweep) return cmdSweep(sweep, sweep_opt, sweep_grid, sweep_slurm);
     if (*merge) return cmdMerge(merge_dir);
     if (*analyse) {
+      if (analyse_what == "sphere") {
+        const long long n = gso::experiment::writeSphereStudyTables(analyse_dir);
+        std::fprintf(stderr, "gso: analysed %lld Sphere runs -> %s/sphere_runs.csv, sphere_cells.csv\n", n,
+                     analyse_dir.c_str());
+        return 0;
+      }
       if (analyse_what != "barrel")
-        throw gso::UserError("gso analyse: unknown measure set '" + analyse_what + "' (barrel)");
+        throw gso::UserError("gso analyse: unknown measure set '" + analyse_what + "' (barrel, sphere)");
       const long long n = gso::experiment::writeBarrelTables(analyse_dir);
       std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n,
                    analyse_dir.c_str());

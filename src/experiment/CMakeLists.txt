@@ -16,6 +16,7 @@ add_library(gso_experiment STATIC
   run_dirs.cpp
   scenes.cpp
   slurm.cpp
+  sphere_study.cpp
   stats.cpp
   sweep.cpp
   video.cpp
