@@ -22,8 +22,11 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   ReplayResult result;
   // The noisy sensors xn* are what the controller saw when the trace was recorded.
   result.input_columns = csv.find("xn0") >= 0 ? "xn" : "x";
-  // The scene's robot says how many sensors the controller has; the file must have exactly those columns.
-  const int n = physics::defineRobot(p.robot).numSensors();
+  // The scene's robot says how many sensors and motors the controller has; the file must have exactly the
+  // sensors' columns.
+  const physics::RobotDefinition robot = physics::defineRobot(p.robot);
+  const int n = robot.numSensors();
+  const int m = robot.numSliders();
   const std::string robot_name = scene.table.toJson()["robot"]["type"].get<std::string>();
   std::vector<int> xcol;
   for (int i = 0; i < n; ++i) {
@@ -39,7 +42,6 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
     throw UserError(fmt::format("{}:1: column '{}{}': the scene's robot ({}) has only {} sensors", file,
                                 result.input_columns, n, robot_name, n));
   }
-  const int m = n;
   const int tcol = csv.find("t");
   int rcol = csv.find("r");
   if (rcol < 0) rcol = csv.find("reward");

@@ -8,8 +8,10 @@
 #include <fstream>
 #include <mutex>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 
+#include "experiment/replay.h"
 #include "experiment/run.h"
 #include "experiment/scenes.h"
 #include "experiment/video.h"
@@ -41,9 +43,19 @@ physics::RobotDefinition defineTwoSliderSphere(const physics::RobotParams& p) {
   return d;
 }
 
+// A Sphere with three sliders but only two sensors (body x and y): n = 2 sensors, m = 3 motors.
+physics::RobotDefinition defineThreeMotorTwoSensorSphere(const physics::RobotParams& p) {
+  physics::RobotDefinition d = defineTwoSliderSphere(p);
+  d.slider_axes = {0, 1, 2};
+  return d;
+}
+
 void registerTestRobot() {
   static std::once_flag once;
-  std::call_once(once, [] { physics::registerRobot("sphere2", defineTwoSliderSphere); });
+  std::call_once(once, [] {
+    physics::registerRobot("sphere2", defineTwoSliderSphere);
+    physics::registerRobot("sphere_2s3m", defineThreeMotorTwoSensorSphere);
+  });
 }
 
 const char* kScene =
@@ -108,6 +120,50 @@ TEST(RobotSeam, ATestRobotRunsRecordsAndRenders) {
   EXPECT_EQ(gl.frames, 8);
   EXPECT_NE(gl.renderer.find("llvmpipe"), std::string::npos) << gl.renderer;
 #endif
+}
+
+std::vector<std::vector<std::string>> readCsv(const fs::path& file) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(readFile(file));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+// gso replay takes the motor count from the robot, not from the sensor count: with 2 sensors and 3 motors
+// it reproduces all three motor columns of the run that recorded the sensors.
+TEST(RobotSeam, AReplayOfARobotWithMoreMotorsThanSensorsReproducesEveryMotor) {
+  registerTestRobot();
+  const fs::path d = freshDir("seam", "replay_2s3m");
+  const std::string file = writeScene(d,
+                                      "robot: {type: sphere_2s3m, initial: {orientation: random}}\n"
+                                      "controller: {type: homeokinetic, pinv_regularisation: 0.001}\n"
+                                      "duration: 3s\n"
+                                      "seed: 5\n");
+  const auto scene = experiment::openScene(file, {});
+  experiment::RunOptions ro;
+  ro.out_dir = (d / "run").string();
+  ASSERT_TRUE(experiment::runScene(*scene, ro).ok);
+  const experiment::ReplayResult r =
+      experiment::replaySensors(*scene, (d / "run" / "trace.csv").string(), (d / "replay").string());
+  EXPECT_EQ(r.sensors, 2);
+  const auto run = readCsv(d / "run" / "trace.csv");
+  const auto rep = readCsv(d / "replay" / "trace.csv");
+  ASSERT_EQ(run.size(), rep.size());
+  for (const char* y : {"y0", "y1", "y2"}) {
+    const auto rc = std::find(run[0].begin(), run[0].end(), y);
+    const auto pc = std::find(rep[0].begin(), rep[0].end(), y);
+    ASSERT_NE(rc, run[0].end()) << y;
+    ASSERT_NE(pc, rep[0].end()) << y << " is not in the replay's trace";
+    for (size_t k = 1; k < run.size(); ++k) {
+      ASSERT_EQ(rep[k][pc - rep[0].begin()], run[k][rc - run[0].begin()]) << y << " row " << k;
+    }
+  }
+  EXPECT_EQ(std::find(rep[0].begin(), rep[0].end(), "y3"), rep[0].end());
 }
 
 TEST(RobotSeam, TheDescriptionHasARailAndAMassPerSlider) {
