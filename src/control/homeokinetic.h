@@ -69,7 +69,6 @@ class Homeokinetic final : public Controller {
   // E = v^T v (Eq. 9) of the last summand of the last C/h update.
   double E() const { return E_; }
   double rewardFactorUsed() const { return factor_; }
-  long stepCount() const { return t_; }
   long modelSkips() const { return model_skips_; }
 
   // Scene initialisation and tests; dimensions are checked (a mismatch is a programming error).

@@ -17,7 +17,6 @@ class Rng {
   double uniform01() { return static_cast<double>(engine_() >> 11) * 0x1.0p-53; }
   // Uniform in [lo, hi).
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
-  std::uint64_t next() { return engine_(); }
   // An independent stream derived from this one (e.g. one per noise channel).
   Rng split() { return Rng(engine_()); }
 

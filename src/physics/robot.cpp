@@ -87,7 +87,6 @@ struct Robot::Impl {
   RowVector lambda;
   std::array<ContactPoint, kMaxContacts> contacts{};
   int num_contacts = 0;
-  int last_sweeps = 0;
   ContactObservation contact_state;  // of the last step's impulse solve
   bool momentum_valid = false;       // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
   long long step_count = 0;
@@ -412,7 +411,7 @@ void Robot::Impl::solveImpulses() {
       if (slider_row[i] >= 0) problem.v[slider_row[i]] = u_free[slider_u[i]];
     }
     problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
-    last_sweeps = gso::physics::solveImpulses(problem, lambda);
+    gso::physics::solveImpulses(problem, lambda);
 
     // u+ = u* + M^-1 J^T lambda; impulse = J^T lambda.
     impulse = 0;
@@ -536,7 +535,6 @@ const RobotDefinition& Robot::definition() const { return impl_->def; }
 int Robot::numMotors() const { return impl_->num_sliders; }
 double Robot::dt() const { return impl_->pp.dt; }
 double Robot::stopPosition() const { return impl_->stop; }
-int Robot::lastImpulseSweeps() const { return impl_->last_sweeps; }
 
 void Robot::setMotors(const double* y) {
   for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = std::clamp(y[i], -1.0, 1.0) * impl_->travel;

@@ -79,7 +79,6 @@ class Robot {
   void setShellPosition(const std::array<double, 3>& p);
   void setShellOrientation(const std::array<double, 4>& quaternion);  // body to world (w, x, y, z)
   double stopPosition() const;                                        // [m] |q| at the joint stops
-  int lastImpulseSweeps() const;
 
  private:
   struct Impl;
