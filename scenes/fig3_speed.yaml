@@ -7,6 +7,13 @@ robot:
   range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
   initial:
     orientation: random        # random initial conditions: the orientation is drawn from the seed
+physics:
+  contact:
+    # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
+    # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m, 9.76 N s/m: it sinks 3.4 cm),
+    # mu 1.6 with force-dependent slip 0.11 m/(N s), and no rolling torque (the 2012 code's 0.1 N m s is not
+    # the paper's). No spin damping (added in August 2007) and the April-2007 servo, pid_2007_04 (defaults).
+    preset: ode_foam_2007_04
 controller:
   type: homeokinetic
   c_init: 1.0                  # C = I
@@ -22,9 +29,9 @@ reward:
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
   # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
   # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 1.82 m/s with the momentum integrator's mean-angular-velocity drift (2.24 with its
-  # first form, 1.61 with the velocity integrator), so scale = 1.8 (docs/model.md §7).
-  scale: 1.8
+  # figure's 0..19) is 1.68 m/s on the April-2007 contact, so scale = 1.7 (docs/model.md §7). The paper's
+  # formula, not the code's tanh(|v|/4 - 1): the paper states r and the rule that sets its scale.
+  scale: 1.7
   offset: 1.0
 duration: 60m
 output:

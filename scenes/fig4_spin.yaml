@@ -7,6 +7,13 @@ robot:
   range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
   initial:
     orientation: random        # random initial conditions: the orientation is drawn from the seed
+physics:
+  contact:
+    # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
+    # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m, 9.76 N s/m: it sinks 3.4 cm),
+    # mu 1.6 with force-dependent slip 0.11 m/(N s), and no rolling torque (the 2012 code's 0.1 N m s is not
+    # the paper's). No spin damping (added in August 2007) and the April-2007 servo, pid_2007_04 (defaults).
+    preset: ode_foam_2007_04
 controller:
   type: homeokinetic
   c_init: 1.0                  # C = I
@@ -20,11 +27,10 @@ noise:
 reward:
   type: spin
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
-  # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
-  # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 1.93 rad/s with the momentum integrator's mean-angular-velocity drift (0.69 with its
-  # first form, 0.463 with the velocity integrator), so scale = 1.9 (docs/model.md §7).
-  scale: 1.9
+  # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean |w_z| of 10
+  # unguided calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint
+  # from the figure's 0..19) is 4.89 rad/s on the April-2007 contact, so scale = 4.9 (docs/model.md §7).
+  scale: 4.9
   offset: 1.0
 duration: 60m
 output:

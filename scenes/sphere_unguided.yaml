@@ -7,6 +7,13 @@ robot:
   range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
   initial:
     orientation: random        # random initial conditions: the orientation is drawn from the seed
+physics:
+  contact:
+    # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
+    # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m, 9.76 N s/m: it sinks 3.4 cm),
+    # mu 1.6 with force-dependent slip 0.11 m/(N s), and no rolling torque (the 2012 code's 0.1 N m s is not
+    # the paper's). No spin damping (added in August 2007) and the April-2007 servo, pid_2007_04 (defaults).
+    preset: ode_foam_2007_04
 controller:
   type: homeokinetic
   c_init: 1.0                  # C = I
