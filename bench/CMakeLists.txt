@@ -5,6 +5,8 @@ add_executable(gso_bench_render bench_render.cpp)
 target_link_libraries(gso_bench_render PRIVATE gso_render gso_physics)
 # The ODE check (bench/ode-check, docs/model.md §3): the April-2007 Sphere in gso, and in ODE 0.16 when Debian's
 # libode-dev is installed (bench/ode-check installs it).
+add_executable(gso_bench_contact_bounce contact_bounce.cpp)
+target_link_libraries(gso_bench_contact_bounce PRIVATE gso_physics gso_scene)
 add_executable(gso_bench_ode_check ode_check/gso_2007.cpp)
 target_link_libraries(gso_bench_ode_check PRIVATE gso_physics gso_scene)
 pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
