@@ -80,6 +80,10 @@ enum class NormalContact {
   Implicit,
   // The spring-damper's force at the start of the step, applied explicitly (gso before issue 9).
   Explicit,
+  // The spring at the step's start depth, the damper implicit, as a compliant row of the same impulse solve:
+  // symplectic Euler on the spring, so the step adds no damping of its own (the implicit row adds a damper of
+  // stiffness x h). Stable while h sqrt(k / m) < 2 for the effective mass m at the point; needs damping > 0.
+  SemiImplicit,
 };
 
 enum class Integrator {

@@ -147,6 +147,10 @@ Robot::~Robot() = default;
 void Robot::Impl::build(Rng& rng) {
   def = defineRobot(rp);
   if (!(pp.dt > 0)) throw UserError("parameter 'physics.dt' must be positive, got " + std::to_string(pp.dt));
+  if (pp.contact.normal == NormalContact::SemiImplicit && !(pp.contact.damping > 0)) {
+    throw UserError("physics.contact.normal = semi_implicit needs physics.contact.damping > 0 (got " +
+                    std::to_string(pp.contact.damping) + "): its row is the damper's");
+  }
   cylinder = def.shape == ShellShape::Cylinder;
   num_sliders = def.numSliders();
   radius = def.radius;
@@ -242,7 +246,7 @@ void Robot::Impl::applyForces() {
     const double depth = -points[c][2];
     if (depth <= 0) continue;
     const Vec3 station = ~X * points[c];
-    if (pp.contact.normal == NormalContact::Implicit) {
+    if (pp.contact.normal != NormalContact::Explicit) {
       // The normal impulse comes from the impulse solve (solveImpulses).
       contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, 0.0};
       continue;
@@ -302,7 +306,9 @@ void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector
 
 void Robot::Impl::solveImpulses() {
   const double dt = h;
-  const bool implicit = pp.contact.normal == NormalContact::Implicit;
+  const bool normal_rows = pp.contact.normal != NormalContact::Explicit;
+  // The share of the spring taken at the step's end: 1 implicit Euler, 0 the spring at the step's start.
+  const double spring_at_end = pp.contact.normal == NormalContact::Implicit ? 1.0 : 0.0;
   impulse = 0;
   // Rows: per contact point its normal (implicit contact) and tangential x, y (with friction), then the sliders
   // near a stop. A stop that the solve's other impulses push past is added and the whole problem solved again
@@ -327,10 +333,12 @@ void Robot::Impl::solveImpulses() {
   };
   for (int c = 0; c < num_contacts; ++c) {
     int normal_row = -1;
-    if (implicit) {
-      // Implicit Euler on the spring-damper: the impulse lambda = h (k (d - h v+) - c v+) makes
-      // v+ + lambda / (h (k h + c)) = k d / (k h + c), a compliant constraint row (ODE's ERP/CFM).
-      const double kc = pp.contact.stiffness * dt + pp.contact.damping;
+    if (normal_rows) {
+      // The spring-damper as a row: the impulse lambda = h (k (d - theta h v+) - c v+) makes
+      // v+ + lambda / (h (theta k h + c)) = k d / (theta k h + c), a compliant constraint row. theta = 1 is
+      // implicit Euler (ODE's ERP/CFM), whose row holds a damper theta k h of the step's own; theta = 0 takes the
+      // spring at the step's start (semi_implicit) and leaves the damper c alone.
+      const double kc = spring_at_end * pp.contact.stiffness * dt + pp.contact.damping;
       ImpulseBlock normal{ImpulseBlock::Kind::Normal, contact_rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
       normal.compliance = 1.0 / (dt * kc);
       problem.blocks[problem.num_blocks++] = normal;
@@ -357,6 +365,22 @@ void Robot::Impl::solveImpulses() {
     factorShellInertia();
     for (int r = 0; r < contact_rows; ++r) {
       X.col(r) = shell_abi.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
+    }
+    // The spring taken at the step's start is stable while h omega < 2, omega^2 = k / m for the point's effective
+    // mass m = 1 / W_nn on the shell's articulated inertia (the lightest the point can be).
+    for (int k = 0; k < contact_blocks && pp.contact.normal == NormalContact::SemiImplicit; ++k) {
+      const ImpulseBlock& b = problem.blocks[k];
+      if (b.kind != ImpulseBlock::Kind::Normal) continue;
+      const double w_nn = J.row(b.row).dot(X.col(b.row));
+      const double h_omega = dt * std::sqrt(pp.contact.stiffness * w_nn);
+      if (!(h_omega < 2.0)) {
+        std::ostringstream what;
+        what.precision(3);
+        what << "physics.contact.normal = semi_implicit is unstable at t = " << time << " s: dt sqrt(k/m) = " << h_omega
+             << " >= 2 for physics.contact.stiffness " << pp.contact.stiffness << " N/m on an effective mass of "
+             << 1.0 / w_nn << " kg; use a smaller physics.dt or the implicit contact";
+        throw SimulationError(time, "contact", what.str());
+      }
     }
   }
   u_free = u_star;
@@ -619,7 +643,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, kMaxContactRows, 6> J(kMaxContactRows, 6);
   int contact_rows = 0;
   const bool tangential = pp.contact.friction > 0.0 && pp.contact.slip == 0.0 && !contact_state.sliding;
-  const bool normal = pp.contact.normal == NormalContact::Implicit;
+  const bool normal = pp.contact.normal != NormalContact::Explicit;
   std::array<Vec3, kMaxContacts> points;
   const int candidates = contactCandidates(points);
   const Vec3 centre = shell.getBodyOriginLocation(state);

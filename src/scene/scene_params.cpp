@@ -71,8 +71,12 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
             "(fast spins)");
   auto& c = ph.contact;
   t.addChoice("physics.contact.normal", &c.normal,
-              {{"implicit", NormalContact::Implicit}, {"explicit", NormalContact::Explicit}},
-              "normal contact: implicit (a compliant constraint in the impulse solve, ODE's ERP/CFM) or explicit "
+              {{"implicit", NormalContact::Implicit},
+               {"semi_implicit", NormalContact::SemiImplicit},
+               {"explicit", NormalContact::Explicit}},
+              "normal contact: implicit (a compliant constraint in the impulse solve, ODE's ERP/CFM; the step adds a "
+              "damper of stiffness x dt), semi_implicit (the spring at the step's start, the damper implicit, in the "
+              "same solve: no damping from the step; stable while dt sqrt(k/m) < 2; needs damping > 0) or explicit "
               "(the spring-damper force at the step's start)");
   t.addChoice("physics.contact.preset", &p.contact_preset,
               {{"none", ContactPreset::None}, {"ode_foam_2007_04", ContactPreset::OdeFoam2007April}},

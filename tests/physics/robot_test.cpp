@@ -626,6 +626,79 @@ TEST(Sphere, SinksIntoTheFoamContactByItsWeightOverTheStiffness) {
   EXPECT_NEAR(r.observe().contact.normal_force, 3.3 * 9.81, 0.05);
 }
 
+// The welded Sphere (range 0, servo off) at rest on its contact, given v_z = 0.05 m/s upward: it stays in contact
+// and rings. Returns the decay rate of the peaks of z over 4 s [1/s] and the ringing's frequency [rad/s].
+std::pair<double, double> ringing(Config s) {
+  s.robot.range = 0.0;
+  s.robot.servo.enabled = false;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  const double z0 = r.observe().position[2];
+  r.setShellVelocity({0, 0, 0.05}, {0, 0, 0});
+  std::vector<double> t, a;
+  double prev2 = z0, prev = z0;
+  const double dt = s.physics.dt;
+  for (int i = 1; i * dt <= 4.0 + 1e-9; ++i) {
+    r.step();
+    EXPECT_GT(r.observe().contact.points, 0) << "the ringing stays in contact";
+    const double z = r.observe().position[2];
+    if (prev > prev2 && prev >= z && prev - z0 > 1e-7) {
+      t.push_back((i - 1) * dt);
+      a.push_back(prev - z0);
+    }
+    prev2 = prev;
+    prev = z;
+  }
+  if (t.size() < 3) return {0.0, 0.0};
+  const size_t n = t.size() - 1;
+  return {std::log(a[0] / a[n]) / (t[n] - t[0]), 2 * M_PI * static_cast<double>(n) / (t[n] - t[0])};
+}
+
+// physics.contact.normal = semi_implicit takes the spring at the step's start and the damper in the impulse
+// solve: the foam contact rings at its own damping c/2m = 1.479 1/s and frequency at any step (the implicit row
+// adds a damper k h: 2.83 1/s at dt 0.01, 1.83 at 0.0025; bench/contact_bounce.cpp).
+TEST(Sphere, TheSemiImplicitContactRingsAtItsOwnDampingAtAnyStep) {
+  const double m = 0.3 + 3 * 1.0;
+  for (double dt : {0.01, 0.005, 0.0025}) {
+    Config s = foamContact(dt);
+    const double k = s.physics.contact.stiffness, c = s.physics.contact.damping;
+    const double sigma = c / (2 * m), omega = std::sqrt(k / m - sigma * sigma);
+    s.physics.contact.normal = NormalContact::SemiImplicit;
+    const auto [rate, frequency] = ringing(s);
+    EXPECT_NEAR(rate, sigma, 0.02 * sigma) << "dt " << dt;
+    EXPECT_NEAR(frequency, omega, 0.01 * omega) << "dt " << dt;
+    s.physics.contact.normal = NormalContact::Implicit;
+    EXPECT_GT(ringing(s).first, sigma + 0.25 * dt * k / m) << "the implicit row's own damper k h, dt " << dt;
+  }
+}
+
+TEST(Sphere, TheSemiImplicitContactSinksByItsWeightAndRefusesAStepItCannotTake) {
+  Config s = foamContact(0.01);
+  s.physics.contact.normal = NormalContact::SemiImplicit;
+  {
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    run(r, 10.0, {0, 0, 0});
+    EXPECT_NEAR(r.observe().position[2], 0.5 - 3.3 * 9.81 / s.physics.contact.stiffness, 1e-4);
+  }
+  // The firm ground at dt 0.03: dt sqrt(k/m) = 0.03 sqrt(2e4 / 2.3) = 2.8, past symplectic Euler's limit of 2.
+  Config firm;
+  firm.physics.contact.normal = NormalContact::SemiImplicit;
+  firm.physics.dt = 0.03;
+  Rng rng(1);
+  Robot r(firm.robot, firm.physics, rng);
+  try {
+    r.step();
+    ADD_FAILURE() << "an unstable step was taken";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("semi_implicit is unstable"), std::string::npos) << e.what();
+    EXPECT_EQ(e.quantity(), "contact");
+  }
+  firm.physics.dt = 0.01;
+  firm.physics.contact.damping = 0.0;
+  EXPECT_THROW(Robot(firm.robot, firm.physics, rng), UserError);
+}
+
 }  // namespace
 }  // namespace gso::physics
 
