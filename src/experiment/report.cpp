@@ -9,6 +9,8 @@
 
 #include <fmt/format.h>
 
+#include "experiment/paper_claims.h"
+
 namespace gso::experiment {
 
 namespace {
@@ -104,6 +106,14 @@ std::vector<std::vector<Spans>> comparisonTable(const json& f, const std::string
   };
 }
 
+// "ratio ≥ 1.8 and p < 0.01" from a summary's {"min_ratio": 1.8, "max_p": 0.01}; "n/a" without one.
+std::string criterionText(const json& c) {
+  const json& ratio = at(c, "min_ratio");
+  const json& p = at(c, "max_p");
+  if (!ratio.is_number() || !p.is_number()) return "n/a";
+  return fmt::format("ratio ≥ {} and p < {}", ratio.get<double>(), p.get<double>());
+}
+
 Spans figureLine(const std::string& alt, const std::string& name) {
   return {image(alt, "figures/" + name + ".png"),  text(" ("), link("SVG", "figures/" + name + ".svg"), text(", "),
           link("PDF", "figures/" + name + ".pdf"), text(")")};
@@ -148,14 +158,15 @@ Document buildReport(const json& s) {
                         str(at(program, "git")))),
        code(str(at(s, "command"))), text(".")}));
 
-  d.push_back(section({text("Fig. 3: speed reward")}));
-  d.push_back(paragraph(figureLine("Fig. 3", "fig3")));
-  d.push_back(table(
-      comparisonTable(at(s, "fig3"), "|v|", "m/s", "guided runs about twice as fast", "ratio ≥ 1.8 and p < 0.01")));
-  d.push_back(section({text("Fig. 4: spin reward")}));
-  d.push_back(paragraph(figureLine("Fig. 4", "fig4")));
-  d.push_back(table(comparisonTable(at(s, "fig4"), "|ω_z|", "rad/s",
-                                    "nearly all guided runs spin fast; unguided rarely", "ratio ≥ 3 and p < 0.01")));
+  // The claims and the criteria they were checked by come from summary.json, which reproduce writes from
+  // sphereClaims(): the report states what was checked.
+  for (const SphereClaim& c : sphereClaims()) {
+    const std::string title = c.title;
+    d.push_back(section({text(title)}));
+    d.push_back(paragraph(figureLine(title.substr(0, title.find(':')), c.figure)));
+    const json& f = at(s, c.figure);
+    d.push_back(table(comparisonTable(f, c.symbol, c.unit, str(at(f, "claim")), criterionText(at(f, "criterion")))));
+  }
 
   d.push_back(section({text("Fig. 2: the Barrel's sweep")}));
   d.push_back(paragraph(figureLine("Fig. 2", "fig2")));

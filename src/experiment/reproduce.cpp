@@ -20,6 +20,7 @@
 #include "experiment/batch.h"
 #include "experiment/figures.h"
 #include "experiment/json_file.h"
+#include "experiment/paper_claims.h"
 #include "experiment/report.h"
 #include "experiment/run.h"
 #include "experiment/run_dirs.h"
@@ -34,8 +35,8 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The batch directories of a reproduction, under its output directory.
-constexpr const char* kSpeedDir = "fig3_speed";
-constexpr const char* kSpinDir = "fig4_spin";
+const char* const kSpeedDir = sphereClaims()[0].guided_dir;
+const char* const kSpinDir = sphereClaims()[1].guided_dir;
 constexpr const char* kUnguidedDir = "unguided";
 constexpr const char* kBarrelDir = "fig2_barrel";
 
@@ -91,10 +92,10 @@ json runTableJson(const GroupRuns& g, const std::string& group_dir) {
 
 void drawFigure(const std::string& name, const std::string& in_dir, const std::string& out_base) {
   const fs::path in(in_dir);
-  if (name == "fig3") {
-    plotGroupsFigure((in / kSpeedDir).string(), (in / kUnguidedDir).string(), Metric::MeanSpeed, out_base);
-  } else if (name == "fig4") {
-    plotGroupsFigure((in / kSpinDir).string(), (in / kUnguidedDir).string(), Metric::MeanAbsOmegaZ, out_base);
+  const auto claim = std::find_if(sphereClaims().begin(), sphereClaims().end(),
+                                  [&](const SphereClaim& c) { return name == c.figure; });
+  if (claim != sphereClaims().end()) {
+    plotGroupsFigure((in / claim->guided_dir).string(), (in / kUnguidedDir).string(), claim->metric, out_base);
   } else if (name == "fig2") {
     const std::string run = (in / kBarrelDir / runDirName(0, 1)).string();
     plotBarrelFigure(run, analyseBarrelRun(run), out_base);
@@ -167,22 +168,27 @@ long long reproducePaper(const ReproduceOptions& o) {
       s["failures"].push_back({{"run", f.run}, {"seed", f.seed}, {"error", f.error}});
     }
   }
-  s["fig3"] = comparisonJson(compareGroups(speed, unguided, Metric::MeanSpeed, 1.8, 0.01));
-  s["fig3"]["metric"] = "mean speed |v| [m/s] per run";
-  s["fig3"]["paper_ratio"] = "about 2";
-  s["fig4"] = comparisonJson(compareGroups(spin, unguided, Metric::MeanAbsOmegaZ, 3.0, 0.01));
-  s["fig4"]["metric"] = "mean |omega_z| [rad/s] per run";
-  s["fig4"]["paper_ratio"] = "\"tremendous\"";
+  // The paper's claims, checked by the criteria of their one table, which summary.json carries to the report.
+  const GroupRuns* guided_groups[] = {&speed, &spin};  // in sphereClaims()'s order
+  for (size_t i = 0; i < sphereClaims().size(); ++i) {
+    const SphereClaim& c = sphereClaims()[i];
+    json& f = s[c.figure];
+    f = comparisonJson(compareGroups(*guided_groups[i], unguided, c.metric, c.min_ratio, c.max_p));
+    f["metric"] = c.metric_text;
+    f["claim"] = c.claim;
+    f["paper_ratio"] = c.paper_ratio;
+    f["criterion"] = {{"min_ratio", c.min_ratio}, {"max_p", c.max_p}};
+  }
   s["fig2"] = barrelJson(barrel);
   s["runs"] = {{kSpeedDir, runTableJson(speed, kSpeedDir)},
                {kSpinDir, runTableJson(spin, kSpinDir)},
                {kUnguidedDir, runTableJson(unguided, kUnguidedDir)},
                {kBarrelDir, runTableJson(collectGroup((out / kBarrelDir).string()), kBarrelDir)}};
 
-  plotGroupsFigure((out / kSpeedDir).string(), (out / kUnguidedDir).string(), Metric::MeanSpeed,
-                   (fig_dir / "fig3").string());
-  plotGroupsFigure((out / kSpinDir).string(), (out / kUnguidedDir).string(), Metric::MeanAbsOmegaZ,
-                   (fig_dir / "fig4").string());
+  for (const SphereClaim& c : sphereClaims()) {
+    plotGroupsFigure((out / c.guided_dir).string(), (out / kUnguidedDir).string(), c.metric,
+                     (fig_dir / c.figure).string());
+  }
   plotBarrelFigure(barrel_run, barrel, (fig_dir / "fig2").string());
 
   s["videos"] = json::object();

@@ -651,6 +651,14 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
   const auto s = nlohmann::json::parse(readFile(d / "paper" / "summary.json"));
   for (const char* fig : {"fig3", "fig4"}) {
     const auto& f = s[fig];
+    // The report states the criterion that the summary says was checked, and the check used it.
+    std::ostringstream criterion;
+    criterion << "criterion: ratio ≥ " << f["criterion"]["min_ratio"].get<double>() << " and p < "
+              << f["criterion"]["max_p"].get<double>();
+    EXPECT_THAT(md, HasSubstr(criterion.str())) << fig;
+    EXPECT_EQ(f["pass"].get<bool>(), f["ratio"].get<double>() >= f["criterion"]["min_ratio"].get<double>() &&
+                                         f["p_value"].get<double>() < f["criterion"]["max_p"].get<double>())
+        << fig;
     EXPECT_EQ(f["guided"]["n"], 2);
     EXPECT_EQ(f["unguided"]["n"], 2);
     for (const std::string& number :

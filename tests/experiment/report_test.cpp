@@ -24,7 +24,9 @@ json comparison(double guided_mean, double unguided_mean, double ratio, double p
           {"hedges_g", 2.4},
           {"hedges_g_ci95", {1.58, 3.21}},
           {"pass", pass},
-          {"paper_ratio", "about 2"}};
+          {"paper_ratio", "about 2"},
+          {"claim", "guided runs about twice as fast"},
+          {"criterion", {{"min_ratio", 1.8}, {"max_p", 0.01}}}};
 }
 
 // A summary.json like gso reproduce writes, with a path, a failure and a video whose names hold markup.
@@ -38,6 +40,7 @@ json summary() {
   s["failures"] = {{{"run", 3}, {"seed", 3}, {"error", "diverged at <t> & 'x'"}}};
   s["fig3"] = comparison(3.731, 1.834, 2.0343, 3.05e-9, true);
   s["fig4"] = comparison(4.002, 0.646, 6.2, 1e-6, true);
+  s["fig4"]["criterion"] = {{"min_ratio", 3.0}, {"max_p", 0.01}};
   s["fig2"] = {{"window_s", {11.72, 71.72}},
                {"first_reversal_s", 41.72},
                {"velocity_reversals_first_10min", 32},
@@ -64,6 +67,22 @@ json summary() {
                   {"meta", "un guided/run-00/meta.json"}}}}};
   s["videos"] = {{"x<y", {{"file", "videos/a&b's.mp4"}, {"what", "run 'one' <&>"}}}};
   return s;
+}
+
+// The report states the claim and the criterion that summary.json says were checked (reproduce writes them from
+// paper_claims.h's one table): change the criterion there and the report follows.
+TEST(Report, StatesTheCriterionTheSummarySaysWasChecked) {
+  json s = summary();
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 1.8 and p < 0.01"));
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 3 and p < 0.01"));
+  s["fig3"]["criterion"] = {{"min_ratio", 2.5}, {"max_p", 0.001}};
+  s["fig3"]["claim"] = "a claim <in> the summary";
+  const std::string md = reportMarkdown(s);
+  EXPECT_THAT(md, HasSubstr("criterion: ratio ≥ 2.5 and p < 0.001"));
+  EXPECT_THAT(md, Not(HasSubstr("criterion: ratio ≥ 1.8")));
+  EXPECT_THAT(reportHtml(s), HasSubstr("a claim &lt;in&gt; the summary"));
+  s["fig4"].erase("criterion");
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: n/a")) << "a summary without one says so";
 }
 
 TEST(Report, EscapesRunNamesAndPathsInTheHtml) {
