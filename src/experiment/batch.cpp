@@ -532,14 +532,19 @@ Shard parseShard(const std::string& text) {
   return s;
 }
 
+// The one check of --jobs: 0 is one worker per core.
+static void checkJobs(int jobs) {
+  if (jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", jobs));
+}
+
 void validateBatch(const BatchOptions& o) {
-  if (o.jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", o.jobs));
+  checkJobs(o.jobs);
   validate(o);
 }
 
 std::vector<BatchResult> runBatches(const std::vector<BatchOptions>& options, int jobs, const Shard& shard,
                                     bool progress, const std::vector<std::string>& stale) {
-  if (jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", jobs));
+  checkJobs(jobs);
   std::vector<Prepared> batches;
   for (const BatchOptions& o : options) batches.push_back(validate(o));
   for (Prepared& p : batches) createDirectory(p);
@@ -548,7 +553,7 @@ std::vector<BatchResult> runBatches(const std::vector<BatchOptions>& options, in
 
 BatchResult runBatch(const BatchOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (o.jobs < 0) throw UserError(fmt::format("--jobs must be at least 0 (0: one per core), got {}", o.jobs));
+  checkJobs(o.jobs);
   std::vector<Prepared> batches{validate(o)};
   createDirectory(batches[0]);
   BatchResult result = runPrepared(batches, o.jobs, o.shard, o.progress, {})[0];
