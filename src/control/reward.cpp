@@ -4,6 +4,7 @@
 #include <string>
 
 #include "core/error.h"
+#include "core/norm3.h"
 
 namespace gso::control {
 
@@ -22,7 +23,7 @@ double reward(const RewardParams& p, const double v_world[3], const double omega
     case RewardParams::Type::None:
       return 0.0;
     case RewardParams::Type::Speed:
-      r = std::sqrt(v_world[0] * v_world[0] + v_world[1] * v_world[1] + v_world[2] * v_world[2]) / p.scale - p.offset;
+      r = norm3(v_world) / p.scale - p.offset;
       break;
     case RewardParams::Type::Spin:
       r = std::fabs(omega_world[2]) / p.scale - p.offset;

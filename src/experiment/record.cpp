@@ -6,6 +6,7 @@
 
 #include <fmt/compile.h>
 
+#include "core/norm3.h"
 #include "physics/robot.h"
 
 namespace gso::experiment {
@@ -86,7 +87,7 @@ void RecordSchema::flatten(const StepRecord& r, double* out) const {
   for (double c : o.quaternion) *out++ = c;
   for (double c : o.velocity) *out++ = c;
   for (double c : o.omega) *out++ = c;
-  *out++ = std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] + o.velocity[2] * o.velocity[2]);
+  *out++ = norm3(o.velocity.data());
   for (int i = 0; i < sliders_; ++i) *out++ = o.sliders[i];
   *out++ = o.energy();
 }

@@ -15,6 +15,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file_digest.h"
+#include "core/norm3.h"
 #include "core/rng.h"
 #include "core/version.h"
 #include "experiment/loop.h"
@@ -126,8 +127,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         const double r = control::reward(reward_params, o.velocity.data(), o.omega.data());
         controller->step(o.time, xn.data(), r, y.data());
         robot.setMotors(y.data());
-        const double v_abs =
-            std::sqrt(o.velocity[0] * o.velocity[0] + o.velocity[1] * o.velocity[1] + o.velocity[2] * o.velocity[2]);
+        const double v_abs = norm3(o.velocity.data());
         speed.add(v_abs);
         omega_z.add(std::abs(o.omega[2]));
         if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
