@@ -8,6 +8,7 @@ add_library(gso_experiment STATIC
   json_file.cpp
   loop.cpp
   progress.cpp
+  provenance.cpp
   record.cpp
   replay.cpp
   report.cpp

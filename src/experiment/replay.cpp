@@ -8,9 +8,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/version.h"
 #include "experiment/csv.h"
 #include "experiment/loop.h"
+#include "experiment/provenance.h"
 #include "experiment/record.h"
 #include "physics/robot_definition.h"
 
@@ -80,10 +80,8 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   j["format"] = "gso-replay-1";
   j["status"] = "complete";
   j["input"] = {{"file", file}, {"columns", result.input_columns}, {"sensors", n}, {"rows", result.steps}};
-  j["scene"] = {{"name", p.name}, {"file", scene.file}};
-  j["seed"] = p.seed;
-  j["params"] = scene.table.toJson();
-  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
+  j.update(sceneProvenance(scene));
+  j["program"] = programProvenance();
   writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
   return result;
 }

@@ -15,12 +15,12 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
-#include "core/version.h"
 #include "experiment/analysis.h"
 #include "experiment/batch.h"
 #include "experiment/figures.h"
 #include "experiment/json_file.h"
 #include "experiment/paper_claims.h"
+#include "experiment/provenance.h"
 #include "experiment/report.h"
 #include "experiment/run.h"
 #include "experiment/run_dirs.h"
@@ -155,7 +155,7 @@ long long reproducePaper(const ReproduceOptions& o) {
   const BarrelAnalysis barrel = analyseBarrelRun(barrel_run);
   json s;
   s["format"] = "gso-reproduce-1";
-  s["program"] = {{"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
+  s["program"] = programProvenance();
   s["command"] = fmt::format("gso reproduce{} --out {}", o.quick ? " --quick" : "", o.out_dir) +
                  (o.runs ? fmt::format(" --runs {}", *o.runs) : "") +
                  (o.duration ? fmt::format(" --duration {}", *o.duration) : "") +

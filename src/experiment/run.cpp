@@ -17,9 +17,9 @@
 #include "core/file_digest.h"
 #include "core/norm3.h"
 #include "core/rng.h"
-#include "core/version.h"
 #include "experiment/loop.h"
 #include "experiment/progress.h"
+#include "experiment/provenance.h"
 #include "experiment/record.h"
 #include "physics/robot.h"
 
@@ -37,12 +37,9 @@ std::string utcNow() {
 }
 
 nlohmann::json provenance(const Scene& scene, const std::string& started_utc) {
-  nlohmann::json j;
+  nlohmann::json j = sceneProvenance(scene);
   j["format"] = "gso-run-1";
-  j["scene"] = {{"name", scene.params.name}, {"file", scene.file}};
-  j["seed"] = scene.params.seed;
-  j["params"] = scene.table.toJson();
-  j["program"] = {{"name", "gso"}, {"version", kVersion}, {"git", kGitDescribe}, {"physics_engine", kSimbodyBuild}};
+  j["program"] = programProvenance();
   j["started_utc"] = started_utc;
   return j;
 }
