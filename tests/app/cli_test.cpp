@@ -310,19 +310,7 @@ TEST(Scenes, EveryShippedSceneLoads) {
 
 namespace {
 
-std::vector<std::vector<std::string>> readCsv(const fs::path& p) {
-  std::vector<std::vector<std::string>> rows;
-  std::ifstream f(p);
-  std::string line;
-  while (std::getline(f, line)) {
-    std::vector<std::string> cells;
-    std::string cell;
-    std::istringstream in(line);
-    while (std::getline(in, cell, ',')) cells.push_back(cell);
-    rows.push_back(cells);
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> readCsv(const fs::path& p) { return gso::testing_support::readCsvCells(p); }
 
 TEST(Replay, ReproducesTheControllerColumnsOfTheRunThatRecordedIt) {
   const fs::path d = tempDir("replay");

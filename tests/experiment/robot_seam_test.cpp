@@ -122,18 +122,6 @@ TEST(RobotSeam, ATestRobotRunsRecordsAndRenders) {
 #endif
 }
 
-std::vector<std::vector<std::string>> readCsv(const fs::path& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(readFile(file));
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::istringstream row(line);
-    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    rows.push_back(cells);
-  }
-  return rows;
-}
-
 // gso replay takes the motor count from the robot, not from the sensor count: with 2 sensors and 3 motors
 // it reproduces all three motor columns of the run that recorded the sensors.
 TEST(RobotSeam, AReplayOfARobotWithMoreMotorsThanSensorsReproducesEveryMotor) {
@@ -151,8 +139,8 @@ TEST(RobotSeam, AReplayOfARobotWithMoreMotorsThanSensorsReproducesEveryMotor) {
   const experiment::ReplayResult r =
       experiment::replaySensors(*scene, (d / "run" / "trace.csv").string(), (d / "replay").string());
   EXPECT_EQ(r.sensors, 2);
-  const auto run = readCsv(d / "run" / "trace.csv");
-  const auto rep = readCsv(d / "replay" / "trace.csv");
+  const auto run = testing_support::readCsvCells(d / "run" / "trace.csv");
+  const auto rep = testing_support::readCsvCells(d / "replay" / "trace.csv");
   ASSERT_EQ(run.size(), rep.size());
   for (const char* y : {"y0", "y1", "y2"}) {
     const auto rc = std::find(run[0].begin(), run[0].end(), y);

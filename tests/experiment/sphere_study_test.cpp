@@ -39,18 +39,7 @@ void runGroup(const std::string& scene, const fs::path& out, double amplitude, c
   runBatch(b);
 }
 
-std::vector<std::vector<std::string>> table(const fs::path& file) {
-  std::vector<std::vector<std::string>> rows;
-  std::istringstream in(readFile(file));
-  for (std::string line; std::getline(in, line);) {
-    std::vector<std::string> cells;
-    std::istringstream row(line);
-    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
-    if (!line.empty() && line.back() == ',') cells.emplace_back();
-    rows.push_back(cells);
-  }
-  return rows;
-}
+std::vector<std::vector<std::string>> table(const fs::path& file) { return testing_support::readCsvCells(file); }
 
 std::vector<double> runMeans(const fs::path& batch, const char* measure) {
   std::vector<double> v;

@@ -32,6 +32,21 @@ inline std::string readFile(const std::filesystem::path& p) {
   return s.str();
 }
 
+// A CSV file as rows of cells, split at every comma (no quoting: gso writes none); a row ending in a comma
+// ends in an empty cell.
+inline std::vector<std::vector<std::string>> readCsvCells(const std::filesystem::path& p) {
+  std::vector<std::vector<std::string>> rows;
+  std::istringstream in(readFile(p));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string c; std::getline(row, c, ',');) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
 inline std::string writeScene(const std::filesystem::path& dir, const std::string& text) {
   const std::filesystem::path p = dir / "scene.yaml";
   std::ofstream(p) << text;
