@@ -375,6 +375,20 @@ int cmdMerge(const std::string& dir) {
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
+// gso analyse: a study's measures. barrel: every run of a Barrel sweep (analysis.h); sphere: the Sphere study's
+// groups against their cells' unguided runs (sphere_study.h).
+int cmdAnalyse(const std::string& what, const std::string& dir) {
+  if (what == "sphere") {
+    const long long n = gso::experiment::writeSphereStudyTables(dir);
+    std::fprintf(stderr, "gso: analysed %lld Sphere runs -> %s/sphere_runs.csv, sphere_cells.csv\n", n, dir.c_str());
+    return 0;
+  }
+  if (what != "barrel") throw gso::UserError("gso analyse: unknown measure set '" + what + "' (barrel, sphere)");
+  const long long n = gso::experiment::writeBarrelTables(dir);
+  std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n, dir.c_str());
+  return 0;
+}
+
 int cmdReproduce(gso::experiment::ReproduceOptions o) {
   if (o.scenes_dir.empty()) {
     if (locations().scenes.empty()) {
@@ -573,20 +587,7 @@ int main(int argc, char** argv) {
     if (*batch) return cmdBatch(batch, batch_opt, batch_slurm);
     if (*sweep) return cmdSweep(sweep, sweep_opt, sweep_grid, sweep_slurm);
     if (*merge) return cmdMerge(merge_dir);
-    if (*analyse) {
-      if (analyse_what == "sphere") {
-        const long long n = gso::experiment::writeSphereStudyTables(analyse_dir);
-        std::fprintf(stderr, "gso: analysed %lld Sphere runs -> %s/sphere_runs.csv, sphere_cells.csv\n", n,
-                     analyse_dir.c_str());
-        return 0;
-      }
-      if (analyse_what != "barrel")
-        throw gso::UserError("gso analyse: unknown measure set '" + analyse_what + "' (barrel, sphere)");
-      const long long n = gso::experiment::writeBarrelTables(analyse_dir);
-      std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n,
-                   analyse_dir.c_str());
-      return 0;
-    }
+    if (*analyse) return cmdAnalyse(analyse_what, analyse_dir);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
   } catch (const gso::experiment::IncompleteError& e) {
     std::fprintf(stderr, "gso: %s:\n", e.what());

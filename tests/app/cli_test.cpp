@@ -920,3 +920,21 @@ TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
 }
 
 }  // namespace
+
+namespace {
+
+TEST(Analyse, RefusesAnUnknownMeasureSetAndAMissingStudy) {
+  const fs::path d = tempDir("analyse");
+  Result r = gso("analyse nope " + d.string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("unknown measure set 'nope' (barrel, sphere)"));
+  r = gso("analyse sphere " + (d / "missing").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("missing': not a directory (the Sphere study's output)"));
+  fs::create_directories(d / "empty");
+  r = gso("analyse sphere " + (d / "empty").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("no cells"));
+}
+
+}  // namespace
