@@ -41,10 +41,10 @@ void validate(const EncoderParams& p) {
 }
 
 void validate(const CameraParams& p) {
-  requireRange("render", "camera.distance", p.distance, 1e-3, 1000.0);
-  requireRange("render", "camera.elevation_deg", p.elevation_deg, -89.0, 89.0);
-  requireRange("render", "camera.azimuth_deg", p.azimuth_deg, -360.0, 360.0);
-  requireRange("render", "camera.fov_deg", p.fov_deg, 5.0, 150.0);
+  requireRange("render", "camera.distance", p.distance, kCameraDistance.lo, kCameraDistance.hi);
+  requireRange("render", "camera.elevation_deg", p.elevation_deg, kCameraElevation.lo, kCameraElevation.hi);
+  requireRange("render", "camera.azimuth_deg", p.azimuth_deg, kCameraAzimuth.lo, kCameraAzimuth.hi);
+  requireRange("render", "camera.fov_deg", p.fov_deg, kCameraFov.lo, kCameraFov.hi);
   if (p.mode == CameraMode::Fixed) {
     const double dx = p.eye[0] - p.target[0], dy = p.eye[1] - p.target[1], dz = p.eye[2] - p.target[2];
     if (std::sqrt(dx * dx + dy * dy + dz * dz) < 1e-6) {

@@ -15,9 +15,18 @@ enum class CameraMode {
   Top,    // straight down onto the focus from `distance`
 };
 
+// The camera's ranges, which the renderer's validate() checks and the scene's video keys register: one place each.
+struct CameraRange {
+  double lo, hi;
+};
+inline constexpr CameraRange kCameraDistance{0.1, 1000.0};   // [m]
+inline constexpr CameraRange kCameraElevation{-89.0, 89.0};  // [deg]
+inline constexpr CameraRange kCameraAzimuth{-360.0, 360.0};  // [deg]
+inline constexpr CameraRange kCameraFov{5.0, 150.0};         // [deg]
+
 struct CameraParams {
   CameraMode mode = CameraMode::Chase;
-  double distance = 4.0;                    // [m] eye to target, chase and top, (0, 1000]
+  double distance = 4.0;                    // [m] eye to target, chase and top, kCameraDistance
   double elevation_deg = 25.0;              // [deg] chase, [-89, 89]
   double azimuth_deg = -60.0;               // [deg] chase, angle of the eye about world z from +x
   double fov_deg = 45.0;                    // [deg] vertical field of view, [5, 150]

@@ -203,10 +203,14 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addChoice("video.camera", &v.render.camera.mode,
               {{"chase", CameraMode::Chase}, {"fixed", CameraMode::Fixed}, {"top", CameraMode::Top}},
               "chase: follows the robot; fixed: from camera_eye to camera_target; top: straight down");
-  t.addReal("video.camera_distance", &v.render.camera.distance, 0.1, 1000.0, "m", "chase and top: eye distance");
-  t.addReal("video.camera_elevation", &v.render.camera.elevation_deg, -89.0, 89.0, "deg", "chase: elevation");
-  t.addReal("video.camera_azimuth", &v.render.camera.azimuth_deg, -360.0, 360.0, "deg", "chase: azimuth from +x");
-  t.addReal("video.camera_fov", &v.render.camera.fov_deg, 5.0, 150.0, "deg", "vertical field of view");
+  t.addReal("video.camera_distance", &v.render.camera.distance, kCameraDistance.lo, kCameraDistance.hi, "m",
+            "chase and top: eye distance");
+  t.addReal("video.camera_elevation", &v.render.camera.elevation_deg, kCameraElevation.lo, kCameraElevation.hi, "deg",
+            "chase: elevation");
+  t.addReal("video.camera_azimuth", &v.render.camera.azimuth_deg, kCameraAzimuth.lo, kCameraAzimuth.hi, "deg",
+            "chase: azimuth from +x");
+  t.addReal("video.camera_fov", &v.render.camera.fov_deg, kCameraFov.lo, kCameraFov.hi, "deg",
+            "vertical field of view");
   t.addRealList("video.camera_eye", &v.render.camera.eye, -1e6, 1e6, "m", "fixed camera position");
   t.addRealList("video.camera_target", &v.render.camera.target, -1e6, 1e6, "m", "fixed camera target");
 

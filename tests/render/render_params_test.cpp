@@ -27,6 +27,18 @@ TEST(RenderParams, ResolutionOutOfRangeNamesFieldAndValue) {
   EXPECT_EQ(errorOf(p), "render: height = 5000 is out of range [16, 4320]");
 }
 
+// The renderer takes the camera ranges the scene's video keys register (kCameraDistance ...): a distance the
+// scene refuses, the renderer refuses too.
+TEST(RenderParams, CameraRangesAreTheScenesKeys) {
+  RenderParams p;
+  p.camera.distance = 0.05;
+  EXPECT_EQ(errorOf(p), "render: camera.distance = 0.05 is out of range [0.1, 1000]");
+  p.camera.distance = kCameraDistance.lo;
+  EXPECT_EQ(errorOf(p), "");
+  p.camera.fov_deg = kCameraFov.hi + 1;
+  EXPECT_NE(errorOf(p).find("camera.fov_deg"), std::string::npos);
+}
+
 TEST(RenderParams, AntiAliasingChoices) {
   RenderParams p;
   p.msaa = 3;
