@@ -110,7 +110,8 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
 
   const physics::RobotDefinition robot = physics::defineRobot(p.robot);
   const int sliders = robot.numSliders();
-  GSO_CHECK(robot.numSensors() <= 3 && sliders <= 3, "a robot with more than three sensors or sliders");
+  GSO_CHECK(robot.numSensors() <= physics::kMaxSensors && sliders <= physics::kMaxSliders,
+            "a robot with more sensors or sliders than physics::kMaxSensors, kMaxSliders");
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;

@@ -17,7 +17,6 @@ using namespace SimTK;
 namespace {
 
 constexpr int kMaxContacts = 2;
-constexpr int kMaxSliders = 3;
 
 // Rotations that map the slider frame's x axis onto body axis i (Simbody sliders move along x).
 Rotation sliderFrame(int i) {

@@ -38,15 +38,15 @@ struct ContactObservation {
 
 // What the rest of the program may know about the robot after a step: world frame, SI units.
 struct Observation {
-  double time = 0.0;                   // [s]
-  std::array<double, 3> position{};    // shell centre [m]
-  std::array<double, 4> quaternion{};  // body to world (w, x, y, z)
-  std::array<double, 3> velocity{};    // shell centre [m/s]
-  std::array<double, 3> omega{};       // shell angular velocity [rad/s]
-  std::array<double, 3> sliders{};     // mass positions along their axes [m] (unused entries 0)
-  double kinetic_energy = 0.0;         // [J]
-  double potential_energy = 0.0;       // [J] gravity (relative to z = 0) and contact springs
-  ContactObservation contact;          // of the last physics step
+  double time = 0.0;                          // [s]
+  std::array<double, 3> position{};           // shell centre [m]
+  std::array<double, 4> quaternion{};         // body to world (w, x, y, z)
+  std::array<double, 3> velocity{};           // shell centre [m/s]
+  std::array<double, 3> omega{};              // shell angular velocity [rad/s]
+  std::array<double, kMaxSliders> sliders{};  // mass positions along their axes [m] (unused entries 0)
+  double kinetic_energy = 0.0;                // [J]
+  double potential_energy = 0.0;              // [J] gravity (relative to z = 0) and contact springs
+  ContactObservation contact;                 // of the last physics step
   double energy() const { return kinetic_energy + potential_energy; }
 };
 

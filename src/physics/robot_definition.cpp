@@ -98,8 +98,9 @@ RobotDefinition defineRobot(const RobotParams& params) {
     throw UserError("robot.range x robot.stop_factor puts the stops outside the shell (" + std::to_string(d.stop) +
                     " m >= radius " + std::to_string(d.radius) + " m)");
   }
-  if (d.slider_axes.empty() || d.slider_axes.size() > 3 || d.sensor_axes.empty() || d.sensor_axes.size() > 3) {
-    throw std::logic_error("robot '" + d.type + "': needs 1 to 3 sliders and 1 to 3 sensors");
+  if (d.slider_axes.empty() || d.numSliders() > kMaxSliders || d.sensor_axes.empty() || d.numSensors() > kMaxSensors) {
+    throw std::logic_error("robot '" + d.type + "': needs 1 to " + std::to_string(kMaxSliders) + " sliders and 1 to " +
+                           std::to_string(kMaxSensors) + " sensors");
   }
   for (int a : d.slider_axes) {
     if (a < 0 || a > 2) throw std::logic_error("robot '" + d.type + "': slider axis out of 0..2");

@@ -26,6 +26,10 @@ enum class ShellShape {
 // Row-major 3x3 rotation matrix, body to world.
 using Rotation3 = std::array<double, 9>;
 
+// At most this many sliders (motors) and sensors per robot: every fixed-size array of them is this long.
+inline constexpr int kMaxSliders = 3;
+inline constexpr int kMaxSensors = 3;
+
 struct RobotDefinition {
   std::string type;  // the registered name
   ShellShape shape = ShellShape::Sphere;
