@@ -35,8 +35,9 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 // The batch directories of a reproduction, under its output directory.
-const char* const kSpeedDir = sphereClaims()[0].guided_dir;
-const char* const kSpinDir = sphereClaims()[1].guided_dir;
+// The paper's two Sphere claims (paper_claims.h): their guided groups' directories, scenes and metrics.
+const SphereClaim& kSpeed = sphereClaims()[0];
+const SphereClaim& kSpin = sphereClaims()[1];
 constexpr const char* kUnguidedDir = "unguided";
 constexpr const char* kBarrelDir = "fig2_barrel";
 
@@ -124,7 +125,7 @@ long long reproducePaper(const ReproduceOptions& o) {
   const auto t0 = std::chrono::steady_clock::now();
 
   const std::vector<Group> groups{
-      {kSpeedDir, "fig3_speed.yaml"}, {kSpinDir, "fig4_spin.yaml"}, {kUnguidedDir, "sphere_unguided.yaml"}};
+      {kSpeed.guided_dir, kSpeed.scene}, {kSpin.guided_dir, kSpin.scene}, {kUnguidedDir, "sphere_unguided.yaml"}};
   long long failed = 0;
   for (const auto& g : groups) {
     BatchOptions b;
@@ -149,7 +150,8 @@ long long reproducePaper(const ReproduceOptions& o) {
     failed += runBatch(b).failed;
   }
 
-  const GroupRuns speed = collectGroup((out / kSpeedDir).string()), spin = collectGroup((out / kSpinDir).string()),
+  const GroupRuns speed = collectGroup((out / kSpeed.guided_dir).string()),
+                  spin = collectGroup((out / kSpin.guided_dir).string()),
                   unguided = collectGroup((out / kUnguidedDir).string());
   const std::string barrel_run = (out / kBarrelDir / runDirName(0, 1)).string();
   const BarrelAnalysis barrel = analyseBarrelRun(barrel_run);
@@ -161,7 +163,7 @@ long long reproducePaper(const ReproduceOptions& o) {
                  (o.duration ? fmt::format(" --duration {}", *o.duration) : "") +
                  (o.barrel_duration ? fmt::format(" --barrel-duration {}", *o.barrel_duration) : "");
   s["scale"] = {{"runs", runs}, {"duration_s", duration}, {"barrel_duration_s", barrel_duration}, {"quick", o.quick}};
-  s["scenes"] = {"fig3_speed.yaml", "fig4_spin.yaml", "sphere_unguided.yaml", "fig2_barrel.yaml"};
+  s["scenes"] = {kSpeed.scene, kSpin.scene, "sphere_unguided.yaml", "fig2_barrel.yaml"};
   s["failures"] = json::array();
   for (const GroupRuns* g : {&speed, &spin, &unguided}) {
     for (const RunFailure& f : g->failures) {
@@ -169,19 +171,17 @@ long long reproducePaper(const ReproduceOptions& o) {
     }
   }
   // The paper's claims, checked by the criteria of their one table, which summary.json carries to the report.
-  const GroupRuns* guided_groups[] = {&speed, &spin};  // in sphereClaims()'s order
-  for (size_t i = 0; i < sphereClaims().size(); ++i) {
-    const SphereClaim& c = sphereClaims()[i];
+  for (const auto& [c, guided] : {std::pair<const SphereClaim&, const GroupRuns&>{kSpeed, speed}, {kSpin, spin}}) {
     json& f = s[c.figure];
-    f = comparisonJson(compareGroups(*guided_groups[i], unguided, c.metric, c.min_ratio, c.max_p));
+    f = comparisonJson(compareGroups(guided, unguided, c.metric, c.min_ratio, c.max_p));
     f["metric"] = c.metric_text;
     f["claim"] = c.claim;
     f["paper_ratio"] = c.paper_ratio;
     f["criterion"] = {{"min_ratio", c.min_ratio}, {"max_p", c.max_p}};
   }
   s["fig2"] = barrelJson(barrel);
-  s["runs"] = {{kSpeedDir, runTableJson(speed, kSpeedDir)},
-               {kSpinDir, runTableJson(spin, kSpinDir)},
+  s["runs"] = {{kSpeed.guided_dir, runTableJson(speed, kSpeed.guided_dir)},
+               {kSpin.guided_dir, runTableJson(spin, kSpin.guided_dir)},
                {kUnguidedDir, runTableJson(unguided, kUnguidedDir)},
                {kBarrelDir, runTableJson(collectGroup((out / kBarrelDir).string()), kBarrelDir)}};
 
@@ -207,9 +207,9 @@ long long reproducePaper(const ReproduceOptions& o) {
       const GroupRuns* runs;
       Metric metric;
     };
-    const std::vector<Pick> picks{{"speed_guided", kSpeedDir, "fig3_speed.yaml", &speed, Metric::MeanSpeed},
+    const std::vector<Pick> picks{{"speed_guided", kSpeed.guided_dir, kSpeed.scene, &speed, kSpeed.metric},
                                   {"unguided", kUnguidedDir, "sphere_unguided.yaml", &unguided, Metric::MeanSpeed},
-                                  {"spin_guided", kSpinDir, "fig4_spin.yaml", &spin, Metric::MeanAbsOmegaZ}};
+                                  {"spin_guided", kSpin.guided_dir, kSpin.scene, &spin, kSpin.metric}};
     struct Film {
       long long run = -1;
       fs::path run_dir;

@@ -109,6 +109,12 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
   long long window_steps = 0;
   long long window = 0;  // the current minute's index
+  // A minute that ends: the robot first rolls at its start if none has yet and its mean |v| exceeds kRollingSpeed.
+  auto closeWindow = [&] {
+    if (s.first_rolling < 0 && window_steps > 0 && window_speed / window_steps > Summary::kRollingSpeed) {
+      s.first_rolling = window * Summary::kRollingWindow;
+    }
+  };
   const physics::Observation start = robot.observe();
   double last_xy[2] = {start.position[0], start.position[1]};
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), p.duration / 60.0, "min");
@@ -135,9 +141,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         }
         const long long minute = static_cast<long long>(std::floor(o.time / Summary::kRollingWindow + 1e-9));
         if (minute != window) {
-          if (s.first_rolling < 0 && window_steps > 0 && window_speed / window_steps > Summary::kRollingSpeed) {
-            s.first_rolling = window * Summary::kRollingWindow;
-          }
+          closeWindow();
           window = minute;
           window_speed = 0.0;
           window_steps = 0;
@@ -185,10 +189,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
     s.mean_slip_power = slip_energy / contact_samples;
   }
   // The last minute counts only when whole.
-  if (s.first_rolling < 0 && window_steps > 0 && (window + 1) * Summary::kRollingWindow <= end.time + 1e-9 &&
-      window_speed / window_steps > Summary::kRollingSpeed) {
-    s.first_rolling = window * Summary::kRollingWindow;
-  }
+  if ((window + 1) * Summary::kRollingWindow <= end.time + 1e-9) closeWindow();
   s.real_time_factor = s.wall_time > 0 ? s.simulated_time / s.wall_time : 0.0;
 
   trace.commit();

@@ -70,7 +70,10 @@ Group readGroup(const fs::path& batch_dir) {
       throw UserError(
           fmt::format("'{}': the run is not complete: rerun bench/sphere-study, which resumes", meta_file.string()));
     }
-    const json& s = meta.at("summary");
+    if (!meta.contains("summary") || !meta["summary"].is_object()) {
+      throw UserError(fmt::format("'{}': no summary", meta_file.string()));
+    }
+    const json& s = meta["summary"];
     RunMeasures m;
     m.seed = integerField(meta, "seed", 0, (1LL << 62), meta_file);
     m.mean_speed = numberField(s, "mean_speed", meta_file);
