@@ -78,6 +78,11 @@ json parse(const std::filesystem::path& file, const std::string& text) {
     const size_t colon = what.find(": ");  // drop nlohmann's "[json.exception.parse_error.101] parse error"
     throw UserError(fmt::format("'{}' is not valid JSON ({})", file.string(),
                                 colon == std::string::npos ? what : what.substr(colon + 2)));
+  } catch (const json::out_of_range& e) {  // a number beyond a double, e.g. 2.1e308
+    std::string what = e.what();
+    const size_t bracket = what.find("] ");  // drop nlohmann's "[json.exception.out_of_range.406]"
+    throw UserError(fmt::format("'{}' holds a number a double cannot hold ({})", file.string(),
+                                bracket == std::string::npos ? what : what.substr(bracket + 2)));
   }
   if (!j.is_object()) throw UserError(fmt::format("'{}' holds JSON, but not an object", file.string()));
   return j;

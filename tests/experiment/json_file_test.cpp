@@ -32,6 +32,10 @@ TEST(JsonFile, EveryBadFileIsNamedWithWhatIsWrong) {
               HasSubstr("cut.json' is not valid JSON (syntax error while parsing"));
   EXPECT_THAT(userErrorOf([&] { readJsonFile(write(d, "empty.json", "")); }),
               HasSubstr("empty.json' is not valid JSON"));
+  EXPECT_EQ(
+      userErrorOf([&] { readJsonFile(write(d, "huge.json", "{\"t\": 2.1e308}")); }),
+      "'" + (d / "huge.json").string() + "' holds a number a double cannot hold (number overflow parsing '2.1e308')");
+  EXPECT_FALSE(readJsonFileIfValid(d / "huge.json").has_value()) << "an overflowing run file counts as damaged";
   EXPECT_EQ(userErrorOf([&] { readJsonFile(write(d, "array.json", "[1]")); }),
             "'" + (d / "array.json").string() + "' holds JSON, but not an object");
   fs::create_directory(d / "dir.json");
