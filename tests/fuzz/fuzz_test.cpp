@@ -2,10 +2,14 @@
 // files, flags, sensor CSVs and run directories. For every case: an exit status of 0, 2, 3 or 4 with a
 // message, no signal, no hang, no file under a final name unless the command succeeded, nothing written
 // outside the case's directory. The cases are the same on every run (one seed per class); a failure names
-// the case, its seed and the command, so it can be replayed by hand.
+// the case, its seed and the command, so it can be replayed by hand. GSO_FUZZ_SALT=N (an integer) adds N to
+// every class's seed, for more rounds by hand: `GSO_FUZZ_SALT=3 ctest --test-dir build -L fuzz`.
+// The run-directory cases mutate files a run wrote, whose bytes hold the checkout's path and the commit,
+// so they move with both.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -42,9 +46,14 @@ std::set<std::string> listing(const fs::path& dir) {
   return out;
 }
 
+std::uint64_t salt() {
+  const char* text = std::getenv("GSO_FUZZ_SALT");
+  return text == nullptr ? 0 : std::stoull(text);
+}
+
 struct Fuzzer {
   std::mt19937_64 rng;
-  explicit Fuzzer(std::uint64_t seed) : rng(seed) {}
+  explicit Fuzzer(std::uint64_t seed) : rng(seed + salt()) {}
   size_t below(size_t n) { return n == 0 ? 0 : static_cast<size_t>(rng() % n); }
   template <class T>
   const T& pick(const std::vector<T>& v) {
