@@ -10,10 +10,13 @@ robot:
 physics:
   contact:
     # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
-    # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m, 9.76 N s/m: it sinks 3.4 cm),
-    # mu 1.6 with force-dependent slip 0.11 m/(N s), and no rolling torque (the 2012 code's 0.1 N m s is not
-    # the paper's). No spin damping (added in August 2007) and the April-2007 servo, pid_2007_04 (defaults).
-    preset: ode_foam_2007_04
+    # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m: it sinks 3.4 cm), mu 1.6 with
+    # force-dependent slip 0.11 m/(N s), and no rolling torque (the 2012 code's 0.1 N m s is not the paper's);
+    # as the continuous-time law it was at the program's dt of 0.01 s: the damper 19.29 N s/m that ODE's
+    # implicit row held (9.76 + k x 0.01), the spring at the step's start (foam_2007_04, not ode_foam_2007_04,
+    # whose row adds k x dt at any dt). No spin damping (added in August 2007) and the April-2007 servo,
+    # pid_2007_04 (defaults).
+    preset: foam_2007_04
 controller:
   type: homeokinetic
   c_init: 1.0                  # C = I

@@ -5,8 +5,15 @@
 // plastic contact (Slip1|Slip2|SoftERP|SoftCFM|Approx1, mu 1.6, slip 0.11, soft ERP and CFM from the substance
 // formula); the April servo F = clip(150 (e + I + 10 (e - e_prev)), +-150), I += 0.05 (e - I), every physics step.
 // Runs the manoeuvres of manoeuvres.h; written for gso, sharing nothing with lpzrobots but its numbers.
-//   usage: gso_ode_2007 [coast|sine|all] [phases]
+// A third argument runs it at another step h: the contact as the same spring kp / 0.01 and damper kd (soft ERP
+// h k / (h k + kd), soft CFM 1 / (h k + kd)), the servo's leak 1 - 0.95^(h / 0.01) and derivative 10 x 0.01 / h per
+// step, so that the servo is the same law in continuous time; the world's and joints' ERP and CFM stay as set.
+//   usage: gso_ode_2007 [coast|sine|all] [phases] [dt]
 #include <ode/ode.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 #include "manoeuvres.h"
 
@@ -19,12 +26,19 @@ constexpr double kShellMass = 0.3, kMass = 1.0, kMassRadius = 1.0 / 14.0, kStop 
 // osg/substance.cpp of April 2007, foam(0.1) on plastic(0.8).
 const double kKp = 100.0 * 0.1 * 2.0 / 2.1;
 const double kKd = 10.0 * (1.0 * 2.0 + 0.5 * 0.1) / 2.1;
-const double kSoftErp = kKp / (kKp + kKd), kSoftCfm = 1.0 / (kKp + kKd);
+const double kStiffness = kKp / kDt;  // [N/m] the soft contact's spring at the program's step
 constexpr double kSurfaceLayer = 0.001;
 
 class OdeSphere : public Engine {
  public:
-  OdeSphere() { dInitODE2(0); }
+  explicit OdeSphere(double dt)
+      : dt_(dt),
+        soft_erp_(dt * kStiffness / (dt * kStiffness + kKd)),
+        soft_cfm_(1.0 / (dt * kStiffness + kKd)),
+        leak_(1.0 - std::pow(0.95, dt / kDt)),
+        derivative_(10.0 * kDt / dt) {
+    dInitODE2(0);
+  }
   ~OdeSphere() override {
     destroy();
     dCloseODE();
@@ -44,7 +58,7 @@ class OdeSphere : public Engine {
     contacts_ = dJointGroupCreate(0);
     ground_ = dCreatePlane(space_, 0, 0, 1, 0);
     // At rest at its resting depth: the soft spring k = erp / (dt cfm) carries the weight, plus the surface layer.
-    const double k = kSoftErp / (kDt * kSoftCfm);
+    const double k = kStiffness;
     const double z = kRadius - (kShellMass + 3 * kMass) * kGravity / k - kSurfaceLayer;
     dMass m;
     shell_ = dBodyCreate(world_);
@@ -86,7 +100,7 @@ class OdeSphere : public Engine {
   }
 
   void setTargets(const std::array<double, 3>& t) override { targets_ = t; }
-  double dt() const override { return kDt; }
+  double dt() const override { return dt_; }
 
   StepState step() override {
     if (!fixed_) {
@@ -94,15 +108,15 @@ class OdeSphere : public Engine {
         const double e = targets_[i] - dJointGetSliderPosition(joint_[i]);
         if (first_[i]) previous_[i] = e;
         first_[i] = false;
-        integral_[i] += 0.05 * (1.0 * e - integral_[i]);
-        const double force = std::clamp(150.0 * (e + integral_[i] + 10.0 * (e - previous_[i])), -150.0, 150.0);
+        integral_[i] += leak_ * (1.0 * e - integral_[i]);
+        const double force = std::clamp(150.0 * (e + integral_[i] + derivative_ * (e - previous_[i])), -150.0, 150.0);
         previous_[i] = e;
         dJointAddSliderForce(joint_[i], force);
       }
     }
     touching_ = false;
     dSpaceCollide(space_, this, &OdeSphere::nearCallback);
-    dWorldStep(world_, kDt);
+    dWorldStep(world_, dt_);
     dJointGroupEmpty(contacts_);
 
     StepState s;
@@ -138,7 +152,7 @@ class OdeSphere : public Engine {
       energy += m.mass * kGravity * dBodyGetPosition(b)[2];
     }
     const double depth = kRadius - p[2] - kSurfaceLayer;
-    if (depth > 0) energy += 0.5 * kSoftErp / (kDt * kSoftCfm) * depth * depth;
+    if (depth > 0) energy += 0.5 * kStiffness * depth * depth;
     s.energy = energy;
     return s;
   }
@@ -152,8 +166,8 @@ class OdeSphere : public Engine {
       c[i].surface.mode = dContactSlip1 | dContactSlip2 | dContactSoftERP | dContactSoftCFM | dContactApprox1;
       c[i].surface.mu = 2.0 * 0.8;
       c[i].surface.slip1 = c[i].surface.slip2 = 0.1 + 0.01;
-      c[i].surface.soft_erp = kSoftErp;
-      c[i].surface.soft_cfm = kSoftCfm;
+      c[i].surface.soft_erp = self->soft_erp_;
+      c[i].surface.soft_cfm = self->soft_cfm_;
       dJointID j = dJointCreateContact(self->world_, self->contacts_, &c[i]);
       dJointAttach(j, self->shell_, nullptr);
       dJointSetFeedback(j, &self->feedback_);
@@ -169,6 +183,7 @@ class OdeSphere : public Engine {
     world_ = nullptr;
   }
 
+  const double dt_, soft_erp_, soft_cfm_, leak_, derivative_;
   dWorldID world_ = nullptr;
   dSpaceID space_ = nullptr;
   dJointGroupID contacts_ = nullptr;
@@ -188,7 +203,12 @@ class OdeSphere : public Engine {
 int main(int argc, char** argv) {
   Selection selection;
   if (!parseSelection(argc, argv, "gso_ode_2007", selection)) return 2;
-  OdeSphere sphere;
+  const double dt = argc > 3 ? std::atof(argv[3]) : kDt;
+  if (!(dt > 0.0 && dt <= 0.05)) {
+    std::fprintf(stderr, "gso_ode_2007: dt '%s' is not a step in (0, 0.05] s\n", argv[3]);
+    return 2;
+  }
+  OdeSphere sphere(dt);
   runSelection(sphere, selection, "ode");
   return 0;
 }

@@ -79,10 +79,14 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
               "same solve: no damping from the step; stable while dt sqrt(k/m) < 2; needs damping > 0) or explicit "
               "(the spring-damper force at the step's start)");
   t.addChoice("physics.contact.preset", &p.contact_preset,
-              {{"none", ContactPreset::None}, {"ode_foam_2007_04", ContactPreset::OdeFoam2007April}},
-              "a named contact: none (the physics.contact keys as they stand), or ode_foam_2007_04 (the April-2007 "
-              "program's soft foam contact: 952 N/m, 9.76 N s/m, friction 1.6, slip 0.11, no rolling friction); "
-              "keys set explicitly win over the preset");
+              {{"none", ContactPreset::None},
+               {"ode_foam_2007_04", ContactPreset::OdeFoam2007April},
+               {"foam_2007_04", ContactPreset::Foam2007April}},
+              "a named contact: none (the physics.contact keys as they stand), ode_foam_2007_04 (the April-2007 "
+              "program's soft foam contact with ODE's rule: 952 N/m, 9.76 N s/m, the normal implicit, "
+              "friction 1.6, slip 0.11, no rolling friction), or foam_2007_04 (the same contact as a continuous-time "
+              "law: the damper 19.29 N s/m that ODE's implicit row has at dt 0.01, the spring semi_implicit); keys "
+              "set explicitly win over the preset");
   t.addReal("physics.contact.stiffness", &c.stiffness, 10.0, 1e6, "N/m",
             "normal penalty spring per contact point (1.6 mm static sinking for the sphere)");
   t.addReal("physics.contact.damping", &c.damping, 0.0, 1e4, "N s/m", "normal damper per contact point");
@@ -282,11 +286,17 @@ std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPres
   // (h1 + h2) = 10 x (2 + 0.5 x 0.1) / 2.1, soft_erp = kp / (kp + kd), soft_cfm = 1 / (kp + kd). ODE's soft
   // contact is the spring k = erp / (dt cfm) = kp / dt and the damper c = (1 - erp) / cfm = kd; at the program's
   // dt of 0.01 s that is 952.38 N/m and 9.762 N s/m. mu = roughness 2 x 0.8; slip = foam 0.1 + plastic 0.01.
+  //
+  // ODE takes the spring at the step's end (implicit Euler), which is the spring at its start and a damper of
+  // k dt = kp more: foam_2007_04 is that contact as the continuous-time law it is at the program's dt, the damper
+  // kd + kp = 19.29 N s/m with the spring at the step's start (semi_implicit), so that it is the same contact at
+  // any step (docs/model.md §3).
   const double kp = 100.0 * 0.1 * 2.0 / 2.1;
   const double kd = 10.0 * (1.0 * 2.0 + 0.5 * 0.1) / 2.1;
-  return {{"physics.contact.normal", "implicit"},
+  const bool ode = preset == ContactPreset::OdeFoam2007April;
+  return {{"physics.contact.normal", ode ? "implicit" : "semi_implicit"},
           {"physics.contact.stiffness", fmt::format("{}", kp / 0.01)},
-          {"physics.contact.damping", fmt::format("{}", kd)},
+          {"physics.contact.damping", fmt::format("{}", ode ? kd : kd + kp)},
           {"physics.contact.friction", fmt::format("{}", 2.0 * 0.8)},
           {"physics.contact.slip", fmt::format("{}", 0.1 + 0.01)},
           {"physics.contact.rolling_friction", "0"},

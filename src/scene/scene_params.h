@@ -24,6 +24,7 @@ struct OutputParams {
 enum class ContactPreset {
   None,              // the keys as they stand
   OdeFoam2007April,  // the April-2007 program's foam-on-plastic ODE contact in SI units (contactPresetValues)
+  Foam2007April,     // the same contact as the continuous-time law it is at the program's dt of 0.01 s
 };
 
 struct SceneParams {

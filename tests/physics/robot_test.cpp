@@ -626,6 +626,38 @@ TEST(Sphere, SinksIntoTheFoamContactByItsWeightOverTheStiffness) {
   EXPECT_NEAR(r.observe().contact.normal_force, 3.3 * 9.81, 0.05);
 }
 
+// foam_2007_04 (physics.contact.preset, src/scene/scene_params.cpp) is ODE's implicit row of ode_foam_2007_04 at
+// the program's dt of 0.01 s, written as the spring at the step's start and the damper kd + k x 0.01: at that step
+// the two give the same trajectory to the bit (so that runs at dt 0.01 on either are the same runs), at another
+// they differ by the damper k x dt that only the implicit row changes with the step.
+TEST(Sphere, TheContactLawIsODEsImplicitRowAtTheProgramsStep) {
+  auto drive = [](double dt, NormalContact normal, double damping) {
+    Config s = foamContact(dt);
+    s.physics.contact.normal = normal;
+    s.physics.contact.damping = damping;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    const int steps = static_cast<int>(std::lround(30.0 / dt));
+    for (int k = 0; k < steps; ++k) {
+      const double t = k * dt;
+      const double y[3] = {0.8 * std::sin(2 * M_PI * 0.25 * t), 0.8 * std::sin(2 * M_PI * 0.15 * t + 1),
+                           0.8 * std::sin(2 * M_PI * 0.2 * t + 2)};
+      r.setMotors(y);
+      r.step();
+    }
+    return r.observe();
+  };
+  const double kd = foamContact(0.01).physics.contact.damping, k = foamContact(0.01).physics.contact.stiffness;
+  const Observation ode = drive(0.01, NormalContact::Implicit, kd);
+  const Observation law = drive(0.01, NormalContact::SemiImplicit, kd + k * 0.01);
+  EXPECT_EQ(law.position, ode.position);
+  EXPECT_EQ(law.velocity, ode.velocity);
+  EXPECT_EQ(law.omega, ode.omega);
+  const Observation ode_fine = drive(0.005, NormalContact::Implicit, kd);
+  const Observation law_fine = drive(0.005, NormalContact::SemiImplicit, kd + k * 0.01);
+  EXPECT_NE(law_fine.position, ode_fine.position);
+}
+
 // The welded Sphere (range 0, servo off) at rest on its contact, given v_z = 0.05 m/s upward: it stays in contact
 // and rings. Returns the decay rate of the peaks of z over 4 s [1/s] and the ringing's frequency [rad/s].
 std::pair<double, double> ringing(Config s) {

@@ -149,6 +149,20 @@ TEST(SceneParams, TheContactPresetFillsTheKeysTheSceneLeavesOpen) {
   b.table.loadYamlString(s.table.toJson().dump(), "meta.json");
   EXPECT_EQ(b.table.toJson(), s.table.toJson());
 
+  // The same contact as the continuous-time law it is at the program's step: ODE's row at dt 0.01 is the spring
+  // at the step's start and the damper kd + k x 0.01.
+  Scene law(kRobots);
+  loadScene(law, "", {"physics.contact.preset=foam_2007_04"});
+  const physics::ContactParams& l = law.params.physics.contact;
+  EXPECT_EQ(l.normal, physics::NormalContact::SemiImplicit);
+  EXPECT_EQ(c.normal, physics::NormalContact::Implicit);
+  EXPECT_EQ(l.stiffness, c.stiffness);
+  EXPECT_NEAR(l.damping, 9.762 + 9.524, 0.001);
+  EXPECT_EQ(l.damping, c.damping + c.stiffness * 0.01) << "to the bit: the implicit row's damper at dt 0.01";
+  EXPECT_EQ(l.slip, c.slip);
+  EXPECT_EQ(l.friction, 1.6);
+  EXPECT_EQ(l.rolling_friction, 0.0);
+
   Scene none(kRobots);
   loadScene(none, "", {});
   EXPECT_EQ(none.params.physics.contact.stiffness, physics::ContactParams{}.stiffness);
