@@ -8,6 +8,13 @@ robot:
   initial:
     orientation: random        # random initial conditions: the orientation is drawn from the seed
 physics:
+  # The step at which the Sphere's pirouette is resolved (docs/model.md §3, "The sine drive against the step"):
+  # at dt 0.01 gso's rigid-body step loses the spin of a Sphere turning 10 rad/s (0.1 rad per step), and the
+  # unguided runs' mean |w_z| is 5.3, 6.2 and 7.5 rad/s at dt 0.01, 0.005 and 0.0025 (40 seeds); at 0.0025 the
+  # deterministic drive is within 1-3 % of dt 0.00125 and of ODE at any step. The controller keeps the
+  # program's 50 Hz: 8 steps of 0.0025 s.
+  dt: 0.0025
+  control_interval: 8
   contact:
     # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
     # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m: it sinks 3.4 cm), mu 1.6 with
@@ -32,9 +39,9 @@ reward:
   # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
   # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
   # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 1.68 m/s on the April-2007 contact, so scale = 1.7 (docs/model.md §7). The paper's
-  # formula, not the code's tanh(|v|/4 - 1): the paper states r and the rule that sets its scale.
-  scale: 1.7
+  # figure's 0..19) is 1.48 m/s on the April-2007 contact at dt 0.0025, so scale = 1.5 (docs/model.md §7). The
+  # paper's formula, not the code's tanh(|v|/4 - 1): the paper states r and the rule that sets its scale.
+  scale: 1.5
   offset: 1.0
 duration: 60m
 output:

@@ -8,6 +8,13 @@ robot:
   initial:
     orientation: random        # random initial conditions: the orientation is drawn from the seed
 physics:
+  # The step at which the Sphere's pirouette is resolved (docs/model.md §3, "The sine drive against the step"):
+  # at dt 0.01 gso's rigid-body step loses the spin of a Sphere turning 10 rad/s (0.1 rad per step), and the
+  # unguided runs' mean |w_z| is 5.3, 6.2 and 7.5 rad/s at dt 0.01, 0.005 and 0.0025 (40 seeds); at 0.0025 the
+  # deterministic drive is within 1-3 % of dt 0.00125 and of ODE at any step. The controller keeps the
+  # program's 50 Hz: 8 steps of 0.0025 s.
+  dt: 0.0025
+  control_interval: 8
   contact:
     # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
     # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m: it sinks 3.4 cm), mu 1.6 with
