@@ -562,6 +562,14 @@ Config foamContact(double dt) {
   return s;
 }
 
+// One physics step of the sine drive of scenes/sphere_sine.yaml at time t, its targets set every step.
+void sineDriveStep(Robot& r, double t) {
+  const double y[3] = {0.8 * std::sin(2 * M_PI * 0.25 * t), 0.8 * std::sin(2 * M_PI * 0.15 * t + 1),
+                       0.8 * std::sin(2 * M_PI * 0.2 * t + 2)};
+  r.setMotors(y);
+  r.step();
+}
+
 // Inside the friction cone the contact point slides at slip x the tangential force (ODE's force-dependent slip,
 // docs/model.md §3), and the friction takes out slip x |F_t|^2, at any step. Checked at every physics step of a
 // sine drive in which the force is not at its Coulomb bound and exceeds 0.05 N: to 1 % (measured: 1e-9).
@@ -574,10 +582,7 @@ TEST(Sphere, SlipsAtSlipTimesTheTangentialForce) {
     const int steps = static_cast<int>(std::lround(20.0 / dt));
     for (int k = 0; k < steps; ++k) {
       const double t = k * dt;
-      const double y[3] = {0.8 * std::sin(2 * M_PI * 0.25 * t), 0.8 * std::sin(2 * M_PI * 0.15 * t + 1),
-                           0.8 * std::sin(2 * M_PI * 0.2 * t + 2)};
-      r.setMotors(y);
-      r.step();
+      sineDriveStep(r, t);
       const ContactObservation c = r.observe().contact;
       ASSERT_EQ(c.points, 1) << "dt " << dt << ", t " << t;
       const double force = std::hypot(c.friction_force[0], c.friction_force[1]);
@@ -640,10 +645,7 @@ TEST(Sphere, TheContactLawIsODEsImplicitRowAtTheProgramsStep) {
     const int steps = static_cast<int>(std::lround(30.0 / dt));
     for (int k = 0; k < steps; ++k) {
       const double t = k * dt;
-      const double y[3] = {0.8 * std::sin(2 * M_PI * 0.25 * t), 0.8 * std::sin(2 * M_PI * 0.15 * t + 1),
-                           0.8 * std::sin(2 * M_PI * 0.2 * t + 2)};
-      r.setMotors(y);
-      r.step();
+      sineDriveStep(r, t);
     }
     return r.observe();
   };
