@@ -261,6 +261,8 @@ long long reproducePaper(const ReproduceOptions& o) {
       if (!f.current || !fs::exists(vo.out_file)) renderRunVideo(f.run_dir.string(), vo);
       s["videos"][p.name] = {
           {"file", fs::relative(vo.out_file, out).string()},
+          {"run_dir", fs::relative(f.run_dir, out).string()},
+          {"window_s", {clip_start, clip_end}},
           {"what", fmt::format("{} run {} (median {} of its group), {:.0f}-{:.0f} s", p.group, f.run,
                                p.metric == Metric::MeanAbsOmegaZ ? "mean |ω_z|" : "mean speed", clip_start, clip_end)}};
     }

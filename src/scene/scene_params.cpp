@@ -62,10 +62,10 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("physics.gravity", &ph.gravity, 0.0, 100.0, "m/s^2", "gravity along -z");
   t.addReal("physics.max_energy", &ph.max_energy, 1.0, inf, "J",
             "a run whose mechanical energy exceeds this has diverged and stops with an error");
-  t.addChoice("physics.integrator", &ph.integrator,
-              {{"momentum", Integrator::Momentum}, {"velocity", Integrator::Velocity}},
-              "time stepping: semi-implicit Euler on the generalized momentum M(q)u, positions first (exchanges "
-              "angular momentum between shell and masses exactly), or on the velocities (gso before issue 9)");
+  t.addChoice(
+      "physics.integrator", &ph.integrator, {{"momentum", Integrator::Momentum}, {"velocity", Integrator::Velocity}},
+      "time stepping: semi-implicit Euler on the generalized momentum M(q)u, positions first (exchanges "
+      "angular momentum between shell and masses exactly), or on the velocities (the form of ODE's dWorldStep)");
   t.addReal("physics.max_rotation_per_step", &ph.max_rotation_per_step, 1e-4, 10.0, "rad",
             "integrator velocity only: a physics step is split into substeps that turn the shell by at most this "
             "(fast spins)");
