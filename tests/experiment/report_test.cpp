@@ -1,11 +1,15 @@
 #include "experiment/report.h"
 
 #include <cmath>
+#include <filesystem>
+#include <regex>
 #include <string>
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
+
+#include "support/test_files.h"
 
 namespace gso::experiment {
 namespace {
@@ -141,6 +145,29 @@ TEST(Report, AMissingOrNullNumberShowsAsNotAvailable) {
   EXPECT_THAT(md, HasSubstr("| — | n/a \\[1.58, 3.21\\] |"));
   EXPECT_THAT(md, HasSubstr("## Failed runs\n\nNone.\n"));
   EXPECT_THAT(md, HasSubstr("Not rendered (--no-video)."));
+}
+
+// The committed report (docs/results, scripts/publish-results) links only what the repository holds: every
+// href and src of report.html and every link of report.md, its three clips included, names a file beside it.
+TEST(Report, ThePublishedReportLinksOnlyWhatIsThere) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(GSO_SOURCE_DIR) / "docs" / "results";
+  const std::vector<std::pair<std::string, std::regex>> files{
+      {"report.html", std::regex(R"re((?:href|src)=['"]([^'"]+)['"])re")},
+      {"report.md", std::regex(R"re(\]\(([^)\s]+)\))re")}};
+  for (const auto& [name, pattern] : files) {
+    const std::string text = gso::testing_support::readFile((dir / name).string());
+    int links = 0, videos = 0;
+    for (std::sregex_iterator it(text.begin(), text.end(), pattern), end; it != end; ++it) {
+      const std::string link = (*it)[1];
+      if (link.rfind("http", 0) == 0 || link.rfind("#", 0) == 0 || link.rfind("data:", 0) == 0) continue;
+      ++links;
+      videos += link.size() > 4 && link.compare(link.size() - 4, 4, ".mp4") == 0;
+      EXPECT_TRUE(fs::is_regular_file(dir / link)) << name << " links " << link << ", which docs/results lacks";
+    }
+    EXPECT_GT(links, 20) << name;
+    EXPECT_GE(videos, 3) << name << ": the three clips";
+  }
 }
 
 }  // namespace
