@@ -1,6 +1,7 @@
 # The controller library: Eigen and core only (never physics, GL or OpenCV).
 add_library(gso_control STATIC
   homeokinetic.cpp
+  limits.cpp
   noise.cpp
   open_loop.cpp
   reward.cpp

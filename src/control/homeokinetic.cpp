@@ -4,6 +4,7 @@
 #include <cmath>
 #include <string>
 
+#include "control/limits.h"
 #include "core/error.h"
 
 namespace gso::control {
@@ -23,13 +24,6 @@ constexpr double kHClipFactor = 10.0;
 template <typename Derived>
 void clipInPlace(Eigen::MatrixBase<Derived>& a, double limit) {
   a = a.cwiseMax(-limit).cwiseMin(limit);
-}
-
-void require(bool ok, const char* field, double value, const char* rule) {
-  if (!ok) {
-    throw UserError(std::string("controller parameter ") + field + " = " + std::to_string(value) +
-                    " is invalid: " + rule);
-  }
 }
 
 const HomeokineticParams& validated(const HomeokineticParams& p) {
@@ -90,28 +84,25 @@ HomeokineticParams HomeokineticParams::exactGradient() {
 }
 
 void validate(const HomeokineticParams& p) {
-  require(p.epsC >= 0.0 && std::isfinite(p.epsC), "epsC", p.epsC, "must be finite and >= 0");
-  require(p.epsA >= 0.0 && std::isfinite(p.epsA), "epsA", p.epsA, "must be finite and >= 0");
-  require(std::isfinite(p.cInit), "cInit", p.cInit, "must be finite");
-  require(p.buffersize >= 0, "buffersize", p.buffersize, "must be >= 0");
-  require(p.factorB >= 0.0 && std::isfinite(p.factorB), "factorB", p.factorB, "must be finite and >= 0");
-  require(p.noiseB >= 0.0 && std::isfinite(p.noiseB), "noiseB", p.noiseB, "must be finite and >= 0");
-  require(p.model_clip > 0.0, "model_clip", p.model_clip, "must be > 0");
-  require(p.outlier_factor > 0.0, "outlier_factor", p.outlier_factor, "must be > 0");
-  require(p.xi2_avg_rate > 0.0 && p.xi2_avg_rate <= 1.0, "xi2_avg_rate", p.xi2_avg_rate, "must be in (0, 1]");
-  require(p.xi2_avg_init >= 0.0 && std::isfinite(p.xi2_avg_init), "xi2_avg_init", p.xi2_avg_init,
-          "must be finite and >= 0");
-  // The upper bound only guards against a typo allocating a huge history ring.
-  require(p.steps >= 1 && p.steps <= 1000, "steps", p.steps, "must be in 1..1000");
-  require(p.eta_clip > 0.0, "eta_clip", p.eta_clip, "must be > 0");
-  require(p.regularisation >= 0.0 && std::isfinite(p.regularisation), "regularisation", p.regularisation,
-          "must be finite and >= 0");
-  require(p.v_clip > 0.0, "v_clip", p.v_clip, "must be > 0");
-  require(p.rootE >= 0 && p.rootE <= 3, "rootE", p.rootE, "must be in 0..3 (bit 1 controller, bit 2 model)");
-  require(p.logaE >= 0 && p.logaE <= 3, "logaE", p.logaE, "must be in 0..3 (bit 1 controller, bit 2 model)");
-  require(p.squashsize > 0.0, "squashsize", p.squashsize, "must be > 0");
-  require(p.pinv_regularisation >= 0.0 && std::isfinite(p.pinv_regularisation), "pinv_regularisation",
-          p.pinv_regularisation, "must be finite and >= 0");
+  using namespace limits;
+  requireWithin(p.epsC, kEpsC);
+  requireWithin(p.epsA, kEpsA);
+  requireWithin(p.cInit, kCInit);
+  requireWithin(p.buffersize, kBufferSize);
+  requireWithin(p.factorB, kFactorB);
+  requireWithin(p.noiseB, kNoiseB);
+  requireWithin(p.xi2_avg_rate, kXi2AvgRate);
+  requireWithin(p.xi2_avg_init, kXi2AvgInit);
+  requireWithin(p.model_clip, kModelClip);
+  requireWithin(p.outlier_factor, kOutlierFactor);
+  requireWithin(p.steps, kSteps);
+  requireWithin(p.eta_clip, kEtaClip);
+  requireWithin(p.regularisation, kRegularisation);
+  requireWithin(p.v_clip, kVClip);
+  requireWithin(p.rootE, kRootE);
+  requireWithin(p.logaE, kLogaE);
+  requireWithin(p.squashsize, kSquashSize);
+  requireWithin(p.pinv_regularisation, kPinvRegularisation);
 }
 
 Homeokinetic::Homeokinetic(int num_sensors, int num_motors, const HomeokineticParams& params, Rng rng)

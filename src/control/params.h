@@ -16,6 +16,39 @@ enum class RewardFactor {
   Code095Linear,  // the header comment of the same file: 1 - 0.95 r, for r already squashed to [-1, 1]
 };
 
+// A numeric parameter's scene key and closed range, written once: the scene registers the key with it
+// (src/scene/scene_params.cpp), and the controller and the reward refuse a struct built in code that leaves it
+// (validate in homeokinetic.h and reward.h), so that both name the same key and the same bounds.
+struct Limit {
+  const char* key;
+  double lo, hi;
+};
+
+namespace limits {
+inline constexpr Limit kRewardScale{"reward.scale", 1e-6, 1e6};
+inline constexpr Limit kRewardOffset{"reward.offset", -1e6, 1e6};
+inline constexpr Limit kEpsC{"controller.eps_c", 0.0, 10.0};
+inline constexpr Limit kEpsA{"controller.eps_a", 0.0, 10.0};
+inline constexpr Limit kCInit{"controller.c_init", -10.0, 10.0};
+inline constexpr Limit kBufferSize{"controller.buffer_size", 0, 100000};
+inline constexpr Limit kFactorB{"controller.factor_b", 0.0, 10.0};
+inline constexpr Limit kNoiseB{"controller.noise_b", 0.0, 1.0};
+inline constexpr Limit kXi2AvgRate{"controller.xi2_avg_rate", 1e-9, 1.0};
+inline constexpr Limit kXi2AvgInit{"controller.xi2_avg_init", 0.0, 1e6};
+// A clip of 0 would stop the model learning: the smallest clip is positive.
+inline constexpr Limit kModelClip{"controller.model_clip", 1e-9, 10.0};
+inline constexpr Limit kOutlierFactor{"controller.outlier_factor", 1.0, 1e6};
+// The upper bound only guards against a typo allocating a huge history ring.
+inline constexpr Limit kSteps{"controller.steps", 1, 1000};
+inline constexpr Limit kEtaClip{"controller.eta_clip", 1e-6, 100.0};
+inline constexpr Limit kRegularisation{"controller.regularisation", 0.0, 1.0};
+inline constexpr Limit kVClip{"controller.v_clip", 1e-6, 100.0};
+inline constexpr Limit kRootE{"controller.root_e", 0, 3};
+inline constexpr Limit kLogaE{"controller.loga_e", 0, 3};
+inline constexpr Limit kPinvRegularisation{"controller.pinv_regularisation", 0.0, 1.0};
+inline constexpr Limit kSquashSize{"controller.squashsize", 1e-9, 10.0};
+}  // namespace limits
+
 struct RewardParams {
   enum class Type {
     None,   // no guidance: r = 0 (paper Sec. 4 and the unrewarded runs of Sec. 5)

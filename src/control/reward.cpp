@@ -3,18 +3,14 @@
 #include <cmath>
 #include <string>
 
-#include "core/error.h"
+#include "control/limits.h"
 #include "core/norm3.h"
 
 namespace gso::control {
 
 void validate(const RewardParams& p) {
-  if (!(p.scale > 0.0) || !std::isfinite(p.scale)) {
-    throw UserError("reward.scale = " + std::to_string(p.scale) + " is invalid: must be finite and > 0");
-  }
-  if (!std::isfinite(p.offset)) {
-    throw UserError("reward.offset = " + std::to_string(p.offset) + " is invalid: must be finite");
-  }
+  requireWithin(p.scale, limits::kRewardScale);
+  requireWithin(p.offset, limits::kRewardOffset);
 }
 
 double reward(const RewardParams& p, const double v_world[3], const double omega_world[3]) {

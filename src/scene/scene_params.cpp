@@ -9,6 +9,22 @@
 
 namespace gso {
 
+namespace {
+
+namespace lim = control::limits;
+
+// A key whose range the module writes once (control/params.h, limits): the scene and the module's own check
+// read the same bounds.
+void addLimited(ParamTable& t, const control::Limit& l, double* target, const std::string& unit,
+                const std::string& help) {
+  t.addReal(l.key, target, l.lo, l.hi, unit, help);
+}
+void addLimited(ParamTable& t, const control::Limit& l, int* target, const std::string& unit, const std::string& help) {
+  t.addInt(l.key, target, static_cast<int>(l.lo), static_cast<int>(l.hi), unit, help);
+}
+
+}  // namespace
+
 void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_types) {
   using namespace physics;
   using namespace control;
@@ -117,43 +133,39 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addRealList("controller.phase", &k.phase, -100.0, 100.0, 1, 3, "rad", "sine: phase per motor");
 
   auto& h = k.homeokinetic;
-  t.addReal("controller.eps_c", &h.epsC, 0.0, 10.0, "", "controller learning rate epsilon (Eq. 11; barrel 2006: 0.03)");
-  t.addReal("controller.eps_a", &h.epsA, 0.0, 10.0, "",
-            "world-model learning rate epsilon_M (Eq. 6; barrel 2006: 0.05)");
-  t.addReal("controller.c_init", &h.cInit, -10.0, 10.0, "", "initial C = c_init * I (paper: I; 2006 barrel code: 0.5)");
-  t.addInt("controller.buffer_size", &h.buffersize, 0, 100000, "control steps",
-           "warm-up: no learning during the first buffer_size steps (code: 50)");
+  addLimited(t, lim::kEpsC, &h.epsC, "", "controller learning rate epsilon (Eq. 11; barrel 2006: 0.03)");
+  addLimited(t, lim::kEpsA, &h.epsA, "", "world-model learning rate epsilon_M (Eq. 6; barrel 2006: 0.05)");
+  addLimited(t, lim::kCInit, &h.cInit, "", "initial C = c_init * I (paper: I; 2006 barrel code: 0.5)");
+  addLimited(t, lim::kBufferSize, &h.buffersize, "control steps",
+             "warm-up: no learning during the first buffer_size steps (code: 50)");
   t.addBool("controller.zero_first_factor", &h.zero_first_factor,
             "the first learning step of an unguided run uses factor 0, as the code's reinforcefactor = 0 start");
   t.addChoice("controller.model_s", &h.model_s,
               {{"none", ModelSTerm::None}, {"paper_s", ModelSTerm::PaperS}, {"code_sd", ModelSTerm::CodeSD}},
               "world-model history term: none (barrel code), paper_s S(x_t - x_t-1) (Eq. 5), code_sd (sphere code)");
-  t.addReal("controller.factor_b", &h.factorB, 0.0, 10.0, "", "extra factor for the model bias b learning (code 0.2)");
-  t.addReal("controller.noise_b", &h.noiseB, 0.0, 1.0, "",
-            "white noise U(-noise_b, noise_b) on the b update (code 0.001)");
-  t.addReal("controller.xi2_avg_rate", &h.xi2_avg_rate, 1e-9, 1.0, "",
-            "rate of the running mean <xi^2> used by the outlier test (code 0.001)");
-  t.addReal("controller.xi2_avg_init", &h.xi2_avg_init, 0.0, 1e6, "", "initial <xi^2> (code 0.2)");
-  t.addReal("controller.model_clip", &h.model_clip, 0.0, 10.0, "", "clip of each model update entry (code 0.01)");
-  t.addReal("controller.outlier_factor", &h.outlier_factor, 1.0, 1e6, "",
-            "skip the model update when xi^2 exceeds this times its running mean (code 5)");
-  t.addInt("controller.steps", &h.steps, 1, 1000, "", "past steps summed in the C/h update (code 1; barrel 2006: 2)");
+  addLimited(t, lim::kFactorB, &h.factorB, "", "extra factor for the model bias b learning (code 0.2)");
+  addLimited(t, lim::kNoiseB, &h.noiseB, "", "white noise U(-noise_b, noise_b) on the b update (code 0.001)");
+  addLimited(t, lim::kXi2AvgRate, &h.xi2_avg_rate, "",
+             "rate of the running mean <xi^2> used by the outlier test (code 0.001)");
+  addLimited(t, lim::kXi2AvgInit, &h.xi2_avg_init, "", "initial <xi^2> (code 0.2)");
+  addLimited(t, lim::kModelClip, &h.model_clip, "", "clip of each model update entry (code 0.01)");
+  addLimited(t, lim::kOutlierFactor, &h.outlier_factor, "",
+             "skip the model update when xi^2 exceeds this times its running mean (code 5)");
+  addLimited(t, lim::kSteps, &h.steps, "", "past steps summed in the C/h update (code 1; barrel 2006: 2)");
   t.addBool("controller.tanh_eta", &h.tanh_eta, "squash eta with tanh in the C/h update (code)");
   t.addBool("controller.clip_eta", &h.clip_eta, "clip eta to +-eta_clip (added to the code 18.10.2007)");
-  t.addReal("controller.eta_clip", &h.eta_clip, 1e-6, 100.0, "", "eta clip (code 0.5)");
+  addLimited(t, lim::kEtaClip, &h.eta_clip, "", "eta clip (code 0.5)");
   t.addBool("controller.clip_sigma", &h.clip_sigma, "clip sigma = tanh(eta) + v to +-1 (code)");
   t.addBool("controller.mittelwertsatz", &h.mittelwertsatz, "evaluate g' at clip3(z) + clip1(sigma) (code)");
-  t.addReal("controller.regularisation", &h.regularisation, 0.0, 1.0, "", "(R R^T + reg I)^-1 (code 0.001)");
+  addLimited(t, lim::kRegularisation, &h.regularisation, "", "(R R^T + reg I)^-1 (code 0.001)");
   t.addBool("controller.clip_v", &h.clip_v, "clip v to +-v_clip (code from Oct 2007)");
-  t.addReal("controller.v_clip", &h.v_clip, 1e-6, 100.0, "", "v clip (code 1)");
-  t.addInt("controller.root_e", &h.rootE, 0, 3, "",
-           "bit 1: controller, bit 2: model use the root-E normalisation (code 3)");
-  t.addInt("controller.loga_e", &h.logaE, 0, 3, "",
-           "bit 1: controller, bit 2: model use the log-E normalisation (code 0)");
-  t.addReal("controller.pinv_regularisation", &h.pinv_regularisation, 0.0, 1.0, "",
-            "eta = (A^T A + reg I)^-1 A^T xi (code 0; must be > 0 when there are fewer sensors than motors)");
+  addLimited(t, lim::kVClip, &h.v_clip, "", "v clip (code 1)");
+  addLimited(t, lim::kRootE, &h.rootE, "", "bit 1: controller, bit 2: model use the root-E normalisation (code 3)");
+  addLimited(t, lim::kLogaE, &h.logaE, "", "bit 1: controller, bit 2: model use the log-E normalisation (code 0)");
+  addLimited(t, lim::kPinvRegularisation, &h.pinv_regularisation, "",
+             "eta = (A^T A + reg I)^-1 A^T xi (code 0; must be > 0 when there are fewer sensors than motors)");
   t.addBool("controller.squash_updates", &h.squash_updates, "clip the C and h updates (code)");
-  t.addReal("controller.squashsize", &h.squashsize, 1e-9, 10.0, "", "C update clip; h uses 10x (code 0.01)");
+  addLimited(t, lim::kSquashSize, &h.squashsize, "", "C update clip; h uses 10x (code 0.01)");
   t.addChoice("controller.reward_factor", &k.reward_factor,
               {{"paper", RewardFactor::Paper},
                {"code_099", RewardFactor::Code099},
@@ -165,8 +177,8 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
       "reward.type", &w.type,
       {{"none", RewardParams::Type::None}, {"speed", RewardParams::Type::Speed}, {"spin", RewardParams::Type::Spin}},
       "reward r: none; speed r = |v|/scale - offset (Sec. 5.1); spin r = |w_z|/scale - offset (Sec. 5.2)");
-  t.addReal("reward.scale", &w.scale, 1e-6, 1e6, "m/s or rad/s", "reward scale (paper 3; April-2007 speed code 4)");
-  t.addReal("reward.offset", &w.offset, -1e6, 1e6, "", "reward offset (paper and code 1)");
+  addLimited(t, lim::kRewardScale, &w.scale, "m/s or rad/s", "reward scale (paper 3; April-2007 speed code 4)");
+  addLimited(t, lim::kRewardOffset, &w.offset, "", "reward offset (paper and code 1)");
   t.addBool("reward.squash", &w.squash, "extra tanh around r, as the April-2007 speed code (paper: no)");
 
   t.addReal("noise.strength", &p.noise.strength, 0.0, 10.0, "",

@@ -432,15 +432,31 @@ TEST(HomeokineticShape, FewerSensorsThanMotorsNeedsRegularisation) {
   EXPECT_EQ(ctl.numMotors(), 3);
 }
 
-TEST(HomeokineticShape, ValidateNamesFieldAndValue) {
+// A parameter set in code is refused by the scene key's name and range (control/params.h, limits), the ones
+// the scene file's check uses: the bounds themselves pass, just past them and NaN do not.
+TEST(HomeokineticShape, ValidateNamesTheSceneKeyAndItsRange) {
+  auto message = [](const HomeokineticParams& p) -> std::string {
+    try {
+      validate(p);
+    } catch (const UserError& e) {
+      return e.what();
+    }
+    return "";
+  };
   HomeokineticParams p;
   p.steps = 0;
-  try {
-    validate(p);
-    FAIL() << "expected UserError";
-  } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("steps = 0"), std::string::npos) << e.what();
-  }
+  EXPECT_EQ(message(p), "controller.steps = 0 is not in [1, 1000]");
+  p = HomeokineticParams{};
+  p.epsC = 10.5;
+  EXPECT_EQ(message(p), "controller.eps_c = 10.5 is not in [0, 10]");
+  p.epsC = std::nan("");
+  EXPECT_EQ(message(p), "controller.eps_c = nan is not in [0, 10]");
+  p.epsC = limits::kEpsC.hi;
+  p.model_clip = limits::kModelClip.lo;
+  p.xi2_avg_rate = limits::kXi2AvgRate.hi;
+  EXPECT_EQ(message(p), "");
+  p.model_clip = 0.0;
+  EXPECT_EQ(message(p), "controller.model_clip = 0 is not in [1e-09, 10]");
 }
 
 // --- no heap in step() -------------------------------------------------------------------------------------

@@ -50,7 +50,7 @@ TEST(Reward, ValidateNamesField) {
     validate(p);
     FAIL() << "expected UserError";
   } catch (const UserError& e) {
-    EXPECT_NE(std::string(e.what()).find("reward.scale"), std::string::npos) << e.what();
+    EXPECT_EQ(std::string(e.what()), "reward.scale = 0 is not in [1e-06, 1e+06]");
   }
 }
 

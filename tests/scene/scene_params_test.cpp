@@ -112,6 +112,51 @@ TEST(SceneParams, RobotTypesAreThoseGiven) {
   }
 }
 
+// The controller's and the reward's numeric keys take their ranges from the modules' own table
+// (control/params.h, limits), so the scene refuses at load what the controller would refuse later: a model clip of
+// 0 was accepted here and refused at the run's start as "controller parameter model_clip". Every limit is a key
+// with exactly its range, and the key's default lies inside it.
+TEST(SceneParams, TheControllersKeysHaveTheControllersRanges) {
+  Scene t(kRobots);
+  try {
+    loadScene(t, "", {"controller.model_clip=0"});
+    FAIL() << "expected ParamError";
+  } catch (const ParamError& e) {
+    EXPECT_EQ(std::string(e.what()), "--set: key 'controller.model_clip' = 0 is out of range [1e-09, 10]");
+  }
+  Scene s(kRobots);
+  const nlohmann::json params = s.table.describeJson();
+  namespace lim = control::limits;
+  for (const control::Limit& l : {lim::kRewardScale,
+                                  lim::kRewardOffset,
+                                  lim::kEpsC,
+                                  lim::kEpsA,
+                                  lim::kCInit,
+                                  lim::kBufferSize,
+                                  lim::kFactorB,
+                                  lim::kNoiseB,
+                                  lim::kXi2AvgRate,
+                                  lim::kXi2AvgInit,
+                                  lim::kModelClip,
+                                  lim::kOutlierFactor,
+                                  lim::kSteps,
+                                  lim::kEtaClip,
+                                  lim::kRegularisation,
+                                  lim::kVClip,
+                                  lim::kRootE,
+                                  lim::kLogaE,
+                                  lim::kPinvRegularisation,
+                                  lim::kSquashSize}) {
+    const std::string path = l.key;
+    const nlohmann::json& key = params[path.substr(0, path.find('.'))][path.substr(path.find('.') + 1)];
+    ASSERT_TRUE(key.contains("range")) << l.key;
+    EXPECT_EQ(key["range"][0].get<double>(), l.lo) << l.key;
+    EXPECT_EQ(key["range"][1].get<double>(), l.hi) << l.key;
+    EXPECT_GE(key["default"].get<double>(), l.lo) << l.key;
+    EXPECT_LE(key["default"].get<double>(), l.hi) << l.key;
+  }
+}
+
 TEST(SceneParams, ListsTheControllerFieldsThatWereMissing) {
   Scene s(kRobots);
   for (const char* key : {"controller.xi2_avg_rate", "controller.xi2_avg_init", "controller.pinv_regularisation",
