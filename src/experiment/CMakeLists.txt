@@ -21,6 +21,7 @@ add_library(gso_experiment STATIC
   stats.cpp
   sweep.cpp
   video.cpp
+  workers.cpp
 )
 gso_module_headers(gso_experiment experiment ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_experiment

@@ -1,7 +1,6 @@
 #include "experiment/batch.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -12,8 +11,6 @@
 #include <memory>
 #include <mutex>
 #include <optional>
-#include <system_error>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -28,6 +25,7 @@
 #include "experiment/run_dirs.h"
 #include "experiment/scenes.h"
 #include "experiment/stats.h"
+#include "experiment/workers.h"
 #include "scene/scene_params.h"
 
 namespace gso::experiment {
@@ -390,17 +388,9 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
     offset += batches[b].o.runs;
   }
   const long long total = static_cast<long long>(items.size());
-  // Workers: as asked, but never more than the runs, nor more than 4 per core (a run is CPU-bound, so more
-  // only costs memory: 2000 threads under a memory limit could not even start).
-  const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-  const long long jobs = std::max<long long>(
-      1, std::min<long long>({jobs_wanted > 0 ? jobs_wanted : hw, total, 4LL * static_cast<long long>(hw)}));
-
   const bool bar_on = progress && ProgressBar::stderrIsTerminal();
   const bool lines_on = progress && !bar_on;
   ProgressBar bar(bar_on, static_cast<double>(total), "runs");
-  std::atomic<long long> next{0};
-  std::atomic<bool> stop{false};
   std::mutex mu;  // guards everything below and stderr
   long long done = 0, failed_total = 0;
   std::vector<BatchResult> results(batches.size());
@@ -421,87 +411,52 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
       global_stale_removed = true;
     }
   };
-  // Everything a worker does is inside the try: an exception (bad_alloc under a memory limit, say) that
-  // left the thread would terminate gso.
-  auto loop = [&] {
-    while (!stop.load()) {
-      const long long k = next.fetch_add(1);
-      if (k >= total) return;
-      const Item item = items[static_cast<size_t>(k)];
-      const Prepared& p = batches[item.batch];
-      RunReport r;
-      try {
-        r = doRun(p, item.index, [&] { beforeRunning(item.batch); });
-      } catch (...) {
-        std::lock_guard<std::mutex> lock(mu);
-        if (!error) error = std::current_exception();
-        stop = true;
-        return;
-      }
-      std::lock_guard<std::mutex> lock(mu);
-      std::string name = runDirName(item.index, p.o.runs);
-      if (batches.size() > 1) name = fs::path(p.o.out_dir).filename().string() + "/" + name;
-      if (!r.note.empty()) std::fprintf(stderr, "%s: %s\n", name.c_str(), r.note.c_str());
-      ++done;
-      BatchResult& res = results[item.batch];
-      const long long seed = p.o.seed0 + item.index;
-      switch (r.outcome) {
-        case Outcome::Kept:
-          ++res.skipped_existing;
-          ++res.complete;
-          break;
-        case Outcome::Complete:
-          ++res.complete;
-          ++ran[item.batch];
-          if (lines_on) {
-            std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), seed, r.wall_time,
-                         done, total);
-          }
-          break;
-        case Outcome::Failed:
-          ++res.failed;
-          ++failed_total;
-          ++ran[item.batch];
-          if (lines_on) {
-            std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), seed, r.error.c_str(), done,
-                         total);
-          }
-          break;
-        case Outcome::Busy:
-          ++res.busy;
-          if (lines_on)
-            std::fprintf(stderr, "%s (seed %lld): being run by another gso process; left to it\n", name.c_str(), seed);
-          break;
-      }
-      bar.update(static_cast<double>(done), failed_total > 0 ? fmt::format("{} failed", failed_total) : "");
+  auto one = [&](long long k) {
+    const Item item = items[static_cast<size_t>(k)];
+    const Prepared& p = batches[item.batch];
+    const RunReport r = doRun(p, item.index, [&] { beforeRunning(item.batch); });
+    std::lock_guard<std::mutex> lock(mu);
+    std::string name = runDirName(item.index, p.o.runs);
+    if (batches.size() > 1) name = fs::path(p.o.out_dir).filename().string() + "/" + name;
+    if (!r.note.empty()) std::fprintf(stderr, "%s: %s\n", name.c_str(), r.note.c_str());
+    ++done;
+    BatchResult& res = results[item.batch];
+    const long long seed = p.o.seed0 + item.index;
+    switch (r.outcome) {
+      case Outcome::Kept:
+        ++res.skipped_existing;
+        ++res.complete;
+        break;
+      case Outcome::Complete:
+        ++res.complete;
+        ++ran[item.batch];
+        if (lines_on) {
+          std::fprintf(stderr, "%s (seed %lld): complete in %.2f s [%lld/%lld]\n", name.c_str(), seed, r.wall_time,
+                       done, total);
+        }
+        break;
+      case Outcome::Failed:
+        ++res.failed;
+        ++failed_total;
+        ++ran[item.batch];
+        if (lines_on) {
+          std::fprintf(stderr, "%s (seed %lld): failed: %s [%lld/%lld]\n", name.c_str(), seed, r.error.c_str(), done,
+                       total);
+        }
+        break;
+      case Outcome::Busy:
+        ++res.busy;
+        if (lines_on)
+          std::fprintf(stderr, "%s (seed %lld): being run by another gso process; left to it\n", name.c_str(), seed);
+        break;
     }
+    bar.update(static_cast<double>(done), failed_total > 0 ? fmt::format("{} failed", failed_total) : "");
   };
-  auto worker = [&] {
-    try {
-      loop();
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(mu);
-      if (!error) error = std::current_exception();
-      stop = true;
-    }
-  };
-  std::vector<std::thread> pool;
-  pool.reserve(static_cast<size_t>(jobs));  // no reallocation below: a vector of running threads never unwinds
-  for (long long k = 0; k < jobs; ++k) {
-    // Fewer workers than asked still finish the batch; none at all is an error.
-    try {
-      pool.emplace_back(worker);
-    } catch (const std::system_error& e) {
-      if (pool.empty()) throw UserError(fmt::format("cannot start a worker thread: {}", e.what()));
-      std::lock_guard<std::mutex> lock(mu);
-      std::fprintf(stderr, "gso: could start only %zu of %lld worker threads (%s)\n", pool.size(), jobs, e.what());
-      break;
-    } catch (const std::bad_alloc&) {
-      if (pool.empty()) throw;
-      break;
-    }
+  try {
+    runOnWorkers(total, jobs_wanted, one);
+  } catch (...) {
+    error = std::current_exception();
   }
-  for (std::thread& t : pool) t.join();
   bar.finish();
 
   if (error) {

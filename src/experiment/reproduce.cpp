@@ -6,9 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <future>
 #include <memory>
-#include <thread>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -26,6 +24,7 @@
 #include "experiment/run_dirs.h"
 #include "experiment/scenes.h"
 #include "experiment/video.h"
+#include "experiment/workers.h"
 
 namespace gso::experiment {
 
@@ -236,19 +235,16 @@ long long reproducePaper(const ReproduceOptions& o) {
     }
     // The runs are simulated side by side (each is independent and seeded), then filmed one after another:
     // filming keeps both cores busy by itself.
-    {
-      const unsigned hw = std::max(1u, std::thread::hardware_concurrency());
-      const size_t workers = std::min<size_t>(o.jobs > 0 ? static_cast<size_t>(o.jobs) : hw, films.size());
-      std::vector<std::future<void>> sims;
-      for (Film& f : films) {
-        if (f.run < 0 || f.current) continue;
-        RunOptions ro;
-        ro.out_dir = f.run_dir.string();
-        sims.push_back(std::async(sims.size() < workers ? std::launch::async : std::launch::deferred,
-                                  [&f, ro] { runScene(*f.scene, ro); }));
-      }
-      for (auto& sim : sims) sim.get();
+    std::vector<Film*> to_run;
+    for (Film& f : films) {
+      if (f.run >= 0 && !f.current) to_run.push_back(&f);
     }
+    runOnWorkers(static_cast<long long>(to_run.size()), o.jobs, [&](long long k) {
+      Film& f = *to_run[static_cast<size_t>(k)];
+      RunOptions ro;
+      ro.out_dir = f.run_dir.string();
+      runScene(*f.scene, ro);
+    });
     for (size_t i = 0; i < picks.size(); ++i) {
       const Pick& p = picks[i];
       const Film& f = films[i];
