@@ -16,10 +16,17 @@
 
 namespace gso::testing_support {
 
-// A fresh, empty directory under the test temp dir; '/' in the name (parameterised tests) becomes '_'.
+// A fresh, empty directory under the build tree's test-tmp/ (the test temp dir where no build tree is known):
+// two checkouts whose suites run at once never share a directory. '/' in the name (parameterised tests)
+// becomes '_'.
 inline std::filesystem::path freshDir(const std::string& prefix, std::string name) {
   std::replace(name.begin(), name.end(), '/', '_');
-  const std::filesystem::path d = std::filesystem::path(::testing::TempDir()) / (prefix + name);
+#ifdef GSO_BINARY_DIR
+  const std::filesystem::path root = std::filesystem::path(GSO_BINARY_DIR) / "test-tmp";
+#else
+  const std::filesystem::path root = ::testing::TempDir();
+#endif
+  const std::filesystem::path d = root / (prefix + name);
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
