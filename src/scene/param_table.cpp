@@ -609,9 +609,22 @@ void ParamTable::loadYamlFile(const std::string& file) {
 }
 
 void ParamTable::loadYamlString(const std::string& text, const std::string& source_name) {
+  // YAML 1.2 (5.4) takes CR LF, CR and LF alike as a line break and reads each as LF; yaml-cpp knows only LF
+  // and CR LF, and would read a file with CR line ends (classic Mac OS) as one comment or one scalar: the
+  // defaults would run under the file's name. So every break becomes the LF it stands for, and line numbers
+  // count CRs as lines, as an editor does.
+  std::string normalised;
+  normalised.reserve(text.size());
+  for (size_t i = 0; i < text.size(); ++i) {
+    if (text[i] != '\r') {
+      normalised += text[i];
+    } else if (i + 1 >= text.size() || text[i + 1] != '\n') {
+      normalised += '\n';
+    }
+  }
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(text);
+    docs = YAML::LoadAll(normalised);
   } catch (const YAML::Exception& e) {
     // yaml-cpp says only "bad file" when it gives up on nesting (it caps recursion): say what it means.
     const std::string msg =

@@ -9,6 +9,8 @@
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -88,7 +90,7 @@ struct Fuzzer {
     static const std::vector<std::string> bytes{
         std::string("\0", 1), "\xff", "\xc3", "\n", ":", "[", "{", "-", "#", "'", "\"", "\r", ",", " ", "\xef\xbb\xbf"};
     if (t.empty()) return pick(bytes);
-    switch (below(8)) {
+    switch (below(9)) {
       case 0:  // cut short
         return t.substr(0, below(t.size()));
       case 1:  // a byte gone
@@ -122,6 +124,18 @@ struct Fuzzer {
         const size_t i = below(t.size());
         t[i] = static_cast<char>('a' + below(26));
         return t;
+      }
+      case 7: {  // line ends: CR (classic Mac OS), CR LF, or a mixture
+        const size_t style = below(3);
+        std::string out;
+        for (char c : t) {
+          if (c != '\n') {
+            out += c;
+          } else {
+            out += style == 0 || (style == 2 && below(2) == 0) ? "\r" : "\r\n";
+          }
+        }
+        return out;
       }
       default:  // the whole file swapped for garbage
         std::string g;
@@ -180,6 +194,37 @@ TEST(Fuzz, SceneFiles) {
     if (o.status == 0) {
       EXPECT_TRUE(fs::exists(d / "out" / "meta.json")) << "case " << i;
     }
+  }
+}
+
+// A scene with CR, CR LF or mixed line ends is the same scene: YAML 1.2 reads every break as LF. (A file with
+// CR line ends was read as one comment, and ran the defaults under its name.)
+TEST(Fuzz, LineEndsDoNotChangeAScene) {
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "line_ends");
+  for (const std::string name : {"sphere_sine", "fig3_speed", "barrel_homeokinetic"}) {
+    const std::string lf = readFile(kScenes + name + ".yaml");
+    auto params = [&](const std::string& variant, const std::string& text) {
+      const fs::path d = root / (name + "_" + variant);
+      fs::create_directories(d);
+      std::ofstream(d / (name + ".yaml"), std::ios::binary) << text;
+      const Outcome o = check(d, "run " + name + ".yaml --duration 0.1s --out out", name + " " + variant);
+      EXPECT_EQ(o.status, 0) << name << " " << variant << ": " << o.output;
+      return readFile((d / "out" / "meta.json").string()).empty()
+                 ? nlohmann::json()
+                 : nlohmann::json::parse(readFile((d / "out" / "meta.json").string()))["params"];
+    };
+    const nlohmann::json expected = params("lf", lf);
+    ASSERT_FALSE(expected.is_null()) << name;
+    std::string cr, crlf, mixed;
+    int k = 0;
+    for (char c : lf) {
+      cr += c == '\n' ? std::string("\r") : std::string(1, c);
+      crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
+      mixed += c == '\n' ? std::string(++k % 2 == 0 ? "\r" : "\n") : std::string(1, c);
+    }
+    EXPECT_EQ(params("cr", cr), expected) << name;
+    EXPECT_EQ(params("crlf", crlf), expected) << name;
+    EXPECT_EQ(params("mixed", mixed), expected) << name;
   }
 }
 
