@@ -345,8 +345,16 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
       out = (fs::path(in) / "figures" / (metric + "-vs-" + x + (by.empty() ? "" : "-by-" + by))).string();
     }
   }
+  const std::string out_given = out;
   for (const char* ext : {".png", ".svg", ".pdf"}) {
-    if (out.size() > 4 && out.compare(out.size() - 4, 4, ext) == 0) out.resize(out.size() - 4);
+    if (out.size() >= 4 && out.compare(out.size() - 4, 4, ext) == 0) out.resize(out.size() - 4);
+  }
+  // The base names files: a directory (DIR/, DIR/., an existing DIR) would give hidden DIR/.png, .svg, .pdf.
+  const std::string base = fs::path(out).filename().string();
+  std::error_code ec;
+  if (base.empty() || base == "." || base == ".." || fs::is_directory(out, ec)) {
+    throw gso::UserError("gso figure: --out '" + out_given +
+                         "' names a directory: --out takes a file name, e.g. DIR/fig3 for DIR/fig3.png, .svg, .pdf");
   }
   if (sweep) {
     gso::experiment::plotSweepFigure(in, x, metric, by, out, where);

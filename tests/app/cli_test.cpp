@@ -181,6 +181,20 @@ TEST(Cli, AFigureOfDamagedRunsSaysWhatIsWrong) {
   EXPECT_FALSE(fs::exists(d / "f2.png"));
 }
 
+// --out names the figure's files: a directory would give hidden DIR/.png, .svg, .pdf and .gp (issue 25, item 5).
+TEST(Cli, AFigureOutThatNamesADirectoryIsRefused) {
+  const fs::path d = tempDir("figure_out_dir");
+  fs::create_directories(d / "figs");
+  for (const std::string& out :
+       std::vector<std::string>{(d / "figs").string() + "/", (d / "figs").string(), (d / "figs" / ".").string(),
+                                (d / "figs").string() + "/.png"}) {
+    const Result r = gso("figure fig3 --in " + (d / "paper").string() + " --out '" + out + "'");
+    EXPECT_EQ(r.status, 2) << out << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr("gso figure: --out '" + out + "' names a directory")) << out;
+  }
+  EXPECT_TRUE(fs::is_empty(d / "figs"));
+}
+
 TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
   const fs::path d = tempDir("numbers");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
