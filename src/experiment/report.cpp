@@ -75,6 +75,17 @@ std::string fmtNum(double v, int digits = 3) {
   return fmt::format("{:.{}f}", v, digits);
 }
 
+// A simulated duration in the unit that shows it: whole minutes as minutes, anything else in seconds
+// (a 20-s quick run is not "0 minutes").
+std::string simulatedDuration(double seconds) {
+  if (!std::isfinite(seconds)) return "n/a";
+  if (seconds >= 60.0 && std::fmod(seconds, 60.0) == 0.0) {
+    const double minutes = seconds / 60.0;
+    return fmt::format("{} simulated minute{}", minutes, minutes == 1.0 ? "" : "s");
+  }
+  return fmt::format("{} simulated second{}", seconds, seconds == 1.0 ? "" : "s");
+}
+
 // --- the content
 
 std::vector<std::vector<Spans>> comparisonTable(const json& f, const std::string& what, const std::string& unit,
@@ -151,10 +162,10 @@ Document buildReport(const json& s) {
   Document d;
   d.push_back(title({text("Reproduction of Martius, Herrmann & Der (2007), Figs. 2-4")}));
   d.push_back(paragraph(
-      {text(fmt::format("Scale: {} + {} Sphere runs of {} simulated minutes per figure (seeds 0..{}), a Barrel run "
-                        "of {} minutes. gso {} ({}). Command: ",
-                        count(runs), count(runs), fmtNum(num(at(scale, "duration_s")) / 60.0, 0), last_seed,
-                        fmtNum(num(at(scale, "barrel_duration_s")) / 60.0, 0), str(at(program, "version")),
+      {text(fmt::format("Scale: {} + {} Sphere runs of {} per figure (seeds 0..{}), a Barrel run of {}. gso {} ({}). "
+                        "Command: ",
+                        count(runs), count(runs), simulatedDuration(num(at(scale, "duration_s"))), last_seed,
+                        simulatedDuration(num(at(scale, "barrel_duration_s"))), str(at(program, "version")),
                         str(at(program, "git")))),
        code(str(at(s, "command"))), text(".")}));
 

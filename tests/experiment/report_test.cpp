@@ -89,6 +89,20 @@ TEST(Report, StatesTheCriterionTheSummarySaysWasChecked) {
   EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: n/a")) << "a summary without one says so";
 }
 
+// The scale is stated in the unit that shows it (issue 25, item 9: a 20-s quick run was "0 simulated minutes",
+// a 60-s Barrel run "1 minutes").
+TEST(Report, StatesTheScaleInTheUnitThatShowsIt) {
+  json s = summary();
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("Sphere runs of 60 simulated minutes per figure"));
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("a Barrel run of 20 simulated minutes."));
+  s["scale"]["duration_s"] = 20.0;
+  s["scale"]["barrel_duration_s"] = 60.0;
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("Sphere runs of 20 simulated seconds per figure"));
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("a Barrel run of 1 simulated minute."));
+  s["scale"]["duration_s"] = 90.0;
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("Sphere runs of 90 simulated seconds per figure"));
+}
+
 TEST(Report, EscapesRunNamesAndPathsInTheHtml) {
   const std::string h = reportHtml(summary());
   EXPECT_THAT(h, HasSubstr("<code>gso reproduce --out /tmp/a&lt;b&amp;c&#39;d</code>"));
