@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -397,7 +396,6 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
   std::vector<long long> ran(batches.size(), 0);
   std::vector<bool> stale_removed(batches.size(), false);
   bool global_stale_removed = false;
-  std::exception_ptr error;
 
   // Summaries exist only for a finished batch: the first run actually run makes them stale.
   auto beforeRunning = [&](size_t b) {
@@ -455,15 +453,12 @@ std::vector<BatchResult> runPrepared(std::vector<Prepared>& batches, int jobs_wa
   try {
     runOnWorkers(total, jobs_wanted, one);
   } catch (...) {
-    error = std::current_exception();
-  }
-  bar.finish();
-
-  if (error) {
     // Nothing is removed here: another process may be running in the same directories. A record left
     // without runs is replaced by the next command (checkSameBatch), so a corrected command is not refused.
-    std::rethrow_exception(error);
+    bar.finish();
+    throw;
   }
+  bar.finish();
   long long kept = 0;
   for (const BatchResult& r : results) kept += r.skipped_existing;
   if (lines_on && kept > 0) std::fprintf(stderr, "kept %lld complete runs of an earlier batch\n", kept);

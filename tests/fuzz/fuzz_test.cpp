@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 #include <set>
 #include <string>
@@ -51,6 +52,20 @@ std::set<std::string> listing(const fs::path& dir) {
 std::uint64_t salt() {
   const char* text = std::getenv("GSO_FUZZ_SALT");
   return text == nullptr ? 0 : std::stoull(text);
+}
+
+// The text with its k-th LF (from 0) replaced by line_end(k).
+std::string withLineEnds(const std::string& text, const std::function<std::string(size_t)>& line_end) {
+  std::string out;
+  size_t k = 0;
+  for (char c : text) {
+    if (c == '\n') {
+      out += line_end(k++);
+    } else {
+      out += c;
+    }
+  }
+  return out;
 }
 
 struct Fuzzer {
@@ -127,15 +142,7 @@ struct Fuzzer {
       }
       case 7: {  // line ends: CR (classic Mac OS), CR LF, or a mixture
         const size_t style = below(3);
-        std::string out;
-        for (char c : t) {
-          if (c != '\n') {
-            out += c;
-          } else {
-            out += style == 0 || (style == 2 && below(2) == 0) ? "\r" : "\r\n";
-          }
-        }
-        return out;
+        return withLineEnds(t, [&](size_t) { return style == 0 || (style == 2 && below(2) == 0) ? "\r" : "\r\n"; });
       }
       default:  // the whole file swapped for garbage
         std::string g;
@@ -209,22 +216,14 @@ TEST(Fuzz, LineEndsDoNotChangeAScene) {
       std::ofstream(d / (name + ".yaml"), std::ios::binary) << text;
       const Outcome o = check(d, "run " + name + ".yaml --duration 0.1s --out out", name + " " + variant);
       EXPECT_EQ(o.status, 0) << name << " " << variant << ": " << o.output;
-      return readFile((d / "out" / "meta.json").string()).empty()
-                 ? nlohmann::json()
-                 : nlohmann::json::parse(readFile((d / "out" / "meta.json").string()))["params"];
+      const std::string meta = readFile((d / "out" / "meta.json").string());
+      return meta.empty() ? nlohmann::json() : nlohmann::json::parse(meta)["params"];
     };
     const nlohmann::json expected = params("lf", lf);
     ASSERT_FALSE(expected.is_null()) << name;
-    std::string cr, crlf, mixed;
-    int k = 0;
-    for (char c : lf) {
-      cr += c == '\n' ? std::string("\r") : std::string(1, c);
-      crlf += c == '\n' ? std::string("\r\n") : std::string(1, c);
-      mixed += c == '\n' ? std::string(++k % 2 == 0 ? "\r" : "\n") : std::string(1, c);
-    }
-    EXPECT_EQ(params("cr", cr), expected) << name;
-    EXPECT_EQ(params("crlf", crlf), expected) << name;
-    EXPECT_EQ(params("mixed", mixed), expected) << name;
+    EXPECT_EQ(params("cr", withLineEnds(lf, [](size_t) { return "\r"; })), expected) << name;
+    EXPECT_EQ(params("crlf", withLineEnds(lf, [](size_t) { return "\r\n"; })), expected) << name;
+    EXPECT_EQ(params("mixed", withLineEnds(lf, [](size_t k) { return k % 2 == 0 ? "\n" : "\r"; })), expected) << name;
   }
 }
 
