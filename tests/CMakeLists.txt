@@ -24,7 +24,7 @@ function(gso_test name)
 endfunction()
 
 # A module's tests are built when the module is; the GL tests of render/ only with GSO_WITH_OSMESA.
-foreach(module core scene control physics experiment render)
+foreach(module core scene control physics store run campaign paper render)
   if(TARGET gso_${module} AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

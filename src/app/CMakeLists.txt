@@ -1,5 +1,5 @@
 add_executable(gso main.cpp)
-target_link_libraries(gso PRIVATE gso_experiment gso_scene gso_render gso_core CLI11::CLI11 fmt::fmt)
+target_link_libraries(gso PRIVATE gso_paper gso_campaign gso_run gso_store gso_scene gso_render gso_core CLI11::CLI11 fmt::fmt)
 set_target_properties(gso PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # gso finds its scenes relative to its own executable, so an installed tree can be moved: the path from the

@@ -17,22 +17,23 @@
 #include <new>
 #include <optional>
 
+#include "campaign/batch.h"
+#include "campaign/slurm.h"
+#include "campaign/sweep.h"
 #include "core/error.h"
 #include "core/process.h"
 #include "core/version.h"
-#include "experiment/batch.h"
-#include "experiment/figures.h"
-#include "experiment/golden_scenes.h"
-#include "experiment/replay.h"
-#include "experiment/reproduce.h"
-#include "experiment/run.h"
-#include "experiment/scenes.h"
-#include "experiment/slurm.h"
-#include "experiment/sphere_study.h"
-#include "experiment/sweep.h"
-#include "experiment/video.h"
+#include "paper/barrel_study.h"
+#include "paper/figures.h"
+#include "paper/reproduce.h"
+#include "paper/sphere_study.h"
 #include "render/frame_renderer.h"
 #include "render/video_encoder.h"
+#include "run/golden_scenes.h"
+#include "run/replay.h"
+#include "run/run.h"
+#include "run/scenes.h"
+#include "run/video.h"
 #include "scene/scene_params.h"
 
 namespace {
@@ -118,13 +119,13 @@ void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
 }
 
 std::unique_ptr<gso::Scene> load(const SceneFlags& f) {
-  auto scene = gso::experiment::openScene(resolveScene(f.scene), f.sets);
+  auto scene = gso::run::openScene(resolveScene(f.scene), f.sets);
   if (f.seed) scene->table.applyValue("seed", f.seed->empty() ? "''" : *f.seed, "--seed");
   if (f.duration) scene->table.applyValue("duration", f.duration->empty() ? "''" : *f.duration, "--duration");
   return scene;
 }
 
-void reportVideo(const gso::experiment::VideoResult& v) {
+void reportVideo(const gso::run::VideoResult& v) {
   std::fprintf(stderr, "gso: %lld frames (%.1f s of %s video) in %.1f s (%.1f fps) with %s -> %s\n", v.frames,
                v.video_seconds, v.codec.c_str(), v.wall_time, v.frames / std::max(v.wall_time, 1e-9),
                v.renderer.c_str(), v.file.c_str());
@@ -133,11 +134,11 @@ void reportVideo(const gso::experiment::VideoResult& v) {
 int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
-  gso::experiment::RunOptions opt;
+  gso::run::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
   opt.background_trace = true;
-  const auto r = gso::experiment::runScene(scene, opt);
+  const auto r = gso::run::runScene(scene, opt);
   if (!r.removed.empty()) {
     std::fprintf(stderr, "gso: %s held an earlier run: removed its %s first\n", opt.out_dir.c_str(),
                  fmt::format("{}", fmt::join(r.removed, ", ")).c_str());
@@ -151,21 +152,21 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
                r.summary.mean_speed, opt.out_dir.c_str());
   if (video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
-    gso::experiment::VideoOptions vo;
+    gso::run::VideoOptions vo;
     vo.progress = true;
-    reportVideo(gso::experiment::renderRunVideo(opt.out_dir, vo));
+    reportVideo(gso::run::renderRunVideo(opt.out_dir, vo));
   }
   return 0;
 }
 
 int cmdRender(const std::string& dir, const std::string& camera, const std::string& out,
               const std::vector<std::string>& sets) {
-  gso::experiment::VideoOptions vo;
+  gso::run::VideoOptions vo;
   vo.out_file = out;
   vo.overrides = sets;
   if (!camera.empty()) vo.overrides.push_back("video.camera=" + camera);
   vo.progress = true;
-  reportVideo(gso::experiment::renderRunVideo(dir, vo));
+  reportVideo(gso::run::renderRunVideo(dir, vo));
   return 0;
 }
 
@@ -183,7 +184,7 @@ int cmdGolden(bool update, std::string dir) {
     }
     dir = (source / "tests" / "golden").string();
   }
-  const int n = gso::experiment::updateGoldenImages(dir);
+  const int n = gso::run::updateGoldenImages(dir);
   std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
   return 0;
 }
@@ -192,7 +193,7 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
   const std::string dir = out.empty() ? "outputs/replay-" + scene.params.name : out;
-  const auto r = gso::experiment::replaySensors(scene, sensors, dir);
+  const auto r = gso::run::replaySensors(scene, sensors, dir);
   std::fprintf(stderr, "gso: replayed %lld steps of %d sensors (columns %s*) -> %s\n", r.steps, r.sensors,
                r.input_columns.c_str(), dir.c_str());
   return 0;
@@ -200,7 +201,7 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
 
 struct SlurmFlags {
   bool enabled = false;
-  gso::experiment::SlurmOptions options;
+  gso::campaign::SlurmOptions options;
   std::string shard;  // --shard I/K
 };
 
@@ -218,7 +219,7 @@ void addShardAndSlurmFlags(CLI::App* cmd, SlurmFlags& f) {
 
 fs::path absolute(const std::string& p) { return fs::absolute(p).lexically_normal(); }
 
-int submitted(const gso::experiment::SlurmSubmission& sub, const std::string& dir, bool dry_run) {
+int submitted(const gso::campaign::SlurmSubmission& sub, const std::string& dir, bool dry_run) {
   std::fprintf(stderr, "gso: wrote %s (%lld array tasks) and %s\n", sub.job_script.c_str(), sub.shards,
                sub.merge_script.c_str());
   for (const auto& argv : sub.commands) {
@@ -238,10 +239,10 @@ int submitted(const gso::experiment::SlurmSubmission& sub, const std::string& di
 // Writes and submits the Slurm scripts for `task` (gso's arguments without --out, --shard and --jobs), the
 // tasks and the merge calling this gso by its absolute path.
 int submitJob(const SlurmFlags& slurm, const std::string& out_dir, long long items, std::vector<std::string> task) {
-  gso::experiment::validateSlurm(slurm.options, items);
+  gso::campaign::validateSlurm(slurm.options, items);
   const fs::path exe = locations().exe;
   if (exe.empty()) throw gso::UserError("--slurm: cannot find this gso's own path (/proc/self/exe)");
-  gso::experiment::SlurmJob job;
+  gso::campaign::SlurmJob job;
   job.name = fs::path(out_dir).filename().string();
   job.out_dir = out_dir;
   job.items = items;
@@ -249,7 +250,7 @@ int submitJob(const SlurmFlags& slurm, const std::string& out_dir, long long ite
   job.task_command.insert(job.task_command.end(), task.begin(), task.end());
   job.task_command.insert(job.task_command.end(), {"--out", out_dir});
   job.merge_command = {exe.string(), "merge", out_dir};
-  return submitted(gso::experiment::submitToSlurm(slurm.options, job), out_dir, slurm.options.dry_run);
+  return submitted(gso::campaign::submitToSlurm(slurm.options, job), out_dir, slurm.options.dry_run);
 }
 
 // The last words of a batch or sweep run here: what was written, or what is left to gso merge, and the exit
@@ -268,7 +269,7 @@ int finished(bool summarised, long long busy, long long failed, const std::strin
   return failed > 0 ? kExitDiverged : 0;
 }
 
-std::string shardText(const gso::experiment::Shard& s) {
+std::string shardText(const gso::campaign::Shard& s) {
   return s.whole() ? "" : fmt::format(" shard {}/{}", s.index, s.count);
 }
 
@@ -284,45 +285,45 @@ void checkSlurmFlagsNeedSlurm(CLI::App* cmd, const SlurmFlags& f) {
   }
 }
 
-int cmdBatch(CLI::App* cmd, gso::experiment::BatchOptions opt, const SlurmFlags& slurm) {
+int cmdBatch(CLI::App* cmd, gso::campaign::BatchOptions opt, const SlurmFlags& slurm) {
   checkSlurmFlagsNeedSlurm(cmd, slurm);
   opt.progress = true;
   opt.scene_file = resolveScene(opt.scene_file);
-  if (!slurm.shard.empty()) opt.shard = gso::experiment::parseShard(slurm.shard);
+  if (!slurm.shard.empty()) opt.shard = gso::campaign::parseShard(slurm.shard);
   if (slurm.enabled) {
     opt.scene_file = absolute(opt.scene_file).string();
     opt.out_dir = absolute(opt.out_dir).string();
-    gso::experiment::validateBatch(opt);
+    gso::campaign::validateBatch(opt);
     std::vector<std::string> task{"batch",   opt.scene_file,           "--runs", std::to_string(opt.runs),
                                   "--seed0", std::to_string(opt.seed0)};
     for (const auto& o : opt.overrides) task.insert(task.end(), {"--set", o});
     return submitJob(slurm, opt.out_dir, opt.runs, task);
   }
-  const auto r = gso::experiment::runBatch(opt);
+  const auto r = gso::campaign::runBatch(opt);
   std::fprintf(stderr, "gso: batch %s%s: %lld complete (%lld kept from before), %lld failed", opt.scene_file.c_str(),
                shardText(opt.shard).c_str(), r.complete, r.skipped_existing, r.failed);
   return finished(r.summarised, r.busy, r.failed, opt.out_dir, "summary.csv", "summaries");
 }
 
-int cmdSweep(CLI::App* cmd, gso::experiment::SweepOptions opt, const std::vector<std::string>& grid,
+int cmdSweep(CLI::App* cmd, gso::campaign::SweepOptions opt, const std::vector<std::string>& grid,
              const SlurmFlags& slurm) {
   checkSlurmFlagsNeedSlurm(cmd, slurm);
   opt.progress = true;
   opt.scene_file = resolveScene(opt.scene_file);
-  for (const auto& g : grid) opt.grid.push_back(gso::experiment::parseGridAxis(g));
-  if (!slurm.shard.empty()) opt.shard = gso::experiment::parseShard(slurm.shard);
+  for (const auto& g : grid) opt.grid.push_back(gso::campaign::parseGridAxis(g));
+  if (!slurm.shard.empty()) opt.shard = gso::campaign::parseShard(slurm.shard);
   if (slurm.enabled) {
     opt.scene_file = absolute(opt.scene_file).string();
     opt.out_dir = absolute(opt.out_dir).string();
-    gso::experiment::validateSweep(opt);
+    gso::campaign::validateSweep(opt);
     std::vector<std::string> task{"sweep", opt.scene_file};
     for (const auto& g : grid) task.insert(task.end(), {"--grid", g});
     task.insert(task.end(), {"--runs", std::to_string(opt.runs), "--seed0", std::to_string(opt.seed0)});
     for (const auto& o : opt.overrides) task.insert(task.end(), {"--set", o});
-    return submitJob(slurm, opt.out_dir,
-                     opt.runs * static_cast<long long>(gso::experiment::sweepCells(opt.grid).size()), task);
+    return submitJob(slurm, opt.out_dir, opt.runs * static_cast<long long>(gso::campaign::sweepCells(opt.grid).size()),
+                     task);
   }
-  const auto r = gso::experiment::runSweep(opt);
+  const auto r = gso::campaign::runSweep(opt);
   std::fprintf(stderr, "gso: sweep%s of %lld cells: %lld runs complete (%lld kept from before), %lld failed",
                shardText(opt.shard).c_str(), r.cells, r.complete, r.kept, r.failed);
   return finished(r.summarised, r.busy, r.failed, opt.out_dir, "runs.csv, cells.csv", "tables");
@@ -357,9 +358,9 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
                          "' names a directory: --out takes a file name, e.g. DIR/fig3 for DIR/fig3.png, .svg, .pdf");
   }
   if (sweep) {
-    gso::experiment::plotSweepFigure(in, x, metric, by, out, where);
+    gso::paper::plotSweepFigure(in, x, metric, by, out, where);
   } else {
-    gso::experiment::drawFigure(name, in, out);
+    gso::paper::drawFigure(name, in, out);
   }
   std::fprintf(stderr, "gso: wrote %s.png, %s.svg and %s.pdf\n", out.c_str(), out.c_str(), out.c_str());
   return 0;
@@ -368,7 +369,7 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
 int cmdMerge(const std::string& dir) {
   std::error_code ec;
   if (fs::exists(fs::path(dir) / "sweep.json", ec)) {
-    const auto r = gso::experiment::mergeSweep(dir);
+    const auto r = gso::campaign::mergeSweep(dir);
     std::fprintf(stderr,
                  "gso: merged a sweep of %lld cells: %lld runs complete, %lld failed -> %s/runs.csv, cells.csv\n",
                  r.cells, r.complete, r.failed, dir.c_str());
@@ -377,7 +378,7 @@ int cmdMerge(const std::string& dir) {
   if (!fs::exists(fs::path(dir) / "batch.json", ec)) {
     throw gso::UserError("'" + dir + "' holds neither a batch (batch.json) nor a sweep (sweep.json)");
   }
-  const auto r = gso::experiment::mergeBatch(gso::experiment::readBatchRecord(dir));
+  const auto r = gso::campaign::mergeBatch(gso::campaign::readBatchRecord(dir));
   std::fprintf(stderr, "gso: merged a batch: %lld complete, %lld failed -> %s/summary.csv\n", r.complete, r.failed,
                dir.c_str());
   return r.failed > 0 ? kExitDiverged : 0;
@@ -387,17 +388,17 @@ int cmdMerge(const std::string& dir) {
 // groups against their cells' unguided runs (sphere_study.h).
 int cmdAnalyse(const std::string& what, const std::string& dir) {
   if (what == "sphere") {
-    const long long n = gso::experiment::writeSphereStudyTables(dir);
+    const long long n = gso::paper::writeSphereStudyTables(dir);
     std::fprintf(stderr, "gso: analysed %lld Sphere runs -> %s/sphere_runs.csv, sphere_cells.csv\n", n, dir.c_str());
     return 0;
   }
   if (what != "barrel") throw gso::UserError("gso analyse: unknown measure set '" + what + "' (barrel, sphere)");
-  const long long n = gso::experiment::writeBarrelTables(dir);
+  const long long n = gso::paper::writeBarrelStudyTables(dir);
   std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n, dir.c_str());
   return 0;
 }
 
-int cmdReproduce(gso::experiment::ReproduceOptions o) {
+int cmdReproduce(gso::paper::ReproduceOptions o) {
   if (o.scenes_dir.empty()) {
     if (locations().scenes.empty()) {
       throw gso::UserError("gso reproduce: no scenes directory found (looked in " + locations().triedList() +
@@ -405,7 +406,7 @@ int cmdReproduce(gso::experiment::ReproduceOptions o) {
     }
     o.scenes_dir = locations().scenes.string();
   }
-  const long long failed = gso::experiment::reproducePaper(o);
+  const long long failed = gso::paper::reproducePaper(o);
   std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
                o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");
   return failed > 0 ? kExitDiverged : 0;
@@ -413,7 +414,7 @@ int cmdReproduce(gso::experiment::ReproduceOptions o) {
 
 int cmdColumns(const SceneFlags& f, bool markdown) {
   const auto scene = load(f);
-  const auto schema = gso::experiment::traceSchema(*scene);
+  const auto schema = gso::run::traceSchema(*scene);
   if (markdown) {
     std::cout << schema.markdown();
     return 0;
@@ -489,7 +490,7 @@ int main(int argc, char** argv) {
   replay->add_option("--seed", replay_flags.seed, "seed (overrides the scene's)");
   replay->add_option("--out", replay_out, "output directory (default: outputs/replay-<scene name>)");
 
-  gso::experiment::BatchOptions batch_opt;
+  gso::campaign::BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand("batch", "run a scene for N seeds on a thread pool; resumable");
   batch->add_option("scene", batch_opt.scene_file, "scene file (YAML), or the name of a shipped scene")->required();
   batch->add_option("--runs", batch_opt.runs, "number of runs (seeds seed0 .. seed0+N-1)")->required();
@@ -501,7 +502,7 @@ int main(int argc, char** argv) {
   SlurmFlags batch_slurm;
   addShardAndSlurmFlags(batch, batch_slurm);
 
-  gso::experiment::SweepOptions sweep_opt;
+  gso::campaign::SweepOptions sweep_opt;
   std::vector<std::string> sweep_grid;
   SlurmFlags sweep_slurm;
   CLI::App* sweep = app.add_subcommand("sweep", "run a scene over a grid of parameter values x N seeds; resumable");
@@ -535,7 +536,7 @@ int main(int argc, char** argv) {
   render->add_option("--out", render_out, "MP4 file (default: RUN_DIR/video.mp4)");
   render->add_option("--set", render_sets, "override a video parameter: video.key=value (repeatable)");
 
-  gso::experiment::ReproduceOptions repro;
+  gso::paper::ReproduceOptions repro;
   bool repro_no_video = false;
   CLI::App* reproduce = app.add_subcommand("reproduce", "rerun the paper's experiments; write figures and a report");
   reproduce->add_flag("--quick", repro.quick, "4 + 4 runs of 10 minutes instead of 20 + 20 of 60");
@@ -597,7 +598,7 @@ int main(int argc, char** argv) {
     if (*merge) return cmdMerge(merge_dir);
     if (*analyse) return cmdAnalyse(analyse_what, analyse_dir);
     if (*replay) return cmdReplay(replay_sensors, replay_flags, replay_out);
-  } catch (const gso::experiment::IncompleteError& e) {
+  } catch (const gso::campaign::IncompleteError& e) {
     std::fprintf(stderr, "gso: %s:\n", e.what());
     const size_t shown = std::min<size_t>(e.missing().size(), 20);
     for (size_t i = 0; i < shown; ++i) {

@@ -8,21 +8,29 @@ root=${1:-$(cd "$(dirname "$0")/../.." && pwd)}
 
 # module directory ; forbidden #include pattern (Perl regex on the included name) ; why
 rules=(
-  "src/core;^(control|physics|scene|experiment|render|app)/;core depends on nothing of gso"
+  "src/core;^(control|physics|scene|store|run|campaign|paper|render|app)/;core depends on nothing of gso"
   "src/core;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK|yaml-cpp/|CLI/);core uses only Eigen and the standard library"
-  "src/control;^(physics|scene|experiment|render|app)/;the controller sees only numbers"
+  "src/control;^(physics|scene|store|run|campaign|paper|render|app)/;the controller sees only numbers"
   "src/control;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK);the controller never includes physics, GL or OpenCV"
-  "src/physics;^(control|scene|experiment|render|app)/;physics knows no controller, scene or renderer"
+  "src/physics;^(control|scene|store|run|campaign|paper|render|app)/;physics knows no controller, scene or renderer"
   "src/physics;^(GL/|osmesa|opencv2/);physics never includes GL or OpenCV"
   "src/scene;^(Simbody|simbody/|SimTK|GL/|osmesa|opencv2/);scene never includes Simbody, GL or OpenCV"
-  "src/scene;^(experiment|app)/;scene sits below the experiment"
+  "src/scene;^(store|run|campaign|paper|app)/;scene sits below the runs"
   "src/scene;^control/(?!params\.h);scene sees only control/params.h"
   "src/scene;^physics/(?!params\.h);scene sees only physics/params.h"
   "src/scene;^render/(?!render_params\.h);scene sees only render/render_params.h"
-  "render;^(control|physics|scene|experiment|app)/;the renderer draws SceneDescriptions only"
+  "render;^(control|physics|scene|store|run|campaign|paper|app)/;the renderer draws SceneDescriptions only"
   "render;^(Simbody|simbody/|SimTK);the renderer never includes Simbody"
-  "src/experiment;^(GL/|osmesa|GL\.h);the experiment talks to render/ through its interface, never to GL"
-  "src/experiment;^app/;the experiment sits below the command line"
+  "src/store;^(control|physics|render|run|campaign|paper|app)/;the store keeps records: it sees no robot, controller or renderer"
+  "src/store;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK|yaml-cpp/|CLI/);the store reads and writes files with the standard library, JSON and fmt"
+  "src/run;^(campaign|paper|app)/;a run knows nothing of the campaigns and the paper built on it"
+  "src/run;^(GL/|osmesa|GL\.h);a run is filmed through render/'s interface, never through GL"
+  "src/campaign;^(paper|app)/;campaign never includes paper: batches and sweeps serve any experiment"
+  "src/campaign;^(control|physics|render)/;a campaign runs scenes through run/, never robots or controllers itself"
+  "src/campaign;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK);a campaign draws nothing and simulates through run/"
+  "src/paper;^app/;the paper sits below the command line"
+  "src/paper;^(control|physics)/;the paper reads runs through store/ and run/, never the robot or the controller"
+  "src/paper;^(GL/|osmesa|GL\.h|Simbody|simbody/|SimTK);the paper draws with gnuplot and films through run/"
 )
 
 status=0

@@ -2,9 +2,9 @@
 gso_test(gso_render_tests
   SOURCES camera_test.cpp frame_renderer_test.cpp mesh_test.cpp overlay_test.cpp text_test.cpp
           render_params_test.cpp video_encoder_test.cpp golden_test_util.cpp
-  LIBS gso_render gso_experiment LABEL render)
+  LIBS gso_render gso_run LABEL render)
 if(GSO_WITH_OSMESA)
   gso_test(gso_render_gl_tests
     SOURCES osmesa_renderer_test.cpp golden_test_util.cpp
-    LIBS gso_render gso_experiment LABEL render)
+    LIBS gso_render gso_run LABEL render)
 endif()

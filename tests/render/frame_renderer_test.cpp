@@ -3,14 +3,14 @@
 #include <gtest/gtest.h>
 
 #include "core/error.h"
-#include "experiment/golden_scenes.h"
 #include "render/golden.h"
+#include "run/golden_scenes.h"
 
 namespace gso::render {
 namespace {
 
-using experiment::goldenBarrelScene;
-using experiment::goldenSphereScene;
+using run::goldenBarrelScene;
+using run::goldenSphereScene;
 
 TEST(NullRenderer, FillsBackgroundAndRecordsCalls) {
   RenderParams p;
@@ -20,7 +20,7 @@ TEST(NullRenderer, FillsBackgroundAndRecordsCalls) {
   auto* null = dynamic_cast<NullRenderer*>(r.get());
   ASSERT_NE(null, nullptr);
   Image img;
-  const SceneDescription s = goldenSphereScene();
+  const SceneDescription s = run::goldenSphereScene();
   r->render(s, goldenTrail(), img);
   r->render(s, {}, img);
   ASSERT_EQ(img.width, 64);
@@ -63,7 +63,7 @@ TEST(MakeRenderer, GlRendererNeedsOsmesa) {
 #endif
 
 TEST(GoldenScenes, HaveTheRobotsParts) {
-  const SceneDescription s = goldenSphereScene();
+  const SceneDescription s = run::goldenSphereScene();
   int shells = 0, masses = 0, axes = 0;
   for (const auto& p : s.primitives) {
     shells += p.role == "shell";
@@ -73,7 +73,7 @@ TEST(GoldenScenes, HaveTheRobotsParts) {
   EXPECT_EQ(shells, 1);
   EXPECT_EQ(masses, 3);
   EXPECT_EQ(axes, 3);
-  const SceneDescription b = goldenBarrelScene();
+  const SceneDescription b = run::goldenBarrelScene();
   EXPECT_EQ(b.primitives.back().shape, Primitive::Shape::Cylinder);
   EXPECT_DOUBLE_EQ(b.primitives.back().radius, 0.5);
   EXPECT_DOUBLE_EQ(b.primitives.back().half_length, 0.5);

@@ -10,15 +10,15 @@
 #include <sstream>
 
 #include "core/error.h"
-#include "experiment/golden_scenes.h"
 #include "golden_test_util.h"
 #include "render/golden.h"
+#include "run/golden_scenes.h"
 
 namespace gso::render {
 namespace {
 
-using experiment::goldenBarrelScene;
-using experiment::goldenSphereScene;
+using run::goldenBarrelScene;
+using run::goldenSphereScene;
 namespace fs = std::filesystem;
 
 struct AaCase {
@@ -71,14 +71,14 @@ constexpr double kGlFraction = 0.995;
 TEST(OsmesaRenderer, SphereMatchesGolden) {
   OsmesaRenderer r(goldenRenderParams());
   Image img;
-  r.render(goldenSphereScene(), goldenTrail(), img);
+  r.render(run::goldenSphereScene(), goldenTrail(), img);
   testing::expectMatchesGolden(img, "sphere.png", kGlTolerance, kGlFraction);
 }
 
 TEST(OsmesaRenderer, BarrelMatchesGolden) {
   OsmesaRenderer r(goldenRenderParams());
   Image img;
-  r.render(goldenBarrelScene(), {}, img);
+  r.render(run::goldenBarrelScene(), {}, img);
   testing::expectMatchesGolden(img, "barrel.png", kGlTolerance, kGlFraction);
 }
 
@@ -86,14 +86,14 @@ TEST(OsmesaRenderer, IsDeterministicAndShadowsAndTrailShowUp) {
   RenderParams p = goldenRenderParams();
   OsmesaRenderer r(p);
   Image a, b;
-  r.render(goldenSphereScene(), goldenTrail(), a);
-  r.render(goldenSphereScene(), goldenTrail(), b);
+  r.render(run::goldenSphereScene(), goldenTrail(), a);
+  r.render(run::goldenSphereScene(), goldenTrail(), b);
   EXPECT_EQ(a.rgb, b.rgb);
-  r.render(goldenSphereScene(), {}, b);
+  r.render(run::goldenSphereScene(), {}, b);
   EXPECT_LT(compareImages(a, b, 0).fraction_ok, 0.999) << "the trail changed nothing";
   p.shadows = false;
   OsmesaRenderer no_shadows(p);
-  no_shadows.render(goldenSphereScene(), goldenTrail(), b);
+  no_shadows.render(run::goldenSphereScene(), goldenTrail(), b);
   const ImageCompare c = compareImages(a, b, 8);
   EXPECT_LT(c.fraction_ok, 0.99) << "shadows changed nothing";
   EXPECT_GT(c.fraction_ok, 0.5) << "shadows changed too much";
@@ -103,7 +103,7 @@ TEST(OsmesaRenderer, IsDeterministicAndShadowsAndTrailShowUp) {
 // drawn through a scissor around the texels the frame samples, so texels left from earlier frames (the robot
 // elsewhere in the light's box) must never be read.
 TEST(OsmesaRenderer, AFrameDoesNotDependOnTheFramesBefore) {
-  const SceneDescription scene = goldenSphereScene();
+  const SceneDescription scene = run::goldenSphereScene();
   OsmesaRenderer fresh(goldenRenderParams()), used(goldenRenderParams());
   Image expected, img;
   fresh.render(scene, goldenTrail(), expected);
@@ -131,7 +131,7 @@ TEST(OsmesaRenderer, MassesShowThroughTheShell) {
   RenderParams p = goldenRenderParams();
   p.shadows = false;
   OsmesaRenderer r(p);
-  SceneDescription with = goldenSphereScene(), without = with;
+  SceneDescription with = run::goldenSphereScene(), without = with;
   without.primitives.clear();
   for (const auto& prim : with.primitives) {
     if (prim.role != "mass") without.primitives.push_back(prim);

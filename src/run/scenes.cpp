@@ -1,0 +1,51 @@
+#include "run/scenes.h"
+
+#include "core/error.h"
+#include "physics/robot_definition.h"
+#include "run/loop.h"
+
+namespace gso::run {
+
+std::unique_ptr<Scene> newScene() { return std::make_unique<Scene>(physics::robotTypes()); }
+
+namespace {
+
+// "FILE:LINE: " (or "--set: ") for the first of `keys` that was set, so that a check across keys names
+// where the values came from; "" when all are defaults.
+std::string originOf(const Scene& scene, std::initializer_list<const char*> keys) {
+  for (const char* k : keys) {
+    const std::string o = scene.table.origin(k);
+    if (!o.empty()) return o + ": ";
+  }
+  return "";
+}
+
+// The checks that need several keys together (the robot's geometry, the controller's lists against the
+// robot's motors), made when the scene is opened: `gso params` refuses what `gso run` would.
+void checkAcross(const Scene& scene) {
+  const SceneParams& p = scene.params;
+  physics::RobotDefinition robot;
+  try {
+    robot = physics::defineRobot(p.robot);
+  } catch (const UserError& e) {
+    throw UserError(originOf(scene, {"robot.range", "robot.stop_factor", "robot.type"}) + e.what());
+  }
+  try {
+    makeController(p, robot.numSensors(), robot.numSliders(), Rng(0));
+  } catch (const UserError& e) {
+    throw UserError(originOf(scene, {"controller.amplitude", "controller.frequency", "controller.phase",
+                                     "controller.motors", "robot.type"}) +
+                    e.what());
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<Scene> openScene(const std::string& file, const std::vector<std::string>& overrides) {
+  auto scene = newScene();
+  loadScene(*scene, file, overrides);
+  checkAcross(*scene);
+  return scene;
+}
+
+}  // namespace gso::run

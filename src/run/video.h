@@ -1,0 +1,29 @@
+// Films a recorded run: the robot from the trace's poses and slider positions, with strip charts of its
+// sensors, phi of C and speed (or omega_z under the spin reward). `gso run --video` and `gso render`
+// both come here, so a video is always regenerable from run data alone.
+#pragma once
+
+#include <string>
+#include <vector>
+
+namespace gso::run {
+
+struct VideoOptions {
+  std::string out_file;                // default: RUN_DIR/video.mp4
+  std::vector<std::string> overrides;  // "video.camera=top" etc., applied over the run's parameters
+  bool progress = false;
+};
+
+struct VideoResult {
+  std::string file;
+  long long frames = 0;
+  double video_seconds = 0.0;  // frames / fps
+  double wall_time = 0.0;      // [s]
+  std::string renderer;        // GL_RENDERER | GL_VERSION, or "null renderer"
+  std::string codec;           // as opened (avc1, or mp4v after a fallback)
+};
+
+// Throws UserError when the directory holds no complete run, or for bad video parameters.
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options);
+
+}  // namespace gso::run

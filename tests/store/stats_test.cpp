@@ -1,0 +1,30 @@
+#include "store/stats.h"
+
+#include <gtest/gtest.h>
+
+namespace gso::store {
+namespace {
+
+TEST(Stats, WelchMatchesAWorkedExample) {
+  // Reference values computed independently in Python from the formulas, with the p-value by Simpson
+  // integration of the t density (200000 panels): t = 2.455356, df = 24.988529, p = 0.0213780.
+  const std::vector<double> a{27.5, 21.0, 19.0, 23.6, 17.0, 17.9, 16.9, 20.1, 21.9, 22.6, 23.1, 19.6, 19.0, 21.7, 21.4};
+  const std::vector<double> b{27.1, 22.0, 20.8, 23.4, 23.4, 23.5, 25.8, 22.0, 24.8, 20.2, 21.9, 22.1, 22.9, 20.5, 24.4};
+  const Comparison c = compare(b, a);
+  EXPECT_NEAR(c.t, 2.455356398286006, 1e-12);
+  EXPECT_NEAR(c.df, 24.98852929023142, 1e-10);
+  EXPECT_NEAR(c.p, 0.02137800146288835, 1e-8);  // the quadrature is good to ~1e-10
+  EXPECT_GT(c.hedges_g, 0.0);
+  EXPECT_LT(c.g_low, c.hedges_g);
+  EXPECT_GT(c.g_high, c.hedges_g);
+}
+
+TEST(Stats, DescribeUsesTheSampleStd) {
+  const SampleStats s = describe({1.0, 2.0, 3.0, 4.0});
+  EXPECT_EQ(s.n, 4);
+  EXPECT_DOUBLE_EQ(s.mean, 2.5);
+  EXPECT_NEAR(s.std, 1.2909944487358056, 1e-15);
+}
+
+}  // namespace
+}  // namespace gso::store
