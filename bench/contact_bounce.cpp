@@ -12,6 +12,7 @@
 #include "core/rng.h"
 #include "physics/robot.h"
 #include "physics/robot_definition.h"
+#include "physics/robot_probe.h"
 #include "scene/scene_params.h"
 
 int main(int argc, char** argv) {
@@ -26,7 +27,7 @@ int main(int argc, char** argv) {
     const double k = scene.params.physics.contact.stiffness, c = scene.params.physics.contact.damping;
     const double m = scene.params.robot.shell_mass + 3 * scene.params.robot.mass;
     const double z0 = robot.observe().position[2];
-    robot.setShellVelocity({0, 0, 0.05}, {0, 0, 0});
+    gso::physics::RobotProbe(robot).setShellVelocity({0, 0, 0.05}, {0, 0, 0});
     std::vector<double> peak_t, peak_a;
     double prev2 = z0, prev = z0;
     bool lifted = false;

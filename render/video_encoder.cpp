@@ -4,7 +4,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -29,16 +28,6 @@ std::string avError(int code) {
   char text[AV_ERROR_MAX_STRING_SIZE] = {0};
   av_strerror(code, text, sizeof(text));
   return text;
-}
-
-// Read here, on the caller's thread: getenv is not safe against a concurrent setenv.
-VideoEncoder::WriteHook faultFromEnvironment() {
-  const char* value = std::getenv("GSO_FAULT_ENCODER_FRAME");
-  if (value == nullptr || *value == '\0') return {};
-  const int frame = std::atoi(value);
-  return [frame, text = std::string(value)](int k) {
-    if (k == frame) throw std::runtime_error("fault injected by GSO_FAULT_ENCODER_FRAME=" + text);
-  };
 }
 
 // The libavcodec encoder for "avc1" (libx264) or "mp4v" (its own MPEG-4 Part 2), or nullptr.
@@ -260,7 +249,6 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
     free_.push_back(f.get());
     pool_.push_back(std::move(f));
   }
-  if (!hook_) hook_ = faultFromEnvironment();
   thread_ = std::thread(&VideoEncoder::run, this);
 }
 

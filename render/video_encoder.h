@@ -49,8 +49,7 @@ class VideoEncoder {
   static constexpr size_t kQueueDepth = 4;  // frames in flight; acquire() blocks beyond that
 
   // Called on the encoder thread with a frame's index before that frame is encoded; an exception it throws
-  // is a failure of the writer. Fault injection for the tests of error reporting: the environment variable
-  // GSO_FAULT_ENCODER_FRAME=k installs a hook failing at frame k, for end-to-end tests of the gso program.
+  // is a failure of the writer (the unit tests' fault injection; the program's own tests fail real writes).
   using WriteHook = std::function<void(int frame)>;
 
   // Throws UserError naming the field and value for bad encoder parameters (validate(EncoderParams)), fps

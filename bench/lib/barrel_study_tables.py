@@ -10,8 +10,8 @@ from collections import defaultdict
 
 MEASURES = [("first_sustained_rolling_s", "first rolling [s]", 0),
             ("sustained_reversals_per_10min", "reversals / 10 min", 2),
-            ("residual_median_10min", "C residual", 3),
-            ("phi_range_10min_rad", "φ range [rad]", 1),
+            ("phi_residual_median", "C residual", 3),
+            ("phi_range", "φ range [rad]", 1),
             ("reversal_interval_cv", "interval CV", 2)]
 
 

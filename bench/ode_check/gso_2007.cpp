@@ -14,6 +14,7 @@
 #include "manoeuvres.h"
 #include "physics/robot.h"
 #include "physics/robot_definition.h"
+#include "physics/robot_probe.h"
 #include "scene/scene_params.h"
 
 namespace {
@@ -38,7 +39,9 @@ class GsoSphere : public Engine {
     setTargets({0, 0, 0});
   }
 
-  void setRolling(double speed) override { robot_->setShellVelocity({speed, 0, 0}, {0, speed / kRadius, 0}); }
+  void setRolling(double speed) override {
+    gso::physics::RobotProbe(*robot_).setShellVelocity({speed, 0, 0}, {0, speed / kRadius, 0});
+  }
 
   void setTargets(const std::array<double, 3>& t) override {
     double y[3];

@@ -23,10 +23,9 @@
 #include "core/error.h"
 #include "core/process.h"
 #include "core/version.h"
-#include "paper/barrel_study.h"
 #include "paper/figures.h"
 #include "paper/reproduce.h"
-#include "paper/sphere_study.h"
+#include "paper/studies.h"
 #include "render/frame_renderer.h"
 #include "render/video_encoder.h"
 #include "run/golden_scenes.h"
@@ -148,7 +147,7 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
     return kExitDiverged;
   }
   std::fprintf(stderr, "gso: %s: %.0f s simulated in %.2f s (%.0fx real time), mean speed %.3f m/s -> %s\n",
-               scene.params.name.c_str(), r.summary.simulated_time, r.summary.wall_time, r.summary.real_time_factor,
+               scene.params.name.c_str(), r.summary.simulated_time, r.wall_time, r.summary.real_time_factor,
                r.summary.mean_speed, opt.out_dir.c_str());
   if (video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
@@ -384,17 +383,11 @@ int cmdMerge(const std::string& dir) {
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
-// gso analyse: a study's measures. barrel: every run of a Barrel sweep (analysis.h); sphere: the Sphere study's
-// groups against their cells' unguided runs (sphere_study.h).
+// gso analyse: a study's measures (paper/studies.h).
 int cmdAnalyse(const std::string& what, const std::string& dir) {
-  if (what == "sphere") {
-    const long long n = gso::paper::writeSphereStudyTables(dir);
-    std::fprintf(stderr, "gso: analysed %lld Sphere runs -> %s/sphere_runs.csv, sphere_cells.csv\n", n, dir.c_str());
-    return 0;
-  }
-  if (what != "barrel") throw gso::UserError("gso analyse: unknown measure set '" + what + "' (barrel, sphere)");
-  const long long n = gso::paper::writeBarrelStudyTables(dir);
-  std::fprintf(stderr, "gso: analysed %lld Barrel runs -> %s/barrel_runs.csv, barrel_cells.csv\n", n, dir.c_str());
+  const gso::paper::StudyTables t = gso::paper::analyseStudy(what, dir);
+  std::fprintf(stderr, "gso: analysed %lld runs of the %s study -> %s/%s\n", t.runs, what.c_str(), dir.c_str(),
+               fmt::format("{}", fmt::join(t.tables, ", ")).c_str());
   return 0;
 }
 

@@ -7,5 +7,5 @@ add_library(gso_campaign STATIC
 )
 gso_module_headers(gso_campaign campaign ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_campaign
-  PUBLIC gso_store gso_core
-  PRIVATE gso_run gso_scene fmt::fmt)
+  PUBLIC gso_run gso_store gso_core  # batch.h takes a run::SceneSource
+  PRIVATE gso_scene fmt::fmt)

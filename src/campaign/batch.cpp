@@ -36,17 +36,9 @@ using nlohmann::json;
 
 constexpr const char* kSeedSource = "batch seed";
 constexpr const char* kLockDir = ".locks";
-constexpr const char* kSummaryFiles[] = {"summary.csv", "summary.json", "timing.json"};
+constexpr const char* kSummaryFiles[] = {"summary.csv", store::BatchSummary::kFile, "timing.json"};
 
-// The metrics summarised over complete runs, as named in meta.json's "summary".
-constexpr const char* kStatistics[] = {"mean_speed", "mean_abs_omega_z", "distance"};
-constexpr const char* kCsvColumns[] = {"mean_speed", "std_speed", "mean_abs_omega_z", "distance"};
-
-std::unique_ptr<Scene> loadRunScene(const BatchOptions& o, long long seed) {
-  auto scene = run::openScene(o.scene_file, o.overrides);
-  scene->table.applyValue("seed", std::to_string(seed), kSeedSource);
-  return scene;
-}
+std::vector<std::string> seedOverride(long long seed) { return {"seed=" + std::to_string(seed)}; }
 
 }  // namespace
 
@@ -65,10 +57,7 @@ bool holdsFinishedRuns(const std::string& dir) {
   return false;
 }
 
-std::map<std::string, std::string> overrideValues(const std::string& scene_file,
-                                                  const std::vector<std::string>& overrides) {
-  const auto scene = run::openScene(scene_file, overrides);
-  const json params = scene->table.toJson();
+std::map<std::string, std::string> overrideValues(const json& params, const std::vector<std::string>& overrides) {
   std::map<std::string, std::string> values;
   for (const std::string& o : overrides) {
     std::string key = o.substr(0, o.find('='));
@@ -85,41 +74,41 @@ namespace {
 // What makes a batch the same batch: the scene file by its canonical path, and the values the overrides
 // give (so "a=1 b=2" and "b=2 a=1", or duration=300 and duration=5m, are one batch), runs and seed0. The
 // overrides as typed are kept for the record.
-json batchRecord(const BatchOptions& o) {
-  return {{"format", "gso-batch-1"},  {"scene_file", recordedScenePath(o.scene_file)},
-          {"overrides", o.overrides}, {"override_values", overrideValues(o.scene_file, o.overrides)},
-          {"runs", o.runs},           {"seed0", o.seed0}};
+store::BatchRecord batchRecord(const BatchOptions& o, const json& params0) {
+  store::BatchRecord r;
+  r.scene_file = recordedScenePath(o.scene_file);
+  r.overrides = o.overrides;
+  r.override_values = overrideValues(params0, o.overrides);
+  r.runs = o.runs;
+  r.seed0 = o.seed0;
+  r.params = params0;
+  return r;
 }
 
 // Refuses to mix two different batches in one directory; the params may differ (an edited scene file),
-// which only reruns the affected runs. Returns the record on disk, or null when there is none (or when it
+// which only reruns the affected runs. Returns the record on disk, or nothing when there is none (or when it
 // differs but the directory holds no finished run, so there is nothing to protect).
-json checkSameBatch(const fs::path& file, const json& wanted) {
+std::optional<store::BatchRecord> checkSameBatch(const fs::path& dir, const store::BatchRecord& wanted) {
   std::error_code ec;
-  if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return json();
-  if (!holdsFinishedRuns(file.parent_path().string())) return json();
+  const fs::path file = dir / store::BatchRecord::kFile;
+  if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return std::nullopt;
+  if (!holdsFinishedRuns(dir.string())) return std::nullopt;
   const std::optional<json> read = store::readJsonFileIfValid(file);  // a directory in its place is named
-  if (!read) {
+  std::optional<store::BatchRecord> old;
+  try {
+    if (read) old = store::BatchRecord::fromJson(*read, file);
+  } catch (const UserError&) {
+  }
+  if (!old) {
     throw UserError(
         fmt::format("'{}' is not a batch record (unreadable JSON); remove it or use another "
                     "output directory",
                     file.string()));
   }
-  const json& old = *read;
-  std::vector<std::string> diffs;
-  // Records of an older gso have no override_values: their overrides are compared as typed.
-  const char* overrides = old.contains("override_values") ? "override_values" : "overrides";
-  for (const char* key : {"scene_file", overrides, "runs", "seed0"}) {
-    const json before = old.contains(key) ? old[key] : json();
-    if (before != wanted[key]) {
-      diffs.push_back(fmt::format("{} was {}, now {}", key, before.dump(), wanted[key].dump()));
-    }
-  }
+  const std::vector<std::string> diffs = old->differencesFrom(wanted);
   if (!diffs.empty()) {
-    throw UserError(
-        fmt::format("'{}' holds a different batch ({}: {}); use another output directory or "
-                    "remove it",
-                    file.parent_path().string(), file.filename().string(), fmt::join(diffs, "; ")));
+    throw UserError(fmt::format("'{}' holds a different batch ({}: {}); use another output directory or remove it",
+                                dir.string(), store::BatchRecord::kFile, fmt::join(diffs, "; ")));
   }
   return old;
 }
@@ -137,21 +126,22 @@ void checkOptions(const BatchOptions& o) {
   }
 }
 
-// A batch checked and ready to run: its options and the parameters of its first run (seed0).
+// A batch checked and ready to run: its options, its scene (read once) and its record, which holds the
+// parameters of its first run (seed0).
 struct Prepared {
   BatchOptions o;
-  json params0;
+  run::SceneSource source;
+  store::BatchRecord record;
 };
 
 // Every refusal happens here, before anything is written.
 Prepared validate(const BatchOptions& o) {
   checkOptions(o);
-  const auto first = run::openScene(o.scene_file, o.overrides);
-  first->table.applyValue("seed", std::to_string(o.seed0 + o.runs - 1), kSeedSource);
-  first->table.applyValue("seed", std::to_string(o.seed0), kSeedSource);
-  if (fs::exists(fs::path(o.out_dir) / "batch.json"))
-    checkSameBatch(fs::path(o.out_dir) / "batch.json", batchRecord(o));
-  return {o, first->table.toJson()};
+  Prepared p{o, o.source ? o.source->with({}) : run::SceneSource(o.scene_file, o.overrides), {}};
+  p.source.open(seedOverride(o.seed0 + o.runs - 1));
+  p.record = batchRecord(o, p.source.open(seedOverride(o.seed0))->table.toJson());
+  checkSameBatch(fs::path(o.out_dir), p.record);
+  return p;
 }
 
 // Creates the directory and its record. batch.json is created exclusively when absent and replaced only when
@@ -160,43 +150,15 @@ void createDirectory(Prepared& p) {
   const fs::path dir(p.o.out_dir);
   ensureWritableDirectory(p.o.out_dir);
   ensureWritableDirectory((dir / kLockDir).string());
-  const fs::path record_file = dir / "batch.json";
-  json record = batchRecord(p.o);
-  record["params"] = p.params0;
-  const std::string text = record.dump(2) + "\n";
+  const fs::path record_file = dir / store::BatchRecord::kFile;
+  const std::string text = p.record.toJson().dump(2) + "\n";
   if (createFileExclusively(record_file.string(), text)) return;
-  const json old = checkSameBatch(record_file, batchRecord(p.o));
-  if (old != record) writeFileAtomically(record_file.string(), text);
-}
-
-// Why a run whose meta.json says complete is not (its trace is not the one meta.json describes, or its summary
-// is not the one it was written with), or "".
-std::string traceProblem(const fs::path& run_dir, const json& meta) {
-  if (!meta.value("summary_fnv1a64", json()).is_string() || !meta.value("summary", json()).is_object()) {
-    return "its meta.json records no summary hash (written by an older gso)";
-  }
-  if (fnv1a64Of(meta["summary"].dump()) != meta["summary_fnv1a64"].get<std::string>()) {
-    return "its meta.json's summary has another hash than it records (edited or damaged?)";
-  }
-  const json trace = meta.value("trace", json());
-  if (!trace.is_object() || !trace.value("bytes", json()).is_number_unsigned() ||
-      !trace.value("fnv1a64", json()).is_string()) {
-    return "its meta.json records no trace size and hash (written by an older gso)";
-  }
-  std::error_code ec;
-  const fs::path file = run_dir / "trace.csv";
-  if (!fs::is_regular_file(file, ec)) return "its trace.csv is missing";
-  if (fs::file_size(file, ec) != trace["bytes"].get<std::uint64_t>()) {
-    return "its trace.csv has another size than its meta.json records (damaged?)";
-  }
-  if (digestFile(file.string()).fnv1a64 != trace["fnv1a64"].get<std::string>()) {
-    return "its trace.csv has another hash than its meta.json records (damaged?)";
-  }
-  return "";
+  const std::optional<store::BatchRecord> old = checkSameBatch(dir, p.record);
+  if (!old || old->toJson() != p.record.toJson()) writeFileAtomically(record_file.string(), text);
 }
 
 json paramsOfRun(const Prepared& p, long long index) {
-  json params = p.params0;
+  json params = p.record.params;
   params["seed"] = p.o.seed0 + index;
   return params;
 }
@@ -222,19 +184,13 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
     report.outcome = Outcome::Busy;
     return report;
   }
-  const auto scene = loadRunScene(o, o.seed0 + index);
-  if (const std::optional<json> meta = store::readJsonFileIfValid(dir / "meta.json")) {
-    if (meta->value("status", "") == "complete" && meta->contains("params")) {
-      if ((*meta)["params"] != scene->table.toJson()) {
-        report.note = "its meta.json has other parameters than this batch; running it again";
-      } else if (const std::string problem = traceProblem(dir, *meta); !problem.empty()) {
-        report.note = problem + "; running it again";
-      } else {
-        report.outcome = Outcome::Kept;
-        return report;
-      }
-    }
+  const auto scene = p.source.open(seedOverride(o.seed0 + index));
+  const store::RunCheck check = store::checkRun(dir, scene->table.toJson());
+  if (check.state == store::RunCheck::State::Complete) {
+    report.outcome = Outcome::Kept;
+    return report;
   }
+  if (check.had_complete_record) report.note = check.reason + "; running it again";
   before_running();
   // Whatever is left (a partial trace, *.tmp, an old error.json) belongs to an unfinished or stale run.
   fs::remove_all(dir);
@@ -243,66 +199,24 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   const run::RunResult r = run::runScene(*scene, ro);
   report.outcome = r.ok ? Outcome::Complete : Outcome::Failed;
   report.error = r.error;
-  report.wall_time = r.summary.wall_time;
+  report.wall_time = r.wall_time;
   return report;
 }
 
-double number(const json& j, const char* key, const fs::path& file) {
-  if (!j.contains(key) || !j[key].is_number()) {
-    throw UserError(fmt::format("'{}' has no number '{}'", file.string(), key));
-  }
-  return j[key].get<double>();
-}
-
-// describe() sums in index order, so the digits do not depend on scheduling.
-json statistics(const std::vector<double>& v) {
-  const store::SampleStats s = store::describe(v);
-  return {{"n", s.n}, {"mean", s.n > 0 ? json(s.mean) : json()}, {"std", s.n > 1 ? json(s.std) : json()}};
-}
-
-// What is on disk for each run of a batch.
-struct RunState {
-  enum { Complete, Failed, Missing } status = Missing;
-  json file;           // meta.json or error.json
-  std::string reason;  // why it is missing
-};
-
-std::vector<RunState> inspect(const Prepared& p) {
-  std::vector<RunState> states(static_cast<size_t>(p.o.runs));
+// What is on disk for each run of a batch, by the one completeness check (store::checkRun).
+std::vector<store::RunCheck> inspect(const Prepared& p) {
+  std::vector<store::RunCheck> states;
   for (long long i = 0; i < p.o.runs; ++i) {
-    RunState& st = states[static_cast<size_t>(i)];
-    const fs::path dir = fs::path(p.o.out_dir) / store::runDirName(i, p.o.runs);
-    const json want = paramsOfRun(p, i);
-    const std::optional<json> meta = store::readJsonFileIfValid(dir / "meta.json");
-    if (meta && meta->value("status", "") == "complete") {
-      if (meta->value("params", json()) != want) {
-        st.reason = "its meta.json is from other parameters";
-      } else if (const std::string problem = traceProblem(dir, *meta); !problem.empty()) {
-        st.reason = problem;
-      } else {
-        st = {RunState::Complete, *meta, ""};
-      }
-      continue;
-    }
-    const std::optional<json> err = store::readJsonFileIfValid(dir / "error.json");
-    if (err) {
-      if (err->value("params", json()) == want) {
-        st = {RunState::Failed, *err, ""};
-      } else {
-        st.reason = "its error.json is from other parameters";
-      }
-      continue;
-    }
-    st.reason = fs::exists(dir) ? "not finished (no meta.json or error.json)" : "not run";
+    states.push_back(store::checkRun(fs::path(p.o.out_dir) / store::runDirName(i, p.o.runs), paramsOfRun(p, i)));
   }
   return states;
 }
 
-std::vector<MissingRun> missingOf(const Prepared& p, const std::vector<RunState>& states) {
+std::vector<MissingRun> missingOf(const Prepared& p, const std::vector<store::RunCheck>& states) {
   std::vector<MissingRun> missing;
   for (long long i = 0; i < p.o.runs; ++i) {
-    const RunState& st = states[static_cast<size_t>(i)];
-    if (st.status == RunState::Missing) {
+    const store::RunCheck& st = states[static_cast<size_t>(i)];
+    if (st.state == store::RunCheck::State::Missing) {
       missing.push_back({(fs::path(p.o.out_dir) / store::runDirName(i, p.o.runs)).string(), p.o.seed0 + i, st.reason});
     }
   }
@@ -311,63 +225,53 @@ std::vector<MissingRun> missingOf(const Prepared& p, const std::vector<RunState>
 
 // Writes the summaries from the run files on disk, so a resumed or merged batch is summarised exactly like
 // one that ran through. Every run must be complete or failed.
-BatchResult writeSummaries(const Prepared& p, const std::vector<RunState>& states,
+BatchResult writeSummaries(const Prepared& p, const std::vector<store::RunCheck>& states,
                            std::optional<double> batch_wall_time) {
   const BatchOptions& o = p.o;
   BatchResult result;
   fmt::memory_buffer csv;
   auto out = std::back_inserter(csv);
-  fmt::format_to(out, "run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance\n");
-  json failures = json::array(), timing_runs = json::array();
-  std::vector<double> values[std::size(kStatistics)];
-  double run_wall_sum = 0.0;
+  fmt::format_to(out, "run,seed,status");
+  for (const store::Metric m : store::batchCsvMetrics()) fmt::format_to(out, ",{}", store::metricName(m));
+  fmt::format_to(out, "\n");
+  store::BatchSummary summary;
+  summary.scene_file = recordedScenePath(o.scene_file);
+  summary.overrides = o.overrides;
+  summary.seed0 = o.seed0;
+  summary.runs = o.runs;
+  store::BatchTiming timing;
+  timing.batch_wall_time_s = batch_wall_time;
+  std::map<store::Metric, std::vector<double>> values;
 
   for (long long i = 0; i < o.runs; ++i) {
     const long long seed = o.seed0 + i;
-    const fs::path dir = fs::path(o.out_dir) / store::runDirName(i, o.runs);
-    const RunState& st = states[static_cast<size_t>(i)];
-    GSO_CHECK(st.status != RunState::Missing, "summaries of a batch with missing runs");
-    if (st.status == RunState::Complete) {
-      const fs::path file = dir / "meta.json";
-      const json& s = st.file.contains("summary") ? st.file["summary"] : json::object();
+    const store::RunCheck& st = states[static_cast<size_t>(i)];
+    GSO_CHECK(st.state != store::RunCheck::State::Missing && st.record, "summaries of a batch with missing runs");
+    const store::RunRecord& record = *st.record;
+    if (st.state == store::RunCheck::State::Complete) {
       fmt::format_to(out, "{},{},complete", i, seed);
-      for (const char* key : kCsvColumns) fmt::format_to(out, ",{}", number(s, key, file));
+      for (const store::Metric m : store::batchCsvMetrics()) fmt::format_to(out, ",{}", record.summary.value(m));
       fmt::format_to(out, "\n");
-      for (size_t k = 0; k < std::size(kStatistics); ++k) {
-        values[k].push_back(number(s, kStatistics[k], file));
-      }
-      const double wall = number(st.file, "wall_time_s", file);
-      timing_runs.push_back({{"run", i}, {"seed", seed}, {"wall_time_s", wall}});
-      run_wall_sum += wall;
+      for (const store::Metric m : store::batchStatisticMetrics()) values[m].push_back(record.summary.value(m));
+      timing.runs.push_back({i, seed, record.wall_time_s});
+      timing.run_wall_time_sum_s += record.wall_time_s;
       ++result.complete;
       continue;
     }
-    const std::string reason = st.file.value("error", std::string("diverged"));
-    fmt::format_to(out, "{},{},failed,,,,\n", i, seed);
-    failures.push_back({{"run", i}, {"seed", seed}, {"error", reason}});
+    fmt::format_to(out, "{},{},failed{}\n", i, seed, std::string(store::batchCsvMetrics().size(), ','));
+    summary.failures.push_back({i, seed, record.error.empty() ? "diverged" : record.error});
     ++result.failed;
   }
+  summary.complete = result.complete;
+  summary.failed = result.failed;
+  for (const store::Metric m : store::batchStatisticMetrics()) summary.statistics[m] = store::Statistic::of(values[m]);
 
-  json summary = {{"format", "gso-batch-summary-2"},
-                  {"scene_file", recordedScenePath(o.scene_file)},
-                  {"overrides", o.overrides},
-                  {"seed0", o.seed0},
-                  {"runs", o.runs},
-                  {"complete", result.complete},
-                  {"failed", result.failed},
-                  {"failures", failures}};
-  json stats = json::object();
-  for (size_t k = 0; k < std::size(kStatistics); ++k) stats[kStatistics[k]] = statistics(values[k]);
-  summary["statistics"] = stats;
   // Everything that differs between two identical batches lives in timing.json, so the summaries compare
   // byte for byte whichever machines and shards ran them.
-  json timing = {{"format", "gso-batch-timing-1"}, {"runs", timing_runs}, {"run_wall_time_sum_s", run_wall_sum}};
-  if (batch_wall_time) timing["batch_wall_time_s"] = *batch_wall_time;
-
   const fs::path dir(o.out_dir);
   writeFileAtomically((dir / "summary.csv").string(), fmt::to_string(csv));
-  writeFileAtomically((dir / "summary.json").string(), summary.dump(2) + "\n");
-  writeFileAtomically((dir / "timing.json").string(), timing.dump(2) + "\n");
+  writeFileAtomically((dir / store::BatchSummary::kFile).string(), summary.toJson().dump(2) + "\n");
+  writeFileAtomically((dir / "timing.json").string(), timing.toJson().dump(2) + "\n");
   result.summarised = true;
   return result;
 }
@@ -509,7 +413,7 @@ BatchResult runBatch(const BatchOptions& o) {
   BatchResult result = runPrepared(batches, o.jobs, o.shard, o.progress, {})[0];
   if (!o.shard.whole()) return result;
   // Runs another process held may be done by now; whatever is still missing is named.
-  const std::vector<RunState> states = inspect(batches[0]);
+  const std::vector<store::RunCheck> states = inspect(batches[0]);
   std::vector<MissingRun> missing = missingOf(batches[0], states);
   if (!missing.empty()) {
     if (result.busy > 0) return result;
@@ -525,19 +429,14 @@ BatchResult runBatch(const BatchOptions& o) {
 }
 
 BatchOptions readBatchRecord(const std::string& dir) {
-  const fs::path file = fs::path(dir) / "batch.json";
+  const fs::path file = fs::path(dir) / store::BatchRecord::kFile;
   if (!fs::exists(file)) throw UserError("'" + dir + "' holds no batch (no batch.json)");
-  const std::optional<json> j = store::readJsonFileIfValid(file);
-  if (!j || j->value("format", "") != "gso-batch-1" || !(*j)["overrides"].is_array() ||
-      !(*j)["runs"].is_number_integer() || !(*j)["seed0"].is_number_integer() || !(*j)["scene_file"].is_string() ||
-      !(*j)["params"].is_object()) {
-    throw UserError("'" + file.string() + "' is not a gso batch record");
-  }
+  const store::BatchRecord r = store::BatchRecord::read(dir);
   BatchOptions o;
-  o.scene_file = (*j)["scene_file"].get<std::string>();
-  o.overrides = (*j)["overrides"].get<std::vector<std::string>>();
-  o.runs = (*j)["runs"].get<long long>();
-  o.seed0 = (*j)["seed0"].get<long long>();
+  o.scene_file = r.scene_file;
+  o.overrides = r.overrides;
+  o.runs = r.runs;
+  o.seed0 = r.seed0;
   o.out_dir = dir;
   checkOptions(o);
   return o;
@@ -545,11 +444,8 @@ BatchOptions readBatchRecord(const std::string& dir) {
 
 namespace {
 
-Prepared preparedFromRecord(const BatchOptions& o) {
-  const std::optional<json> j = store::readJsonFileIfValid(fs::path(o.out_dir) / "batch.json");
-  GSO_CHECK(j.has_value(), "a batch record that readBatchRecord accepted");
-  return {o, (*j)["params"]};
-}
+// A recorded batch, for its summaries: no scene is opened, so a batch merges after its scene file is gone.
+Prepared preparedFromRecord(const BatchOptions& o) { return {o, {}, store::BatchRecord::read(o.out_dir)}; }
 
 }  // namespace
 
@@ -560,7 +456,7 @@ std::vector<MissingRun> missingRuns(const BatchOptions& o) {
 
 BatchResult mergeBatch(const BatchOptions& o) {
   const Prepared p = preparedFromRecord(o);
-  const std::vector<RunState> states = inspect(p);
+  const std::vector<store::RunCheck> states = inspect(p);
   std::vector<MissingRun> missing = missingOf(p, states);
   if (!missing.empty()) {
     const std::string what = fmt::format("'{}': {} of {} runs are not done", o.out_dir, missing.size(), o.runs);

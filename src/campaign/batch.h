@@ -5,11 +5,15 @@
 #pragma once
 
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "core/error.h"
+#include "run/scenes.h"
 
 namespace gso::campaign {
 
@@ -34,6 +38,9 @@ struct BatchOptions {
   std::string out_dir;
   bool progress = false;  // a progress line on a terminal, one line per finished run otherwise
   Shard shard;            // only runs this shard owns are run
+  // The scene file as read once by whoever made these options (a sweep, for all its cells); when absent the
+  // batch reads scene_file itself, once. Its file and overrides are scene_file's and overrides'.
+  std::optional<run::SceneSource> source;
 };
 
 struct BatchResult {
@@ -87,9 +94,9 @@ std::string recordedScenePath(const std::string& file);
 // without one protects nothing, so a corrected command may replace it.
 bool holdsFinishedRuns(const std::string& dir);
 
-// The value each override gives its key in the scene (as JSON text), by key: two spellings of the same
-// overrides, in any order, give the same map. Throws UserError for a bad scene or override.
-std::map<std::string, std::string> overrideValues(const std::string& scene_file,
+// The value each override gives its key in the scene's parameters (as JSON text), by key: two spellings of the
+// same overrides, in any order, give the same map.
+std::map<std::string, std::string> overrideValues(const nlohmann::json& params,
                                                   const std::vector<std::string>& overrides);
 
 // The checks runBatch makes before it writes anything (options, scene, overrides, an existing batch.json);

@@ -27,7 +27,6 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-constexpr const char* kRecord = "sweep.json";
 constexpr const char* kRunsTable = "runs.csv";
 constexpr const char* kCellsTable = "cells.csv";
 
@@ -42,20 +41,17 @@ bool plainValue(const std::string& v) {
   return true;
 }
 
-json gridJson(const std::vector<GridAxis>& grid) {
-  json g = json::array();
-  for (const GridAxis& a : grid) g.push_back({{"key", a.key}, {"values", a.values}});
-  return g;
-}
-
-json sweepRecord(const SweepOptions& o) {
-  return {{"format", "gso-sweep-1"},
-          {"scene_file", recordedScenePath(o.scene_file)},
-          {"override_values", overrideValues(o.scene_file, o.overrides)},
-          {"overrides", o.overrides},
-          {"grid", gridJson(o.grid)},
-          {"runs", o.runs},
-          {"seed0", o.seed0}};
+store::SweepRecord sweepRecord(const SweepOptions& o, const run::SceneSource& source,
+                               const std::vector<SweepCell>& cells) {
+  store::SweepRecord r;
+  r.scene_file = recordedScenePath(o.scene_file);
+  r.override_values = overrideValues(source.open()->table.toJson(), o.overrides);
+  r.overrides = o.overrides;
+  r.grid = o.grid;
+  r.runs = o.runs;
+  r.seed0 = o.seed0;
+  r.cells = cells;
+  return r;
 }
 
 // Whether any cell of the recorded sweep holds a finished run.
@@ -69,29 +65,35 @@ bool holdsRuns(const fs::path& dir) {
 
 // Refuses a different sweep in an existing directory, naming what changed; a record whose sweep has no
 // finished run protects nothing and may be replaced. Returns whether the record on disk is to be replaced.
-bool checkSameSweep(const fs::path& file, const json& wanted) {
+bool checkSameSweep(const fs::path& dir, const store::SweepRecord& wanted) {
+  const fs::path file = dir / store::SweepRecord::kFile;
   if (!fs::exists(file)) return false;
-  const std::optional<json> old = store::readJsonFileIfValid(file);
-  if (!old)
+  const std::optional<json> read = store::readJsonFileIfValid(file);
+  std::optional<store::SweepRecord> old;
+  try {
+    if (read) old = store::SweepRecord::fromJson(*read, file);
+  } catch (const UserError&) {
+  }
+  if (!old) {
     throw UserError("'" + file.string() +
                     "' is not a sweep record (unreadable JSON); remove it or use another directory");
-  std::vector<std::string> diffs;
-  for (const char* key : {"scene_file", "override_values", "grid", "runs", "seed0"}) {
-    const json before = old->contains(key) ? (*old)[key] : json();
-    if (before != wanted[key])
-      diffs.push_back(fmt::format("{} was {}, now {}", key, before.dump(), wanted[key].dump()));
   }
+  const std::vector<std::string> diffs = old->differencesFrom(wanted);
   if (diffs.empty()) return false;
-  if (!holdsRuns(file.parent_path())) return true;
+  if (!holdsRuns(dir)) return true;
   throw UserError(fmt::format("'{}' holds a different sweep ({}: {}); use another output directory or remove it",
-                              file.parent_path().string(), kRecord, fmt::join(diffs, "; ")));
+                              dir.string(), store::SweepRecord::kFile, fmt::join(diffs, "; ")));
 }
 
-BatchOptions cellBatch(const SweepOptions& o, const SweepCell& cell) {
+// A cell's batch, its scene opened from the sweep's source (when there is one: a merge opens no scene).
+BatchOptions cellBatch(const SweepOptions& o, const SweepCell& cell, const run::SceneSource* source) {
   BatchOptions b;
   b.scene_file = o.scene_file;
   b.overrides = o.overrides;
-  for (const GridAxis& a : o.grid) b.overrides.push_back(a.key + "=" + cell.values.at(a.key));
+  std::vector<std::string> grid_values;
+  for (const GridAxis& a : o.grid) grid_values.push_back(a.key + "=" + cell.values.at(a.key));
+  b.overrides.insert(b.overrides.end(), grid_values.begin(), grid_values.end());
+  if (source) b.source = source->with(grid_values);
   b.runs = o.runs;
   b.seed0 = o.seed0;
   b.jobs = o.jobs;
@@ -99,7 +101,7 @@ BatchOptions cellBatch(const SweepOptions& o, const SweepCell& cell) {
   return b;
 }
 
-std::string csvNumber(const json& v) { return v.is_number() ? fmt::format("{}", v.get<double>()) : ""; }
+std::string csvNumber(const std::optional<double>& v) { return v ? fmt::format("{}", *v) : ""; }
 
 // The tables over all cells, from the cells' summaries on disk.
 void writeTables(const SweepOptions& o, const std::vector<SweepCell>& cells) {
@@ -108,7 +110,9 @@ void writeTables(const SweepOptions& o, const std::vector<SweepCell>& cells) {
   auto c = std::back_inserter(stats);
   std::string keys;
   for (const GridAxis& a : o.grid) keys += a.key + ",";
-  fmt::format_to(r, "{}run,seed,status,mean_speed,std_speed,mean_abs_omega_z,distance\n", keys);
+  fmt::format_to(r, "{}run,seed,status", keys);
+  for (const store::Metric m : store::batchCsvMetrics()) fmt::format_to(r, ",{}", store::metricName(m));
+  fmt::format_to(r, "\n");
   fmt::format_to(c, "{}metric,n,mean,std\n", keys);
   for (const SweepCell& cell : cells) {
     std::string prefix;
@@ -118,13 +122,10 @@ void writeTables(const SweepOptions& o, const std::vector<SweepCell>& cells) {
     std::string line;
     if (!std::getline(in, line)) throw UserError("cannot read '" + (dir / "summary.csv").string() + "'");
     while (std::getline(in, line)) fmt::format_to(r, "{}{}\n", prefix, line);
-    const std::optional<json> summary = store::readJsonFileIfValid(dir / "summary.json");
-    if (!summary || !(*summary)["statistics"].is_object()) {
-      throw UserError("cannot read '" + (dir / "summary.json").string() + "'");
-    }
-    for (const std::string& m : cellMetrics()) {
-      const json& s = (*summary)["statistics"][m];
-      fmt::format_to(c, "{}{},{},{},{}\n", prefix, m, s.value("n", 0), csvNumber(s["mean"]), csvNumber(s["std"]));
+    const store::BatchSummary summary = store::BatchSummary::read(dir);
+    for (const store::Metric m : store::batchStatisticMetrics()) {
+      const store::Statistic& s = summary.statistics.at(m);
+      fmt::format_to(c, "{}{},{},{},{}\n", prefix, store::metricName(m), s.n, csvNumber(s.mean), csvNumber(s.std));
     }
   }
   writeFileAtomically((fs::path(o.out_dir) / kRunsTable).string(), fmt::to_string(runs));
@@ -179,41 +180,50 @@ std::vector<SweepCell> sweepCells(const std::vector<GridAxis>& grid) {
   return cells;
 }
 
-void validateSweep(const SweepOptions& o) {
-  const std::vector<SweepCell> cells = sweepCells(o.grid);
-  if (o.out_dir.empty()) throw UserError("a sweep needs an output directory (--out)");
-  for (const GridAxis& a : o.grid) {
-    for (const std::string& v : a.values) {
-      const auto scene = run::openScene(o.scene_file, o.overrides);
-      scene->table.applyValue(a.key, v, "--grid");
-    }
-  }
+namespace {
+
+// A sweep checked and ready to run: its scene read once, its cells' batches and its record.
+struct PreparedSweep {
+  run::SceneSource source;
+  std::vector<SweepCell> cells;
   std::vector<BatchOptions> batches;
-  for (const SweepCell& c : cells) batches.push_back(cellBatch(o, c));
-  for (const BatchOptions& b : batches) validateBatch(b);
-  checkSameSweep(fs::path(o.out_dir) / kRecord, sweepRecord(o));
+  store::SweepRecord record;
+};
+
+PreparedSweep prepareSweep(const SweepOptions& o) {
+  PreparedSweep p;
+  p.cells = sweepCells(o.grid);
+  if (o.out_dir.empty()) throw UserError("a sweep needs an output directory (--out)");
+  p.source = run::SceneSource(o.scene_file, o.overrides);
+  // Each value on its own first, so that the error names it rather than the first cell holding it.
+  for (const GridAxis& a : o.grid) {
+    for (const std::string& v : a.values) p.source.open()->table.applyValue(a.key, v, "--grid");
+  }
+  for (const SweepCell& c : p.cells) p.batches.push_back(cellBatch(o, c, &p.source));
+  for (const BatchOptions& b : p.batches) validateBatch(b);
+  p.record = sweepRecord(o, p.source, p.cells);
+  checkSameSweep(fs::path(o.out_dir), p.record);
+  return p;
 }
 
-SweepResult runSweep(const SweepOptions& o) {
-  validateSweep(o);
-  const std::vector<SweepCell> cells = sweepCells(o.grid);
-  std::vector<BatchOptions> batches;
-  for (const SweepCell& c : cells) batches.push_back(cellBatch(o, c));
-  const fs::path dir(o.out_dir);
-  const json record = sweepRecord(o);
+}  // namespace
 
+void validateSweep(const SweepOptions& o) { prepareSweep(o); }
+
+SweepResult runSweep(const SweepOptions& o) {
+  const PreparedSweep p = prepareSweep(o);
+  const fs::path dir(o.out_dir);
   ensureWritableDirectory(o.out_dir);
-  json full = record;
-  full["cells"] = json::array();
-  for (const SweepCell& c : cells) full["cells"].push_back({{"dir", c.dir}, {"values", c.values}});
-  if (!createFileExclusively((dir / kRecord).string(), full.dump(2) + "\n") && checkSameSweep(dir / kRecord, record)) {
-    writeFileAtomically((dir / kRecord).string(), full.dump(2) + "\n");
+  const std::string text = p.record.toJson().dump(2) + "\n";
+  const fs::path record_file = dir / store::SweepRecord::kFile;
+  if (!createFileExclusively(record_file.string(), text) && checkSameSweep(dir, p.record)) {
+    writeFileAtomically(record_file.string(), text);
   }
 
   const std::vector<std::string> stale{(dir / kRunsTable).string(), (dir / kCellsTable).string()};
-  const std::vector<BatchResult> results = runBatches(batches, o.jobs, o.shard, o.progress, stale);
+  const std::vector<BatchResult> results = runBatches(p.batches, o.jobs, o.shard, o.progress, stale);
   SweepResult r;
-  r.cells = static_cast<long long>(cells.size());
+  r.cells = static_cast<long long>(p.cells.size());
   for (const BatchResult& b : results) {
     r.complete += b.complete;
     r.failed += b.failed;
@@ -228,60 +238,17 @@ SweepResult runSweep(const SweepOptions& o) {
   return r;
 }
 
-const std::vector<std::string>& cellMetrics() {
-  static const std::vector<std::string> metrics{"mean_speed", "mean_abs_omega_z", "distance"};
-  return metrics;
-}
-
-std::vector<CellStatistic> readCellsTable(const std::string& dir, const std::string& table) {
-  const SweepOptions o = readSweepRecord(dir);
-  const fs::path file = fs::path(dir) / table;
-  if (!fs::exists(file)) {
-    throw UserError(fmt::format("'{}' does not exist: the sweep is not complete (gso merge {} says what is missing)",
-                                file.string(), dir));
-  }
-  store::CsvReader csv(file.string());
-  std::vector<std::string> want;
-  for (const GridAxis& a : o.grid) want.push_back(a.key);
-  for (const char* c : {"metric", "n", "mean", "std"}) want.emplace_back(c);
-  if (csv.header() != want) {
-    throw UserError(fmt::format("'{}': header '{}', expected '{}'", file.string(), fmt::join(csv.header(), ","),
-                                fmt::join(want, ",")));
-  }
-  const int keys = static_cast<int>(o.grid.size());
-  // An empty mean or std is a cell without one (no complete run; a single run for std).
-  auto number = [&](int column) {
-    return csv.cell(column).empty() ? std::nan("") : csv.number(column, store::NonFinite::Reject);
-  };
-  std::vector<CellStatistic> rows;
-  while (csv.next()) {
-    CellStatistic c;
-    for (int k = 0; k < keys; ++k) c.values[o.grid[static_cast<size_t>(k)].key] = std::string(csv.cell(k));
-    c.metric = std::string(csv.cell(keys));
-    c.n = static_cast<long long>(csv.number(keys + 1, store::NonFinite::Reject));
-    c.mean = number(keys + 2);
-    c.std = number(keys + 3);
-    rows.push_back(std::move(c));
-  }
-  return rows;
-}
-
 SweepOptions readSweepRecord(const std::string& dir) {
-  const fs::path file = fs::path(dir) / kRecord;
-  if (!fs::exists(file)) throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  const std::optional<json> j = store::readJsonFileIfValid(file);
-  SweepOptions o;
-  try {
-    if (!j || j->value("format", "") != "gso-sweep-1") throw UserError("");
-    o.scene_file = (*j)["scene_file"].get<std::string>();
-    o.overrides = (*j)["overrides"].get<std::vector<std::string>>();
-    for (const json& a : (*j)["grid"])
-      o.grid.push_back({a["key"].get<std::string>(), a["values"].get<std::vector<std::string>>()});
-    o.runs = (*j)["runs"].get<long long>();
-    o.seed0 = (*j)["seed0"].get<long long>();
-  } catch (const std::exception&) {
-    throw UserError("'" + file.string() + "' is not a gso sweep record");
+  if (!fs::exists(fs::path(dir) / store::SweepRecord::kFile)) {
+    throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
   }
+  const store::SweepRecord r = store::SweepRecord::read(dir);
+  SweepOptions o;
+  o.scene_file = r.scene_file;
+  o.overrides = r.overrides;
+  o.grid = r.grid;
+  o.runs = r.runs;
+  o.seed0 = r.seed0;
   o.out_dir = dir;
   return o;
 }
@@ -291,7 +258,7 @@ SweepResult mergeSweep(const std::string& dir) {
   const std::vector<SweepCell> cells = sweepCells(o.grid);
   std::vector<MissingRun> missing;
   for (const SweepCell& c : cells) {
-    const BatchOptions b = cellBatch(o, c);
+    const BatchOptions b = cellBatch(o, c, nullptr);
     if (!fs::exists(fs::path(b.out_dir) / "batch.json")) {
       for (long long i = 0; i < o.runs; ++i) {
         missing.push_back({(fs::path(b.out_dir) / store::runDirName(i, o.runs)).string(), o.seed0 + i, "not run"});
@@ -308,7 +275,7 @@ SweepResult mergeSweep(const std::string& dir) {
   SweepResult r;
   r.cells = static_cast<long long>(cells.size());
   for (const SweepCell& c : cells) {
-    const BatchResult b = mergeBatch(readBatchRecord(cellBatch(o, c).out_dir));
+    const BatchResult b = mergeBatch(readBatchRecord(cellBatch(o, c, nullptr).out_dir));
     r.complete += b.complete;
     r.failed += b.failed;
   }

@@ -14,13 +14,12 @@
 #include <vector>
 
 #include "campaign/batch.h"
+#include "store/records.h"
 
 namespace gso::campaign {
 
-struct GridAxis {
-  std::string key;
-  std::vector<std::string> values;  // as typed; each is validated like --set key=value
-};
+// A grid key and its values as typed; each value is validated like --set key=value.
+using store::GridAxis;
 
 // Parses "key=v1,v2,..."; throws UserError naming the flag and the text.
 GridAxis parseGridAxis(const std::string& text);
@@ -37,10 +36,7 @@ struct SweepOptions {
   Shard shard;  // over all runs of all cells, cell by cell in grid order
 };
 
-struct SweepCell {
-  std::string dir;                            // the cell's directory name
-  std::map<std::string, std::string> values;  // grid key -> value
-};
+using store::SweepCell;
 
 struct SweepResult {
   long long cells = 0, complete = 0, failed = 0, kept = 0, busy = 0;
@@ -59,21 +55,6 @@ SweepResult runSweep(const SweepOptions& options);
 
 // The sweep recorded in dir/sweep.json; throws UserError when there is none.
 SweepOptions readSweepRecord(const std::string& dir);
-
-// One row of cells.csv.
-struct CellStatistic {
-  std::map<std::string, std::string> values;  // grid key -> value
-  std::string metric;
-  long long n = 0;
-  double mean = 0, std = 0;  // NaN where cells.csv has none (no complete run; one run for std)
-};
-
-// dir/cells.csv (or another table of that layout, such as barrel_cells.csv) as written for a complete sweep;
-// throws UserError when it is missing or malformed.
-std::vector<CellStatistic> readCellsTable(const std::string& dir, const std::string& table = "cells.csv");
-
-// The metrics cells.csv has, in its order.
-const std::vector<std::string>& cellMetrics();
 
 // Writes every cell's summaries and the sweep's tables once every run is done; throws IncompleteError naming
 // the missing runs otherwise, and writes nothing.

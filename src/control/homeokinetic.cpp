@@ -84,25 +84,7 @@ HomeokineticParams HomeokineticParams::exactGradient() {
 }
 
 void validate(const HomeokineticParams& p) {
-  using namespace limits;
-  requireWithin(p.epsC, kEpsC);
-  requireWithin(p.epsA, kEpsA);
-  requireWithin(p.cInit, kCInit);
-  requireWithin(p.buffersize, kBufferSize);
-  requireWithin(p.factorB, kFactorB);
-  requireWithin(p.noiseB, kNoiseB);
-  requireWithin(p.xi2_avg_rate, kXi2AvgRate);
-  requireWithin(p.xi2_avg_init, kXi2AvgInit);
-  requireWithin(p.model_clip, kModelClip);
-  requireWithin(p.outlier_factor, kOutlierFactor);
-  requireWithin(p.steps, kSteps);
-  requireWithin(p.eta_clip, kEtaClip);
-  requireWithin(p.regularisation, kRegularisation);
-  requireWithin(p.v_clip, kVClip);
-  requireWithin(p.rootE, kRootE);
-  requireWithin(p.logaE, kLogaE);
-  requireWithin(p.squashsize, kSquashSize);
-  requireWithin(p.pinv_regularisation, kPinvRegularisation);
+  for (const auto& b : kHomeokineticBounds) requireWithin(b.value(p), b.limit);
 }
 
 Homeokinetic::Homeokinetic(int num_sensors, int num_motors, const HomeokineticParams& params, Rng rng)

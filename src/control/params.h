@@ -166,6 +166,38 @@ struct HomeokineticParams {
 };
 
 // What closes the loop, and the parameters of each kind of controller.
+// Every parameter with a scene key and a range, with where its value is: the one list by which validate()
+// checks a struct built in code, and against which a test checks the scene's ranges (tests/scene).
+template <class P>
+struct Bounded {
+  Limit limit;
+  double (*value)(const P&);
+};
+inline constexpr Bounded<RewardParams> kRewardBounds[] = {
+    {limits::kRewardScale, [](const RewardParams& p) { return p.scale; }},
+    {limits::kRewardOffset, [](const RewardParams& p) { return p.offset; }},
+};
+inline constexpr Bounded<HomeokineticParams> kHomeokineticBounds[] = {
+    {limits::kEpsC, [](const HomeokineticParams& p) -> double { return p.epsC; }},
+    {limits::kEpsA, [](const HomeokineticParams& p) -> double { return p.epsA; }},
+    {limits::kCInit, [](const HomeokineticParams& p) -> double { return p.cInit; }},
+    {limits::kBufferSize, [](const HomeokineticParams& p) -> double { return p.buffersize; }},
+    {limits::kFactorB, [](const HomeokineticParams& p) -> double { return p.factorB; }},
+    {limits::kNoiseB, [](const HomeokineticParams& p) -> double { return p.noiseB; }},
+    {limits::kXi2AvgRate, [](const HomeokineticParams& p) -> double { return p.xi2_avg_rate; }},
+    {limits::kXi2AvgInit, [](const HomeokineticParams& p) -> double { return p.xi2_avg_init; }},
+    {limits::kModelClip, [](const HomeokineticParams& p) -> double { return p.model_clip; }},
+    {limits::kOutlierFactor, [](const HomeokineticParams& p) -> double { return p.outlier_factor; }},
+    {limits::kSteps, [](const HomeokineticParams& p) -> double { return p.steps; }},
+    {limits::kEtaClip, [](const HomeokineticParams& p) -> double { return p.eta_clip; }},
+    {limits::kRegularisation, [](const HomeokineticParams& p) -> double { return p.regularisation; }},
+    {limits::kVClip, [](const HomeokineticParams& p) -> double { return p.v_clip; }},
+    {limits::kRootE, [](const HomeokineticParams& p) -> double { return p.rootE; }},
+    {limits::kLogaE, [](const HomeokineticParams& p) -> double { return p.logaE; }},
+    {limits::kSquashSize, [](const HomeokineticParams& p) -> double { return p.squashsize; }},
+    {limits::kPinvRegularisation, [](const HomeokineticParams& p) -> double { return p.pinv_regularisation; }},
+};
+
 enum class ControllerType { Constant, Sine, Homeokinetic };
 
 struct ControllerParams {

@@ -9,8 +9,7 @@
 namespace gso::control {
 
 void validate(const RewardParams& p) {
-  requireWithin(p.scale, limits::kRewardScale);
-  requireWithin(p.offset, limits::kRewardOffset);
+  for (const auto& b : kRewardBounds) requireWithin(b.value(p), b.limit);
 }
 
 double reward(const RewardParams& p, const double v_world[3], const double omega_world[3]) {

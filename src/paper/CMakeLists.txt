@@ -8,6 +8,7 @@ add_library(gso_paper STATIC
   report.cpp
   reproduce.cpp
   sphere_study.cpp
+  studies.cpp
 )
 gso_module_headers(gso_paper paper ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_paper

@@ -10,9 +10,11 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "paper/experiments.h"
 #include "run/record.h"
 #include "store/csv.h"
 #include "store/json_file.h"
+#include "store/metrics.h"
 #include "store/run_dirs.h"
 
 namespace gso::paper {
@@ -158,8 +160,8 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
   a.phases = rollingPhases(t, a.roll_smooth, rule);
   if (!a.phases.empty()) a.first_sustained_rolling_s = a.phases.front().start_s;
   a.sustained_reversal_times = sustainedReversals(t, a.roll_smooth, a.phases, rule);
-  a.sustained_reversals_per_10min =
-      t_end > 0 ? static_cast<double>(a.sustained_reversal_times.size()) * 600.0 / t_end : 0.0;
+  a.sustained_reversal_rate =
+      t_end > 0 ? static_cast<double>(a.sustained_reversal_times.size()) * store::kReversalRatePeriod / t_end : 0.0;
   if (a.sustained_reversal_times.size() >= 3) {
     std::vector<double> intervals;
     for (size_t k = 1; k < a.sustained_reversal_times.size(); ++k) {
@@ -223,45 +225,35 @@ BarrelAnalysis analyseBarrelRun(const std::string& run_dir, const BarrelRule& ru
 
 GroupRuns collectGroup(const std::string& batch_dir) {
   const fs::path dir(batch_dir);
-  const fs::path summary_file = dir / "summary.json";
-  const json summary = store::readJsonFile(summary_file);
+  const store::BatchSummary summary = store::BatchSummary::read(dir);
   GroupRuns g;
-  g.runs = store::integerField(summary, "runs", 1, 1000000, summary_file);
-  if (summary.contains("failures") && summary["failures"].is_array()) {
-    for (const json& f : summary["failures"]) {
-      RunFailure r;
-      r.run = static_cast<long long>(number(f, "run", summary_file, "a failure"));
-      r.seed = static_cast<long long>(number(f, "seed", summary_file, "a failure"));
-      r.error = f.contains("error") && f["error"].is_string() ? f["error"].get<std::string>() : "";
-      g.failures.push_back(std::move(r));
-    }
-  }
+  g.runs = summary.runs;
+  g.failures = summary.failures;
   for (long long i = 0; i < g.runs; ++i) {
-    const fs::path meta_file = dir / store::runDirName(i, g.runs) / "meta.json";
+    const fs::path meta_file = dir / store::runDirName(i, g.runs) / store::RunRecord::kCompleteFile;
     if (!fs::exists(meta_file)) {
       ++g.missing;
       continue;
     }
-    const json meta = store::readJsonFile(meta_file);
-    if (meta.value("status", "") != "complete") continue;
-    const json s = meta.contains("summary") ? meta["summary"] : json::object();
-    g.mean_speed.push_back(number(s, "mean_speed", meta_file, "the summary"));
-    g.std_speed.push_back(number(s, "std_speed", meta_file, "the summary"));
-    g.mean_abs_omega_z.push_back(number(s, "mean_abs_omega_z", meta_file, "the summary"));
-    // Older runs did not record it; it only draws error bars.
-    g.std_abs_omega_z.push_back(s.contains("std_abs_omega_z") ? number(s, "std_abs_omega_z", meta_file, "the summary")
-                                                              : 0.0);
+    const store::RunRecord r = store::RunRecord::read(meta_file);
+    if (r.status != store::RunStatus::Complete) continue;
+    g.mean_speed.push_back(r.summary.mean_speed);
+    g.std_speed.push_back(r.summary.std_speed);
+    g.mean_abs_omega_z.push_back(r.summary.mean_abs_omega_z);
+    g.std_abs_omega_z.push_back(r.summary.std_abs_omega_z);
     g.index.push_back(i);
-    g.seed.push_back(static_cast<long long>(number(meta, "seed", meta_file, "the run's record")));
+    g.seed.push_back(r.seed);
   }
   return g;
 }
 
 const std::vector<double>& runMeans(const GroupRuns& g, Metric m) {
+  GSO_CHECK(m == Metric::MeanSpeed || m == Metric::MeanAbsOmegaZ, "a group compares |v| or |omega_z|");
   return m == Metric::MeanSpeed ? g.mean_speed : g.mean_abs_omega_z;
 }
 
 const std::vector<double>& runStds(const GroupRuns& g, Metric m) {
+  GSO_CHECK(m == Metric::MeanSpeed || m == Metric::MeanAbsOmegaZ, "a group compares |v| or |omega_z|");
   return m == Metric::MeanSpeed ? g.std_speed : g.std_abs_omega_z;
 }
 
@@ -282,6 +274,35 @@ GroupComparison compareGroups(const GroupRuns& guided, const GroupRuns& unguided
   c.stats = store::compare(c.guided, c.unguided);
   c.pass = c.stats.ratio >= min_ratio && c.stats.p < max_p;
   return c;
+}
+
+namespace {
+
+store::GroupStatistics groupStatistics(const store::SampleStats& st, const std::vector<double>& runs) {
+  return {st.n, st.mean, st.std, runs};
+}
+
+}  // namespace
+
+store::ClaimResult checkClaim(const SphereClaim& claim, const GroupRuns& guided, const GroupRuns& unguided) {
+  const GroupComparison g = compareGroups(guided, unguided, claim.metric, claim.min_ratio, claim.max_p);
+  const store::Comparison& c = g.stats;
+  store::ClaimResult r;
+  r.guided = groupStatistics(c.a, g.guided);
+  r.unguided = groupStatistics(c.b, g.unguided);
+  r.ratio = c.ratio;
+  r.welch_t = c.t;
+  r.welch_df = c.df;
+  r.p_value = c.p;
+  r.hedges_g = c.hedges_g;
+  r.hedges_g_ci95 = {c.g_low, c.g_high};
+  r.pass = g.pass;
+  r.metric = claim.metric_text;
+  r.claim = claim.claim;
+  r.paper_ratio = claim.paper_ratio;
+  r.min_ratio = claim.min_ratio;
+  r.max_p = claim.max_p;
+  return r;
 }
 
 }  // namespace gso::paper

@@ -7,6 +7,8 @@
 #include <string>
 #include <vector>
 
+#include "store/paper_record.h"
+#include "store/records.h"
 #include "store/stats.h"
 
 namespace gso::paper {
@@ -80,7 +82,7 @@ struct BarrelAnalysis {
   std::vector<RollingPhase> phases;                 // sustained rolling over the whole run
   double first_sustained_rolling_s = -1.0;          // start of the first phase; -1: none
   std::vector<double> sustained_reversal_times;     // [s] over the whole run
-  double sustained_reversals_per_10min = 0.0;       // over the whole run
+  double sustained_reversal_rate = 0.0;             // per store::kReversalRatePeriod, over the whole run
   double reversal_interval_cv = NAN;                // std / mean of the intervals between sustained reversals
                                                     // (how regularly the sweep repeats); NaN below 3
   std::string window_rule;                          // how the figure's window was chosen, for the caption
@@ -91,10 +93,7 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& trace, const TraceTiming& timing
 // The same from a run directory; also refuses a trace whose rows are not the meta.json's row interval apart.
 BarrelAnalysis analyseBarrelRun(const std::string& run_dir, const BarrelRule& rule = {});
 
-struct RunFailure {
-  long long run = 0, seed = 0;
-  std::string error;
-};
+using store::RunFailure;
 
 // The meta.json summaries of a finished batch's complete runs, in run order; failed runs are listed apart.
 struct GroupRuns {
@@ -105,11 +104,12 @@ struct GroupRuns {
   std::vector<RunFailure> failures;
   long long missing = 0;  // runs without a meta.json (neither complete nor failed)
 };
-// Throws UserError naming the file when summary.json or a complete run's meta.json lacks a field.
+// Reads the batch's summary.json and each complete run's meta.json through their records (store/records.h);
+// throws UserError naming the file and the field when one is missing or malformed.
 GroupRuns collectGroup(const std::string& batch_dir);
 
-enum class Metric { MeanSpeed, MeanAbsOmegaZ };
-// The per-run means and standard deviations of the metric.
+using store::Metric;
+// The per-run means (MeanSpeed, MeanAbsOmegaZ) and their standard deviations over the run.
 const std::vector<double>& runMeans(const GroupRuns& g, Metric m);
 const std::vector<double>& runStds(const GroupRuns& g, Metric m);
 // The run with the median run mean (the upper one of an even count); -1 for an empty group.
@@ -122,5 +122,11 @@ struct GroupComparison {
 };
 GroupComparison compareGroups(const GroupRuns& guided, const GroupRuns& unguided, Metric m, double min_ratio,
                               double max_p);
+
+struct SphereClaim;  // experiments.h
+// The claim checked on its groups by its criterion, with the claim and the criterion as summary.json records them
+// (store::ClaimResult): the one place where the table of experiments becomes a result, so the check and the
+// report it feeds use the same criterion.
+store::ClaimResult checkClaim(const SphereClaim& claim, const GroupRuns& guided, const GroupRuns& unguided);
 
 }  // namespace gso::paper

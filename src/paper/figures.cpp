@@ -10,7 +10,6 @@
 
 #include <fmt/format.h>
 
-#include "campaign/sweep.h"
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/process.h"
@@ -18,6 +17,8 @@
 #include "paper/figure_style.h"
 #include "run/record.h"
 #include "store/csv.h"
+#include "store/metrics.h"
+#include "store/records.h"
 #include "store/run_dirs.h"
 #include "store/stats.h"
 
@@ -288,11 +289,14 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
 
 void plotSweepFigure(const std::string& dir, const std::string& x_key, const std::string& metric,
                      const std::string& by_key, const std::string& base, const std::vector<std::string>& where) {
-  const campaign::SweepOptions sweep = campaign::readSweepRecord(dir);
-  const campaign::GridAxis* x = nullptr;
-  const campaign::GridAxis* by = nullptr;
+  if (!fs::exists(fs::path(dir) / store::SweepRecord::kFile)) {
+    throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
+  }
+  const store::SweepRecord sweep = store::SweepRecord::read(dir);
+  const store::GridAxis* x = nullptr;
+  const store::GridAxis* by = nullptr;
   std::string keys;
-  for (const campaign::GridAxis& a : sweep.grid) {
+  for (const store::GridAxis& a : sweep.grid) {
     keys += (keys.empty() ? "" : ", ") + a.key;
     if (a.key == x_key) x = &a;
     if (a.key == by_key) by = &a;
@@ -306,7 +310,7 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
     const size_t eq = w.find('=');
     const std::string key = w.substr(0, eq), value = eq == std::string::npos ? "" : w.substr(eq + 1);
     const auto axis =
-        std::find_if(sweep.grid.begin(), sweep.grid.end(), [&](const campaign::GridAxis& a) { return a.key == key; });
+        std::find_if(sweep.grid.begin(), sweep.grid.end(), [&](const store::GridAxis& a) { return a.key == key; });
     if (eq == std::string::npos || axis == sweep.grid.end() ||
         std::find(axis->values.begin(), axis->values.end(), value) == axis->values.end()) {
       throw UserError(
@@ -315,7 +319,7 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
     if (&*axis == x || &*axis == by) throw UserError(fmt::format("--where '{}': that key is --x or --by", w));
     fixed[key] = value;
   }
-  for (const campaign::GridAxis& a : sweep.grid) {
+  for (const store::GridAxis& a : sweep.grid) {
     if (&a != x && &a != by && a.values.size() > 1 && !fixed.count(a.key)) {
       throw UserError(fmt::format("the grid also varies '{}' ({} values): choose it as --by or fix it with --where",
                                   a.key, a.values.size()));
@@ -323,15 +327,16 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   }
   // The run metrics are in cells.csv; the Barrel's measures, once gso analyse barrel has run, in
   // barrel_cells.csv.
-  const std::vector<std::string>& metrics = campaign::cellMetrics();
-  const std::vector<std::string>& barrel = barrelMetrics();
-  const bool is_barrel = std::find(barrel.begin(), barrel.end(), metric) != barrel.end();
-  if (!is_barrel && std::find(metrics.begin(), metrics.end(), metric) == metrics.end()) {
+  const std::vector<store::Metric>& metrics = store::batchStatisticMetrics();
+  const std::vector<store::Metric>& barrel = store::barrelMetrics();
+  const std::optional<store::Metric> named = store::metricNamed(metric);
+  const bool is_barrel = named && std::find(barrel.begin(), barrel.end(), *named) != barrel.end();
+  if (!named || (!is_barrel && std::find(metrics.begin(), metrics.end(), *named) == metrics.end())) {
     throw UserError(fmt::format("--metric '{}': one of {} (or, after gso analyse barrel, {})", metric,
-                                fmt::join(metrics, ", "), fmt::join(barrel, ", ")));
+                                store::metricNames(metrics), store::metricNames(barrel)));
   }
-  const std::vector<campaign::CellStatistic> rows =
-      campaign::readCellsTable(dir, is_barrel ? "barrel_cells.csv" : "cells.csv");
+  const std::vector<store::CellStatistic> rows =
+      store::readCellsTable(dir, sweep.grid, is_barrel ? "barrel_cells.csv" : "cells.csv");
   // Numeric x values are placed at their values; words at 1, 2, ... with their names as tics.
   bool numeric = true;
   std::vector<double> xs;
@@ -352,7 +357,7 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   for (size_t l = 0; l < lines.size(); ++l) {
     std::vector<double> px, pm, ps;
     for (size_t i = 0; i < x->values.size(); ++i) {
-      for (const campaign::CellStatistic& c : rows) {
+      for (const store::CellStatistic& c : rows) {
         if (c.metric != metric || c.values.at(x->key) != x->values[i]) continue;
         if (std::any_of(fixed.begin(), fixed.end(), [&](const auto& f) { return c.values.at(f.first) != f.second; })) {
           continue;
@@ -376,19 +381,8 @@ void plotSweepFigure(const std::string& dir, const std::string& x_key, const std
   if (n_max == 0) throw UserError(fmt::format("'{}/cells.csv' has no complete cell for metric '{}'", dir, metric));
   const double lo = *std::min_element(xs.begin(), xs.end()), hi = *std::max_element(xs.begin(), xs.end());
   const double pad = hi > lo ? 0.08 * (hi - lo) : 0.5;
-  // The known metrics get a label in the paper's symbols (enhanced text); any other is written as it is named.
-  const std::map<std::string, std::string> labels = {
-      {"mean_speed", "mean speed |v| per run [m/s]"},
-      {"mean_abs_omega_z", "mean |ω_z| per run [rad/s]"},
-      {"distance", "distance rolled per run [m]"},
-      {"first_sustained_rolling_s", "time to the first sustained rolling [s]"},
-      {"sustained_reversals_per_10min", "sustained reversals per 10 min"},
-      {"residual_median_10min", "C's non-rotational part / rotational part (median, 0-10 min)"},
-      {"phi_range_10min_rad", "range of φ over 0-10 min [rad]"},
-      {"reversal_interval_cv", "coefficient of variation of the intervals between reversals"}};
-  const auto label = labels.find(metric);
-  const std::string metric_label =
-      label == labels.end() ? gnuplotString(metric) + " noenhanced" : gnuplotString(label->second);
+  // The metric's axis label from the metric table, in the paper's symbols (enhanced text).
+  const std::string metric_label = gnuplotString(store::metricInfo(*named).label);
   const std::string seeds = n_min == n_max ? fmt::format("{}", n_max) : fmt::format("{}-{}", n_min, n_max);
   // The title names what is plotted; a second line, the cells held fixed. The key goes below the x label here,
   // as a plot title and a key both above the plot would push each other out of the frame.

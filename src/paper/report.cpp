@@ -4,18 +4,18 @@
 #include <cctype>
 #include <cmath>
 #include <cstring>
+#include <map>
 #include <string_view>
 #include <vector>
 
 #include <fmt/format.h>
 
-#include "paper/paper_claims.h"
+#include "paper/experiments.h"
+#include "store/metrics.h"
 
 namespace gso::paper {
 
 namespace {
-
-using nlohmann::json;
 
 // The document: blocks of inline spans. Text is plain text in both outputs; every span is escaped by the
 // writer of each format, so a run name or path containing markup characters stays text.
@@ -48,26 +48,9 @@ Block paragraph(Spans s) { return {Block::Kind::Paragraph, {std::move(s)}, {}}; 
 Block list(std::vector<Spans> items) { return {Block::Kind::List, std::move(items), {}}; }
 Block table(std::vector<std::vector<Spans>> rows) { return {Block::Kind::Table, {}, std::move(rows)}; }
 
-// --- reading summary.json: a missing value shows as "n/a" rather than stopping the report
+// --- numbers: a value that is not finite (a NaN p-value, written to summary.json as null) shows as "n/a"
 
-const json& at(const json& j, const char* key) {
-  static const json null;
-  return j.is_object() && j.contains(key) ? j[key] : null;
-}
-
-double num(const json& j) { return j.is_number() ? j.get<double>() : NAN; }
-
-std::string str(const json& j) {
-  if (j.is_string()) return j.get<std::string>();
-  return j.is_null() ? "n/a" : j.dump();
-}
-
-std::string count(const json& j) { return j.is_number_integer() ? std::to_string(j.get<long long>()) : "n/a"; }
-
-std::string yesNo(const json& j) {
-  if (!j.is_boolean()) return "n/a";
-  return j.get<bool>() ? "yes" : "no";
-}
+std::string yesNo(bool b) { return b ? "yes" : "no"; }
 
 std::string fmtNum(double v, int digits = 3) {
   if (!std::isfinite(v)) return "n/a";
@@ -88,41 +71,33 @@ std::string simulatedDuration(double seconds) {
 
 // --- the content
 
-std::vector<std::vector<Spans>> comparisonTable(const json& f, const std::string& what, const std::string& unit,
-                                                const std::string& claim, const std::string& criterion) {
-  const json& g = at(f, "guided");
-  const json& u = at(f, "unguided");
-  const json& ci = at(f, "hedges_g_ci95");
-  const json& ci_low = ci.is_array() && ci.size() == 2 ? ci[0] : json();
-  const json& ci_high = ci.is_array() && ci.size() == 2 ? ci[1] : json();
-  auto meanStd = [&](const json& group) {
-    return fmt::format("{} ± {} {} (n = {})", fmtNum(num(at(group, "mean"))), fmtNum(num(at(group, "std"))), unit,
-                       count(at(group, "n")));
+// "ratio ≥ 1.8 and p < 0.01": the criterion summary.json says was checked.
+std::string criterionText(const store::ClaimResult& c) {
+  return fmt::format("ratio ≥ {} and p < {}", c.min_ratio, c.max_p);
+}
+
+std::vector<std::vector<Spans>> comparisonTable(const store::ClaimResult& f, const store::MetricInfo& metric) {
+  auto meanStd = [&](const store::GroupStatistics& group) {
+    return fmt::format("{} ± {} {} (n = {})", fmtNum(group.mean), fmtNum(group.std), metric.unit, group.n);
   };
   return {
       {{}, {text("paper")}, {text("gso")}},
-      {{text("claim")}, {text(claim)}, {text("criterion: " + criterion)}},
-      {{text("guided: mean ± std of the run means of " + what)}, {text("—")}, {text(meanStd(g))}},
-      {{text("unguided")}, {text("—")}, {text(meanStd(u))}},
-      {{text("ratio guided / unguided")}, {text(str(at(f, "paper_ratio")))}, {strong(fmtNum(num(at(f, "ratio")), 2))}},
+      {{text("claim")}, {text(f.claim)}, {text("criterion: " + criterionText(f))}},
+      {{text(std::string("guided: mean ± std of the run means of ") + metric.symbol)},
+       {text("—")},
+       {text(meanStd(f.guided))}},
+      {{text("unguided")}, {text("—")}, {text(meanStd(f.unguided))}},
+      {{text("ratio guided / unguided")}, {text(f.paper_ratio)}, {strong(fmtNum(f.ratio, 2))}},
       {{text("Welch's t-test")},
        {text("\"significantly larger\"")},
-       {text(fmt::format("t = {}, df = {}, p = ", fmtNum(num(at(f, "welch_t")), 2), fmtNum(num(at(f, "welch_df")), 1))),
-        strong(fmtNum(num(at(f, "p_value")), 3))}},
+       {text(fmt::format("t = {}, df = {}, p = ", fmtNum(f.welch_t, 2), fmtNum(f.welch_df, 1))),
+        strong(fmtNum(f.p_value, 3))}},
       {{text("effect size (Hedges' g, 95 % CI)")},
        {text("—")},
-       {text(fmt::format("{} [{}, {}]", fmtNum(num(at(f, "hedges_g")), 2), fmtNum(num(ci_low), 2),
-                         fmtNum(num(ci_high), 2)))}},
-      {{text("meets the criterion")}, {}, {strong(yesNo(at(f, "pass")))}},
+       {text(fmt::format("{} [{}, {}]", fmtNum(f.hedges_g, 2), fmtNum(f.hedges_g_ci95[0], 2),
+                         fmtNum(f.hedges_g_ci95[1], 2)))}},
+      {{text("meets the criterion")}, {}, {strong(yesNo(f.pass))}},
   };
-}
-
-// "ratio ≥ 1.8 and p < 0.01" from a summary's {"min_ratio": 1.8, "max_p": 0.01}; "n/a" without one.
-std::string criterionText(const json& c) {
-  const json& ratio = at(c, "min_ratio");
-  const json& p = at(c, "max_p");
-  if (!ratio.is_number() || !p.is_number()) return "n/a";
-  return fmt::format("ratio ≥ {} and p < {}", ratio.get<double>(), p.get<double>());
 }
 
 Spans figureLine(const std::string& alt, const std::string& name) {
@@ -131,125 +106,108 @@ Spans figureLine(const std::string& alt, const std::string& name) {
 }
 
 // Every run of the reproduction, group by group, with a link to its meta.json (summary.json's "runs").
-std::vector<std::vector<Spans>> runsTable(const json& runs) {
-  std::vector<std::vector<Spans>> rows{{{text("group")},
-                                        {text("run")},
-                                        {text("seed")},
-                                        {text("mean |v| [m/s]")},
-                                        {text("mean |ω_z| [rad/s]")},
-                                        {text("record")}}};
-  if (!runs.is_object()) return rows;
-  for (const auto& [group, list] : runs.items()) {
-    if (!list.is_array()) continue;
-    for (const json& r : list) {
+std::vector<std::vector<Spans>> runsTable(const std::map<std::string, std::vector<store::RunRow>>& runs) {
+  using store::Metric;
+  std::vector<std::vector<Spans>> rows{
+      {{text("group")},
+       {text("run")},
+       {text("seed")},
+       {text(fmt::format("mean {} [{}]", store::metricInfo(Metric::MeanSpeed).symbol,
+                         store::metricInfo(Metric::MeanSpeed).unit))},
+       {text(fmt::format("mean {} [{}]", store::metricInfo(Metric::MeanAbsOmegaZ).symbol,
+                         store::metricInfo(Metric::MeanAbsOmegaZ).unit))},
+       {text("record")}}};
+  for (const auto& [group, list] : runs) {
+    for (const store::RunRow& r : list) {
       rows.push_back({{text(group)},
-                      {text(count(at(r, "run")))},
-                      {text(count(at(r, "seed")))},
-                      {text(fmtNum(num(at(r, "mean_speed")), 3))},
-                      {text(fmtNum(num(at(r, "mean_abs_omega_z")), 3))},
-                      {link("meta.json", str(at(r, "meta")))}});
+                      {text(std::to_string(r.run))},
+                      {text(std::to_string(r.seed))},
+                      {text(fmtNum(r.mean_speed, 3))},
+                      {text(fmtNum(r.mean_abs_omega_z, 3))},
+                      {link("meta.json", r.meta)}});
     }
   }
   return rows;
 }
 
-Document buildReport(const json& s) {
-  const json& scale = at(s, "scale");
-  const json& program = at(s, "program");
-  const json& f2 = at(s, "fig2");
-  const json& runs = at(scale, "runs");
-  const std::string last_seed = runs.is_number_integer() ? std::to_string(runs.get<long long>() - 1) : "n/a";
+Document buildReport(const store::PaperSummary& s) {
+  const store::BarrelResult& f2 = s.fig2;
   Document d;
   d.push_back(title({text("Reproduction of Martius, Herrmann & Der (2007), Figs. 2-4")}));
   d.push_back(paragraph(
       {text(fmt::format("Scale: {} + {} Sphere runs of {} per figure (seeds 0..{}), a Barrel run of {}. gso {} ({}). "
                         "Command: ",
-                        count(runs), count(runs), simulatedDuration(num(at(scale, "duration_s"))), last_seed,
-                        simulatedDuration(num(at(scale, "barrel_duration_s"))), str(at(program, "version")),
-                        str(at(program, "git")))),
-       code(str(at(s, "command"))), text(".")}));
+                        s.scale.runs, s.scale.runs, simulatedDuration(s.scale.duration_s), s.scale.runs - 1,
+                        simulatedDuration(s.scale.barrel_duration_s), s.program.version, s.program.git)),
+       code(s.command), text(".")}));
 
-  // The claims and the criteria they were checked by come from summary.json, which reproduce writes from
-  // sphereClaims(): the report states what was checked.
+  // The sections come from the table of the paper's experiments; the claims and the criteria they were checked by
+  // from summary.json, which reproduce writes from that table: the report states what was checked.
   for (const SphereClaim& c : sphereClaims()) {
     const std::string title = c.title;
     d.push_back(section({text(title)}));
     d.push_back(paragraph(figureLine(title.substr(0, title.find(':')), c.figure)));
-    const json& f = at(s, c.figure);
-    d.push_back(table(comparisonTable(f, c.symbol, c.unit, str(at(f, "claim")), criterionText(at(f, "criterion")))));
+    d.push_back(table(comparisonTable(s.claims.at(c.figure), store::metricInfo(c.metric))));
   }
 
-  d.push_back(section({text("Fig. 2: the Barrel's sweep")}));
-  d.push_back(paragraph(figureLine("Fig. 2", "fig2")));
-  d.push_back(paragraph({image("φ over the whole run", "figures/fig2_phi.png")}));
-  const json& window = at(f2, "window_s");
-  const json& w0 = window.is_array() && window.size() == 2 ? window[0] : json();
-  const json& w1 = window.is_array() && window.size() == 2 ? window[1] : json();
+  d.push_back(section({text(kBarrel.title)}));
+  d.push_back(paragraph(figureLine("Fig. 2", kBarrel.figure)));
+  d.push_back(paragraph({image("φ over the whole run", std::string("figures/") + kBarrel.figure + "_phi.png")}));
+  const std::string counted = f2.counting_s > 0 && std::fmod(f2.counting_s, 60.0) == 0.0
+                                  ? fmt::format("first {} minutes", f2.counting_s / 60.0)
+                                  : fmt::format("first {} s", f2.counting_s);
   d.push_back(table({
-      {{}, {text("paper")}, {text("gso (first 10 minutes)")}},
+      {{}, {text("paper")}, {text("gso (" + counted + ")")}},
       {{text("φ runs through its whole range")},
        {text("yes, more or less periodically")},
-       {text(fmt::format("range of unwrapped φ = {} rad (full turn: ",
-                         fmtNum(num(at(f2, "phi_range_first_10min_rad")), 2))),
-        strong(yesNo(at(f2, "phi_full_turn_first_10min"))), text(")")}},
+       {text(fmt::format("range of unwrapped φ = {} rad (full turn: ", fmtNum(f2.phi_range, 2))),
+        strong(yesNo(f2.phi_full_turn)), text(")")}},
       {{text("C is a scaled rotation")},
        {text("yes")},
-       {text("median ‖non-rotational part‖ / ‖u R‖ = " +
-             fmtNum(num(at(f2, "nonrotational_residual_median_first_10min")), 3))}},
+       {text("median ‖non-rotational part‖ / ‖u R‖ = " + fmtNum(f2.phi_residual_median, 3))}},
       {{text("velocity reverses")},
        {text("yes (100-160 s)")},
-       {text(fmt::format("{} reversals; figure window {}-{} s", count(at(f2, "velocity_reversals_first_10min")),
-                         fmtNum(num(w0), 0), fmtNum(num(w1), 0)))}},
+       {text(fmt::format("{} reversals; figure window {}-{} s", f2.velocity_reversals, fmtNum(f2.window_s[0], 0),
+                         fmtNum(f2.window_s[1], 0)))}},
       {{text("the figure shows a reversal between rolling in opposite directions")},
        {text("yes: \"slows down and then inverts its velocity\"")},
        {text("a sustained reversal in the window (checked by the analysis): "),
-        strong(yesNo(at(f2, "window_holds_sustained_reversal")))}},
+        strong(yesNo(f2.window_holds_sustained_reversal))}},
   }));
-  const json& sustained = at(f2, "sustained_reversals_s");
   d.push_back(paragraph({text(fmt::format(
       "Sustained rolling first from {} s; {} sustained reversals over the run ({} per 10 minutes). Window: {}.",
-      num(at(f2, "first_sustained_rolling_s")) < 0 ? std::string("never")
-                                                   : fmtNum(num(at(f2, "first_sustained_rolling_s")), 0),
-      sustained.is_array() ? std::to_string(sustained.size()) : std::string("n/a"),
-      fmtNum(num(at(f2, "sustained_reversals_per_10min")), 2), str(at(f2, "window_rule"))))}));
+      f2.first_sustained_rolling_s < 0 ? std::string("never") : fmtNum(f2.first_sustained_rolling_s, 0),
+      f2.sustained_reversals_s.size(), fmtNum(f2.sustained_reversal_rate, 2), f2.window_rule))}));
 
   d.push_back(section({text("Failed runs")}));
-  const json& failures = at(s, "failures");
-  if (!failures.is_array() || failures.empty()) {
+  if (s.failures.empty()) {
     d.push_back(paragraph({text("None.")}));
   } else {
     std::vector<Spans> items;
-    for (const json& f : failures) {
-      items.push_back(
-          {text(fmt::format("run {} (seed {}): {}", count(at(f, "run")), count(at(f, "seed")), str(at(f, "error"))))});
+    for (const store::RunFailure& f : s.failures) {
+      items.push_back({text(fmt::format("run {} (seed {}): {}", f.run, f.seed, f.error))});
     }
     d.push_back(list(std::move(items)));
   }
 
   d.push_back(section({text("Videos of typical runs")}));
-  const json& videos = at(s, "videos");
-  if (!videos.is_object() || videos.empty()) {
+  if (s.videos.empty()) {
     d.push_back(paragraph({text("Not rendered (--no-video).")}));
   } else {
     std::vector<Spans> items;
-    for (const auto& [name, v] : videos.items()) {
-      items.push_back(
-          {video(name, str(at(v, "file"))), link(name, str(at(v, "file"))), text(": " + str(at(v, "what")))});
-    }
+    for (const auto& [name, v] : s.videos)
+      items.push_back({video(name, v.file), link(name, v.file), text(": " + v.what)});
     d.push_back(list(std::move(items)));
   }
 
   d.push_back(section({text("Every run")}));
-  d.push_back(table(runsTable(at(s, "runs"))));
+  d.push_back(table(runsTable(s.runs)));
 
   d.push_back(section({text("Parameters")}));
   Spans params{text("Every parameter of every run is in its "), code("meta.json"), text("; the scenes are ")};
-  const json& scenes = at(s, "scenes");
-  if (scenes.is_array()) {
-    for (size_t i = 0; i < scenes.size(); ++i) {
-      if (i > 0) params.push_back(text(", "));
-      params.push_back(code(str(scenes[i])));
-    }
+  for (size_t i = 0; i < s.scenes.size(); ++i) {
+    if (i > 0) params.push_back(text(", "));
+    params.push_back(code(s.scenes[i]));
   }
   params.push_back(text(". Numbers in this report are those of "));
   params.push_back(code("summary.json"));
@@ -480,8 +438,8 @@ std::string html(const Document& doc) {
 
 }  // namespace
 
-std::string reportMarkdown(const nlohmann::json& summary) { return markdown(buildReport(summary)); }
+std::string reportMarkdown(const store::PaperSummary& summary) { return markdown(buildReport(summary)); }
 
-std::string reportHtml(const nlohmann::json& summary) { return html(buildReport(summary)); }
+std::string reportHtml(const store::PaperSummary& summary) { return html(buildReport(summary)); }
 
 }  // namespace gso::paper

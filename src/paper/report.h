@@ -5,13 +5,12 @@
 
 #include <string>
 
-#include <nlohmann/json.hpp>
+#include "store/paper_record.h"
 
 namespace gso::paper {
 
-// `summary` is the content of summary.json (format gso-reproduce-1); a value that is missing or null (as a
-// NaN is in the file) shows as "n/a".
-std::string reportMarkdown(const nlohmann::json& summary);
-std::string reportHtml(const nlohmann::json& summary);
+// `summary` is what summary.json holds (store::PaperSummary); a number that is not finite shows as "n/a".
+std::string reportMarkdown(const store::PaperSummary& summary);
+std::string reportHtml(const store::PaperSummary& summary);
 
 }  // namespace gso::paper

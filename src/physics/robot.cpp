@@ -1,4 +1,5 @@
 #include "physics/robot.h"
+#include "physics/robot_probe.h"
 
 #include <Simbody.h>
 
@@ -557,8 +558,6 @@ int Robot::numSensors() const { return impl_->def.numSensors(); }
 const RobotDefinition& Robot::definition() const { return impl_->def; }
 int Robot::numMotors() const { return impl_->num_sliders; }
 double Robot::dt() const { return impl_->pp.dt; }
-double Robot::stopPosition() const { return impl_->stop; }
-
 void Robot::setMotors(const double* y) {
   for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = std::clamp(y[i], -1.0, 1.0) * impl_->travel;
 }
@@ -823,16 +822,18 @@ Observation Robot::observe() const {
   return o;
 }
 
-void Robot::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
-  Impl& m = *impl_;
+double RobotProbe::stopPosition() const { return robot_.impl_->stop; }
+
+void RobotProbe::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
+  Robot::Impl& m = *robot_.impl_;
   m.momentum_valid = false;  // (the articulated-body inertia depends on the positions only)
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
   m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
   m.system.realize(m.state, Stage::Velocity);
 }
 
-void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
-  Impl& m = *impl_;
+void RobotProbe::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
+  Robot::Impl& m = *robot_.impl_;
   m.momentum_valid = false;
   m.shell_abi_valid = false;
   for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, q[i]);
@@ -840,16 +841,16 @@ void Robot::setSliders(const std::vector<double>& q, const std::vector<double>& 
   m.system.realize(m.state, Stage::Velocity);
 }
 
-void Robot::setShellPosition(const std::array<double, 3>& p) {
-  Impl& m = *impl_;
+void RobotProbe::setShellPosition(const std::array<double, 3>& p) {
+  Robot::Impl& m = *robot_.impl_;
   m.momentum_valid = false;
   m.shell_abi_valid = false;
   m.carrier.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
   m.system.realize(m.state, Stage::Velocity);
 }
 
-void Robot::setShellOrientation(const std::array<double, 4>& q) {
-  Impl& m = *impl_;
+void RobotProbe::setShellOrientation(const std::array<double, 4>& q) {
+  Robot::Impl& m = *robot_.impl_;
   m.momentum_valid = false;
   m.shell_abi_valid = false;
   m.shell.setQToFitRotation(m.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));

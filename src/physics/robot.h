@@ -73,14 +73,8 @@ class Robot {
   void sensors(double* x) const;
   Observation observe() const;
 
-  // Tests and calibration: set the shell's velocities, the slider positions/velocities, the pose.
-  void setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega);
-  void setSliders(const std::vector<double>& q, const std::vector<double>& u);
-  void setShellPosition(const std::array<double, 3>& p);
-  void setShellOrientation(const std::array<double, 4>& quaternion);  // body to world (w, x, y, z)
-  double stopPosition() const;                                        // [m] |q| at the joint stops
-
  private:
+  friend class RobotProbe;  // robot_probe.h
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };

@@ -22,6 +22,7 @@
 #include "run/loop.h"
 #include "run/record.h"
 #include "store/provenance.h"
+#include "store/records.h"
 
 namespace gso::run {
 
@@ -34,14 +35,6 @@ std::string utcNow() {
   gmtime_r(&now, &utc);  // batch workers call this concurrently; std::gmtime shares one static buffer
   std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &utc);
   return buf;
-}
-
-nlohmann::json provenance(const Scene& scene, const std::string& started_utc) {
-  nlohmann::json j = store::sceneProvenance(scene);
-  j["format"] = "gso-run-1";
-  j["program"] = store::programProvenance();
-  j["started_utc"] = started_utc;
-  return j;
 }
 
 // Running mean and variance (Welford), so long runs need no stored series.
@@ -103,7 +96,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   long long rows = 0;
   std::vector<double> x(n), xn(n), y(m, 0.0);
   Moments speed, omega_z;
-  Summary s;
+  store::RunSummary s;
+  double first_rolling = -1.0;  // [s] none yet
   long long airborne = 0, slipping = 0, contact_samples = 0;
   double slip_energy = 0.0;   // [W] the friction's power summed over the control steps after the first
   double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
@@ -111,8 +105,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   long long window = 0;  // the current minute's index
   // A minute that ends: the robot first rolls at its start if none has yet and its mean |v| exceeds kRollingSpeed.
   auto closeWindow = [&] {
-    if (s.first_rolling < 0 && window_steps > 0 && window_speed / window_steps > Summary::kRollingSpeed) {
-      s.first_rolling = window * Summary::kRollingWindow;
+    if (first_rolling < 0 && window_steps > 0 && window_speed / window_steps > store::kRollingSpeed) {
+      first_rolling = static_cast<double>(window) * store::kRollingWindow;
     }
   };
   const physics::Observation start = robot.observe();
@@ -136,10 +130,10 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
         if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
           ++contact_samples;
           if (o.contact.points == 0) ++airborne;
-          if (o.contact.points > 0 && o.contact.slip_speed > Summary::kSlipSpeed) ++slipping;
+          if (o.contact.points > 0 && o.contact.slip_speed > store::kSlipSpeed) ++slipping;
           slip_energy += o.contact.slip_power;
         }
-        const long long minute = static_cast<long long>(std::floor(o.time / Summary::kRollingWindow + 1e-9));
+        const long long minute = static_cast<long long>(std::floor(o.time / store::kRollingWindow + 1e-9));
         if (minute != window) {
           closeWindow();
           window = minute;
@@ -165,22 +159,23 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
     }
   } catch (const SimulationError& e) {
     bar.finish();
-    nlohmann::json j = provenance(scene, started_utc);
-    j["status"] = "diverged";
-    j["error"] = e.what();
-    j["time"] = e.time();
-    j["quantity"] = e.quantity();
-    writeFileAtomically((dir / "error.json").string(), j.dump(2) + "\n");
+    store::RunRecord record = store::runRecordOf(scene, started_utc);
+    record.status = store::RunStatus::Diverged;
+    record.error = e.what();
+    record.time = e.time();
+    record.quantity = e.quantity();
+    writeFileAtomically((dir / store::RunRecord::kDivergedFile).string(), record.toJson().dump(2) + "\n");
     result.error = e.what();
     return result;  // the trace's temporary file is removed by its destructor
   }
   bar.finish();
-  s.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
   const physics::Observation end = robot.observe();
   s.mean_speed = speed.mean;
   s.std_speed = speed.stddev();
   s.mean_abs_omega_z = omega_z.mean;
+  s.std_abs_omega_z = omega_z.stddev();
   s.displacement = std::hypot(end.position[0] - start.position[0], end.position[1] - start.position[1]);
   s.simulated_time = end.time;
   if (contact_samples > 0) {
@@ -189,36 +184,24 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
     s.mean_slip_power = slip_energy / contact_samples;
   }
   // The last minute counts only when whole.
-  if ((window + 1) * Summary::kRollingWindow <= end.time + 1e-9) closeWindow();
-  s.real_time_factor = s.wall_time > 0 ? s.simulated_time / s.wall_time : 0.0;
+  if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
+  if (first_rolling >= 0) s.first_rolling_s = first_rolling;
+  s.real_time_factor = wall_time > 0 ? s.simulated_time / wall_time : 0.0;
 
   trace.commit();
   // A trace under its final name stands only with its meta.json: if that cannot be written (a full disk,
   // out of memory), the trace goes too.
   try {
-    nlohmann::json j = provenance(scene, started_utc);
-    j["status"] = "complete";
-    j["wall_time_s"] = s.wall_time;
-    j["summary"] = {{"mean_speed", s.mean_speed},
-                    {"std_speed", s.std_speed},
-                    {"mean_abs_omega_z", s.mean_abs_omega_z},
-                    {"std_abs_omega_z", omega_z.stddev()},
-                    {"distance", s.distance},
-                    {"displacement", s.displacement},
-                    {"simulated_time", s.simulated_time},
-                    {"real_time_factor", s.real_time_factor},
-                    {"physics_steps", s.physics_steps},
-                    {"control_steps", s.control_steps},
-                    {"airborne_fraction", s.airborne_fraction},
-                    {"slip_fraction", s.slip_fraction},
-                    {"mean_slip_power", s.mean_slip_power},
-                    {"first_rolling_s", s.first_rolling >= 0 ? nlohmann::json(s.first_rolling) : nlohmann::json()}};
-    // What a complete run's trace must be, checked before a batch keeps the run (batch.cpp).
+    store::RunRecord record = store::runRecordOf(scene, started_utc);
+    record.status = store::RunStatus::Complete;
+    record.wall_time_s = wall_time;
+    record.summary = s;
+    // What a complete run's trace must be, checked before a batch keeps the run (store::checkRun) ...
     const FileDigest digest = trace.digest();
-    j["trace"] = {{"file", "trace.csv"}, {"rows", rows}, {"bytes", digest.bytes}, {"fnv1a64", digest.fnv1a64}};
+    record.trace = {"trace.csv", rows, digest.bytes, digest.fnv1a64};
     // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
-    j["summary_fnv1a64"] = fnv1a64Of(j["summary"].dump());
-    writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
+    record.summary_fnv1a64 = fnv1a64Of(s.toJson().dump());
+    writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), record.toJson().dump(2) + "\n");
   } catch (...) {
     std::error_code ec;
     fs::remove(dir / "trace.csv", ec);
@@ -226,6 +209,7 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   }
   result.ok = true;
   result.summary = s;
+  result.wall_time = wall_time;
   return result;
 }
 

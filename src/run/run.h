@@ -8,33 +8,9 @@
 
 #include "run/record.h"
 #include "scene/scene_params.h"
+#include "store/records.h"
 
 namespace gso::run {
-
-struct Summary {
-  double mean_speed = 0.0;        // [m/s] mean of |v| over control steps
-  double std_speed = 0.0;         // [m/s]
-  double mean_abs_omega_z = 0.0;  // [rad/s]
-  double distance = 0.0;          // [m] path length of the centre (integral of |v_xy| dt)
-  double displacement = 0.0;      // [m] straight line from start to end, horizontal
-  double simulated_time = 0.0;    // [s]
-  double wall_time = 0.0;         // [s] of the simulation loop
-  double real_time_factor = 0.0;  // simulated_time / wall_time
-  long long physics_steps = 0;
-  long long control_steps = 0;
-  // The contact at the control steps after the first (physics::ContactObservation of the physics step before):
-  // the fraction with no point on the ground, the fraction with a touching point sliding faster than kSlipSpeed,
-  // and the friction's mean power.
-  double airborne_fraction = 0.0;
-  double slip_fraction = 0.0;
-  double mean_slip_power = 0.0;  // [W]
-  // [s] the start of the first whole minute whose mean |v| exceeds kRollingSpeed (when the robot first rolls), or
-  // a negative value when no minute does.
-  double first_rolling = -1.0;
-  static constexpr double kSlipSpeed = 0.01;      // [m/s]
-  static constexpr double kRollingSpeed = 0.5;    // [m/s]
-  static constexpr double kRollingWindow = 60.0;  // [s]
-};
 
 struct RunOptions {
   std::string out_dir;
@@ -45,8 +21,9 @@ struct RunOptions {
 
 struct RunResult {
   bool ok = false;
-  std::string error;  // why it failed (divergence)
-  Summary summary;
+  std::string error;                 // why it failed (divergence)
+  store::RunSummary summary;         // the metrics of store/metrics.h
+  double wall_time = 0.0;            // [s] of the simulation loop
   std::vector<std::string> removed;  // files of an earlier run found in out_dir and removed first
 };
 

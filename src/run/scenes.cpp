@@ -48,4 +48,26 @@ std::unique_ptr<Scene> openScene(const std::string& file, const std::vector<std:
   return scene;
 }
 
+SceneSource::SceneSource(const std::string& file, std::vector<std::string> overrides)
+    : file_(file),
+      text_(std::make_shared<const std::string>(file.empty() ? "" : ParamTable::readYamlFile(file))),
+      overrides_(std::move(overrides)) {
+  open();
+}
+
+SceneSource SceneSource::with(const std::vector<std::string>& more) const {
+  SceneSource s = *this;
+  s.overrides_.insert(s.overrides_.end(), more.begin(), more.end());
+  return s;
+}
+
+std::unique_ptr<Scene> SceneSource::open(const std::vector<std::string>& more) const {
+  auto scene = newScene();
+  std::vector<std::string> all = overrides_;
+  all.insert(all.end(), more.begin(), more.end());
+  loadSceneText(*scene, file_, *text_, all);
+  checkAcross(*scene);
+  return scene;
+}
+
 }  // namespace gso::run

@@ -15,4 +15,25 @@ std::unique_ptr<Scene> newScene();
 // The defaults, then the scene file (if not empty), then each "key=value" override (loadScene).
 std::unique_ptr<Scene> openScene(const std::string& file, const std::vector<std::string>& overrides);
 
+// A scene file read once, with its overrides: every scene a campaign opens from it sees the same text, however
+// long the campaign runs and whatever happens to the file meanwhile, and the file is read once rather than at
+// every stage. Copies share the text.
+class SceneSource {
+ public:
+  SceneSource() = default;
+  // Reads the file (none when empty) and opens the scene once, so a bad file or override is refused here.
+  SceneSource(const std::string& file, std::vector<std::string> overrides);
+  // A source with more overrides, applied after these.
+  SceneSource with(const std::vector<std::string>& more) const;
+  // The scene, with `more` overrides after the source's.
+  std::unique_ptr<Scene> open(const std::vector<std::string>& more = {}) const;
+  const std::string& file() const { return file_; }
+  const std::vector<std::string>& overrides() const { return overrides_; }
+
+ private:
+  std::string file_;
+  std::shared_ptr<const std::string> text_ = std::make_shared<const std::string>();
+  std::vector<std::string> overrides_;
+};
+
 }  // namespace gso::run

@@ -567,7 +567,7 @@ void ParamTable::store(const Param& p, const Value& v) const {
 // ---- loading
 // -----------------------------------------------------------------------------------------------
 
-void ParamTable::loadYamlFile(const std::string& file) {
+std::string ParamTable::readYamlFile(const std::string& file) {
   // Only a regular file of a sane size is read: a FIFO would block, a device never end, and a huge file take
   // minutes and gigabytes in the YAML parser before it is refused.
   constexpr long long kMaxSceneBytes = 1 << 20;
@@ -605,8 +605,10 @@ void ParamTable::loadYamlFile(const std::string& file) {
   if (nul != std::string::npos) {
     throw ParamError(fmt::format("{}: byte {} is a NUL: not a YAML text file", file, nul + 1));
   }
-  loadYamlString(text, file);
+  return text;
 }
+
+void ParamTable::loadYamlFile(const std::string& file) { loadYamlString(readYamlFile(file), file); }
 
 void ParamTable::loadYamlString(const std::string& text, const std::string& source_name) {
   // YAML 1.2 (5.4) takes CR LF, CR and LF alike as a line break and reads each as LF; yaml-cpp knows only LF

@@ -75,6 +75,8 @@ class ParamTable {
   // the dots ("physics: {dt: 0.01}" is physics.dt; a dotted key "physics.dt: 0.01" is accepted too). Lists
   // are only accepted for list params. An empty document changes nothing.
   void loadYamlFile(const std::string& file);  // file must exist: else ParamError naming it
+  // The text loadYamlFile would load: a regular file of at most 1 MiB without NUL bytes; else ParamError.
+  static std::string readYamlFile(const std::string& file);
   void loadYamlString(const std::string& text, const std::string& source_name);
   // "physics.dt=0.005"; the value text is parsed as YAML ("[0.1, 0.2]" for lists, "true", "sphere").
   // Source name in messages is "--set".

@@ -327,8 +327,13 @@ void applyContactPreset(Scene& scene) {
 }  // namespace
 
 void loadScene(Scene& scene, const std::string& file, const std::vector<std::string>& overrides) {
+  loadSceneText(scene, file, file.empty() ? "" : ParamTable::readYamlFile(file), overrides);
+}
+
+void loadSceneText(Scene& scene, const std::string& file, const std::string& text,
+                   const std::vector<std::string>& overrides) {
   scene.file = file;
-  if (!file.empty()) scene.table.loadYamlFile(file);
+  if (!file.empty()) scene.table.loadYamlString(text, file);
   for (const auto& o : overrides) scene.table.applyOverride(o);
   applyContactPreset(scene);
   if (scene.params.name.empty() && !file.empty()) {

@@ -69,5 +69,8 @@ std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPres
 // Loads the scene file (if not empty) over the defaults, then each "key=value" override in order.
 // Throws ParamError with file, line, key and value named.
 void loadScene(Scene& scene, const std::string& file, const std::vector<std::string>& overrides);
+// The same from the file's text, read earlier (ParamTable::readYamlFile); `file` names it in messages.
+void loadSceneText(Scene& scene, const std::string& file, const std::string& text,
+                   const std::vector<std::string>& overrides);
 
 }  // namespace gso

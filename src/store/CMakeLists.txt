@@ -3,7 +3,10 @@
 add_library(gso_store STATIC
   csv.cpp
   json_file.cpp
+  metrics.cpp
   provenance.cpp
+  paper_record.cpp
+  records.cpp
   run_dirs.cpp
   stats.cpp
 )

@@ -32,6 +32,12 @@ Comparison compare(const std::vector<double>& a, const std::vector<double>& b) {
   }
   const double na = static_cast<double>(c.a.n), nb = static_cast<double>(c.b.n);
   const double va = c.a.std * c.a.std / na, vb = c.b.std * c.b.std / nb;
+  // Two groups without spread (every run the same value, as a degenerate controller gives): Welch's test and the
+  // effect size are undefined, not a certainty either way.
+  if (!(va + vb > 0.0)) {
+    c.t = c.df = c.p = c.hedges_g = c.g_low = c.g_high = nan;
+    return c;
+  }
   c.t = (c.a.mean - c.b.mean) / std::sqrt(va + vb);
   c.df = (va + vb) * (va + vb) / (va * va / (na - 1) + vb * vb / (nb - 1));
   const boost::math::students_t dist(c.df);

@@ -554,22 +554,29 @@ TEST(Video, AnEncoderThatCannotStartSaysWhyAndLeavesNoFile) {
   EXPECT_FALSE(fs::exists("/proc/gso-video.mp4"));
 }
 
-// GSO_FAULT_ENCODER_FRAME makes the encoder thread fail at that frame (render/video_encoder.h).
-TEST(Video, AnEncoderFailureExitsWithItsMessageAndLeavesNoFile) {
+// A write that fails while the video is encoded (a full disk; here a file size limit, RLIMIT_FSIZE, that the
+// trace and meta.json fit under and the video does not, with SIGXFSZ ignored so the write returns EFBIG): exit 4
+// with the encoder's message and its cause, the run itself kept, and no video left, whole or partial.
+TEST(Video, AFailedVideoWriteExitsWithItsCauseAndLeavesNoFile) {
   const fs::path d = tempDir("video_fails");
   const fs::path video = d / "run" / "video.mp4";
-  const std::string message = "gso: error: video: encoding frame 5 into '" + video.string() +
-                              "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=5";
-  Result r = shell("GSO_FAULT_ENCODER_FRAME=5 " + std::string(GSO_EXE) + " run " + kScenes +
-                   "sphere_sine.yaml --duration 2s --video --out " + (d / "run").string() + kSmallVideo);
+  // 150 blocks: 75 KiB in dash, 150 KiB in bash; the trace is 55 kB, the video about 400 kB.
+  // 150 blocks: 75 KiB where the shell counts 512 bytes (dash), 150 KiB where it counts 1024 (bash); the trace
+  // is 55 kB, the video about 500 kB.
+  const std::string limit = "trap '' XFSZ; ulimit -f 150; ";
+  const std::string big_video = " --set video.width=640 --set video.height=480 --set video.msaa=0";
+  Result r = shell(limit + std::string(GSO_EXE) + " run " + kScenes + "sphere_sine.yaml --duration 2s --video --out " +
+                   (d / "run").string() + big_video);
   EXPECT_EQ(r.status, 4) << r.output;
-  EXPECT_THAT(r.output, HasSubstr(message));
+  EXPECT_THAT(r.output, HasSubstr("gso: error: video: "));
+  EXPECT_THAT(r.output, HasSubstr(video.string()));
+  EXPECT_THAT(r.output, HasSubstr("File too large"));
   EXPECT_TRUE(fs::exists(d / "run" / "meta.json")) << "the run itself completed";
   EXPECT_FALSE(fs::exists(video));
   EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
-  r = shell("GSO_FAULT_ENCODER_FRAME=5 " + std::string(GSO_EXE) + " render " + (d / "run").string());
+  r = shell(limit + std::string(GSO_EXE) + " render " + (d / "run").string() + big_video);
   EXPECT_EQ(r.status, 4) << r.output;
-  EXPECT_THAT(r.output, HasSubstr(message));
+  EXPECT_THAT(r.output, HasSubstr("File too large"));
   EXPECT_FALSE(fs::exists(video));
   EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
 }
@@ -675,7 +682,7 @@ TEST(Reproduce, ATinyReproductionWritesEveryFigureAndAReportOfItsOwnNumbers) {
     const char* key = std::string(fig) == "fig3" ? "mean_speed" : "mean_abs_omega_z";
     EXPECT_EQ(f["guided"]["runs"][1].get<double>(), meta["summary"][key].get<double>());
   }
-  EXPECT_THAT(md, HasSubstr(fixed(s["fig2"]["phi_range_first_10min_rad"].get<double>(), 2) + " rad"));
+  EXPECT_THAT(md, HasSubstr(fixed(s["fig2"]["phi_range"].get<double>(), 2) + " rad"));
 
   // gso figure redraws one figure from the same runs.
   const Result f = gso("figure fig4 --in " + (d / "paper").string() + " --out " + (d / "again.png").string());

@@ -118,11 +118,11 @@ TEST(Sweep, TablesHoldEveryRunAndCellTidily) {
       lines(readFile(d / "out" / "physics.contact.rolling_friction=0.1,physics.contact.friction=1.6" / "summary.csv"));
   EXPECT_EQ(runs[8], "0.1,1.6," + cell_rows[2]);
 
-  const auto cells = readCellsTable((d / "out").string());
+  const auto cells = store::readCellsTable(d / "out", o.grid, "cells.csv");
   ASSERT_EQ(cells.size(), 12u);  // 4 cells x 3 metrics
   const nlohmann::json summary = nlohmann::json::parse(
       readFile(d / "out" / "physics.contact.rolling_friction=0.05,physics.contact.friction=1.6" / "summary.json"));
-  const CellStatistic& c = cells[3];  // the second cell's first metric
+  const store::CellStatistic& c = cells[3];  // the second cell's first metric
   EXPECT_EQ(c.values.at("physics.contact.rolling_friction"), "0.05");
   EXPECT_EQ(c.values.at("physics.contact.friction"), "1.6");
   EXPECT_EQ(c.metric, "mean_speed");

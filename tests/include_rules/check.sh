@@ -24,6 +24,8 @@ rules=(
   "src/store;^(control|physics|render|run|campaign|paper|app)/;the store keeps records: it sees no robot, controller or renderer"
   "src/store;^(GL/|osmesa|opencv2/|Simbody|simbody/|SimTK|yaml-cpp/|CLI/);the store reads and writes files with the standard library, JSON and fmt"
   "src/run;^(campaign|paper|app)/;a run knows nothing of the campaigns and the paper built on it"
+  "src/run;^physics/robot_probe\.h;a run starts a robot from its scene only: the probe is for tests and benchmarks"
+  "src/app;^physics/robot_probe\.h;the program starts a robot from its scene only: the probe is for tests and benchmarks"
   "src/run;^(GL/|osmesa|GL\.h);a run is filmed through render/'s interface, never through GL"
   "src/campaign;^(paper|app)/;campaign never includes paper: batches and sweeps serve any experiment"
   "src/campaign;^(control|physics|render)/;a campaign runs scenes through run/, never robots or controllers itself"

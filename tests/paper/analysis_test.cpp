@@ -13,13 +13,19 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "paper/experiments.h"
+#include "paper/report.h"
+#include "store/metrics.h"
+#include "store/records.h"
 #include "support/test_files.h"
 
 namespace gso::paper {
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AllOf;
 using ::testing::HasSubstr;
+using ::testing::Not;
 const auto userErrorOf = testing_support::errorOf<UserError>;
 
 fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
@@ -91,7 +97,7 @@ TEST(Analysis, FindsTheBarrelsReversalsAtTheirTimesAtAnyRowRate) {
     EXPECT_THAT(a.window_rule, HasSubstr("centred on the first sustained reversal"));
     EXPECT_TRUE(a.window_holds_sustained_reversal);
     EXPECT_DOUBLE_EQ(a.first_sustained_rolling_s, 0.0);
-    EXPECT_NEAR(a.sustained_reversals_per_10min, 3 * 600.0 / 240.0, 1e-9);
+    EXPECT_NEAR(a.sustained_reversal_rate, 3 * 600.0 / 240.0, 1e-9);
     EXPECT_NEAR(a.phi_range, 0.03 * 240.0, 1e-9);
     EXPECT_TRUE(a.phi_full_turn);
     EXPECT_EQ(a.residual_median, 0.3) << "the inf of the first row is a value like any other";
@@ -199,24 +205,37 @@ TEST(Analysis, RefusesATraceThatDoesNotMatchItsMetadata) {
             (dir / "meta.json").string() + ": params has no number 'physics.control_interval'");
 }
 
-void writeRun(const fs::path& batch, const std::string& run, const nlohmann::json& summary) {
-  fs::create_directories(batch / run);
-  const long long seed = std::stoll(run.substr(run.find('-') + 1));
-  std::ofstream(batch / run / "meta.json")
-      << nlohmann::json{{"status", "complete"}, {"seed", seed}, {"summary", summary}}.dump();
+// A batch's summary.json and its runs' meta.json, written through the records gso writes them with.
+void writeSummary(const fs::path& batch, long long runs, std::vector<store::RunFailure> failures = {}) {
+  store::BatchSummary s;
+  s.scene_file = "/scenes/test.yaml";
+  s.runs = runs;
+  s.failed = static_cast<long long>(failures.size());
+  s.complete = runs - s.failed;
+  s.failures = std::move(failures);
+  for (const store::Metric m : store::batchStatisticMetrics()) s.statistics[m] = store::Statistic::of({});
+  std::ofstream(batch / "summary.json") << s.toJson().dump(2);
 }
 
-nlohmann::json runSummary(double speed, double omega) {
-  return {{"mean_speed", speed}, {"std_speed", 0.1}, {"mean_abs_omega_z", omega}, {"std_abs_omega_z", 0.2}};
+void writeRun(const fs::path& batch, const std::string& run, double speed, double omega) {
+  fs::create_directories(batch / run);
+  store::RunRecord r;
+  r.scene_name = "test";
+  r.seed = std::stoll(run.substr(run.find('-') + 1));
+  r.program = store::Program::current();
+  r.summary.mean_speed = speed;
+  r.summary.std_speed = 0.1;
+  r.summary.mean_abs_omega_z = omega;
+  r.summary.std_abs_omega_z = 0.2;
+  std::ofstream(batch / run / "meta.json") << r.toJson().dump(2);
 }
 
 TEST(Analysis, CollectsAGroupAndComparesItWithAnother) {
   const fs::path guided = gso::testing_support::freshDir("gso_analysis_", "guided");
-  std::ofstream(guided / "summary.json")
-      << R"({"runs": 3, "failures": [{"run": 1, "seed": 1, "error": "diverged at t = 3 s"}]})";
-  writeRun(guided, "run-000", runSummary(2.0, 1.0));
+  writeSummary(guided, 3, {{1, 1, "diverged at t = 3 s"}});
+  writeRun(guided, "run-000", 2.0, 1.0);
   fs::create_directories(guided / "run-001");
-  writeRun(guided, "run-002", runSummary(4.0, 3.0));
+  writeRun(guided, "run-002", 4.0, 3.0);
   const GroupRuns g = collectGroup(guided.string());
   EXPECT_EQ(g.runs, 3);
   EXPECT_EQ(g.index, (std::vector<long long>{0, 2}));
@@ -229,9 +248,9 @@ TEST(Analysis, CollectsAGroupAndComparesItWithAnother) {
   EXPECT_EQ(typicalRun(g, Metric::MeanSpeed), 2) << "the upper median of two";
 
   const fs::path unguided = gso::testing_support::freshDir("gso_analysis_", "unguided");
-  std::ofstream(unguided / "summary.json") << R"({"runs": 2, "failures": []})";
-  writeRun(unguided, "run-000", runSummary(1.0, 0.5));
-  writeRun(unguided, "run-001", runSummary(1.2, 0.5));
+  writeSummary(unguided, 2);
+  writeRun(unguided, "run-000", 1.0, 0.5);
+  writeRun(unguided, "run-001", 1.2, 0.5);
   const GroupRuns u = collectGroup(unguided.string());
   const GroupComparison c = compareGroups(g, u, Metric::MeanSpeed, 2.0, 1.0);
   EXPECT_EQ(c.guided, g.mean_speed);
@@ -241,28 +260,77 @@ TEST(Analysis, CollectsAGroupAndComparesItWithAnother) {
   EXPECT_FALSE(compareGroups(g, u, Metric::MeanSpeed, 3.0, 1.0).pass) << "ratio 2.7 < 3";
   EXPECT_FALSE(compareGroups(g, u, Metric::MeanSpeed, 2.0, 0.01).pass) << "two runs are not significant";
 
-  writeRun(unguided, "run-001", {{"mean_speed", 1.0}});
+  nlohmann::json meta = nlohmann::json::parse(std::ifstream(unguided / "run-001" / "meta.json"));
+  meta["summary"].erase("std_speed");
+  std::ofstream(unguided / "run-001" / "meta.json") << meta.dump();
   EXPECT_EQ(errorOf([&] { collectGroup(unguided.string()); }),
             (unguided / "run-001" / "meta.json").string() + ": the summary has no number 'std_speed'");
 }
 
-// gso figure on summaries that are truncated, empty, wrongly typed or absurd: a message, never a crash or hang.
+// A claim's criterion lives in the table of experiments alone: changed there, it changes the check and what the
+// report says was checked.
+TEST(Analysis, AClaimsCriterionChangesTheCheckAndTheReportTogether) {
+  const fs::path guided = gso::testing_support::freshDir("gso_analysis_", "claim_guided");
+  const fs::path unguided = gso::testing_support::freshDir("gso_analysis_", "claim_unguided");
+  writeSummary(guided, 3);
+  writeSummary(unguided, 3);
+  for (int i = 0; i < 3; ++i) {
+    writeRun(guided, "run-00" + std::to_string(i), 3.0 + 0.2 * i, 1.0);
+    writeRun(unguided, "run-00" + std::to_string(i), 1.0 + 0.1 * i, 1.0);
+  }
+  const GroupRuns g = collectGroup(guided.string()), u = collectGroup(unguided.string());
+  SphereClaim claim = sphereClaims()[0];
+  store::PaperSummary s;
+  s.claims["fig4"] = checkClaim(sphereClaims()[1], g, u);
+  claim.min_ratio = 2.5;
+  claim.max_p = 0.5;
+  s.claims["fig3"] = checkClaim(claim, g, u);
+  EXPECT_TRUE(s.claims["fig3"].pass) << "ratio " << s.claims["fig3"].ratio;
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 2.5 and p < 0.5"));
+  claim.min_ratio = 4.0;
+  s.claims["fig3"] = checkClaim(claim, g, u);
+  EXPECT_FALSE(s.claims["fig3"].pass) << "ratio " << s.claims["fig3"].ratio << " < 4";
+  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 4 and p < 0.5"));
+  EXPECT_THAT(reportMarkdown(s), Not(HasSubstr("ratio ≥ 2.5")));
+  EXPECT_EQ(s.claims["fig3"].claim, sphereClaims()[0].claim);
+}
+
+// gso figure on summaries that are truncated, empty, wrongly typed or absurd: a message naming the file and the
+// field, never a crash or hang.
 TEST(JsonFile, AGroupsSummaryIsCheckedFieldByField) {
   const fs::path d = gso::testing_support::freshDir("gso_json_", "group");
+  writeSummary(d, 2);
+  const nlohmann::json good = nlohmann::json::parse(std::ifstream(d / "summary.json"));
+  auto with = [&](const char* key, const nlohmann::json& value) {
+    nlohmann::json j = good;
+    if (value.is_discarded()) {
+      j.erase(key);
+    } else {
+      j[key] = value;
+    }
+    return j.dump();
+  };
+  const nlohmann::json gone(nlohmann::json::value_t::discarded);
   for (const auto& [text, message] : std::vector<std::pair<std::string, std::string>>{
-           {"{\"runs\": 1e15}", "field 'runs' = 1e+15 is not an integer from 1 to 1000000"},
-           {"{\"runs\": 1000000000000000}", "field 'runs' = 1000000000000000 is not an integer from 1 to 1000000"},
-           {"{\"runs\": \"4\"}", "field 'runs' = \"4\" is not an integer"},
-           {"{}", "field 'runs' = (missing) is not an integer"},
-           {"{\"runs\": 2, \"failures\": [{\"run\": \"x\"}]}", "a failure has no number 'run'"},
+           {with("runs", 1e15), "the batch summary has no integer 'runs'"},
+           {with("runs", 1000000000000000), "number of runs outside 1 to 1000000 in 'runs'"},
+           {with("runs", "4"), "the batch summary has no integer 'runs'"},
+           {with("runs", gone), "the batch summary has no integer 'runs'"},
+           {with("failures", nlohmann::json::parse(R"([{"run": "x"}])")), "a failure has no integer 'run'"},
+           {with("statistics", nlohmann::json::object()), "the statistics has no object 'mean_speed'"},
+           {with("format", "gso-batch-summary-1"), "has format \"gso-batch-summary-1\", expected"},
            {"{\"runs\": 2", "is not valid JSON"},
        }) {
-    write(d, "summary.json", text);
-    EXPECT_THAT(userErrorOf([&] { collectGroup(d.string()); }), HasSubstr(message)) << text;
+    std::ofstream(d / "summary.json") << text;
+    EXPECT_THAT(userErrorOf([&] { collectGroup(d.string()); }),
+                AllOf(HasSubstr((d / "summary.json").string()), HasSubstr(message)))
+        << text;
   }
-  write(d, "summary.json", "{\"runs\": 2}");
-  fs::create_directories(d / "run-000");
-  write(d / "run-000", "meta.json", "{\"status\": \"complete\", \"summary\": {\"mean_speed\": \"fast\"}}");
+  writeSummary(d, 2);
+  writeRun(d, "run-000", 1.0, 1.0);
+  nlohmann::json meta = nlohmann::json::parse(std::ifstream(d / "run-000" / "meta.json"));
+  meta["summary"]["mean_speed"] = "fast";
+  std::ofstream(d / "run-000" / "meta.json") << meta.dump();
   EXPECT_THAT(userErrorOf([&] { collectGroup(d.string()); }), HasSubstr("the summary has no number 'mean_speed'"));
   const GroupRuns none = [&] {
     fs::remove(d / "run-000" / "meta.json");

@@ -9,6 +9,7 @@
 
 #include "campaign/sweep.h"
 #include "paper/analysis.h"
+#include "store/records.h"
 #include "support/test_files.h"
 
 namespace gso::paper {
@@ -16,7 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 using campaign::parseGridAxis;
-using campaign::readCellsTable;
 using campaign::runSweep;
 using campaign::SweepOptions;
 using testing_support::readFile;
@@ -47,8 +47,8 @@ TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
   const auto runs = lines(readFile(d / "out" / "barrel_runs.csv"));
   ASSERT_EQ(runs.size(), 5u);
   EXPECT_EQ(runs[0],
-            "controller.c_init,run,seed,first_sustained_rolling_s,sustained_reversals_per_10min,residual_median_10min,"
-            "phi_range_10min_rad,reversal_interval_cv");
+            "controller.c_init,run,seed,first_sustained_rolling_s,sustained_reversals_per_10min,phi_residual_median,"
+            "phi_range,reversal_interval_cv");
   const BarrelAnalysis a = analyseBarrelRun((d / "out" / "controller.c_init=0.5" / "run-001").string());
   std::istringstream row(runs[4]);
   std::vector<std::string> cells;
@@ -61,8 +61,8 @@ TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
       << "never rolling counts as rolling at the end (censored)";
   EXPECT_EQ(std::stod(cells[5]), a.residual_median);
   EXPECT_EQ(std::stod(cells[6]), a.phi_range);
-  const auto stats = campaign::readCellsTable(o.out_dir, "barrel_cells.csv");
-  ASSERT_EQ(stats.size(), 2 * barrelMetrics().size());
+  const auto stats = store::readCellsTable(o.out_dir, o.grid, "barrel_cells.csv");
+  ASSERT_EQ(stats.size(), 2 * store::barrelMetrics().size());
   EXPECT_EQ(stats[0].metric, "first_sustained_rolling_s");
   EXPECT_EQ(stats[0].values.at("controller.c_init"), "1");
 }

@@ -9,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include "core/error.h"
+#include "paper/experiments.h"
 #include "support/test_files.h"
 
 namespace gso::paper {
@@ -29,15 +31,16 @@ json comparison(double guided_mean, double unguided_mean, double ratio, double p
           {"hedges_g_ci95", {1.58, 3.21}},
           {"pass", pass},
           {"paper_ratio", "about 2"},
+          {"metric", "mean speed |v| [m/s] per run"},
           {"claim", "guided runs about twice as fast"},
           {"criterion", {{"min_ratio", 1.8}, {"max_p", 0.01}}}};
 }
 
 // A summary.json like gso reproduce writes, with a path, a failure and a video whose names hold markup.
-json summary() {
+json summaryJson() {
   json s;
   s["format"] = "gso-reproduce-1";
-  s["program"] = {{"version", "0.1.0"}, {"git", "abc1234"}};
+  s["program"] = {{"name", "gso"}, {"version", "0.1.0"}, {"git", "abc1234"}, {"physics_engine", "Simbody 3.7"}};
   s["command"] = "gso reproduce --out /tmp/a<b&c'd";
   s["scale"] = {{"runs", 20}, {"duration_s", 3600.0}, {"barrel_duration_s", 1200.0}, {"quick", false}};
   s["scenes"] = {"fig3_speed.yaml", "fig2_barrel.yaml"};
@@ -46,11 +49,16 @@ json summary() {
   s["fig4"] = comparison(4.002, 0.646, 6.2, 1e-6, true);
   s["fig4"]["criterion"] = {{"min_ratio", 3.0}, {"max_p", 0.01}};
   s["fig2"] = {{"window_s", {11.72, 71.72}},
+               {"window_rule", "centred on the first sustained reversal"},
+               {"first_sustained_rolling_s", 20.0},
+               {"sustained_reversals_s", {41.72, 300.0}},
+               {"sustained_reversals_per_10min", 1.0},
                {"first_reversal_s", 41.72},
-               {"velocity_reversals_first_10min", 32},
-               {"phi_range_first_10min_rad", 12.735},
-               {"phi_full_turn_first_10min", true},
-               {"nonrotational_residual_median_first_10min", 0.3592},
+               {"counting_s", 600.0},
+               {"velocity_reversals", 32},
+               {"phi_range", 12.735},
+               {"phi_full_turn", true},
+               {"phi_residual_median", 0.3592},
                {"window_holds_sustained_reversal", true}};
   s["runs"] = {{"fig3_speed",
                 {{{"run", 0},
@@ -69,14 +77,26 @@ json summary() {
                   {"mean_speed", nullptr},
                   {"mean_abs_omega_z", 0.125},
                   {"meta", "un guided/run-00/meta.json"}}}}};
-  s["videos"] = {{"x<y", {{"file", "videos/a&b's.mp4"}, {"what", "run 'one' <&>"}}}};
+  s["videos"] = {{"x<y",
+                  {{"file", "videos/a&b's.mp4"},
+                   {"run_dir", "videos/x-run-00"},
+                   {"window_s", {1794.0, 1806.0}},
+                   {"what", "run 'one' <&>"}}}};
   return s;
 }
 
 // The report states the claim and the criterion that summary.json says were checked (reproduce writes them from
-// paper_claims.h's one table): change the criterion there and the report follows.
+// experiments.h's one table): change the criterion there and the report follows.
+// The summary as the report reads it: through its record.
+store::PaperSummary read(const json& j) { return store::PaperSummary::fromJson(j, "summary.json", sphereClaimKeys()); }
+store::PaperSummary summary() { return read(summaryJson()); }
+std::string reportMarkdown(const json& j) { return paper::reportMarkdown(read(j)); }
+std::string reportHtml(const json& j) { return paper::reportHtml(read(j)); }
+using paper::reportHtml;
+using paper::reportMarkdown;
+
 TEST(Report, StatesTheCriterionTheSummarySaysWasChecked) {
-  json s = summary();
+  json s = summaryJson();
   EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 1.8 and p < 0.01"));
   EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: ratio ≥ 3 and p < 0.01"));
   s["fig3"]["criterion"] = {{"min_ratio", 2.5}, {"max_p", 0.001}};
@@ -86,13 +106,15 @@ TEST(Report, StatesTheCriterionTheSummarySaysWasChecked) {
   EXPECT_THAT(md, Not(HasSubstr("criterion: ratio ≥ 1.8")));
   EXPECT_THAT(reportHtml(s), HasSubstr("a claim &lt;in&gt; the summary"));
   s["fig4"].erase("criterion");
-  EXPECT_THAT(reportMarkdown(s), HasSubstr("criterion: n/a")) << "a summary without one says so";
+  EXPECT_THAT(testing_support::errorOf<UserError>([&] { read(s); }),
+              HasSubstr("summary.json: the claim 'fig4' has no object 'criterion'"))
+      << "a summary without the criterion it was checked by is refused, not reported as n/a";
 }
 
 // The scale is stated in the unit that shows it (issue 25, item 9: a 20-s quick run was "0 simulated minutes",
 // a 60-s Barrel run "1 minutes").
 TEST(Report, StatesTheScaleInTheUnitThatShowsIt) {
-  json s = summary();
+  json s = summaryJson();
   EXPECT_THAT(reportMarkdown(s), HasSubstr("Sphere runs of 60 simulated minutes per figure"));
   EXPECT_THAT(reportMarkdown(s), HasSubstr("a Barrel run of 20 simulated minutes."));
   s["scale"]["duration_s"] = 20.0;
@@ -120,7 +142,7 @@ TEST(Report, EscapesRunNamesAndPathsInTheMarkdown) {
   EXPECT_THAT(md, HasSubstr("- [x\\<y](videos/a&b's.mp4): run 'one' <&\\>\n"));
   EXPECT_THAT(md, HasSubstr("| guided: mean ± std of the run means of \\|v\\| | — | 3.731 ± 0.834 m/s (n = 20) |\n"))
       << "a pipe in a cell is escaped, or it would split the cell";
-  json s = summary();
+  json s = summaryJson();
   s["failures"][0]["error"] = "diverged\nat t = 3 s";
   EXPECT_THAT(reportMarkdown(s), HasSubstr("- run 3 (seed 3): diverged at t = 3 s\n")) << "one line per item";
 }
@@ -148,10 +170,12 @@ TEST(Report, HasTheSameTablesImagesAndNumbersInBothFormats) {
   EXPECT_EQ(md.substr(md.size() - 2), ".\n") << "one newline at the end";
 }
 
-TEST(Report, AMissingOrNullNumberShowsAsNotAvailable) {
-  json s = summary();
+// A number that is not finite (a NaN p-value, written as null) shows as "n/a"; a missing one is refused by the
+// reader with its field, so a misspelt key can never pass as "n/a".
+TEST(Report, ANonFiniteNumberShowsAsNotAvailableAndAMissingOneIsRefused) {
+  json s = summaryJson();
   s["fig4"]["p_value"] = nullptr;  // what a NaN becomes in summary.json
-  s["fig4"].erase("hedges_g");
+  s["fig4"]["hedges_g"] = nullptr;
   s["videos"] = json::object();
   s["failures"] = json::array();
   const std::string md = reportMarkdown(s);
@@ -159,6 +183,10 @@ TEST(Report, AMissingOrNullNumberShowsAsNotAvailable) {
   EXPECT_THAT(md, HasSubstr("| — | n/a \\[1.58, 3.21\\] |"));
   EXPECT_THAT(md, HasSubstr("## Failed runs\n\nNone.\n"));
   EXPECT_THAT(md, HasSubstr("Not rendered (--no-video)."));
+  s["fig2"].erase("phi_range");
+  s["fig2"]["phi_range_first_10min_rad"] = 12.735;
+  EXPECT_THAT(testing_support::errorOf<UserError>([&] { read(s); }),
+              HasSubstr("the Barrel's result 'fig2' has no number 'phi_range'"));
 }
 
 // The committed report (docs/results, scripts/publish-results) links only what the repository holds: every

@@ -1,4 +1,5 @@
 #include "physics/robot.h"
+#include "physics/robot_probe.h"
 
 #include <gtest/gtest.h>
 
@@ -154,12 +155,13 @@ TEST(Sphere, SmallRockingHasTheLinearisedPeriod) {
     Rng rng(1);
     Robot r(s.robot, s.physics, rng);
     // Body x straight down, the held mass at its equilibrium: a quarter turn about the world y axis.
-    r.setShellOrientation({std::sqrt(0.5), 0, std::sqrt(0.5), 0});
+    RobotProbe(r).setShellOrientation({std::sqrt(0.5), 0, std::sqrt(0.5), 0});
     const RobotDefinition& d = r.definition();
-    r.setSliders({d.travel + d.mass * s.physics.gravity / (d.servo.kp * (1 + d.servo.ki)), 0, 0}, {0, 0, 0});
+    RobotProbe(r).setSliders({d.travel + d.mass * s.physics.gravity / (d.servo.kp * (1 + d.servo.ki)), 0, 0},
+                             {0, 0, 0});
     run(r, 5.0, {1, 0, 0});  // the servo's integral charges; nothing rocks yet
     const double w0 = 0.02;  // [rad/s] about 0.014 rad of rocking
-    r.setShellVelocity({w0 * d.radius, 0, 0}, {0, w0, 0});
+    RobotProbe(r).setShellVelocity({w0 * d.radius, 0, 0}, {0, w0, 0});
     std::vector<double> crossings;
     double last = r.observe().velocity[0], t_last = r.observe().time;
     const int steps = static_cast<int>(std::lround(30.0 / dt));
@@ -190,7 +192,7 @@ TEST(Sphere, ASteadySpinKeepsItsRateAtAnyStep) {
       Rng rng(1);
       Robot r(s.robot, s.physics, rng);
       run(r, 5.0, {0, 0, 0});  // the masses settle at their sag
-      r.setShellVelocity({0, 0, 0}, {0, 0, w});
+      RobotProbe(r).setShellVelocity({0, 0, 0}, {0, 0, w});
       run(r, 60.0, {0, 0, 0});
       const Observation o = r.observe();
       EXPECT_NEAR(o.omega[2], w, 1e-3 * w) << "dt " << dt << ", w " << w;
@@ -208,7 +210,7 @@ double spinWithCirclingMasses(Integrator integrator, double dt) {
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
   run(r, 5.0, {0.6, -0.4, 0.3});
-  r.setShellVelocity({0, 0, 0}, {0, 0, 3.0});
+  RobotProbe(r).setShellVelocity({0, 0, 0}, {0, 0, 3.0});
   const int steps = static_cast<int>(std::lround(2.0 / dt));
   for (int k = 1; k <= steps; ++k) {
     const double t = k * dt;
@@ -289,9 +291,9 @@ EnergyChange energyChange(double dt, double seconds, NormalContact contact, doub
   // the undamped contact spring without leaving the ground (the spring law stays smooth) while the masses
   // oscillate on their servo springs, without reaching the stops.
   const double sink = 3.3 * 9.81 / s.physics.contact.stiffness;
-  r.setShellPosition({0.0, 0.0, 0.5 - sink - press});
-  r.setShellVelocity({0.4, -0.2, 0.0}, {0.1, 0.05, 0.3});
-  r.setSliders({0.03, -0.02, 0.0}, {0.02, 0.0, 0.0});
+  RobotProbe(r).setShellPosition({0.0, 0.0, 0.5 - sink - press});
+  RobotProbe(r).setShellVelocity({0.4, -0.2, 0.0}, {0.1, 0.05, 0.3});
+  RobotProbe(r).setSliders({0.03, -0.02, 0.0}, {0.02, 0.0, 0.0});
   auto energy = [&](const Observation& o) {
     return o.energy() +
            0.5 * kp * (o.sliders[0] * o.sliders[0] + o.sliders[1] * o.sliders[1] + o.sliders[2] * o.sliders[2]);
@@ -304,7 +306,7 @@ EnergyChange energyChange(double dt, double seconds, NormalContact contact, doub
     const Observation o = r.observe();
     for (int i = 0; i < 3; ++i) {
       // Beyond ~10 s the masses drift into the (inelastic) stops, which would end the conservative regime.
-      EXPECT_LT(std::abs(o.sliders[i]), r.stopPosition()) << "test left its regime";
+      EXPECT_LT(std::abs(o.sliders[i]), RobotProbe(r).stopPosition()) << "test left its regime";
     }
     change.gain = std::max(change.gain, (energy(o) - e0) / e0);
     change.loss = std::max(change.loss, (e0 - energy(o)) / e0);
@@ -364,12 +366,12 @@ TEST(Sphere, SlidersNeverPassTheirStops) {
     const Observation o = r.observe();
     for (int i = 0; i < 3; ++i) {
       worst = std::max(worst, std::abs(o.sliders[i]));
-      if (std::abs(o.sliders[i]) > r.stopPosition() - 1e-9) ++at_stop;
+      if (std::abs(o.sliders[i]) > RobotProbe(r).stopPosition() - 1e-9) ++at_stop;
     }
   }
   EXPECT_GT(at_stop, 0) << "the test never drove a mass to its stop";
   // The stop impulse makes q_{k+1} land exactly on the stop; only round-off can pass it.
-  EXPECT_LE(worst, r.stopPosition() + 1e-12);
+  EXPECT_LE(worst, RobotProbe(r).stopPosition() + 1e-12);
 }
 
 // A Barrel set rolling at 1 m/s with its masses commanded to the centre and no rolling friction.
@@ -384,7 +386,7 @@ double rollingBarrel(double dt, double ki, double seconds, double* worst_slip, d
   Robot r(s.robot, s.physics, rng);
   const double radius = 0.5, v = 1.0;
   // Lying with its axis along world -y: rolling towards +x turns it about +y at v / R.
-  r.setShellVelocity({v, 0.0, 0.0}, {0.0, v / radius, 0.0});
+  RobotProbe(r).setShellVelocity({v, 0.0, 0.0}, {0.0, v / radius, 0.0});
   const double zero[2] = {0, 0};
   r.setMotors(zero);
   *worst_slip = *highest = 0.0;
@@ -519,8 +521,8 @@ double spinEnergyGain(Integrator integrator, double max_rotation_per_step) {
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
   // A pirouette: 40 rad/s about the vertical, all masses pressed against their stops by the servos.
-  r.setSliders({-0.19, -0.19, -0.19}, {0, 0, 0});
-  r.setShellVelocity({0, 0, 0}, {0.3, -0.2, 40.0});
+  RobotProbe(r).setSliders({-0.19, -0.19, -0.19}, {0, 0, 0});
+  RobotProbe(r).setShellVelocity({0, 0, 0}, {0.3, -0.2, 40.0});
   const double e0 = r.observe().energy();
   double worst = 0;
   const double y[3] = {-1, -1, -1};
@@ -605,7 +607,7 @@ TEST(Sphere, CoastsWithoutLossOnTheSlippingContactWithFixedMasses) {
     s.robot.servo.enabled = false;
     Rng rng(1);
     Robot r(s.robot, s.physics, rng);
-    r.setShellVelocity({3.0, 0, 0}, {0, 6.0, 0});
+    RobotProbe(r).setShellVelocity({3.0, 0, 0}, {0, 6.0, 0});
     const double e0 = r.observe().energy();
     run(r, 60.0, {0, 0, 0});
     const Observation o = r.observe();
@@ -668,7 +670,7 @@ std::pair<double, double> ringing(Config s) {
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
   const double z0 = r.observe().position[2];
-  r.setShellVelocity({0, 0, 0.05}, {0, 0, 0});
+  RobotProbe(r).setShellVelocity({0, 0, 0.05}, {0, 0, 0});
   std::vector<double> t, a;
   double prev2 = z0, prev = z0;
   const double dt = s.physics.dt;
@@ -802,9 +804,9 @@ TEST(Sphere, AFreelyTumblingRobotKeepsItsEnergy) {
   s.robot.servo.enabled = false;
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
-  r.setShellPosition({0, 0, 5});
-  r.setSliders({0.195, 0.195, -0.195}, {0, 0, 0});
-  r.setShellVelocity({0.1, 0, 0}, {0.3, -0.2, 5.0});
+  RobotProbe(r).setShellPosition({0, 0, 5});
+  RobotProbe(r).setSliders({0.195, 0.195, -0.195}, {0, 0, 0});
+  RobotProbe(r).setShellVelocity({0.1, 0, 0}, {0.3, -0.2, 5.0});
   run(r, 1.0, {0, 0, 0});  // the masses settle on their stops
   const double e1 = r.observe().energy();
   run(r, 59.0, {0, 0, 0});

@@ -208,25 +208,6 @@ TEST(VideoEncoder, AFailureOnTheLastFrameReachesFinishAndLeavesNoFile) {
   EXPECT_FALSE(fs::exists(path));
 }
 
-// The environment hook the end-to-end tests of gso use (tests/app/cli_test.cpp) fails the same way.
-TEST(VideoEncoder, FaultInjectionFromTheEnvironment) {
-  const std::string path = tempDir() + "/env_fails.mp4";
-  fs::remove(path);
-  setenv("GSO_FAULT_ENCODER_FRAME", "1", 1);
-  VideoEncoder enc(path, 30, 64, 48, params("mp4v"));
-  unsetenv("GSO_FAULT_ENCODER_FRAME");
-  std::string message;
-  try {
-    for (int k = 0; k < 3; ++k) enc.push(testFrame(64, 48, k));
-    enc.finish();
-  } catch (const VideoEncoderError& e) {
-    message = e.what();
-  }
-  EXPECT_EQ(message, "video: encoding frame 1 into '" + path + "' failed: fault injected by GSO_FAULT_ENCODER_FRAME=1");
-  EXPECT_FALSE(fs::exists(enc.partialPath()));
-  EXPECT_FALSE(fs::exists(path));
-}
-
 TEST(VideoEncoder, WrongFrameSizeIsRejected) {
   VideoEncoder enc(tempDir() + "/size.mp4", 30, 64, 48);
   EXPECT_THROW(enc.push(Image(32, 32)), std::invalid_argument);

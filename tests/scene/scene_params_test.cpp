@@ -126,27 +126,10 @@ TEST(SceneParams, TheControllersKeysHaveTheControllersRanges) {
   }
   Scene s(kRobots);
   const nlohmann::json params = s.table.describeJson();
-  namespace lim = control::limits;
-  for (const control::Limit& l : {lim::kRewardScale,
-                                  lim::kRewardOffset,
-                                  lim::kEpsC,
-                                  lim::kEpsA,
-                                  lim::kCInit,
-                                  lim::kBufferSize,
-                                  lim::kFactorB,
-                                  lim::kNoiseB,
-                                  lim::kXi2AvgRate,
-                                  lim::kXi2AvgInit,
-                                  lim::kModelClip,
-                                  lim::kOutlierFactor,
-                                  lim::kSteps,
-                                  lim::kEtaClip,
-                                  lim::kRegularisation,
-                                  lim::kVClip,
-                                  lim::kRootE,
-                                  lim::kLogaE,
-                                  lim::kPinvRegularisation,
-                                  lim::kSquashSize}) {
+  std::vector<control::Limit> limits;
+  for (const auto& b : control::kRewardBounds) limits.push_back(b.limit);
+  for (const auto& b : control::kHomeokineticBounds) limits.push_back(b.limit);
+  for (const control::Limit& l : limits) {
     const std::string path = l.key;
     const nlohmann::json& key = params[path.substr(0, path.find('.'))][path.substr(path.find('.') + 1)];
     ASSERT_TRUE(key.contains("range")) << l.key;

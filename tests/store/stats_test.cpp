@@ -1,5 +1,7 @@
 #include "store/stats.h"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
 
 namespace gso::store {
@@ -24,6 +26,21 @@ TEST(Stats, DescribeUsesTheSampleStd) {
   EXPECT_EQ(s.n, 4);
   EXPECT_DOUBLE_EQ(s.mean, 2.5);
   EXPECT_NEAR(s.std, 1.2909944487358056, 1e-15);
+}
+
+// Groups without spread (a degenerate controller: every run the same value) have no Welch test; it is undefined
+// (NaN), and never an exception from the t distribution (it threw "degrees of freedom is -nan").
+TEST(Stats, GroupsWithoutSpreadHaveNoTest) {
+  const Comparison same = compare({1.0, 1.0, 1.0}, {1.0, 1.0, 1.0});
+  EXPECT_DOUBLE_EQ(same.ratio, 1.0);
+  EXPECT_TRUE(std::isnan(same.p));
+  EXPECT_TRUE(std::isnan(same.hedges_g));
+  const Comparison apart = compare({2.0, 2.0}, {1.0, 1.0});
+  EXPECT_DOUBLE_EQ(apart.ratio, 2.0);
+  EXPECT_TRUE(std::isnan(apart.t));
+  EXPECT_TRUE(std::isnan(apart.p)) << "so a criterion p < max_p is not met";
+  const Comparison one_sided = compare({2.0, 2.0, 2.0}, {1.0, 1.5, 0.5});
+  EXPECT_TRUE(std::isfinite(one_sided.p)) << "one group's spread is enough";
 }
 
 }  // namespace

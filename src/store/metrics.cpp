@@ -1,0 +1,111 @@
+#include "store/metrics.h"
+
+#include <fmt/format.h>
+
+#include "core/error.h"
+
+namespace gso::store {
+
+namespace {
+
+using M = Metric;
+
+// In the enum's order (checked by metricInfo).
+const std::vector<MetricInfo>& table() {
+  static const std::vector<MetricInfo> kTable{
+      {M::MeanSpeed, "mean_speed", "m/s", "|v|", "mean speed |v| per run [m/s]",
+       "mean of the centre's speed |v| over the control steps"},
+      {M::StdSpeed, "std_speed", "m/s", "std |v|", "std of |v| within a run [m/s]",
+       "sample standard deviation of |v| over the control steps"},
+      {M::MeanAbsOmegaZ, "mean_abs_omega_z", "rad/s", "|ω_z|", "mean |ω_z| per run [rad/s]",
+       "mean of the magnitude of the angular velocity about the vertical over the control steps"},
+      {M::StdAbsOmegaZ, "std_abs_omega_z", "rad/s", "std |ω_z|", "std of |ω_z| within a run [rad/s]",
+       "sample standard deviation of |ω_z|"},
+      {M::Distance, "distance", "m", "s", "distance rolled per run [m]",
+       "path length of the centre on the ground: the sum of its horizontal moves "
+       "from one control step to the next"},
+      {M::Displacement, "displacement", "m", "d", "displacement per run [m]",
+       "horizontal straight line from the start to the end"},
+      {M::SimulatedTime, "simulated_time", "s", "T", "simulated time [s]", "simulated time at the end of the run"},
+      {M::RealTimeFactor, "real_time_factor", "1", "T / wall", "real-time factor",
+       "simulated time over the wall time of the loop"},
+      {M::PhysicsSteps, "physics_steps", "1", "steps", "physics steps", "physics steps taken"},
+      {M::ControlSteps, "control_steps", "1", "control steps", "control steps", "controller steps taken"},
+      {M::AirborneFraction, "airborne_fraction", "1", "airborne", "fraction of control steps airborne",
+       "fraction of the control steps after the first with no contact point on the ground"},
+      {M::SlipFraction, "slip_fraction", "1", "slipping", "fraction of control steps slipping",
+       fmt::format("fraction of the control steps after the first with a touching point sliding faster than {} m/s",
+                   kSlipSpeed)},
+      {M::MeanSlipPower, "mean_slip_power", "W", "P_slip", "mean friction power [W]",
+       "mean power of the friction over the same steps"},
+      {M::FirstRolling, "first_rolling_s", "s", "t_roll", "time to the first rolling window [s]",
+       fmt::format("start of the first whole {}-s window whose mean |v| exceeds {} m/s; null when none does",
+                   kRollingWindow, kRollingSpeed)},
+      {M::FirstSustainedRolling, "first_sustained_rolling_s", "s", "t_sustained",
+       "time to the first sustained rolling [s]",
+       "start of the first sustained rolling (|smoothed roll rate| >= 2 rad/s for 10 s); the run's duration when "
+       "there is none"},
+      {M::SustainedReversalRate, "sustained_reversals_per_10min", "1/(600 s)", "reversals / 10 min",
+       "sustained reversals per 10 min",
+       fmt::format("sustained reversals (two sustained rollings in opposite directions, the second within 60 s) "
+                   "per {} s of the run",
+                   kReversalRatePeriod)},
+      {M::PhiResidualMedian, "phi_residual_median", "1", "median residual",
+       "C's non-rotational part / rotational part (median over the counting window)",
+       "median of phi_residual (how far C is from a rotation) over the counting window (BarrelRule::counting_s)"},
+      {M::PhiRange, "phi_range", "rad", "φ range", "range of φ over the counting window [rad]",
+       "range of the rotation angle φ of C over the counting window (BarrelRule::counting_s)"},
+      {M::ReversalIntervalCv, "reversal_interval_cv", "1", "CV",
+       "coefficient of variation of the intervals between reversals",
+       "coefficient of variation of the intervals between sustained reversals (how regularly the sweep repeats); "
+       "empty below three reversals"},
+  };
+  return kTable;
+}
+
+}  // namespace
+
+const MetricInfo& metricInfo(Metric m) {
+  const MetricInfo& info = table().at(static_cast<size_t>(m));
+  GSO_CHECK(info.metric == m, "the metric table is in the enum's order");
+  return info;
+}
+
+std::optional<Metric> metricNamed(std::string_view name) {
+  for (const MetricInfo& info : table()) {
+    if (name == info.name) return info.metric;
+  }
+  return std::nullopt;
+}
+
+const std::vector<Metric>& runSummaryMetrics() {
+  static const std::vector<Metric> metrics{M::MeanSpeed,     M::StdSpeed,     M::MeanAbsOmegaZ,    M::StdAbsOmegaZ,
+                                           M::Distance,      M::Displacement, M::SimulatedTime,    M::RealTimeFactor,
+                                           M::PhysicsSteps,  M::ControlSteps, M::AirborneFraction, M::SlipFraction,
+                                           M::MeanSlipPower, M::FirstRolling};
+  return metrics;
+}
+
+const std::vector<Metric>& batchCsvMetrics() {
+  static const std::vector<Metric> metrics{M::MeanSpeed, M::StdSpeed, M::MeanAbsOmegaZ, M::Distance};
+  return metrics;
+}
+
+const std::vector<Metric>& batchStatisticMetrics() {
+  static const std::vector<Metric> metrics{M::MeanSpeed, M::MeanAbsOmegaZ, M::Distance};
+  return metrics;
+}
+
+const std::vector<Metric>& barrelMetrics() {
+  static const std::vector<Metric> metrics{M::FirstSustainedRolling, M::SustainedReversalRate, M::PhiResidualMedian,
+                                           M::PhiRange, M::ReversalIntervalCv};
+  return metrics;
+}
+
+std::string metricNames(const std::vector<Metric>& metrics) {
+  std::string s;
+  for (const Metric m : metrics) s += (s.empty() ? "" : ", ") + std::string(metricName(m));
+  return s;
+}
+
+}  // namespace gso::store
