@@ -34,6 +34,7 @@
 #include "run/scenes.h"
 #include "run/video.h"
 #include "scene/scene_params.h"
+#include "store/metrics.h"
 
 namespace {
 
@@ -468,6 +469,9 @@ int main(int argc, char** argv) {
   addSceneFlags(params, params_flags);
   params->add_flag("--json", params_json, "as JSON");
 
+  bool metrics_markdown = false;
+  CLI::App* metrics = app.add_subcommand("metrics", "list what gso measures per run: name, unit, file, meaning");
+  metrics->add_flag("--markdown", metrics_markdown, "as a Markdown table (the README's table)");
   SceneFlags columns_flags;
   bool columns_markdown = false;
   CLI::App* columns = app.add_subcommand("columns", "list the columns of the scene's trace.csv, with units");
@@ -552,7 +556,9 @@ int main(int argc, char** argv) {
                      "output file base name: writes BASE.png, BASE.svg, BASE.pdf, BASE.gp (a sweep's default: "
                      "IN/figures/METRIC-vs-X[-by-BY])");
   figure->add_option("--x", figure_x, "sweep: the grid key on the x axis");
-  figure->add_option("--metric", figure_metric, "sweep: mean_speed, mean_abs_omega_z or distance");
+  figure->add_option("--metric", figure_metric,
+                     "sweep: " + gso::store::metricNames(gso::store::batchStatisticMetrics()) +
+                         "; after gso analyse barrel also " + gso::store::metricNames(gso::store::barrelMetrics()));
   figure->add_option("--by", figure_by, "sweep: one line per value of this grid key");
   std::vector<std::string> figure_where;
   figure->add_option("--where", figure_where, "sweep: KEY=VALUE, only the cells with this value (repeatable)");
@@ -586,6 +592,10 @@ int main(int argc, char** argv) {
     if (*golden) return cmdGolden(golden_update, golden_dir);
     if (*params) return cmdParams(params_flags, params_json);
     if (*columns) return cmdColumns(columns_flags, columns_markdown);
+    if (*metrics) {
+      std::cout << gso::store::metricsTable(metrics_markdown);
+      return 0;
+    }
     if (*batch) return cmdBatch(batch, batch_opt, batch_slurm);
     if (*sweep) return cmdSweep(sweep, sweep_opt, sweep_grid, sweep_slurm);
     if (*merge) return cmdMerge(merge_dir);

@@ -35,7 +35,6 @@ namespace fs = std::filesystem;
 using nlohmann::json;
 
 constexpr const char* kSeedSource = "batch seed";
-constexpr const char* kLockDir = ".locks";
 constexpr const char* kSummaryFiles[] = {"summary.csv", store::BatchSummary::kFile, "timing.json"};
 
 std::vector<std::string> seedOverride(long long seed) { return {"seed=" + std::to_string(seed)}; }
@@ -149,7 +148,7 @@ Prepared validate(const BatchOptions& o) {
 void createDirectory(Prepared& p) {
   const fs::path dir(p.o.out_dir);
   ensureWritableDirectory(p.o.out_dir);
-  ensureWritableDirectory((dir / kLockDir).string());
+  ensureWritableDirectory((dir / store::kLockDir).string());
   const fs::path record_file = dir / store::BatchRecord::kFile;
   const std::string text = p.record.toJson().dump(2) + "\n";
   if (createFileExclusively(record_file.string(), text)) return;
@@ -178,7 +177,7 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   const BatchOptions& o = p.o;
   const std::string name = store::runDirName(index, o.runs);
   const fs::path dir = fs::path(o.out_dir) / name;
-  const FileLock lock((fs::path(o.out_dir) / kLockDir / name).string());
+  const FileLock lock(store::runLockPath(o.out_dir, name));
   RunReport report;
   if (!lock.locked()) {
     report.outcome = Outcome::Busy;

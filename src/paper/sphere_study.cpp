@@ -13,6 +13,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "store/json_file.h"
+#include "store/records.h"
 #include "store/run_dirs.h"
 #include "store/stats.h"
 
@@ -44,46 +45,34 @@ struct Group {
   std::vector<RunMeasures> runs;
 };
 
-double numberField(const json& j, const char* key, const fs::path& file) {
-  const auto it = j.find(key);
-  if (it == j.end() || !it->is_number()) {
-    throw UserError(fmt::format("'{}': summary field '{}' is missing or not a number", file.string(), key));
-  }
-  return it->get<double>();
-}
-
 Group readGroup(const fs::path& batch_dir) {
-  const json batch = store::readJsonFile(batch_dir / "summary.json");
-  const long long runs = store::integerField(batch, "runs", 1, 1000000, batch_dir / "summary.json");
-  const json record = store::readJsonFile(batch_dir / "batch.json");
+  const long long runs = store::BatchSummary::read(batch_dir).runs;
+  const store::BatchRecord record = store::BatchRecord::read(batch_dir);
   Group g;
   g.name = batch_dir.filename().string();
-  if (const json* r = store::findPath(record, "params.reward")) {
+  if (const json* r = store::findPath(record.params, "reward")) {
     g.scale = r->value("scale", 0.0);
     g.offset = r->value("offset", 0.0);
     g.squash = r->value("squash", false);
   }
   for (long long i = 0; i < runs; ++i) {
-    const fs::path meta_file = batch_dir / store::runDirName(i, runs) / "meta.json";
-    const json meta = store::readJsonFile(meta_file);
-    if (meta.value("status", "") != "complete") {
+    const fs::path meta_file = batch_dir / store::runDirName(i, runs) / store::RunRecord::kCompleteFile;
+    const store::RunRecord meta = store::RunRecord::read(meta_file);
+    if (meta.status != store::RunStatus::Complete) {
       throw UserError(
           fmt::format("'{}': the run is not complete: rerun bench/sphere-study, which resumes", meta_file.string()));
     }
-    if (!meta.contains("summary") || !meta["summary"].is_object()) {
-      throw UserError(fmt::format("'{}': no summary", meta_file.string()));
-    }
-    const json& s = meta["summary"];
+    const store::RunSummary& s = meta.summary;
     RunMeasures m;
-    m.seed = store::integerField(meta, "seed", 0, (1LL << 62), meta_file);
-    m.mean_speed = numberField(s, "mean_speed", meta_file);
-    m.mean_abs_omega_z = numberField(s, "mean_abs_omega_z", meta_file);
-    m.slip_fraction = numberField(s, "slip_fraction", meta_file);
-    m.airborne_fraction = numberField(s, "airborne_fraction", meta_file);
-    m.mean_slip_power = numberField(s, "mean_slip_power", meta_file);
-    m.simulated_time = numberField(s, "simulated_time", meta_file);
-    m.rolled = s.contains("first_rolling_s") && s["first_rolling_s"].is_number();
-    m.first_rolling_s = m.rolled ? s["first_rolling_s"].get<double>() : m.simulated_time;
+    m.seed = meta.seed;
+    m.mean_speed = s.mean_speed;
+    m.mean_abs_omega_z = s.mean_abs_omega_z;
+    m.slip_fraction = s.slip_fraction;
+    m.airborne_fraction = s.airborne_fraction;
+    m.mean_slip_power = s.mean_slip_power;
+    m.simulated_time = s.simulated_time;
+    m.rolled = s.first_rolling_s.has_value();
+    m.first_rolling_s = s.first_rolling_s.value_or(s.simulated_time);
     g.runs.push_back(m);
   }
   return g;

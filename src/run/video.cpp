@@ -20,6 +20,7 @@
 #include "scene/scene_params.h"
 #include "store/csv.h"
 #include "store/json_file.h"
+#include "store/records.h"
 
 namespace gso::run {
 
@@ -86,17 +87,17 @@ void fillSeries(render::Series& s, const char* name, std::array<uint8_t, 3> colo
 
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options) {
   const fs::path dir(run_dir);
-  const fs::path meta_file = dir / "meta.json";
+  const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
   if (!fs::exists(meta_file)) {
     throw UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
   }
   if (!fs::exists(dir / "trace.csv")) throw UserError("'" + run_dir + "' has meta.json but no trace.csv");
-  const nlohmann::json meta = store::readJsonFile(meta_file);
-  if (!meta.contains("params") || meta.value("status", "") != "complete") {
-    throw UserError(meta_file.string() + ": not the metadata of a complete gso run");
+  const store::RunRecord meta = store::RunRecord::read(meta_file);
+  if (meta.status != store::RunStatus::Complete) {
+    throw UserError(meta_file.string() + ": not the record of a complete gso run (it diverged: " + meta.error + ")");
   }
   const auto scene = newScene();
-  scene->table.loadYamlString(meta["params"].dump(), meta_file.string());
+  scene->table.loadYamlString(meta.params.dump(), meta_file.string());
   // Filming never changes the run: only video.* keys may be set (robot.type=barrel would draw another robot).
   for (const auto& o : options.overrides) {
     if (o.rfind("video.", 0) != 0) {

@@ -108,4 +108,33 @@ std::string metricNames(const std::vector<Metric>& metrics) {
   return s;
 }
 
+std::string metricsTable(bool markdown) {
+  auto in = [](const std::vector<Metric>& list, Metric m) {
+    for (const Metric x : list) {
+      if (x == m) return true;
+    }
+    return false;
+  };
+  std::string out = markdown ? "| metric | unit | written to | meaning |\n|---|---|---|---|\n" : "";
+  for (const MetricInfo& info : table()) {
+    std::vector<std::string> where;
+    if (in(runSummaryMetrics(), info.metric)) where.emplace_back("meta.json");
+    if (in(batchCsvMetrics(), info.metric)) where.emplace_back("summary.csv, runs.csv");
+    if (in(batchStatisticMetrics(), info.metric)) where.emplace_back("summary.json, cells.csv");
+    if (in(barrelMetrics(), info.metric))
+      where.emplace_back("barrel_runs.csv, barrel_cells.csv; reproduce's summary.json");
+    std::string files;
+    for (const std::string& w : where) files += (files.empty() ? "" : "; ") + w;
+    if (markdown) {
+      std::string meaning;
+      for (const char c : info.meaning) meaning += c == '|' ? std::string("\\|") : std::string(1, c);
+      out += fmt::format("| `{}` | {} | {} | {} |\n", info.name, std::string(info.unit) == "1" ? "—" : info.unit, files,
+                         meaning);
+    } else {
+      out += fmt::format("{}\t{}\t{}\t{}\n", info.name, info.unit, files, info.meaning);
+    }
+  }
+  return out;
+}
+
 }  // namespace gso::store

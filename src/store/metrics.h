@@ -59,6 +59,10 @@ const std::vector<Metric>& batchStatisticMetrics();
 // The measures of a Barrel study (barrel_runs.csv, barrel_cells.csv) and of the reproduction's Fig. 2.
 const std::vector<Metric>& barrelMetrics();
 
+// The table as `gso metrics` prints it: one line per metric (name, unit, where it is written, meaning), tab-separated
+// or as a Markdown table (the README's).
+std::string metricsTable(bool markdown);
+
 // "mean_speed, mean_abs_omega_z, distance": the names of `metrics`, for messages.
 std::string metricNames(const std::vector<Metric>& metrics);
 

@@ -1,6 +1,7 @@
 #include "store/run_dirs.h"
 
 #include <algorithm>
+#include <filesystem>
 
 #include <fmt/format.h>
 
@@ -9,6 +10,10 @@ namespace gso::store {
 std::string runDirName(long long index, long long runs) {
   const int width = std::max<int>(3, static_cast<int>(std::to_string(std::max(0LL, runs - 1)).size()));
   return fmt::format("run-{:0{}}", index, width);
+}
+
+std::string runLockPath(const std::string& batch_dir, const std::string& run_name) {
+  return (std::filesystem::path(batch_dir) / kLockDir / run_name).string();
 }
 
 }  // namespace gso::store

@@ -1,5 +1,5 @@
-// How a batch names the directories of its runs: the batch runner, reproduce and the figures all find runs
-// through this one function.
+// How a batch names the directories of its runs and their locks: the batch runner, reproduce and the figures all
+// find runs through these.
 #pragma once
 
 #include <string>
@@ -9,5 +9,10 @@ namespace gso::store {
 // "run-007" for run `index` (0-based) of a batch of `runs`: zero-padded to 3 digits, or to the width of the
 // last index past 1000 runs, so the names sort in run order.
 std::string runDirName(long long index, long long runs);
+
+// The directory of a batch's run locks (DIR/.locks), and the lock file of its run `name` (DIR/.locks/run-007): a
+// run is locked while a process looks at it or runs it (core/file_lock.h).
+inline constexpr const char* kLockDir = ".locks";
+std::string runLockPath(const std::string& batch_dir, const std::string& run_name);
 
 }  // namespace gso::store

@@ -27,6 +27,21 @@ TEST(Columns, TheReadmeTableIsTheSchema) {
       << "regenerate the README table with: build/gso columns " << scene << " --markdown";
 }
 
+// ... and what a run's summary and the tables hold with the output of `gso metrics` (store/metrics.h).
+TEST(Columns, TheReadmeMetricTableIsTheMetricTable) {
+  const std::string readme = gso::testing_support::readFile(std::string(GSO_SOURCE_DIR) + "/README.md");
+  const std::string begin = "<!-- gso metrics --markdown -->\n";
+  const std::string end = "<!-- end of gso metrics -->";
+  const size_t a = readme.find(begin);
+  ASSERT_NE(a, std::string::npos) << "README.md has no " << begin;
+  const size_t b = readme.find(end, a);
+  ASSERT_NE(b, std::string::npos);
+  EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), stdoutOf("metrics --markdown"))
+      << "regenerate the README table with: build/gso metrics --markdown";
+  EXPECT_NE(stdoutOf("metrics").find("mean_speed\tm/s\tmeta.json; summary.csv, runs.csv; summary.json, cells.csv\t"),
+            std::string::npos);
+}
+
 TEST(Columns, ListsTheBarrelsTwoSensors) {
   const std::string out = stdoutOf("columns " + std::string(GSO_SOURCE_DIR) + "/scenes/barrel_sine.yaml");
   EXPECT_NE(out.find("x0..x1\t-\t"), std::string::npos) << out;

@@ -28,11 +28,6 @@ using ::testing::HasSubstr;
 using ::testing::Not;
 const auto userErrorOf = testing_support::errorOf<UserError>;
 
-fs::path write(const fs::path& dir, const std::string& name, const std::string& text) {
-  std::ofstream(dir / name, std::ios::binary) << text;
-  return dir / name;
-}
-
 const auto errorOf = testing_support::errorOf<UserError>;
 
 void writeMeta(const fs::path& dir, double dt, long long control_interval, long long trace_every) {
