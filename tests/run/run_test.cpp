@@ -6,6 +6,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
+#include "core/error.h"
 #include "run/scenes.h"
 #include "support/test_files.h"
 
@@ -55,6 +56,25 @@ TEST(RunSummary, ARobotAtRestNeverRolls) {
   const nlohmann::json s = runSummary("rest", "controller: {type: constant, motors: [0, 0, 0]}\nduration: 90s\n");
   EXPECT_TRUE(s["first_rolling_s"].is_null());
   EXPECT_EQ(s["airborne_fraction"], 0.0);
+}
+
+// A campaign reads its scene file once: a scene opened from the source later is the file as it was read, however
+// the file has changed since (a sweep's cells and a batch's runs all see one version of the scene).
+TEST(SceneSource, OpensTheSceneAsTheFileWasWhenRead) {
+  const fs::path d = freshDir("run", "scene_source");
+  const std::string file = writeScene(d, "seed: 3\nduration: 2s\n");
+  const run::SceneSource source(file, {"duration=4s"});
+  writeScene(d, "seed: 9\nduration: 7s\nrobot: {type: barrel}\n");
+  const auto scene = source.open({"seed=5"});
+  EXPECT_EQ(scene->params.seed, 5) << "the overrides come after the file's values";
+  EXPECT_EQ(scene->params.duration, 4.0);
+  EXPECT_EQ(scene->params.robot.type, "sphere") << "the file's edit is not seen";
+  EXPECT_EQ(scene->file, file);
+  EXPECT_EQ(source.with({"duration=6s"}).open()->params.duration, 6.0);
+  EXPECT_EQ(source.open()->params.seed, 3);
+  fs::remove(file);
+  EXPECT_EQ(source.open()->params.seed, 3) << "nor its removal";
+  EXPECT_THROW(run::SceneSource(file, {}), UserError) << "a missing file is refused when the source is made";
 }
 
 }  // namespace
