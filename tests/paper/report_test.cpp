@@ -212,5 +212,15 @@ TEST(Report, ThePublishedReportLinksOnlyWhatIsThere) {
   }
 }
 
+// The committed summary is a record of the current format, and the committed reports are what it says: regenerated
+// by scripts/publish-results whenever either changes.
+TEST(Report, ThePublishedReportIsItsSummarysReport) {
+  const std::string dir = std::string(GSO_SOURCE_DIR) + "/docs/results/";
+  const store::PaperSummary s = store::PaperSummary::fromJson(
+      json::parse(testing_support::readFile(dir + "summary.json")), dir + "summary.json", sphereClaimKeys());
+  EXPECT_EQ(paper::reportMarkdown(s), testing_support::readFile(dir + "report.md"));
+  EXPECT_EQ(paper::reportHtml(s), testing_support::readFile(dir + "report.html"));
+}
+
 }  // namespace
 }  // namespace gso::paper
