@@ -194,9 +194,7 @@ long long packetsInFile(const std::string& file) {
 
 }  // namespace
 
-VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params,
-                           WriteHook hook)
-    : path_(path), codec_(codecName(params.codec)), width_(width), height_(height), hook_(std::move(hook)) {
+void VideoEncoder::checkSettings(double fps, int width, int height, const EncoderParams& params) {
   validate(params);
   if (!(fps > 0.0 && fps <= 240.0)) {
     std::ostringstream s;
@@ -211,6 +209,12 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
     throw UserError("video: resolution " + std::to_string(width) + "x" + std::to_string(height) +
                     " must be even in both directions (4:2:0 chroma)");
   }
+}
+
+VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params,
+                           WriteHook hook)
+    : path_(path), codec_(codecName(params.codec)), width_(width), height_(height), hook_(std::move(hook)) {
+  checkSettings(fps, width, height, params);
   const fs::path p(path);
   if (!p.has_extension() || p.stem().empty()) {
     throw UserError("video: path '" + path +

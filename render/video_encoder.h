@@ -58,6 +58,9 @@ class VideoEncoder {
   // the encoder or the file. H.264 falls back to mp4v with a warning on stderr when libx264 is missing.
   VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params = {},
                WriteHook hook = {});
+  // The constructor's checks of the settings alone (encoder parameters, fps, size), for a caller that checks
+  // them before it has anything to film.
+  static void checkSettings(double fps, int width, int height, const EncoderParams& params);
   // Without finish(): stops the encoder thread and deletes the partial file.
   ~VideoEncoder();
   VideoEncoder(const VideoEncoder&) = delete;

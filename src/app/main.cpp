@@ -9,11 +9,14 @@
 #include <CLI/CLI.hpp>
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <new>
 #include <optional>
 
@@ -22,6 +25,7 @@
 #include "campaign/sweep.h"
 #include "core/error.h"
 #include "core/process.h"
+#include "core/quote.h"
 #include "core/version.h"
 #include "paper/figures.h"
 #include "paper/reproduce.h"
@@ -35,6 +39,7 @@
 #include "run/video.h"
 #include "scene/scene_params.h"
 #include "store/metrics.h"
+#include "store/records.h"
 
 namespace {
 
@@ -134,6 +139,8 @@ void reportVideo(const gso::run::VideoResult& v) {
 int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
+  // Every video.* setting is checked before the run, which would otherwise be simulated and left without its video.
+  if (video) gso::run::checkFilming(scene.params);
   gso::run::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
@@ -199,6 +206,48 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
   return 0;
 }
 
+// The one parse of a number flag: the whole text an integer in [lo, hi], or a finite real in (lo, hi], refused
+// with the text the user typed otherwise (CLI11's own conversion clamped 99999999999999999999 to the largest long
+// long, which then passed as a seed, and reported "-5" as the seed it made of it).
+long long integerFlag(const std::string& flag, const std::string& text, long long lo, long long hi) {
+  long long v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || v < lo || v > hi) {
+    throw gso::UserError(fmt::format("{} {} is not an integer from {} to {}", flag, gso::quoteValue(text), lo, hi));
+  }
+  return v;
+}
+
+double realFlag(const std::string& flag, const std::string& text, double lo, double hi) {
+  double v = 0;
+  const char* end = text.data() + text.size();
+  const auto [ptr, ec] = std::from_chars(text.data(), end, v);
+  if (text.empty() || ec != std::errc() || ptr != end || !std::isfinite(v) || !(v > lo && v <= hi)) {
+    throw gso::UserError(
+        fmt::format("{} {} is not a number above {} and at most {}", flag, gso::quoteValue(text), lo, hi));
+  }
+  return v;
+}
+
+template <class T>
+CLI::Option* addInteger(CLI::App* cmd, const std::string& flag, T& target, long long lo, long long hi,
+                        const std::string& description) {
+  return cmd->add_option_function<std::string>(
+      flag,
+      [&target, flag, lo, hi](const std::string& text) { target = static_cast<T>(integerFlag(flag, text, lo, hi)); },
+      description);
+}
+
+CLI::Option* addReal(CLI::App* cmd, const std::string& flag, std::optional<double>& target, double lo, double hi,
+                     const std::string& description) {
+  return cmd->add_option_function<std::string>(
+      flag, [&target, flag, lo, hi](const std::string& text) { target = realFlag(flag, text, lo, hi); }, description);
+}
+
+constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
+constexpr long long kMaxJobs = 1000000;
+
 struct SlurmFlags {
   bool enabled = false;
   gso::campaign::SlurmOptions options;
@@ -210,9 +259,11 @@ void addShardAndSlurmFlags(CLI::App* cmd, SlurmFlags& f) {
   cmd->add_flag("--slurm", f.enabled, "submit to Slurm as an array job of shards and a merge job (sbatch)");
   cmd->add_option("--partition", f.options.partition, "Slurm partition (with --slurm)");
   cmd->add_option("--time", f.options.time, "Slurm time limit per task, e.g. 2:00:00 (with --slurm)");
-  cmd->add_option("--cpus-per-task", f.options.cpus_per_task, "CPUs, and gso jobs, per task (with --slurm; 1)");
-  cmd->add_option("--max-parallel", f.options.max_parallel, "at most K tasks at once (with --slurm)");
-  cmd->add_option("--shards", f.options.shards, "array tasks (with --slurm; default: runs / cpus-per-task)");
+  addInteger(cmd, "--cpus-per-task", f.options.cpus_per_task, 1, 4096,
+             "CPUs, and gso jobs, per task (with --slurm; 1)");
+  addInteger(cmd, "--max-parallel", f.options.max_parallel, 0, kMaxJobs, "at most K tasks at once (with --slurm)");
+  addInteger(cmd, "--shards", f.options.shards, 0, kMaxJobs,
+             "array tasks (with --slurm; default: runs / cpus-per-task)");
   cmd->add_option("--sbatch-arg", f.options.sbatch_args, "one more sbatch option, e.g. --account=abc (repeatable)");
   cmd->add_flag("--dry-run", f.options.dry_run, "with --slurm: write DIR/slurm/*.sh and print the commands only");
 }
@@ -368,14 +419,14 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
 
 int cmdMerge(const std::string& dir) {
   std::error_code ec;
-  if (fs::exists(fs::path(dir) / "sweep.json", ec)) {
+  if (fs::exists(fs::path(dir) / gso::store::SweepRecord::kFile, ec)) {
     const auto r = gso::campaign::mergeSweep(dir);
     std::fprintf(stderr,
                  "gso: merged a sweep of %lld cells: %lld runs complete, %lld failed -> %s/runs.csv, cells.csv\n",
                  r.cells, r.complete, r.failed, dir.c_str());
     return r.failed > 0 ? kExitDiverged : 0;
   }
-  if (!fs::exists(fs::path(dir) / "batch.json", ec)) {
+  if (!fs::exists(fs::path(dir) / gso::store::BatchRecord::kFile, ec)) {
     throw gso::UserError("'" + dir + "' holds neither a batch (batch.json) nor a sweep (sweep.json)");
   }
   const auto r = gso::campaign::mergeBatch(gso::campaign::readBatchRecord(dir));
@@ -490,9 +541,10 @@ int main(int argc, char** argv) {
   gso::campaign::BatchOptions batch_opt;
   CLI::App* batch = app.add_subcommand("batch", "run a scene for N seeds on a thread pool; resumable");
   batch->add_option("scene", batch_opt.scene_file, "scene file (YAML), or the name of a shipped scene")->required();
-  batch->add_option("--runs", batch_opt.runs, "number of runs (seeds seed0 .. seed0+N-1)")->required();
-  batch->add_option("--seed0", batch_opt.seed0, "first seed (default 0)");
-  batch->add_option("--jobs", batch_opt.jobs, "worker threads (default: number of cores)");
+  addInteger(batch, "--runs", batch_opt.runs, 1, gso::store::kMaxRuns, "number of runs (seeds seed0 .. seed0+N-1)")
+      ->required();
+  addInteger(batch, "--seed0", batch_opt.seed0, 0, kMaxSeed, "first seed (default 0)");
+  addInteger(batch, "--jobs", batch_opt.jobs, 0, kMaxJobs, "worker threads (default: number of cores)");
   batch->add_option("--out", batch_opt.out_dir, "batch directory: run-NNN/, summary.csv, summary.json")->required();
   batch->add_option("--set", batch_opt.overrides, "override a parameter: key.path=value (repeatable)");
 
@@ -506,9 +558,10 @@ int main(int argc, char** argv) {
   sweep->add_option("scene", sweep_opt.scene_file, "scene file (YAML), or the name of a shipped scene")->required();
   sweep->add_option("--grid", sweep_grid, "key=v1,v2,...: one axis of the grid (repeatable; cells: the product)")
       ->required();
-  sweep->add_option("--runs", sweep_opt.runs, "seeds per cell (seed0 .. seed0+N-1)")->required();
-  sweep->add_option("--seed0", sweep_opt.seed0, "first seed (default 0)");
-  sweep->add_option("--jobs", sweep_opt.jobs, "worker threads (default: number of cores)");
+  addInteger(sweep, "--runs", sweep_opt.runs, 1, gso::store::kMaxRuns, "seeds per cell (seed0 .. seed0+N-1)")
+      ->required();
+  addInteger(sweep, "--seed0", sweep_opt.seed0, 0, kMaxSeed, "first seed (default 0)");
+  addInteger(sweep, "--jobs", sweep_opt.jobs, 0, kMaxJobs, "worker threads (default: number of cores)");
   sweep->add_option("--out", sweep_opt.out_dir, "sweep directory: sweep.json, one batch per cell, runs.csv, cells.csv")
       ->required();
   sweep->add_option("--set", sweep_opt.overrides, "override a parameter in every cell: key.path=value (repeatable)");
@@ -537,11 +590,11 @@ int main(int argc, char** argv) {
   bool repro_no_video = false;
   CLI::App* reproduce = app.add_subcommand("reproduce", "rerun the paper's experiments; write figures and a report");
   reproduce->add_flag("--quick", repro.quick, "4 + 4 runs of 10 minutes instead of 20 + 20 of 60");
-  reproduce->add_option("--jobs", repro.jobs, "worker threads (default: number of cores)");
+  addInteger(reproduce, "--jobs", repro.jobs, 0, kMaxJobs, "worker threads (default: number of cores)");
   reproduce->add_option("--out", repro.out_dir, "output directory (default: outputs/paper)");
-  reproduce->add_option("--runs", repro.runs, "runs per group (overrides the scale)");
-  reproduce->add_option("--duration", repro.duration, "simulated seconds per Sphere run (overrides the scale)");
-  reproduce->add_option("--barrel-duration", repro.barrel_duration, "simulated seconds of the Barrel run");
+  addInteger(reproduce, "--runs", repro.runs, 2, 10000, "runs per group (overrides the scale)");
+  addReal(reproduce, "--duration", repro.duration, 0.0, 1e6, "simulated seconds per Sphere run (overrides the scale)");
+  addReal(reproduce, "--barrel-duration", repro.barrel_duration, 0.0, 1e6, "simulated seconds of the Barrel run");
   reproduce->add_option("--scenes", repro.scenes_dir,
                         "directory of the scene files (default: the installed share/gso/scenes, or the source "
                         "tree's scenes/ when run from the build directory)");
@@ -570,6 +623,16 @@ int main(int argc, char** argv) {
   golden->add_option("--dir", golden_dir,
                      "golden directory (default: the source tree's tests/golden, when run from the build directory)");
 
+  // An unknown command is named (CLI11 says only "A subcommand is required").
+  if (argc > 1 && argv[1][0] != '-') {
+    std::vector<std::string> names;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) names.push_back(sub->get_name());
+    if (std::find(names.begin(), names.end(), argv[1]) == names.end()) {
+      std::fprintf(stderr, "gso: error: unknown command %s (commands: %s; gso --help)\n",
+                   gso::quoteValue(argv[1]).c_str(), fmt::format("{}", fmt::join(names, ", ")).c_str());
+      return kExitUserError;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -578,6 +641,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     app.exit(e);
+    return kExitUserError;
+  } catch (const gso::UserError& e) {  // a number flag's own check (integerFlag, realFlag)
+    std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitUserError;
   }
 

@@ -37,7 +37,12 @@ using nlohmann::json;
 constexpr const char* kSeedSource = "batch seed";
 constexpr const char* kSummaryFiles[] = {"summary.csv", store::BatchSummary::kFile, "timing.json"};
 
-std::vector<std::string> seedOverride(long long seed) { return {"seed=" + std::to_string(seed)}; }
+// The scene of the batch's run with this seed.
+std::unique_ptr<Scene> openRun(const run::SceneSource& source, long long seed) {
+  auto scene = source.open();
+  scene->table.applyValue("seed", std::to_string(seed), kSeedSource);
+  return scene;
+}
 
 }  // namespace
 
@@ -51,7 +56,10 @@ bool holdsFinishedRuns(const std::string& dir) {
   std::error_code ec;
   for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
     if (it->path().filename().string().rfind("run-", 0) != 0) continue;
-    if (fs::exists(it->path() / "meta.json", ec) || fs::exists(it->path() / "error.json", ec)) return true;
+    if (fs::exists(it->path() / store::RunRecord::kCompleteFile, ec) ||
+        fs::exists(it->path() / store::RunRecord::kDivergedFile, ec)) {
+      return true;
+    }
   }
   return false;
 }
@@ -77,33 +85,40 @@ store::BatchRecord batchRecord(const BatchOptions& o, const json& params0) {
   store::BatchRecord r;
   r.scene_file = recordedScenePath(o.scene_file);
   r.overrides = o.overrides;
-  r.override_values = overrideValues(params0, o.overrides);
   r.runs = o.runs;
   r.seed0 = o.seed0;
   r.params = params0;
   return r;
 }
 
-// Refuses to mix two different batches in one directory; the params may differ (an edited scene file),
-// which only reruns the affected runs. Returns the record on disk, or nothing when there is none (or when it
-// differs but the directory holds no finished run, so there is nothing to protect).
-std::optional<store::BatchRecord> checkSameBatch(const fs::path& dir, const store::BatchRecord& wanted) {
+// The record in dir/batch.json, or nothing when there is none. Throws UserError naming the file (and the field)
+// when it cannot be read as a batch record.
+std::optional<store::BatchRecord> recordOnDisk(const fs::path& dir) {
   std::error_code ec;
   const fs::path file = dir / store::BatchRecord::kFile;
   if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return std::nullopt;
-  if (!holdsFinishedRuns(dir.string())) return std::nullopt;
   const std::optional<json> read = store::readJsonFileIfValid(file);  // a directory in its place is named
-  std::optional<store::BatchRecord> old;
-  try {
-    if (read) old = store::BatchRecord::fromJson(*read, file);
-  } catch (const UserError&) {
-  }
-  if (!old) {
+  if (!read) {
     throw UserError(
         fmt::format("'{}' is not a batch record (unreadable JSON); remove it or use another "
                     "output directory",
                     file.string()));
   }
+  try {
+    return store::BatchRecord::fromJson(*read, file);
+  } catch (const UserError& e) {
+    throw UserError(fmt::format("{}; remove it or use another output directory", e.what()));
+  }
+}
+
+// Refuses to mix two different batches in one directory; the params may differ (an edited scene file), which
+// only reruns the affected runs. Returns the record on disk, or nothing when there is none (or when it differs
+// but the directory holds no finished run, so there is nothing to protect).
+std::optional<store::BatchRecord> checkSameBatch(const fs::path& dir, const store::BatchRecord& wanted) {
+  std::error_code ec;
+  if (fs::symlink_status(dir / store::BatchRecord::kFile, ec).type() == fs::file_type::not_found) return std::nullopt;
+  if (!holdsFinishedRuns(dir.string())) return std::nullopt;
+  const std::optional<store::BatchRecord> old = recordOnDisk(dir);
   const std::vector<std::string> diffs = old->differencesFrom(wanted);
   if (!diffs.empty()) {
     throw UserError(fmt::format("'{}' holds a different batch ({}: {}); use another output directory or remove it",
@@ -112,12 +127,11 @@ std::optional<store::BatchRecord> checkSameBatch(const fs::path& dir, const stor
   return old;
 }
 
-// More runs than this in one batch is a typo, and would only fill memory with the plan.
-constexpr long long kMaxRuns = 1000000;
-
 void checkOptions(const BatchOptions& o) {
   if (o.runs < 1) throw UserError(fmt::format("--runs must be at least 1, got {}", o.runs));
-  if (o.runs > kMaxRuns) throw UserError(fmt::format("--runs must be at most {}, got {}", kMaxRuns, o.runs));
+  if (o.runs > store::kMaxRuns) {
+    throw UserError(fmt::format("--runs must be at most {}, got {}", store::kMaxRuns, o.runs));
+  }
   if (o.scene_file.empty()) throw UserError("a batch needs a scene file");
   if (o.out_dir.empty()) throw UserError("a batch needs an output directory");
   if (o.seed0 >= 0 && o.runs - 1 > std::numeric_limits<long long>::max() - o.seed0) {
@@ -131,14 +145,17 @@ struct Prepared {
   BatchOptions o;
   run::SceneSource source;
   store::BatchRecord record;
+  std::shared_ptr<FileLock> lock;  // the directory's batch lock, held shared while the batch runs
 };
 
 // Every refusal happens here, before anything is written.
 Prepared validate(const BatchOptions& o) {
   checkOptions(o);
-  Prepared p{o, o.source ? o.source->with({}) : run::SceneSource(o.scene_file, o.overrides), {}};
-  p.source.open(seedOverride(o.seed0 + o.runs - 1));
-  p.record = batchRecord(o, p.source.open(seedOverride(o.seed0))->table.toJson());
+  Prepared p{o, o.source ? o.source->with({}) : run::SceneSource(o.scene_file, o.overrides), {}, nullptr};
+  openRun(p.source, o.seed0 + o.runs - 1);
+  p.record = batchRecord(o, openRun(p.source, o.seed0)->table.toJson());
+  // The values the overrides give, before the batch sets the seed (a --set seed=7 is recorded as 7).
+  p.record.override_values = overrideValues(p.source.open()->table.toJson(), o.overrides);
   checkSameBatch(fs::path(o.out_dir), p.record);
   return p;
 }
@@ -149,11 +166,39 @@ void createDirectory(Prepared& p) {
   const fs::path dir(p.o.out_dir);
   ensureWritableDirectory(p.o.out_dir);
   ensureWritableDirectory((dir / store::kLockDir).string());
+  // Every gso process working on the directory holds its batch lock shared, from before the record is made
+  // until it is done; the record is replaced only under the lock held alone.
+  p.lock = std::make_shared<FileLock>(store::batchLockPath(p.o.out_dir), FileLock::Mode::Shared);
+  if (!p.lock->locked()) {
+    throw UserError(fmt::format("'{}': another gso process is replacing its batch record; try again", p.o.out_dir));
+  }
   const fs::path record_file = dir / store::BatchRecord::kFile;
   const std::string text = p.record.toJson().dump(2) + "\n";
   if (createFileExclusively(record_file.string(), text)) return;
-  const std::optional<store::BatchRecord> old = checkSameBatch(dir, p.record);
-  if (!old || old->toJson() != p.record.toJson()) writeFileAtomically(record_file.string(), text);
+  // Another batch whose runs the directory holds is refused; a record that protects no run may be replaced, even
+  // one that cannot be read (a corrected command is not refused).
+  std::optional<store::BatchRecord> old = checkSameBatch(dir, p.record);
+  if (!old) {
+    try {
+      old = recordOnDisk(dir);
+    } catch (const UserError&) {
+    }
+  }
+  if (old && old->toJson() == p.record.toJson()) return;  // this batch, as another shard or an earlier run made it
+  // Another record (this batch with edited parameters, or another batch that has no finished run yet): replaced
+  // only when no other gso process works on the directory, so two batches started together never both run.
+  if (!p.lock->change(FileLock::Mode::Exclusive)) {
+    const std::vector<std::string> diffs = old ? old->differencesFrom(p.record) : std::vector<std::string>{};
+    throw UserError(
+        fmt::format("'{}' holds {} that another gso process is running{}; wait for it, or use another output directory",
+                    p.o.out_dir,
+                    !old            ? "a batch record"
+                    : diffs.empty() ? "this batch with other parameters"
+                                    : "a different batch",
+                    diffs.empty() ? "" : fmt::format(" ({}: {})", store::BatchRecord::kFile, fmt::join(diffs, "; "))));
+  }
+  writeFileAtomically(record_file.string(), text);
+  p.lock->change(FileLock::Mode::Shared);
 }
 
 json paramsOfRun(const Prepared& p, long long index) {
@@ -183,7 +228,7 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
     report.outcome = Outcome::Busy;
     return report;
   }
-  const auto scene = p.source.open(seedOverride(o.seed0 + index));
+  const auto scene = openRun(p.source, o.seed0 + index);
   const store::RunCheck check = store::checkRun(dir, scene->table.toJson());
   if (check.state == store::RunCheck::State::Complete) {
     report.outcome = Outcome::Kept;
@@ -428,8 +473,6 @@ BatchResult runBatch(const BatchOptions& o) {
 }
 
 BatchOptions readBatchRecord(const std::string& dir) {
-  const fs::path file = fs::path(dir) / store::BatchRecord::kFile;
-  if (!fs::exists(file)) throw UserError("'" + dir + "' holds no batch (no batch.json)");
   const store::BatchRecord r = store::BatchRecord::read(dir);
   BatchOptions o;
   o.scene_file = r.scene_file;
@@ -444,7 +487,7 @@ BatchOptions readBatchRecord(const std::string& dir) {
 namespace {
 
 // A recorded batch, for its summaries: no scene is opened, so a batch merges after its scene file is gone.
-Prepared preparedFromRecord(const BatchOptions& o) { return {o, {}, store::BatchRecord::read(o.out_dir)}; }
+Prepared preparedFromRecord(const BatchOptions& o) { return {o, {}, store::BatchRecord::read(o.out_dir), nullptr}; }
 
 }  // namespace
 

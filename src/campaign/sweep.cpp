@@ -239,9 +239,6 @@ SweepResult runSweep(const SweepOptions& o) {
 }
 
 SweepOptions readSweepRecord(const std::string& dir) {
-  if (!fs::exists(fs::path(dir) / store::SweepRecord::kFile)) {
-    throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  }
   const store::SweepRecord r = store::SweepRecord::read(dir);
   SweepOptions o;
   o.scene_file = r.scene_file;
@@ -259,7 +256,7 @@ SweepResult mergeSweep(const std::string& dir) {
   std::vector<MissingRun> missing;
   for (const SweepCell& c : cells) {
     const BatchOptions b = cellBatch(o, c, nullptr);
-    if (!fs::exists(fs::path(b.out_dir) / "batch.json")) {
+    if (!fs::exists(fs::path(b.out_dir) / store::BatchRecord::kFile)) {
       for (long long i = 0; i < o.runs; ++i) {
         missing.push_back({(fs::path(b.out_dir) / store::runDirName(i, o.runs)).string(), o.seed0 + i, "not run"});
       }

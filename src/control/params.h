@@ -165,7 +165,6 @@ struct HomeokineticParams {
   static HomeokineticParams exactGradient();
 };
 
-// What closes the loop, and the parameters of each kind of controller.
 // Every parameter with a scene key and a range, with where its value is: the one list by which validate()
 // checks a struct built in code, and against which a test checks the scene's ranges (tests/scene).
 template <class P>
@@ -198,6 +197,7 @@ inline constexpr Bounded<HomeokineticParams> kHomeokineticBounds[] = {
     {limits::kPinvRegularisation, [](const HomeokineticParams& p) -> double { return p.pinv_regularisation; }},
 };
 
+// What closes the loop, and the parameters of each kind of controller.
 enum class ControllerType { Constant, Sine, Homeokinetic };
 
 struct ControllerParams {

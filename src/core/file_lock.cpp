@@ -10,20 +10,36 @@
 
 namespace gso {
 
-FileLock::FileLock(const std::string& path) {
+namespace {
+
+// Tries to set the whole file's OFD lock to `mode` without waiting; false when another holder stands in the way.
+bool setLock(int fd, FileLock::Mode mode, int& error) {
+  struct flock fl {};
+  fl.l_type = mode == FileLock::Mode::Exclusive ? F_WRLCK : F_RDLCK;
+  fl.l_whence = SEEK_SET;
+  if (::fcntl(fd, F_OFD_SETLK, &fl) == 0) return true;
+  error = errno == EAGAIN || errno == EACCES ? 0 : errno;
+  return false;
+}
+
+}  // namespace
+
+FileLock::FileLock(const std::string& path, Mode mode) {
   fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC | O_NOFOLLOW, 0644);
   if (fd_ < 0) throw UserError("cannot open the lock file '" + path + "': " + std::strerror(errno));
-  struct flock fl {};
-  fl.l_type = F_WRLCK;
-  fl.l_whence = SEEK_SET;
-  if (::fcntl(fd_, F_OFD_SETLK, &fl) == 0) {
+  int error = 0;
+  if (setLock(fd_, mode, error)) {
     locked_ = true;
-  } else if (errno != EAGAIN && errno != EACCES) {
-    const int e = errno;
+  } else if (error != 0) {
     ::close(fd_);
     fd_ = -1;
-    throw UserError("cannot lock '" + path + "': " + std::strerror(e));
+    throw UserError("cannot lock '" + path + "': " + std::strerror(error));
   }
+}
+
+bool FileLock::change(Mode mode) {
+  int error = 0;
+  return locked_ && setLock(fd_, mode, error);
 }
 
 FileLock::~FileLock() {

@@ -12,7 +12,7 @@ add_library(gso_paper STATIC
 )
 gso_module_headers(gso_paper paper ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_paper
-  PUBLIC gso_store gso_core nlohmann_json::nlohmann_json  # report.h takes a summary as JSON
+  PUBLIC gso_store gso_core  # report.h takes a store::PaperSummary
   PRIVATE gso_campaign gso_run gso_scene fmt::fmt)
 
 # The figures' shared gnuplot style (figure_style.gp) is built in, so gso draws the same figures from any working

@@ -50,12 +50,16 @@ TraceTiming readTraceTiming(const std::string& run_dir) {
 }
 
 BarrelTrace readBarrelTrace(const std::string& trace_csv) {
-  // phi_residual is inf while C is zero; nan is kept too and left out of the median.
+  // phi_residual is inf while C is zero; nan is kept too and left out of the median. Every other value is finite
+  // and the time increases (store::readTrace, as every figure reads a trace).
   using namespace run::column;
-  std::vector<std::string> names{kTime, kPhi, kPhiResidual};
-  for (const char* n : kOmega) names.push_back(n);
-  for (const char* n : kQuaternion) names.push_back(n);
-  auto c = store::readColumns(trace_csv, names, {}, store::NonFinite::Accept);
+  store::TraceRequest request;
+  request.time_column = kTime;
+  request.columns = {kPhi, kPhiResidual};
+  for (const char* n : kOmega) request.columns.emplace_back(n);
+  for (const char* n : kQuaternion) request.columns.emplace_back(n);
+  request.may_be_non_finite = {kPhiResidual};
+  auto c = store::readTrace(trace_csv, request);
   BarrelTrace b;
   b.t = std::move(c[kTime]);
   b.omega_x = std::move(c[kOmega[0]]);

@@ -49,9 +49,6 @@ double measure(const BarrelAnalysis& a, store::Metric m, double duration) {
 }  // namespace
 
 long long writeBarrelStudyTables(const std::string& dir) {
-  if (!fs::exists(fs::path(dir) / store::SweepRecord::kFile)) {
-    throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  }
   const store::SweepRecord o = store::SweepRecord::read(dir);
   const std::vector<store::SweepCell> cells = campaign::sweepCells(o.grid);
   const std::vector<store::Metric>& metrics = store::barrelMetrics();
@@ -71,8 +68,8 @@ long long writeBarrelStudyTables(const std::string& dir) {
     std::vector<std::vector<double>> columns(metrics.size());
     for (long long i = 0; i < o.runs; ++i) {
       const fs::path run = fs::path(dir) / cell.dir / store::runDirName(i, o.runs);
-      const std::optional<json> meta = store::readJsonFileIfValid(run / store::RunRecord::kCompleteFile);
-      if (!meta || meta->value("status", "") != "complete") continue;
+      const fs::path meta = run / store::RunRecord::kCompleteFile;
+      if (!fs::exists(meta) || store::RunRecord::read(meta).status != store::RunStatus::Complete) continue;
       const BarrelAnalysis a = analyseBarrelRun(run.string());
       const double duration = a.roll_smooth.empty() ? 0.0 : a.timing.rowInterval() * (a.roll_smooth.size() - 1);
       fmt::format_to(r, "{}{},{}", prefix, i, o.seed0 + i);

@@ -31,8 +31,10 @@ namespace fs = std::filesystem;
 // The trace of one run as (minutes, value of column `name`); |value| when `absolute`.
 void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, std::vector<double>& t_min,
              std::vector<double>& v) {
-  auto cols =
-      store::readColumns((run_dir / "trace.csv").string(), {run::column::kTime, name}, {}, store::NonFinite::Reject);
+  store::TraceRequest request;
+  request.time_column = run::column::kTime;
+  request.columns = {name};
+  auto cols = store::readTrace((run_dir / "trace.csv").string(), request);
   t_min.clear();
   v.clear();
   const std::vector<double>& t = cols[run::column::kTime];
@@ -117,7 +119,6 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
                              fmt::format("set terminal pdfcairo size {}in,{}in font 'sans,8'\nset output {}\n",
                                          width / 100.0, height / 100.0, gnuplotString(pdf + ".partial")) +
                              figure;
-  writeFileAtomically(base + ".gp", script);
   // gnuplot gets the script's name as one argument: no shell sees any path.
   if (findOnPath("gnuplot").empty()) {
     throw UserError(
@@ -126,19 +127,21 @@ void plotFigure(const std::string& base, const std::string& data, const std::str
                     base));
   }
   // In UTC (env, not a shell), so that the PDF's date has the same form in every time zone before it is fixed.
-  const ProcessResult r = runProcess({"env", "TZ=UTC0", "gnuplot", base + ".gp"});
+  // The script stands beside the figures only with them: under a temporary name until gnuplot has drawn them all.
+  writeFileAtomically(base + ".gp.partial", script);
+  const ProcessResult r = runProcess({"env", "TZ=UTC0", "gnuplot", base + ".gp.partial"});
   if (r.exit_status != 0) {
-    for (const auto& f : {png, svg, pdf}) std::filesystem::remove(f + ".partial");
+    for (const auto& f : {png, svg, pdf, base + ".gp"}) std::filesystem::remove(f + ".partial");
     std::string why = r.err;
     while (!why.empty() && why.back() == '\n') why.pop_back();
     throw UserError(
-        fmt::format("gnuplot failed on '{}.gp' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
+        fmt::format("gnuplot failed on '{}' (exit {}): {}", base, r.exit_status, why.empty() ? "no message" : why));
   }
   if (std::filesystem::exists(pdf + ".partial")) fixPdfCreationDate(pdf + ".partial");
-  for (const auto& f : {png, svg, pdf}) {
+  for (const auto& f : {png, svg, pdf, base + ".gp"}) {
     std::error_code ec;
     std::filesystem::rename(f + ".partial", f, ec);
-    if (ec) throw UserError(fmt::format("gnuplot wrote no '{}.partial' ({}); see '{}.gp'", f, ec.message(), base));
+    if (ec) throw UserError(fmt::format("gnuplot wrote no '{}.partial' ({})", f, ec.message()));
   }
 }
 
@@ -237,9 +240,10 @@ void plotGroupsFigure(const std::string& guided_dir, const std::string& unguided
 }
 
 void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const std::string& base) {
-  auto c =
-      store::readColumns((fs::path(run_dir) / "trace.csv").string(),
-                         {"t", "x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", "phi"}, {}, store::NonFinite::Accept);
+  store::TraceRequest request;
+  request.time_column = run::column::kTime;
+  request.columns = {"x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", run::column::kPhi};
+  auto c = store::readTrace((fs::path(run_dir) / "trace.csv").string(), request);
   const std::vector<double>& t = c["t"];
   const size_t n = t.size();
   GSO_CHECK(a.roll_smooth.size() == n, "the Barrel's analysis is of another trace");
@@ -289,9 +293,6 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
 
 void plotSweepFigure(const std::string& dir, const std::string& x_key, const std::string& metric,
                      const std::string& by_key, const std::string& base, const std::vector<std::string>& where) {
-  if (!fs::exists(fs::path(dir) / store::SweepRecord::kFile)) {
-    throw UserError("'" + dir + "' holds no sweep (no sweep.json)");
-  }
   const store::SweepRecord sweep = store::SweepRecord::read(dir);
   const store::GridAxis* x = nullptr;
   const store::GridAxis* by = nullptr;

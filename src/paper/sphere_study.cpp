@@ -63,13 +63,19 @@ Group readGroup(const fs::path& batch_dir) {
           fmt::format("'{}': the run is not complete: rerun bench/sphere-study, which resumes", meta_file.string()));
     }
     const store::RunSummary& s = meta.summary;
+    if (!s.slip_fraction || !s.airborne_fraction || !s.mean_slip_power) {
+      throw UserError(
+          fmt::format("'{}': the run's summary has no contact measures (slip_fraction, "
+                      "airborne_fraction, mean_slip_power): it was run by an older gso; run it again",
+                      meta_file.string()));
+    }
     RunMeasures m;
     m.seed = meta.seed;
     m.mean_speed = s.mean_speed;
     m.mean_abs_omega_z = s.mean_abs_omega_z;
-    m.slip_fraction = s.slip_fraction;
-    m.airborne_fraction = s.airborne_fraction;
-    m.mean_slip_power = s.mean_slip_power;
+    m.slip_fraction = *s.slip_fraction;
+    m.airborne_fraction = *s.airborne_fraction;
+    m.mean_slip_power = *s.mean_slip_power;
     m.simulated_time = s.simulated_time;
     m.rolled = s.first_rolling_s.has_value();
     m.first_rolling_s = s.first_rolling_s.value_or(s.simulated_time);

@@ -1,5 +1,6 @@
 #include "run/run.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -77,7 +78,8 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   const fs::path dir(options.out_dir);
   // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
   RunResult result;
-  for (const char* stale : {"meta.json", "error.json", "trace.csv", "trace.csv.tmp", "video.mp4"}) {
+  for (const char* stale :
+       {store::RunRecord::kCompleteFile, store::RunRecord::kDivergedFile, "trace.csv", "trace.csv.tmp", "video.mp4"}) {
     std::error_code ec;
     if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
     removeOldFile((dir / stale).string());
@@ -178,11 +180,11 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   s.std_abs_omega_z = omega_z.stddev();
   s.displacement = std::hypot(end.position[0] - start.position[0], end.position[1] - start.position[1]);
   s.simulated_time = end.time;
-  if (contact_samples > 0) {
-    s.airborne_fraction = static_cast<double>(airborne) / contact_samples;
-    s.slip_fraction = static_cast<double>(slipping) / contact_samples;
-    s.mean_slip_power = slip_energy / contact_samples;
-  }
+  // 0 over no sample (a run of one control step), as always.
+  const double samples = static_cast<double>(std::max(contact_samples, 1LL));
+  s.airborne_fraction = static_cast<double>(airborne) / samples;
+  s.slip_fraction = static_cast<double>(slipping) / samples;
+  s.mean_slip_power = slip_energy / samples;
   // The last minute counts only when whole.
   if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
   if (first_rolling >= 0) s.first_rolling_s = first_rolling;

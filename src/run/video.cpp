@@ -85,6 +85,45 @@ void fillSeries(render::Series& s, const char* name, std::array<uint8_t, 3> colo
 
 }  // namespace
 
+namespace {
+
+constexpr double kMaxFrames = 1e6;  // 9 hours at 30 fps
+
+// The frames of filming t_start to t_end; refused beyond kMaxFrames.
+long long frameCount(const render::VideoParams& v, double t_start, double t_end) {
+  const double frame_count = std::floor((t_end - t_start) * v.fps / v.playback_speed + 1e-9) + 1;
+  if (!(frame_count <= kMaxFrames)) {
+    throw UserError(
+        fmt::format("filming {} s to {} s at {} fps and playback speed {} would take {:.3g} frames, "
+                    "more than {:.0f}: set video.start and video.end, or video.playback_speed",
+                    t_start, t_end, v.fps, v.playback_speed, frame_count, kMaxFrames));
+  }
+  return static_cast<long long>(frame_count);
+}
+
+}  // namespace
+
+void checkFilming(const SceneParams& p) {
+  const render::VideoParams& v = p.video;
+  render::validate(v.render);
+  render::VideoEncoder::checkSettings(v.fps, v.render.width, v.render.height, v.encoder);
+  // The recording will run from output.trace_from (its first row at or after it) to the run's duration.
+  const double t_end = v.end > 0 ? std::min(v.end, p.duration) : p.duration;
+  if (v.start > t_end) {
+    throw UserError(fmt::format("video.start = {} s is after the end of the run ({} s)", v.start, t_end));
+  }
+  if (v.start > 0 && v.start < p.output.trace_from - 1e-9) {
+    throw UserError(fmt::format("video.start = {} s is before the trace starts (output.trace_from = {} s)", v.start,
+                                p.output.trace_from));
+  }
+  const double t_start = std::max(v.start, p.output.trace_from);
+  if (t_end < t_start) {
+    throw UserError(fmt::format("video.end = {} s is before the trace starts (output.trace_from = {} s)", v.end,
+                                p.output.trace_from));
+  }
+  frameCount(v, t_start, t_end);
+}
+
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options) {
   const fs::path dir(run_dir);
   const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
@@ -92,12 +131,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     throw UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
   }
   if (!fs::exists(dir / "trace.csv")) throw UserError("'" + run_dir + "' has meta.json but no trace.csv");
-  const store::RunRecord meta = store::RunRecord::read(meta_file);
-  if (meta.status != store::RunStatus::Complete) {
-    throw UserError(meta_file.string() + ": not the record of a complete gso run (it diverged: " + meta.error + ")");
-  }
+  const nlohmann::json params = store::completeRunParams(meta_file);
   const auto scene = newScene();
-  scene->table.loadYamlString(meta.params.dump(), meta_file.string());
+  scene->table.loadYamlString(params.dump(), meta_file.string());
   // Filming never changes the run: only video.* keys may be set (robot.type=barrel would draw another robot).
   for (const auto& o : options.overrides) {
     if (o.rfind("video.", 0) != 0) {
@@ -137,15 +173,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     throw UserError(
         fmt::format("video.end = {} s is before the first row of the recording ({} s)", v.end, rec.t.front()));
   }
-  constexpr double kMaxFrames = 1e6;  // 9 hours at 30 fps
-  const double frame_count = std::floor((t_end - t_start) * v.fps / v.playback_speed + 1e-9) + 1;
-  if (!(frame_count <= kMaxFrames)) {
-    throw UserError(
-        fmt::format("filming {} s to {} s at {} fps and playback speed {} would take {:.0f} frames, "
-                    "more than {:.0f}: set video.start and video.end, or video.playback_speed",
-                    t_start, t_end, v.fps, v.playback_speed, frame_count, kMaxFrames));
-  }
-  const long long frames = static_cast<long long>(frame_count);
+  const long long frames = frameCount(v, t_start, t_end);
   const bool spin = p.reward.type == control::RewardParams::Type::Spin;
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();

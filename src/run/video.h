@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "scene/scene_params.h"
+
 namespace gso::run {
 
 struct VideoOptions {
@@ -25,5 +27,11 @@ struct VideoResult {
 
 // Throws UserError when the directory holds no complete run, or for bad video parameters.
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options);
+
+// Every check of the scene's video.* settings that needs no recording (the renderer's and the encoder's
+// parameters, the window against the run's duration, the number of frames), so that `gso run --video` refuses
+// them before it simulates (renderRunVideo makes them against the recording itself). Throws UserError naming the
+// key and value.
+void checkFilming(const SceneParams& params);
 
 }  // namespace gso::run

@@ -19,6 +19,8 @@
 #include <type_traits>
 #include <utility>
 
+#include "core/quote.h"
+
 namespace gso {
 
 namespace {
@@ -68,7 +70,7 @@ std::string lastComponent(const std::string& path) {
   return dot == std::string::npos ? path : path.substr(dot + 1);
 }
 
-enum class RealParse { Ok, NotNumber, NotFinite };
+enum class RealParse { Ok, NotNumber, NotFinite, Underflow };
 
 // Strict: the whole text must be a decimal number. YAML allows a leading '+', which from_chars does not.
 // The YAML spellings of infinity and NaN are recognised so the message can say "finite" rather than "number".
@@ -83,7 +85,11 @@ RealParse parseReal(const std::string& text, double* out) {
   const char* end = s.data() + s.size();
   const auto [ptr, ec] = std::from_chars(s.data(), end, v);
   if (ec == std::errc::invalid_argument || ptr != end) return RealParse::NotNumber;
-  if (ec == std::errc::result_out_of_range || !std::isfinite(v)) return RealParse::NotFinite;
+  // Out of range is either too large (overflow) or too close to zero for a double (1e-400: underflow).
+  if (ec == std::errc::result_out_of_range) {
+    return std::abs(std::strtod(s.c_str(), nullptr)) < 1.0 ? RealParse::Underflow : RealParse::NotFinite;
+  }
+  if (!std::isfinite(v)) return RealParse::NotFinite;
   *out = v;
   return RealParse::Ok;
 }
@@ -99,7 +105,7 @@ std::string nodeText(const YAML::Node& n) {
   if (n.IsNull()) return "an empty value";
   if (n.IsSequence()) return "a list";
   if (n.IsMap()) return "a map";
-  return fmt::format("'{}'", n.Scalar());
+  return quoteValue(n.Scalar());
 }
 
 nlohmann::json boundJson(double b) { return std::isfinite(b) ? nlohmann::json(b) : nlohmann::json(nullptr); }
@@ -186,7 +192,7 @@ class ParamTable::Loader {
         best_distance = d;
       }
     }
-    std::string msg = fmt::format("unknown key '{}'", path);
+    std::string msg = fmt::format("unknown key {}", quoteValue(path));
     if (best != nullptr) msg += fmt::format(" (did you mean '{}'?)", *best);
     return msg;
   }
@@ -220,6 +226,10 @@ class ParamTable::Loader {
         typeError(n, who, expected);
       case RealParse::NotFinite:
         typeError(n, who, "a finite real number" + unitSuffix(p.unit));
+      case RealParse::Underflow:
+        fail(lineOf(n), fmt::format("{} = {} is too close to zero for a double (it would read as 0; the smallest is "
+                                    "about 4.9e-324): write 0 if zero is meant",
+                                    who, quoteValue(n.Scalar())));
       case RealParse::Ok:
         break;
     }
@@ -241,7 +251,7 @@ class ParamTable::Loader {
     const std::string range = fmt::format("[{}, {}]{}", p.ilo, p.ihi, p.unit.empty() ? "" : " " + p.unit);
     // Too large for long long: quote the text, since there is no value to print.
     if (ec == std::errc::result_out_of_range) {
-      fail(lineOf(n), fmt::format("{} = {} is out of range {}", who, n.Scalar(), range));
+      fail(lineOf(n), fmt::format("{} = {} is out of range {}", who, quoteValue(n.Scalar()), range));
     }
     if (v < p.ilo || v > p.ihi) fail(lineOf(n), fmt::format("{} = {} is out of range {}", who, v, range));
     return v;
@@ -271,7 +281,8 @@ class ParamTable::Loader {
     const double v = number * factor;
     if (ec == std::errc::result_out_of_range || !std::isfinite(v)) typeError(n, who, "a finite duration");
     if (v < p.lo || v > p.hi) {
-      const std::string given = unit.empty() ? fmt::format("{}", v) : fmt::format("'{}' ({} s)", n.Scalar(), v);
+      const std::string given =
+          unit.empty() ? fmt::format("{}", v) : fmt::format("{} ({} s)", quoteValue(n.Scalar()), v);
       fail(lineOf(n), fmt::format("{} = {} is out of range {}", who, given, rangeText(p.lo, p.hi, "s")));
     }
     return v;
@@ -294,7 +305,7 @@ class ParamTable::Loader {
         const std::string choices = fmt::format("{}", fmt::join(p.choices, ", "));
         if (!n.IsScalar()) typeError(n, who, "one of: " + choices);
         if (std::find(p.choices.begin(), p.choices.end(), n.Scalar()) == p.choices.end()) {
-          fail(lineOf(n), fmt::format("{} = '{}' is not one of: {}", who, n.Scalar(), choices));
+          fail(lineOf(n), fmt::format("{} = {} is not one of: {}", who, quoteValue(n.Scalar()), choices));
         }
         return n.Scalar();
       }
@@ -646,16 +657,16 @@ void ParamTable::loadYamlString(const std::string& text, const std::string& sour
 void ParamTable::applyOverride(const std::string& assignment) {
   const auto eq = assignment.find('=');
   if (eq == std::string::npos) {
-    throw ParamError(fmt::format("--set: expected key=value, got '{}'", assignment));
+    throw ParamError(fmt::format("--set: expected key=value, got {}", quoteValue(assignment)));
   }
   const std::string key = trim(assignment.substr(0, eq));
-  if (key.empty()) throw ParamError(fmt::format("--set: missing key before '=' in '{}'", assignment));
+  if (key.empty()) throw ParamError(fmt::format("--set: missing key before '=' in {}", quoteValue(assignment)));
   applyValue(key, assignment.substr(eq + 1), "--set");
 }
 
 void ParamTable::applyValue(const std::string& path, const std::string& value_text, const std::string& source_name) {
   Loader loader(*this, source_name, false);
-  if (path.empty()) loader.fail(0, fmt::format("missing key for value '{}'", value_text));
+  if (path.empty()) loader.fail(0, fmt::format("missing key for value {}", quoteValue(value_text)));
   const auto it = index_.find(path);
   if (it == index_.end() && sections_.count(path) == 0) loader.fail(0, loader.unknownKey(path));
 
@@ -664,8 +675,8 @@ void ParamTable::applyValue(const std::string& path, const std::string& value_te
   try {
     const std::vector<YAML::Node> docs = YAML::LoadAll(value_text);
     if (docs.size() > 1) {
-      loader.fail(
-          0, fmt::format("key '{}': value '{}' holds {} YAML documents, expects one", path, value_text, docs.size()));
+      loader.fail(0, fmt::format("key '{}': value {} holds {} YAML documents, expects one", path,
+                                 quoteValue(value_text), docs.size()));
     }
     if (!docs.empty()) node = docs[0];
   } catch (const YAML::Exception& e) {

@@ -1,5 +1,7 @@
 #include "scene/scene_params.h"
 
+#include "core/quote.h"
+
 #include <algorithm>
 #include <filesystem>
 #include <limits>
@@ -346,9 +348,9 @@ void loadSceneText(Scene& scene, const std::string& file, const std::string& tex
       std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
   if (name.find('/') != std::string::npos || name == "." || name == ".." || control || name.size() > 200) {
     throw ParamError(
-        fmt::format("{}key 'name' = '{}' is not a plain name (no '/', not '.' or '..', no control "
+        fmt::format("{}key 'name' = {} is not a plain name (no '/', not '.' or '..', no control "
                     "characters, at most 200 bytes)",
-                    file.empty() ? "" : file + ": ", name));
+                    file.empty() ? "" : file + ": ", quoteValue(name)));
   }
 }
 

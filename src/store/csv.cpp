@@ -1,5 +1,7 @@
 #include "store/csv.h"
 
+#include <algorithm>
+
 #include <cerrno>
 #include <charconv>
 #include <cmath>
@@ -9,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "core/error.h"
+#include "core/quote.h"
 
 namespace gso::store {
 
@@ -39,20 +42,6 @@ bool blank(std::string_view s) { return trim(s).empty(); }
 
 void stripCarriageReturn(std::string& line) {
   if (!line.empty() && line.back() == '\r') line.pop_back();
-}
-
-// Long cells (a line of garbage) are cut so the message stays one readable line.
-std::string shown(std::string_view text) {
-  constexpr size_t kMax = 40;
-  std::string s;
-  for (const char c : text.substr(0, kMax)) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      s += fmt::format("\\x{:02x}", static_cast<unsigned char>(c));
-    } else {
-      s += c;
-    }
-  }
-  return text.size() <= kMax ? s : s + "...";
 }
 
 std::string columnLabel(const std::vector<std::string>& header, size_t i) {
@@ -171,13 +160,13 @@ double CsvReader::number(int column, NonFinite non_finite) const {
   double v = 0.0;
   const auto [end, ec] = std::from_chars(first, last, v);
   if (ec == std::errc::result_out_of_range) {
-    throw UserError(fmt::format("{} value '{}' is out of the range of a double", where(), shown(text)));
+    throw UserError(fmt::format("{} value {} is out of the range of a double", where(), quoteValue(text)));
   }
   if (ec != std::errc() || end != last) {
-    throw UserError(fmt::format("{} value '{}' is not a number", where(), shown(text)));
+    throw UserError(fmt::format("{} value {} is not a number", where(), quoteValue(text)));
   }
   if (non_finite == NonFinite::Reject && !std::isfinite(v)) {
-    throw UserError(fmt::format("{} value '{}' is not a finite number", where(), shown(text)));
+    throw UserError(fmt::format("{} value {} is not a finite number", where(), quoteValue(text)));
   }
   return v;
 }
@@ -196,6 +185,44 @@ std::map<std::string, std::vector<double>> readColumns(const std::string& file, 
   }
   while (csv.next()) {
     for (const auto& [column, values] : wanted) values->push_back(csv.number(column, non_finite));
+  }
+  return out;
+}
+
+std::map<std::string, std::vector<double>> readTrace(const std::string& file, const TraceRequest& request) {
+  CsvReader csv(file);
+  std::map<std::string, std::vector<double>> out;
+  struct Wanted {
+    int column;
+    std::vector<double>* values;
+    NonFinite non_finite;
+  };
+  std::vector<Wanted> wanted;
+  auto want = [&](const std::string& n, int column) {
+    if (column < 0 || out.count(n)) return;
+    const bool free = std::find(request.may_be_non_finite.begin(), request.may_be_non_finite.end(), n) !=
+                      request.may_be_non_finite.end();
+    wanted.push_back({column, &out[n], free ? NonFinite::Accept : NonFinite::Reject});
+  };
+  const int time = csv.require(request.time_column);
+  want(request.time_column, time);
+  for (const std::string& n : request.columns) want(n, csv.require(n));
+  for (const std::string& n : request.optional) want(n, csv.find(n));
+  double last_t = 0.0;
+  size_t rows = 0;
+  while (csv.next()) {
+    for (const Wanted& w : wanted) w.values->push_back(csv.number(w.column, w.non_finite));
+    const double t = out[request.time_column].back();
+    if (rows > 0 && !(t > last_t)) {
+      throw UserError(fmt::format("{}:{}: {} = {} does not follow the row before ({}): a trace's time increases", file,
+                                  csv.line(), request.time_column, t, last_t));
+    }
+    last_t = t;
+    ++rows;
+  }
+  if (rows < request.min_rows) {
+    throw UserError(fmt::format("{}: {} data row{} after the header; at least {} are needed", file, rows,
+                                rows == 1 ? "" : "s", request.min_rows));
   }
   return out;
 }

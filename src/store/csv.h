@@ -65,4 +65,17 @@ class CsvReader {
 std::map<std::string, std::vector<double>> readColumns(const std::string& file, const std::vector<std::string>& names,
                                                        const std::vector<std::string>& optional, NonFinite non_finite);
 
+// What a figure or an analysis reads of a trace, checked in one place so that every figure refuses the same
+// input the same way: the columns (required, then optional ones that exist), every value finite except in the
+// columns that may hold inf or nan (phi_residual while C is zero), the time column finite and increasing, and at
+// least min_rows rows. Each refusal names the file, and the line where there is one.
+struct TraceRequest {
+  std::vector<std::string> columns;
+  std::vector<std::string> optional;
+  std::vector<std::string> may_be_non_finite;
+  std::string time_column = "t";
+  size_t min_rows = 2;  // a curve needs two points
+};
+std::map<std::string, std::vector<double>> readTrace(const std::string& file, const TraceRequest& request);
+
 }  // namespace gso::store

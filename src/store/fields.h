@@ -20,10 +20,12 @@ namespace gso::store {
 // Reads the fields of one JSON object of a file; every error names the file, what the object is and the field.
 class Fields {
  public:
-  Fields(const nlohmann::json& j, const std::filesystem::path& file, std::string where)
-      : j_(j), file_(file), where_(std::move(where)) {
+  // Holds `j` by reference: it must outlive the reader (a temporary JSON is refused at compile time).
+  Fields(const nlohmann::json& j, std::filesystem::path file, std::string where)
+      : j_(j), file_(std::move(file)), where_(std::move(where)) {
     if (!j_.is_object()) fail("is not an object", "");
   }
+  Fields(nlohmann::json&&, std::filesystem::path, std::string) = delete;
   bool has(const char* key) const { return j_.contains(key) && !j_[key].is_null(); }
   const nlohmann::json& at(const char* key) const {
     static const nlohmann::json null;
@@ -103,7 +105,7 @@ class Fields {
  private:
   static constexpr std::uint64_t kMaxInteger = static_cast<std::uint64_t>(std::numeric_limits<long long>::max());
   const nlohmann::json& j_;
-  const std::filesystem::path& file_;
+  std::filesystem::path file_;
   std::string where_;
 };
 

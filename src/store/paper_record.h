@@ -1,4 +1,4 @@
-// The summary.json of `gso reproduce` (format gso-reproduce-1), typed: what the paper module measured and
+// The summary.json of `gso reproduce` (format gso-reproduce-2), typed: what the paper module measured and
 // checked, which its report states. Written and read only through this record, so a field the report reads is a
 // field reproduce wrote (a compile error otherwise), and a damaged file is refused with its field named. A number
 // that is not finite (a p-value of two identical groups) is written as null, as JSON has no NaN, and read back as
@@ -67,7 +67,7 @@ struct VideoEntry {
 };
 
 struct PaperSummary {
-  static constexpr const char* kFormat = "gso-reproduce-1";
+  static constexpr const char* kFormat = "gso-reproduce-2";  // 2: the Barrel's measures by the metric table
   static constexpr const char* kFile = "summary.json";
   Program program;
   std::string command;

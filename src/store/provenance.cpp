@@ -4,10 +4,7 @@ namespace gso::store {
 
 nlohmann::json programProvenance() { return Program::current().toJson(); }
 
-nlohmann::json sceneProvenance(const Scene& scene) {
-  const RunRecord r = runRecordOf(scene, "");
-  return {{"scene", {{"name", r.scene_name}, {"file", r.scene_file}}}, {"seed", r.seed}, {"params", r.params}};
-}
+nlohmann::json sceneProvenance(const Scene& scene) { return runRecordOf(scene, "").sceneJson(); }
 
 RunRecord runRecordOf(const Scene& scene, const std::string& started_utc) {
   RunRecord r;

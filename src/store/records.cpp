@@ -44,7 +44,9 @@ Json Program::toJson() const {
 
 Program Program::fromJson(const Json& j, const fs::path& file) {
   const Fields f(j, file, "the program");
-  return {f.string("name"), f.string("version"), f.string("git"), f.string("physics_engine")};
+  // Records of a gso before the physics engine's build was recorded lack it.
+  return {f.string("name"), f.string("version"), f.string("git"),
+          f.has("physics_engine") ? f.string("physics_engine") : ""};
 }
 
 // --- RunSummary
@@ -72,11 +74,11 @@ double RunSummary::value(Metric m) const {
     case Metric::ControlSteps:
       return static_cast<double>(control_steps);
     case Metric::AirborneFraction:
-      return airborne_fraction;
+      return airborne_fraction.value_or(std::nan(""));
     case Metric::SlipFraction:
-      return slip_fraction;
+      return slip_fraction.value_or(std::nan(""));
     case Metric::MeanSlipPower:
-      return mean_slip_power;
+      return mean_slip_power.value_or(std::nan(""));
     case Metric::FirstRolling:
       return first_rolling_s.value_or(std::nan(""));
     default:
@@ -96,6 +98,9 @@ Json RunSummary::toJson() const {
       j[name] = control_steps;
     } else if (m == Metric::FirstRolling) {
       j[name] = nullable(first_rolling_s);
+    } else if (std::isnan(value(m)) &&
+               (m == Metric::AirborneFraction || m == Metric::SlipFraction || m == Metric::MeanSlipPower)) {
+      continue;  // a record of a gso before the contact was measured: the keys stay absent
     } else {
       j[name] = value(m);
     }
@@ -117,22 +122,25 @@ RunSummary RunSummary::fromJson(const Json& j, const fs::path& file) {
   s.real_time_factor = f.number("real_time_factor");
   s.physics_steps = f.integer("physics_steps");
   s.control_steps = f.integer("control_steps");
-  s.airborne_fraction = f.optionalNumber("airborne_fraction").value_or(0.0);
-  s.slip_fraction = f.optionalNumber("slip_fraction").value_or(0.0);
-  s.mean_slip_power = f.optionalNumber("mean_slip_power").value_or(0.0);
+  // Absent in the runs of a gso before the contact was measured.
+  s.airborne_fraction = f.optionalNumber("airborne_fraction");
+  s.slip_fraction = f.optionalNumber("slip_fraction");
+  s.mean_slip_power = f.optionalNumber("mean_slip_power");
   s.first_rolling_s = f.optionalNumber("first_rolling_s");
   return s;
 }
 
 // --- RunRecord
 
+Json RunRecord::sceneJson() const {
+  return {{"scene", {{"name", scene_name}, {"file", scene_file}}}, {"seed", seed}, {"params", params}};
+}
+
 Json RunRecord::toJson() const {
-  Json j = {{"format", kFormat},
-            {"program", program.toJson()},
-            {"scene", {{"name", scene_name}, {"file", scene_file}}},
-            {"seed", seed},
-            {"params", params},
-            {"started_utc", started_utc}};
+  Json j = sceneJson();
+  j["format"] = kFormat;
+  j["program"] = program.toJson();
+  j["started_utc"] = started_utc;
   if (status == RunStatus::Diverged) {
     j["status"] = "diverged";
     j["error"] = error;
@@ -185,6 +193,16 @@ RunRecord RunRecord::fromJson(const Json& j, const fs::path& file) {
 }
 
 RunRecord RunRecord::read(const fs::path& file) { return fromJson(readJsonFile(file), file); }
+
+Json completeRunParams(const fs::path& meta_file) {
+  const Json j = readJsonFile(meta_file);
+  const Fields f(j, meta_file, "the run's record");
+  if (f.at("status") != "complete") {
+    throw UserError(fmt::format("{}: not the record of a complete gso run (status {})", meta_file.string(),
+                                f.at("status").is_null() ? "missing" : f.at("status").dump()));
+  }
+  return f.object("params");
+}
 
 // --- the completeness check
 
@@ -303,6 +321,8 @@ BatchRecord BatchRecord::fromJson(const Json& j, const fs::path& file) {
 
 BatchRecord BatchRecord::read(const fs::path& dir) {
   const fs::path file = dir / kFile;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw UserError("'" + dir.string() + "' holds no batch (no batch.json)");
   return fromJson(readJsonFile(file), file);
 }
 
@@ -341,7 +361,7 @@ BatchSummary BatchSummary::fromJson(const Json& j, const fs::path& file) {
   s.overrides = f.strings("overrides");
   s.seed0 = f.integer("seed0");
   s.runs = f.integer("runs");
-  if (s.runs < 1 || s.runs > 1000000) f.fail("has a number of runs outside 1 to 1000000 in", "runs");
+  if (s.runs < 1 || s.runs > kMaxRuns) f.fail("has a number of runs outside 1 to 1000000 in", "runs");
   s.complete = f.integer("complete");
   s.failed = f.integer("failed");
   for (const Json& e : f.array("failures")) {
@@ -410,6 +430,8 @@ SweepRecord SweepRecord::fromJson(const Json& j, const fs::path& file) {
 
 SweepRecord SweepRecord::read(const fs::path& dir) {
   const fs::path file = dir / kFile;
+  std::error_code ec;
+  if (!fs::exists(file, ec)) throw UserError("'" + dir.string() + "' holds no sweep (no sweep.json)");
   return fromJson(readJsonFile(file), file);
 }
 

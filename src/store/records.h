@@ -45,13 +45,14 @@ struct RunSummary {
   double real_time_factor = 0.0;
   long long physics_steps = 0;
   long long control_steps = 0;
-  double airborne_fraction = 0.0;
-  double slip_fraction = 0.0;
-  double mean_slip_power = 0.0;           // [W]
+  // The contact's measures; none in the records of a gso before they were measured.
+  std::optional<double> airborne_fraction;
+  std::optional<double> slip_fraction;
+  std::optional<double> mean_slip_power;  // [W]
   std::optional<double> first_rolling_s;  // [s] none when the robot never rolls
 
-  // The metric's value (NaN for FirstRolling when there is none); GSO_CHECK fails for a metric a run's summary
-  // does not hold (the Barrel's).
+  // The metric's value (NaN for one the record lacks: FirstRolling when the robot never rolled, the contact's in
+  // an older record); GSO_CHECK fails for a metric a run's summary does not hold (the Barrel's).
   double value(Metric m) const;
   Json toJson() const;
   static RunSummary fromJson(const Json& j, const std::filesystem::path& file);
@@ -90,10 +91,17 @@ struct RunRecord {
   std::string quantity;  // what diverged
 
   Json toJson() const;
+  // {"scene": {"name", "file"}, "seed", "params"}: the part of the record that names what ran (a replay's
+  // meta.json has it too).
+  Json sceneJson() const;
   // Throws UserError naming the file and the field.
   static RunRecord fromJson(const Json& j, const std::filesystem::path& file);
   static RunRecord read(const std::filesystem::path& file);
 };
+
+// The parameters of the complete run whose meta.json this is (what filming and the trace's timing read): only
+// its status and params are required, so a run of any gso version can be filmed. Throws UserError.
+Json completeRunParams(const std::filesystem::path& meta_file);
 
 // What a run directory holds, checked against the parameters it should have been run with: the one
 // completeness check of gso. Complete: meta.json says complete with those parameters, its summary has the
@@ -131,7 +139,7 @@ struct BatchRecord {
 
   Json toJson() const;
   static BatchRecord fromJson(const Json& j, const std::filesystem::path& file);
-  static BatchRecord read(const std::filesystem::path& dir);  // dir/batch.json
+  static BatchRecord read(const std::filesystem::path& dir);  // dir/batch.json; "holds no batch" without one
   // "runs was 2, now 3" for each field of the batch's identity (scene file, overrides, runs, seed0) that
   // differs; empty for the same batch. Records without override_values compare their overrides as typed.
   std::vector<std::string> differencesFrom(const BatchRecord& wanted) const;
@@ -141,6 +149,9 @@ struct RunFailure {
   long long run = 0, seed = 0;
   std::string error;
 };
+
+// More runs than this in one batch is a typo, and would only fill memory with the plan.
+inline constexpr long long kMaxRuns = 1000000;
 
 // A batch's summary.json: byte for byte the same for the same batch, on any machines and shards.
 struct BatchSummary {
@@ -193,7 +204,7 @@ struct SweepRecord {
 
   Json toJson() const;
   static SweepRecord fromJson(const Json& j, const std::filesystem::path& file);
-  static SweepRecord read(const std::filesystem::path& dir);  // dir/sweep.json
+  static SweepRecord read(const std::filesystem::path& dir);  // dir/sweep.json; "holds no sweep" without one
   // As BatchRecord's: scene file, override values, grid, runs, seed0.
   std::vector<std::string> differencesFrom(const SweepRecord& wanted) const;
 };

@@ -16,4 +16,8 @@ std::string runLockPath(const std::string& batch_dir, const std::string& run_nam
   return (std::filesystem::path(batch_dir) / kLockDir / run_name).string();
 }
 
+std::string batchLockPath(const std::string& batch_dir) {
+  return (std::filesystem::path(batch_dir) / kLockDir / "batch").string();
+}
+
 }  // namespace gso::store

@@ -14,5 +14,8 @@ std::string runDirName(long long index, long long runs);
 // run is locked while a process looks at it or runs it (core/file_lock.h).
 inline constexpr const char* kLockDir = ".locks";
 std::string runLockPath(const std::string& batch_dir, const std::string& run_name);
+// The batch's own lock (DIR/.locks/batch): held shared by every process that runs the batch, alone by one that
+// replaces its record.
+std::string batchLockPath(const std::string& batch_dir);
 
 }  // namespace gso::store

@@ -17,6 +17,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using ::testing::AnyOf;
 using ::testing::HasSubstr;
 
 using Result = gso::testing_support::CommandResult;  // output: stdout and stderr
@@ -177,8 +178,64 @@ TEST(Cli, AFigureOfDamagedRunsSaysWhatIsWrong) {
   std::ofstream(barrel / "trace.csv", std::ios::binary) << trace.substr(0, trace.find('\n') + 1);
   const Result r = gso("figure fig2 --in " + (d / "paper").string() + " --out " + (d / "f2").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("trace.csv: no rows"));
+  EXPECT_THAT(r.output, HasSubstr("trace.csv: 0 data rows after the header; at least 2 are needed"));
   EXPECT_FALSE(fs::exists(d / "f2.png"));
+}
+
+// Issue 25, items 3 and 4: every figure reads its traces through one checked reader, so Figs. 2, 3 and 4 refuse
+// the same damage with the same message, file and line (Fig. 3 drew a header-only trace as a missing curve, Fig. 2
+// drew a nan time), and nothing of the figure is left (BASE.gp stood alone when gnuplot failed).
+TEST(Cli, EveryFigureRefusesTheSameDamagedTraces) {
+  const fs::path d = tempDir("figure_traces");
+  const fs::path paper = d / "paper";
+  ASSERT_EQ(gso("run " + kScenes + "barrel_homeokinetic.yaml --duration 3s --out " +
+                (paper / "fig2_barrel" / "run-000").string())
+                .status,
+            0);
+  for (const char* group : {"fig3_speed", "fig4_spin", "unguided"}) {
+    ASSERT_EQ(gso("batch " + kScenes + "sphere_sine.yaml --runs 2 --set duration=2s --out " + (paper / group).string())
+                  .status,
+              0);
+  }
+  struct Damage {
+    std::string name;
+    std::function<std::string(const std::string&)> apply;  // trace text -> damaged text
+    std::string message;                                   // after "FILE"
+  };
+  auto lines = [](const std::string& t, size_t n) {  // the header and n rows
+    size_t at = 0;
+    for (size_t k = 0; k <= n; ++k) at = t.find('\n', at) + 1;
+    return t.substr(0, at);
+  };
+  auto nanTime = [](const std::string& t) {  // the second row's t (its first cell) = nan
+    const size_t row = t.find('\n', t.find('\n') + 1) + 1;
+    return t.substr(0, row) + "nan" + t.substr(t.find(',', row));
+  };
+  const std::vector<Damage> damages{
+      {"header only", [&](const std::string& t) { return lines(t, 0); },
+       "trace.csv: 0 data rows after the header; at least 2 are needed"},
+      {"one row", [&](const std::string& t) { return lines(t, 1); },
+       "trace.csv: 1 data row after the header; at least 2 are needed"},
+      {"nan time", nanTime, "trace.csv:3: column 't' value 'nan' is not a finite number"}};
+  for (const auto& [figure, run] :
+       std::vector<std::pair<std::string, fs::path>>{{"fig2", paper / "fig2_barrel" / "run-000"},
+                                                     {"fig3", paper / "fig3_speed" / "run-000"},
+                                                     {"fig4", paper / "unguided" / "run-001"}}) {
+    const std::string good = readFile(run / "trace.csv");
+    for (const Damage& damage : damages) {
+      std::ofstream(run / "trace.csv", std::ios::binary) << damage.apply(good);
+      const fs::path base = d / ("f-" + figure);
+      const Result r = gso("figure " + figure + " --in " + paper.string() + " --out " + base.string());
+      EXPECT_EQ(r.status, 2) << figure << ", " << damage.name << "\n" << r.output;
+      EXPECT_THAT(r.output, HasSubstr((run / "trace.csv").string().substr(0, (run / "trace.csv").string().size() - 9) +
+                                      damage.message))
+          << figure << ", " << damage.name;
+      for (const char* ext : {".png", ".svg", ".pdf", ".gp", ".gp.partial"}) {
+        EXPECT_FALSE(fs::exists(base.string() + ext)) << figure << ", " << damage.name << ": " << ext;
+      }
+    }
+    std::ofstream(run / "trace.csv", std::ios::binary) << good;
+  }
 }
 
 // --out names the figure's files: a directory would give hidden DIR/.png, .svg, .pdf and .gp (issue 25, item 5).
@@ -195,17 +252,103 @@ TEST(Cli, AFigureOutThatNamesADirectoryIsRefused) {
   EXPECT_TRUE(fs::is_empty(d / "figs"));
 }
 
+// Issue 25, item 6: `gso run --video` checks every video.* setting before it simulates (it exited 2 after the
+// run, leaving trace.csv and meta.json under their final names).
+TEST(Cli, RunVideoRefusesBadVideoSettingsBeforeSimulating) {
+  const fs::path d = tempDir("video_settings");
+  for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
+           {"--duration 2s --set video.width=17", "video: resolution 17x720 must be even in both directions"},
+           {"--duration 2s --set video.start=100", "video.start = 100 s is after the end of the run (2 s)"},
+           {"--duration 2s --set video.end=0.5 --set output.trace_from=1", "video.end = 0.5 s is before the trace"},
+           {"--duration 2h --set video.fps=240 --set video.playback_speed=0.01", "would take 1.73e+08 frames"},
+           {"--duration 2s --set video.encoder.crf=99", "video.crf"}}) {
+    const Result r = gso("run " + kScenes + "sphere_sine.yaml --video " + set + " --out " + (d / "run").string());
+    EXPECT_EQ(r.status, 2) << set << "\n" << r.output;
+    EXPECT_THAT(r.output, HasSubstr(message)) << set;
+    EXPECT_FALSE(fs::exists(d / "run")) << set << ": refused after simulating";
+  }
+}
+
+// Issue 25, item 7: two different batches started at once into one directory: one runs, the other is refused at
+// once (both ran, splitting the runs between them). Whichever wins, every run is of one scene.
+TEST(Cli, TwoBatchesStartedTogetherNeverBothRun) {
+  const fs::path d = tempDir("two_batches");
+  for (int round = 0; round < 3; ++round) {
+    const fs::path out = d / ("mix" + std::to_string(round));
+    const std::string a = std::string(GSO_EXE) + " batch " + kScenes + "sphere_homeokinetic.yaml --runs 6 --jobs 1 " +
+                          "--set duration=5s --out " + out.string();
+    const std::string b = std::string(GSO_EXE) + " batch " + kScenes + "sphere_unguided.yaml --runs 6 --jobs 1 " +
+                          "--set duration=5s --out " + out.string();
+    const Result r =
+        shell("(" + a + " > " + (d / "a.log").string() + " 2>&1; echo $? > " + (d / "a.rc").string() + ") & (" + b +
+              " > " + (d / "b.log").string() + " 2>&1; echo $? > " + (d / "b.rc").string() + ") & wait");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const int ra = std::stoi(readFile(d / "a.rc")), rb = std::stoi(readFile(d / "b.rc"));
+    EXPECT_EQ((ra == 0) + (rb == 0), 1) << "round " << round << ": exits " << ra << ", " << rb << "\n"
+                                        << readFile(d / "a.log") << readFile(d / "b.log");
+    const std::string refused = readFile(d / (ra == 0 ? "b.log" : "a.log"));
+    EXPECT_THAT(refused, AnyOf(HasSubstr("that another gso process is running"), HasSubstr("holds a different batch")))
+        << refused;
+    const std::string scene = ra == 0 ? "sphere_homeokinetic" : "sphere_unguided";
+    for (int i = 0; i < 6; ++i) {
+      const fs::path meta = out / ("run-00" + std::to_string(i)) / "meta.json";
+      ASSERT_TRUE(fs::exists(meta)) << meta;
+      EXPECT_EQ(nlohmann::json::parse(readFile(meta))["scene"]["name"], scene) << meta;
+    }
+  }
+}
+
+// Issue 25, item 8: messages name what was given, whole but at most about 80 characters of it, and say what is
+// wrong with it.
+TEST(Cli, MessagesNameWhatWasGivenInFewWords) {
+  const fs::path d = tempDir("messages");
+  Result r = gso("frob");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("gso: error: unknown command 'frob' (commands: run, params"));
+  std::ofstream(d / "nul.yaml") << "name: \"a\\0b\"\n";
+  r = gso("run " + (d / "nul.yaml").string() + " --duration 1s --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("key 'name' = 'a\\x00b' is not a plain name")) << "not cut at the NUL";
+  r = gso("run sphere_sine --set physics.dt=" + std::string(100000, '7') + " --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_LT(r.output.size(), 300u) << "a 100 000-digit value is named, not echoed";
+  EXPECT_THAT(r.output, HasSubstr("(100000 characters)"));
+  r = gso("run sphere_sine --set physics.dt=1e-400 --out " + (d / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.output, HasSubstr("'1e-400' is too close to zero for a double (it would read as 0"));
+  EXPECT_FALSE(fs::exists(d / "out"));
+  // A trace whose last time is 1e300: the frame count in a few digits.
+  ASSERT_EQ(gso("run sphere_sine --duration 1s --out " + (d / "run").string()).status, 0);
+  std::string trace = readFile(d / "run" / "trace.csv");
+  const size_t last = trace.rfind('\n', trace.size() - 2) + 1;
+  trace = trace.substr(0, last) + "1e300" + trace.substr(trace.find(',', last));
+  std::ofstream(d / "run" / "trace.csv", std::ios::binary) << trace;
+  r = gso("render " + (d / "run").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("would take 3e+301 frames"));
+  EXPECT_LT(r.output.size(), 400u);
+}
+
 TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
   const fs::path d = tempDir("numbers");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
-           {"reproduce --duration nan --no-video",
-            "--duration: a positive number of simulated seconds up to 1e6, got nan"},
-           {"reproduce --duration -5 --no-video", "--duration: a positive number"},
-           {"reproduce --barrel-duration nan --no-video", "--barrel-duration: a positive number"},
-           {"reproduce --runs -3 --no-video", "--runs: reproduce needs 2 to 10000 runs per group, got -3"},
-           {"reproduce --runs 0 --no-video", "--runs: reproduce needs 2 to 10000 runs per group, got 0"},
-           {"batch sphere_sine --runs 99999999999999999999", "--runs must be at most 1000000"},
-           {"batch sphere_sine --runs 2000000", "--runs must be at most 1000000, got 2000000"}}) {
+           {"reproduce --duration nan --no-video", "--duration 'nan' is not a number above 0 and at most 1000000"},
+           {"reproduce --duration -5 --no-video", "--duration '-5' is not a number above 0"},
+           {"reproduce --duration 1e-400 --no-video", "--duration '1e-400' is not a number above 0"},
+           {"reproduce --barrel-duration nan --no-video", "--barrel-duration 'nan' is not a number above 0"},
+           {"reproduce --runs -3 --no-video", "--runs '-3' is not an integer from 2 to 10000"},
+           {"reproduce --runs 0 --no-video", "--runs '0' is not an integer from 2 to 10000"},
+           // Issue 25, item 2: the text as typed, never a clamped or shifted number.
+           {"batch sphere_sine --runs 99999999999999999999",
+            "--runs '99999999999999999999' is not an integer from 1 to 1000000"},
+           {"batch sphere_sine --runs 2000000", "--runs '2000000' is not an integer from 1 to 1000000"},
+           {"batch sphere_sine --runs 1 --seed0 99999999999999999999",
+            "--seed0 '99999999999999999999' is not an integer from 0 to 9223372036854775807"},
+           {"batch sphere_sine --runs 2 --seed0 -5", "--seed0 '-5' is not an integer from 0"},
+           {"batch sphere_sine --runs 2 --jobs 2x", "--jobs '2x' is not an integer from 0"},
+           {"sweep sphere_sine --grid seed0=1 --runs 1e3", "--runs '1e3' is not an integer from 1 to 1000000"},
+           {"batch sphere_sine --runs 2 --slurm --cpus-per-task 99999999999999999999",
+            "--cpus-per-task '99999999999999999999' is not an integer from 1 to 4096"}}) {
     const Result r = gso(args + " --out " + (d / "out").string());
     EXPECT_EQ(r.status, 2) << args << "\n" << r.output;
     EXPECT_THAT(r.output, HasSubstr(message)) << args;

@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <map>
 #include <random>
 #include <set>
 #include <string>
@@ -289,6 +290,112 @@ TEST(Fuzz, Flags) {
     const Outcome o = check(d, args, "flags case " + std::to_string(i));
     if (o.status == 2) {
       EXPECT_FALSE(fs::exists(d / "out")) << "case " << i << ": refused but wrote\n" << args;
+    }
+  }
+}
+
+// The number flags of batch, sweep and reproduce, with huge, negative, fractional and odd integers: refused (exit 2)
+// with the text as typed and nothing written, or accepted only when the text is an integer in range, as given.
+TEST(Fuzz, NumberFlags) {
+  Fuzzer f(31);
+  const std::vector<std::string> numbers{"99999999999999999999",
+                                         "9223372036854775807",
+                                         "9223372036854775808",
+                                         "-9223372036854775808",
+                                         "-5",
+                                         "-1",
+                                         "0",
+                                         "1",
+                                         "2",
+                                         "1e3",
+                                         "2.5",
+                                         "0x10",
+                                         "",
+                                         " 3",
+                                         "3 ",
+                                         "+3",
+                                         "1000001",
+                                         std::string(500, '9'),
+                                         "٣"};
+  const std::vector<std::string> flags{"--runs", "--seed0", "--jobs"};
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "numbers");
+  for (int i = 0; i < 40; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d);
+    std::map<std::string, std::string> given{{"--runs", "1"}, {"--seed0", "0"}, {"--jobs", "1"}};
+    given[f.pick(flags)] = f.pick(numbers);
+    if (f.below(2) == 0) given[f.pick(flags)] = f.pick(numbers);
+    std::string args = "batch " + quote(kScenes + "sphere_sine.yaml") + " --set duration=0.1s --out out";
+    for (const auto& [flag, value] : given) args += " " + flag + " " + quote(value);
+    const Outcome o = check(d, args, "number case " + std::to_string(i));
+    if (o.status == 2) {
+      EXPECT_FALSE(fs::exists(d / "out")) << "case " << i << ": refused but wrote\n" << args;
+      continue;
+    }
+    ASSERT_EQ(o.status, 0) << args << "\n" << o.output;
+    const nlohmann::json record = nlohmann::json::parse(readFile(d / "out" / "batch.json"));
+    EXPECT_EQ(std::to_string(record["runs"].get<long long>()), given["--runs"]) << "case " << i << ": " << args;
+    EXPECT_EQ(std::to_string(record["seed0"].get<long long>()), given["--seed0"]) << "case " << i << ": " << args;
+  }
+}
+
+// The figures on damaged traces (header only, one row, nan, mutations) and on --out paths that name a directory:
+// refused with a message and nothing of the figure written, or drawn whole.
+TEST(Fuzz, FigureInputs) {
+  Fuzzer f(77);
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "figures");
+  const fs::path good = root / "good";
+  const std::string exe = std::string(GSO_EXE);
+  ASSERT_EQ(gso::testing_support::runCommand(exe + " run " + quote(kScenes + "barrel_homeokinetic.yaml") +
+                                             " --duration 3s --out " +
+                                             quote((good / "fig2_barrel" / "run-000").string()) + " 2>&1")
+                .status,
+            0);
+  for (const char* group : {"fig3_speed", "fig4_spin", "unguided"}) {
+    ASSERT_EQ(gso::testing_support::runCommand(exe + " batch " + quote(kScenes + "sphere_sine.yaml") +
+                                               " --runs 2 --set duration=2s --out " + quote((good / group).string()) +
+                                               " 2>&1")
+                  .status,
+              0);
+  }
+  const std::vector<std::string> traces{"fig2_barrel/run-000/trace.csv", "fig3_speed/run-000/trace.csv",
+                                        "unguided/run-001/trace.csv"};
+  const std::vector<std::string> outs{"fig", "figs/", "figs/.", "figs/.png", "figs/fig", "./"};
+  for (int i = 0; i < 24; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d / "figs");
+    fs::copy(good, d / "paper", fs::copy_options::recursive);
+    const std::string trace = f.pick(traces);
+    std::string text = readFile(d / "paper" / trace);
+    switch (f.below(4)) {
+      case 0:  // the header only
+        text = text.substr(0, text.find('\n') + 1);
+        break;
+      case 1: {  // one row
+        const size_t second = text.find('\n', text.find('\n') + 1);
+        text = text.substr(0, second + 1);
+        break;
+      }
+      case 2: {  // a nan somewhere in a row
+        const size_t row = text.find('\n', text.find('\n') + 1 + f.below(text.size() / 2)) + 1;
+        if (row > 0 && row < text.size()) text = text.substr(0, row) + "nan" + text.substr(text.find(',', row));
+        break;
+      }
+      default:
+        for (size_t k = f.below(2) + 1; k > 0; --k) text = f.mutate(text);
+    }
+    std::ofstream(d / "paper" / trace, std::ios::binary) << text;
+    const std::string figure = f.pick(std::vector<std::string>{"fig2", "fig3", "fig4"});
+    const std::string out = f.pick(outs);
+    const std::string what = "figure case " + std::to_string(i) + " (" + figure + ", " + trace + ", --out " + out + ")";
+    const Outcome o = check(d, "figure " + figure + " --in paper --out " + quote(out), what);
+    if (o.status != 0) {
+      for (const auto& e : fs::recursive_directory_iterator(d / "figs")) {
+        ADD_FAILURE() << what << ": refused but wrote " << e.path();
+      }
+      for (const char* ext : {".png", ".svg", ".pdf", ".gp"}) {
+        EXPECT_FALSE(fs::exists(d / ("fig" + std::string(ext)))) << what;
+      }
     }
   }
 }

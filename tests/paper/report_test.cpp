@@ -39,7 +39,7 @@ json comparison(double guided_mean, double unguided_mean, double ratio, double p
 // A summary.json like gso reproduce writes, with a path, a failure and a video whose names hold markup.
 json summaryJson() {
   json s;
-  s["format"] = "gso-reproduce-1";
+  s["format"] = "gso-reproduce-2";
   s["program"] = {{"name", "gso"}, {"version", "0.1.0"}, {"git", "abc1234"}, {"physics_engine", "Simbody 3.7"}};
   s["command"] = "gso reproduce --out /tmp/a<b&c'd";
   s["scale"] = {{"runs", 20}, {"duration_s", 3600.0}, {"barrel_duration_s", 1200.0}, {"quick", false}};

@@ -233,7 +233,7 @@ TEST_F(ParamTableTest, IntRejectsFraction) {
 TEST_F(ParamTableTest, IntOutOfRangeAndOverflow) {
   EXPECT_EQ(yamlError("run: {seed: -3}"), "scenes/x.yaml:1: key 'run.seed' = -3 is out of range [0, 1000000]");
   EXPECT_EQ(yamlError("run: {seed: 99999999999999999999}"),
-            "scenes/x.yaml:1: key 'run.seed' = 99999999999999999999 is out of range [0, 1000000]");
+            "scenes/x.yaml:1: key 'run.seed' = '99999999999999999999' is out of range [0, 1000000]");
 }
 
 TEST_F(ParamTableTest, ListRejectsScalarAndScalarRejectsList) {
