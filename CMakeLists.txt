@@ -11,6 +11,9 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
 endif()
 
 option(GSO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(GSO_BUILD_PYTHON "Build the Python package gso (pybind11)" ON)
+# The libraries are linked into the Python module as well as into the gso executable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 option(GSO_BUILD_BENCHMARKS "Build the benchmarks" ON)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
@@ -98,6 +101,9 @@ add_subdirectory(src/run)
 add_subdirectory(src/campaign)
 add_subdirectory(src/paper)
 add_subdirectory(src/app)
+if(GSO_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GSO_BUILD_TESTS)
   enable_testing()

@@ -50,6 +50,14 @@ set_tests_properties(format PROPERTIES LABELS unit)
 add_test(NAME slurm COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/slurm/slurm_test.sh $<TARGET_FILE:gso> ${PROJECT_SOURCE_DIR})
 set_tests_properties(slurm PROPERTIES LABELS slurm SKIP_RETURN_CODE 77 TIMEOUT 180)
 
+# The Python package (python/gso) under pytest, with build/python on its path: reading runs, batches and sweeps,
+# gso.run/batch/sweep against the command line.
+if(TARGET gso_python)
+  add_test(NAME python COMMAND ${GSO_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS python TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GSO_EXE=$<TARGET_FILE:gso>;GSO_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+endif()
+
 # A small reproduction's report.html, copied elsewhere and opened in headless Chromium: every figure loads, every
 # video decodes, no link is broken (tests/browser/report_browser_test.py). The screenshot is build/browser/report.png.
 add_test(NAME browser COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/report_browser_test.py

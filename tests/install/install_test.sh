@@ -38,4 +38,14 @@ status=0
 "$p/bin/gso" golden --update 2> "$tmp/golden.log" || status=$?
 [ "$status" = 2 ] || fail "gso golden --update exited $status, expected 2"
 grep -qF "pass --dir DIR" "$tmp/golden.log" || { cat "$tmp/golden.log"; fail "gso golden --update does not say what to do"; }
+# The Python package, from the moved prefix's site directory (Debian's interpreter, as the build found it).
+site=$(find "$p/lib" -path '*-packages/gso/__init__.py' 2>/dev/null | head -n 1)
+if [ -n "$site" ] && [ -x /usr/bin/python3 ]; then
+  PYTHONPATH=$(dirname "$(dirname "$site")") /usr/bin/python3 -c "
+import gso, sys
+r = gso.run('$p/share/gso/scenes/fig2_barrel.yaml', duration='2s', out='$tmp/pyrun')
+assert len(r.trace) == 50, len(r.trace)
+" 2> "$tmp/python.log" || { cat "$tmp/python.log"; fail "the installed Python package cannot run a scene"; }
+  cmp -s "$tmp/pyrun/trace.csv" "$tmp/run/trace.csv" || fail "gso.run and gso run wrote different traces"
+fi
 echo "install test: the moved prefix runs from /"

@@ -1,0 +1,203 @@
+// The gso Python module's native part (_gso): the project's own readers, runners and checks, called from Python.
+// Every record is read by the store's readers (store/records.h), so a damaged file raises the message the command
+// line prints; runs, batches and sweeps go through the same functions as `gso run`, `gso batch` and `gso sweep`,
+// with the GIL released while they simulate. The Python package (python/gso/__init__.py) builds the pandas
+// DataFrames from what this returns.
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "campaign/batch.h"
+#include "campaign/sweep.h"
+#include "core/error.h"
+#include "core/version.h"
+#include "run/run.h"
+#include "run/scenes.h"
+#include "store/csv.h"
+#include "store/metrics.h"
+#include "store/records.h"
+
+namespace py = pybind11;
+namespace fs = std::filesystem;
+
+namespace {
+
+// A run that diverged: raised as gso.DivergedError with the run's message and where its error.json is.
+struct Diverged : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+// The scene a run's meta.json records, as `gso render` rebuilds it.
+std::unique_ptr<gso::Scene> sceneOfRun(const fs::path& meta_file) {
+  const nlohmann::json params = gso::store::completeRunParams(meta_file);
+  auto scene = gso::run::newScene();
+  scene->table.loadYamlString(params.dump(), meta_file.string());
+  return scene;
+}
+
+// A CSV table as its header and its cells, each a string (the caller types the columns); read by the one CSV
+// reader, so a damaged table raises what the command line says.
+py::tuple readTable(const std::string& file) {
+  gso::store::CsvReader csv(file);
+  std::vector<std::vector<std::string>> rows;
+  while (csv.next()) {
+    std::vector<std::string> row;
+    for (size_t c = 0; c < csv.header().size(); ++c) row.emplace_back(csv.cell(static_cast<int>(c)));
+    rows.push_back(std::move(row));
+  }
+  return py::make_tuple(csv.header(), rows);
+}
+
+// trace.csv as its column names and a rows x columns array of doubles (inf and nan kept: phi_residual holds inf
+// while C is zero).
+py::tuple readTraceArray(const std::string& file) {
+  gso::store::CsvReader csv(file);
+  const size_t columns = csv.header().size();
+  std::vector<double> values;
+  size_t rows = 0;
+  while (csv.next()) {
+    for (size_t c = 0; c < columns; ++c)
+      values.push_back(csv.number(static_cast<int>(c), gso::store::NonFinite::Accept));
+    ++rows;
+  }
+  py::array_t<double> array({rows, columns});
+  std::copy(values.begin(), values.end(), array.mutable_data());
+  return py::make_tuple(csv.header(), array);
+}
+
+// For every column of the run's trace: (name, unit, meaning), from the schema its scene gives.
+std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(const std::string& run_dir) {
+  const auto scene = sceneOfRun(fs::path(run_dir) / gso::store::RunRecord::kCompleteFile);
+  std::vector<std::tuple<std::string, std::string, std::string>> out;
+  const gso::run::RecordSchema schema = gso::run::traceSchema(*scene);
+  for (const gso::ColumnGroup& g : schema.groups()) {
+    for (const std::string& name : g.names()) out.emplace_back(name, g.unit, g.description);
+  }
+  return out;
+}
+
+std::string runRecordJson(const std::string& run_dir) {
+  const fs::path meta = fs::path(run_dir) / gso::store::RunRecord::kCompleteFile;
+  if (!fs::exists(meta)) {
+    const fs::path error = fs::path(run_dir) / gso::store::RunRecord::kDivergedFile;
+    if (fs::exists(error)) return gso::store::RunRecord::read(error).toJson().dump();
+    throw gso::UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
+  }
+  return gso::store::RunRecord::read(meta).toJson().dump();
+}
+
+// What the command line's `gso run` does with --set, --seed and --duration, then the run itself.
+std::string runScene(const std::string& scene_file, const std::vector<std::string>& sets,
+                     const std::optional<std::string>& seed, const std::optional<std::string>& duration,
+                     const std::string& out) {
+  auto scene = gso::run::openScene(scene_file, sets);
+  if (seed) scene->table.applyValue("seed", seed->empty() ? "''" : *seed, "--seed");
+  if (duration) scene->table.applyValue("duration", duration->empty() ? "''" : *duration, "--duration");
+  gso::run::RunOptions options;
+  options.out_dir = out.empty() ? "outputs/" + scene->params.name : out;
+  options.background_trace = true;
+  gso::run::RunResult r;
+  {
+    py::gil_scoped_release release;
+    r = gso::run::runScene(*scene, options);
+  }
+  if (!r.ok) {
+    throw Diverged(r.error + " (details in " + options.out_dir + "/error.json)");
+  }
+  return options.out_dir;
+}
+
+py::dict batchResult(const gso::campaign::BatchResult& r) {
+  py::dict d;
+  d["complete"] = r.complete;
+  d["failed"] = r.failed;
+  d["kept"] = r.skipped_existing;
+  d["summarised"] = r.summarised;
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_gso, m) {
+  m.doc() = "gso's native part: its readers and runners (use the gso package)";
+  m.attr("version") = std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")";
+  static py::exception<gso::UserError> error(m, "Error", PyExc_ValueError);
+  static py::exception<Diverged> diverged(m, "DivergedError", error.ptr());
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const Diverged& e) {
+      diverged(e.what());
+    } catch (const gso::UserError& e) {
+      error(e.what());
+    }
+  });
+
+  m.def("read_trace", &readTraceArray, py::arg("file"));
+  m.def("read_table", &readTable, py::arg("file"));
+  m.def("trace_columns", &traceColumns, py::arg("run_dir"));
+  m.def("run_record", &runRecordJson, py::arg("run_dir"));
+  m.def("batch_record", [](const std::string& dir) { return gso::store::BatchRecord::read(dir).toJson().dump(); });
+  m.def("batch_summary", [](const std::string& dir) { return gso::store::BatchSummary::read(dir).toJson().dump(); });
+  m.def("sweep_record", [](const std::string& dir) { return gso::store::SweepRecord::read(dir).toJson().dump(); });
+  m.def("metrics", [] {
+    std::vector<std::tuple<std::string, std::string, std::string>> out;
+    for (int i = 0; i <= static_cast<int>(gso::store::Metric::ReversalIntervalCv); ++i) {
+      const gso::store::MetricInfo& info = gso::store::metricInfo(static_cast<gso::store::Metric>(i));
+      out.emplace_back(info.name, info.unit, info.meaning);
+    }
+    return out;
+  });
+  m.def("run", &runScene, py::arg("scene"), py::arg("sets"), py::arg("seed"), py::arg("duration"), py::arg("out"));
+  m.def(
+      "batch",
+      [](const std::string& scene, long long runs, long long seed0, int jobs, const std::vector<std::string>& sets,
+         const std::string& out) {
+        gso::campaign::BatchOptions o;
+        o.scene_file = scene;
+        o.overrides = sets;
+        o.runs = runs;
+        o.seed0 = seed0;
+        o.jobs = jobs;
+        o.out_dir = out;
+        gso::campaign::BatchResult r;
+        {
+          py::gil_scoped_release release;
+          r = gso::campaign::runBatch(o);
+        }
+        return batchResult(r);
+      },
+      py::arg("scene"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("sets"), py::arg("out"));
+  m.def(
+      "sweep",
+      [](const std::string& scene, const std::vector<std::string>& grid, long long runs, long long seed0, int jobs,
+         const std::vector<std::string>& sets, const std::string& out) {
+        gso::campaign::SweepOptions o;
+        o.scene_file = scene;
+        o.overrides = sets;
+        for (const std::string& g : grid) o.grid.push_back(gso::campaign::parseGridAxis(g));
+        o.runs = runs;
+        o.seed0 = seed0;
+        o.jobs = jobs;
+        o.out_dir = out;
+        gso::campaign::SweepResult r;
+        {
+          py::gil_scoped_release release;
+          r = gso::campaign::runSweep(o);
+        }
+        py::dict d;
+        d["cells"] = r.cells;
+        d["complete"] = r.complete;
+        d["failed"] = r.failed;
+        d["kept"] = r.kept;
+        d["summarised"] = r.summarised;
+        return d;
+      },
+      py::arg("scene"), py::arg("grid"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("sets"),
+      py::arg("out"));
+}

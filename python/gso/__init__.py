@@ -1,0 +1,213 @@
+"""gso from Python: runs, batches and sweeps as pandas DataFrames, and scenes run from a script or notebook.
+
+Reading goes through gso's own readers (the native module ``_gso``), so a damaged file raises the message the
+command line prints; running goes through the functions behind ``gso run``, ``gso batch`` and ``gso sweep`` and
+writes the same files.
+
+    >>> import gso
+    >>> run = gso.open_run("outputs/sphere_homeokinetic")
+    >>> run.trace[["t", "speed"]].describe()
+    >>> run.trace.attrs["units"]["speed"]
+    'm/s'
+    >>> sweep = gso.open_sweep("outputs/sweep")
+    >>> sweep.cells.pivot_table(index="reward.scale", columns="metric", values="mean")
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from typing import Dict, Iterable, Mapping, Optional, Sequence
+
+import numpy as np
+import pandas as pd
+
+from . import _gso
+
+__all__ = [
+    "Error",
+    "DivergedError",
+    "Run",
+    "Batch",
+    "Sweep",
+    "open_run",
+    "open_batch",
+    "open_sweep",
+    "run",
+    "batch",
+    "sweep",
+    "metrics",
+    "version",
+]
+
+Error = _gso.Error  # refused input: the command line's message (file, line, key, value); a ValueError
+DivergedError = _gso.DivergedError  # a run diverged; its error.json says when and what
+version = _gso.version
+
+
+def _frame(header: Sequence[str], rows: Sequence[Sequence[str]]) -> pd.DataFrame:
+    """A table of strings, each column typed: integers, then floats (an empty cell is NaN), else text."""
+    df = pd.DataFrame(list(rows), columns=list(header), dtype=object)
+    for c in df.columns:
+        col = df[c]
+        try:
+            df[c] = col.astype(np.int64)
+            continue
+        except (TypeError, ValueError):
+            pass
+        try:
+            df[c] = col.replace("", np.nan).astype(float)
+        except (TypeError, ValueError):
+            df[c] = col.astype(str)
+    return df
+
+
+def _table(file: str) -> pd.DataFrame:
+    header, rows = _gso.read_table(file)
+    return _frame(header, rows)
+
+
+def metrics() -> pd.DataFrame:
+    """The metric table (``gso metrics``): name, unit and meaning of everything gso measures per run."""
+    return pd.DataFrame(_gso.metrics(), columns=["metric", "unit", "meaning"])
+
+
+@dataclass
+class Run:
+    """A run directory: its trace, and its record (meta.json) split into parameters, provenance and summary."""
+
+    dir: str
+    trace: pd.DataFrame  # columns as `gso columns` names them; .attrs["units"], .attrs["meanings"] by column
+    record: dict  # meta.json as written
+    params: dict = field(init=False)  # every parameter, by section
+    provenance: dict = field(init=False)  # program, scene, seed, start
+    summary: dict = field(init=False)  # the metrics of gso.metrics()
+
+    def __post_init__(self) -> None:
+        self.params = self.record.get("params", {})
+        self.summary = self.record.get("summary", {})
+        self.provenance = {k: self.record[k] for k in ("program", "scene", "seed", "started_utc") if k in self.record}
+
+
+def open_run(dir: str) -> Run:
+    """The run in ``dir`` (written by ``gso run``, ``gso.run`` or a batch)."""
+    record = json.loads(_gso.run_record(dir))
+    header, values = _gso.read_trace(os.path.join(dir, "trace.csv"))
+    trace = pd.DataFrame(values, columns=header)
+    columns = _gso.trace_columns(dir)
+    trace.attrs["units"] = {name: unit for name, unit, _ in columns}
+    trace.attrs["meanings"] = {name: meaning for name, _, meaning in columns}
+    return Run(dir, trace, record)
+
+
+@dataclass
+class Batch:
+    """A batch directory: a row per run (summary.csv), the statistics (summary.json) and the record (batch.json)."""
+
+    dir: str
+    runs: pd.DataFrame
+    summary: dict
+    record: dict
+
+    def run(self, index: int) -> Run:
+        return open_run(os.path.join(self.dir, _run_dir_name(index, self.record["runs"])))
+
+
+def _run_dir_name(index: int, runs: int) -> str:
+    width = max(3, len(str(max(0, runs - 1))))
+    return f"run-{index:0{width}d}"
+
+
+def open_batch(dir: str) -> Batch:
+    """The finished batch in ``dir`` (``gso merge`` writes the summaries of a sharded one)."""
+    record = json.loads(_gso.batch_record(dir))
+    summary = json.loads(_gso.batch_summary(dir))
+    return Batch(dir, _table(os.path.join(dir, "summary.csv")), summary, record)
+
+
+@dataclass
+class Sweep:
+    """A sweep directory: a row per run (runs.csv) and per cell and metric (cells.csv), the grid keys as columns."""
+
+    dir: str
+    runs: pd.DataFrame
+    cells: pd.DataFrame
+    record: dict
+
+    @property
+    def grid(self) -> Dict[str, list]:
+        return {a["key"]: a["values"] for a in self.record["grid"]}
+
+
+def open_sweep(dir: str) -> Sweep:
+    """The finished sweep in ``dir``; its grid keys are typed columns of both tables."""
+    record = json.loads(_gso.sweep_record(dir))
+    return Sweep(dir, _table(os.path.join(dir, "runs.csv")), _table(os.path.join(dir, "cells.csv")), record)
+
+
+def _sets(set: Optional[Mapping[str, object]]) -> list:
+    """{"physics.dt": 0.005} as ["physics.dt=0.005"]: each value as --set would take it (YAML)."""
+    out = []
+    for key, value in (set or {}).items():
+        if isinstance(value, bool):
+            text = "true" if value else "false"
+        elif isinstance(value, (list, tuple)):
+            text = "[" + ", ".join(repr(float(v)) if isinstance(v, float) else str(v) for v in value) + "]"
+        elif isinstance(value, float):
+            text = repr(value)
+        else:
+            text = str(value)
+        out.append(f"{key}={text}")
+    return out
+
+
+def run(
+    scene: str,
+    *,
+    seed: Optional[int] = None,
+    duration: Optional[object] = None,
+    set: Optional[Mapping[str, object]] = None,
+    out: Optional[str] = None,
+) -> Run:
+    """Runs a scene file as ``gso run SCENE [--seed S] [--duration D] [--set K=V ...] --out OUT`` does, writing the
+    same trace.csv and meta.json, and returns the run. Raises gso.Error for refused input, gso.DivergedError when
+    the run diverges (its error.json is written)."""
+    dir = _gso.run(
+        os.fspath(scene),
+        _sets(set),
+        None if seed is None else str(seed),
+        None if duration is None else str(duration),
+        "" if out is None else os.fspath(out),
+    )
+    return open_run(dir)
+
+
+def batch(
+    scene: str,
+    *,
+    runs: int,
+    out: str,
+    seed0: int = 0,
+    jobs: int = 0,
+    set: Optional[Mapping[str, object]] = None,
+) -> Batch:
+    """Runs ``gso batch SCENE --runs N --seed0 S --jobs J --out OUT``; resumes as it does."""
+    _gso.batch(os.fspath(scene), int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    return open_batch(out)
+
+
+def sweep(
+    scene: str,
+    *,
+    grid: Mapping[str, Iterable[object]],
+    runs: int,
+    out: str,
+    seed0: int = 0,
+    jobs: int = 0,
+    set: Optional[Mapping[str, object]] = None,
+) -> Sweep:
+    """Runs ``gso sweep SCENE --grid K=V1,V2 ... --runs N --out OUT``; the cells are the grid's product."""
+    axes = [f"{key}=" + ",".join(str(v) for v in values) for key, values in grid.items()]
+    _gso.sweep(os.fspath(scene), axes, int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    return open_sweep(out)

@@ -1,0 +1,138 @@
+"""The Python package gso (python/gso), run under ctest (label python) with build/python on PYTHONPATH.
+
+Each test holds gso's Python face to its command line: the same files from gso.run, gso.batch and gso.sweep as from
+`gso run`, `gso batch` and `gso sweep`, the same messages for refused input, and tables read by gso's own readers.
+"""
+
+import json
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+import pytest
+
+import gso
+
+GSO = os.environ["GSO_EXE"]
+SCENES = Path(os.environ["GSO_SOURCE_DIR"]) / "scenes"
+SINE = str(SCENES / "sphere_sine.yaml")
+
+# What differs between two runs of one scene and seed: when, how fast, and the hash over the real-time factor.
+VOLATILE = ("started_utc", "wall_time_s")
+
+
+def cli(*args, cwd=None):
+    return subprocess.run([GSO, *args], cwd=cwd, capture_output=True, text=True)
+
+
+def stable(meta_file):
+    meta = json.loads(Path(meta_file).read_text())
+    for k in VOLATILE:
+        meta.pop(k, None)
+    meta.pop("summary_fnv1a64", None)
+    meta["summary"].pop("real_time_factor", None)
+    return meta
+
+
+def test_run_writes_what_the_command_line_writes(tmp_path):
+    r = gso.run(SINE, seed=4, duration="3s", set={"physics.dt": 0.005, "output.trace_every": 2},
+                out=str(tmp_path / "py"))
+    c = cli("run", SINE, "--seed", "4", "--duration", "3s", "--set", "physics.dt=0.005", "--set",
+            "output.trace_every=2", "--out", str(tmp_path / "cli"))
+    assert c.returncode == 0, c.stderr
+    assert (tmp_path / "py" / "trace.csv").read_bytes() == (tmp_path / "cli" / "trace.csv").read_bytes()
+    assert stable(tmp_path / "py" / "meta.json") == stable(tmp_path / "cli" / "meta.json")
+    assert r.provenance["seed"] == 4
+    assert r.params["physics"]["dt"] == 0.005
+
+
+def test_a_run_reads_as_a_dataframe_with_its_units(tmp_path):
+    r = gso.run(SINE, duration="2s", out=str(tmp_path / "run"))
+    listed = cli("columns", SINE).stdout
+    assert list(r.trace.columns)[:4] == ["t", "x0", "x1", "x2"]
+    assert len(r.trace) == 100
+    assert r.trace.attrs["units"]["speed"] == "m/s"
+    assert r.trace.attrs["units"]["omega_z"] == "rad/s"
+    assert set(r.trace.attrs["units"]) == set(r.trace.columns)
+    for name in ("speed", "pos_x", "energy"):
+        assert name in listed
+    assert r.summary["mean_speed"] == pytest.approx(r.trace["speed"].mean(), rel=1e-12)
+    assert r.provenance["program"]["name"] == "gso"
+    assert set(gso.metrics()["metric"]) >= {"mean_speed", "distance", "phi_range"}
+
+
+def test_refused_input_raises_the_command_lines_message(tmp_path):
+    scene = tmp_path / "bad.yaml"
+    scene.write_text("physics:\n  dt: 0.01\n  dtt: 2\n")
+    with pytest.raises(gso.Error) as e:
+        gso.run(str(scene), duration="1s", out=str(tmp_path / "out"))
+    c = cli("run", str(scene), "--duration", "1s", "--out", str(tmp_path / "out"))
+    assert c.returncode == 2
+    assert c.stderr.strip() == "gso: error: " + str(e.value)
+    assert "bad.yaml:3: unknown key 'physics.dtt' (did you mean 'physics.dt'?)" in str(e.value)
+    assert not (tmp_path / "out").exists()
+    with pytest.raises(gso.Error, match=r"--seed: key 'seed' = -3 is out of range"):
+        gso.run(SINE, seed=-3, out=str(tmp_path / "out"))
+    assert isinstance(e.value, ValueError)
+
+
+def test_a_diverged_run_raises_with_its_error_json(tmp_path):
+    with pytest.raises(gso.DivergedError, match="mechanical energy") as e:
+        gso.run(SINE, duration="2s", set={"physics.max_energy": 1}, out=str(tmp_path / "out"))
+    assert "error.json" in str(e.value)
+    err = json.loads((tmp_path / "out" / "error.json").read_text())
+    assert err["status"] == "diverged" and err["quantity"] == "energy"
+    assert not (tmp_path / "out" / "trace.csv").exists()
+    assert isinstance(e.value, gso.Error)
+
+
+def test_a_damaged_record_raises_what_the_readers_say(tmp_path):
+    gso.run(SINE, duration="1s", out=str(tmp_path / "run"))
+    meta = tmp_path / "run" / "meta.json"
+    j = json.loads(meta.read_text())
+    del j["summary"]["mean_speed"]
+    meta.write_text(json.dumps(j))
+    with pytest.raises(gso.Error, match=r"meta.json: the summary has no number 'mean_speed'"):
+        gso.open_run(str(tmp_path / "run"))
+    trace = tmp_path / "run" / "trace.csv"
+    lines = trace.read_text().splitlines(keepends=True)
+    lines[3] = "x" + lines[3]
+    trace.write_text("".join(lines))
+    with pytest.raises(gso.Error, match=r"trace.csv:4: column 't' value 'x0.04' is not a number"):
+        gso._gso.read_trace(str(trace))
+
+
+def test_batch_writes_what_the_command_line_writes(tmp_path):
+    b = gso.batch(SINE, runs=3, seed0=2, jobs=2, set={"duration": "2s"}, out=str(tmp_path / "py"))
+    c = cli("batch", SINE, "--runs", "3", "--seed0", "2", "--jobs", "1", "--set", "duration=2s", "--out",
+            str(tmp_path / "cli"))
+    assert c.returncode == 0, c.stderr
+    for f in ("summary.csv", "summary.json", "batch.json", "run-001/trace.csv"):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    assert list(b.runs["seed"]) == [2, 3, 4]
+    assert b.runs["mean_speed"].dtype == np.float64
+    assert b.summary["statistics"]["mean_speed"]["n"] == 3
+    assert b.summary["statistics"]["mean_speed"]["mean"] == pytest.approx(b.runs["mean_speed"].mean(), rel=1e-12)
+    assert b.run(1).provenance["seed"] == 3
+
+
+def test_sweep_tables_read_with_typed_grid_columns(tmp_path):
+    s = gso.sweep(SINE, grid={"physics.contact.friction": [0.8, 1.6], "robot.servo.enabled": ["true", "false"]},
+                  runs=2, set={"duration": "1s"}, out=str(tmp_path / "py"))
+    c = cli("sweep", SINE, "--grid", "physics.contact.friction=0.8,1.6", "--grid", "robot.servo.enabled=true,false",
+            "--runs", "2", "--set", "duration=1s", "--out", str(tmp_path / "cli"))
+    assert c.returncode == 0, c.stderr
+    for f in ("runs.csv", "cells.csv", "sweep.json"):
+        assert (tmp_path / "py" / f).read_bytes() == (tmp_path / "cli" / f).read_bytes(), f
+    assert s.runs["physics.contact.friction"].dtype == np.float64
+    assert len(s.runs) == 8
+    assert set(s.cells["metric"]) == {"mean_speed", "mean_abs_omega_z", "distance"}
+    table = s.cells[s.cells["metric"] == "mean_speed"].pivot_table(
+        index="physics.contact.friction", columns="robot.servo.enabled", values="mean")
+    assert table.shape == (2, 2)
+    assert s.grid == {"physics.contact.friction": ["0.8", "1.6"], "robot.servo.enabled": ["true", "false"]}
+    assert isinstance(gso.open_sweep(str(tmp_path / "cli")).cells, pd.DataFrame)
+    with pytest.raises(gso.Error, match="holds no sweep"):
+        gso.open_sweep(str(tmp_path / "py" / "physics.contact.friction=0.8,robot.servo.enabled=true"))
