@@ -111,22 +111,22 @@ Json RunSummary::toJson() const {
 RunSummary RunSummary::fromJson(const Json& j, const fs::path& file) {
   const Fields f(j, file, "the summary");
   RunSummary s;
-  s.mean_speed = f.number("mean_speed");
-  s.std_speed = f.number("std_speed");
-  s.mean_abs_omega_z = f.number("mean_abs_omega_z");
+  s.mean_speed = f.number(metricName(Metric::MeanSpeed));
+  s.std_speed = f.number(metricName(Metric::StdSpeed));
+  s.mean_abs_omega_z = f.number(metricName(Metric::MeanAbsOmegaZ));
   // Runs of an earlier gso did not record it; it only draws error bars.
-  s.std_abs_omega_z = f.optionalNumber("std_abs_omega_z").value_or(0.0);
-  s.distance = f.number("distance");
-  s.displacement = f.number("displacement");
-  s.simulated_time = f.number("simulated_time");
-  s.real_time_factor = f.number("real_time_factor");
-  s.physics_steps = f.integer("physics_steps");
-  s.control_steps = f.integer("control_steps");
+  s.std_abs_omega_z = f.optionalNumber(metricName(Metric::StdAbsOmegaZ)).value_or(0.0);
+  s.distance = f.number(metricName(Metric::Distance));
+  s.displacement = f.number(metricName(Metric::Displacement));
+  s.simulated_time = f.number(metricName(Metric::SimulatedTime));
+  s.real_time_factor = f.number(metricName(Metric::RealTimeFactor));
+  s.physics_steps = f.integer(metricName(Metric::PhysicsSteps));
+  s.control_steps = f.integer(metricName(Metric::ControlSteps));
   // Absent in the runs of a gso before the contact was measured.
-  s.airborne_fraction = f.optionalNumber("airborne_fraction");
-  s.slip_fraction = f.optionalNumber("slip_fraction");
-  s.mean_slip_power = f.optionalNumber("mean_slip_power");
-  s.first_rolling_s = f.optionalNumber("first_rolling_s");
+  s.airborne_fraction = f.optionalNumber(metricName(Metric::AirborneFraction));
+  s.slip_fraction = f.optionalNumber(metricName(Metric::SlipFraction));
+  s.mean_slip_power = f.optionalNumber(metricName(Metric::MeanSlipPower));
+  s.first_rolling_s = f.optionalNumber(metricName(Metric::FirstRolling));
   return s;
 }
 

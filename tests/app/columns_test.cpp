@@ -27,17 +27,17 @@ TEST(Columns, TheReadmeTableIsTheSchema) {
       << "regenerate the README table with: build/gso columns " << scene << " --markdown";
 }
 
-// ... and what a run's summary and the tables hold with the output of `gso metrics` (store/metrics.h).
-TEST(Columns, TheReadmeMetricTableIsTheMetricTable) {
-  const std::string readme = gso::testing_support::readFile(std::string(GSO_SOURCE_DIR) + "/README.md");
+// ... and docs/records.md what a run's summary and the tables hold with the output of `gso metrics`.
+TEST(Columns, TheDocumentedMetricTableIsTheMetricTable) {
+  const std::string readme = gso::testing_support::readFile(std::string(GSO_SOURCE_DIR) + "/docs/records.md");
   const std::string begin = "<!-- gso metrics --markdown -->\n";
   const std::string end = "<!-- end of gso metrics -->";
   const size_t a = readme.find(begin);
-  ASSERT_NE(a, std::string::npos) << "README.md has no " << begin;
+  ASSERT_NE(a, std::string::npos) << "docs/records.md has no " << begin;
   const size_t b = readme.find(end, a);
   ASSERT_NE(b, std::string::npos);
   EXPECT_EQ(readme.substr(a + begin.size(), b - a - begin.size()), stdoutOf("metrics --markdown"))
-      << "regenerate the README table with: build/gso metrics --markdown";
+      << "regenerate the table in docs/records.md with: build/gso metrics --markdown";
   EXPECT_NE(stdoutOf("metrics").find("mean_speed\tm/s\tmeta.json; summary.csv, runs.csv; summary.json, cells.csv\t"),
             std::string::npos);
 }

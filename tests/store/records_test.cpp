@@ -1,5 +1,6 @@
 #include "store/records.h"
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <set>
@@ -11,6 +12,7 @@
 #include "core/error.h"
 #include "core/file_digest.h"
 #include "store/metrics.h"
+#include "store/paper_record.h"
 #include "support/test_files.h"
 
 namespace gso::store {
@@ -128,6 +130,48 @@ TEST(Records, EveryRecordRoundTrips) {
   sweep.runs = 2;
   sweep.cells = {{"reward.scale=1.5", {{"reward.scale", "1.5"}}}, {"reward.scale=3", {{"reward.scale", "3"}}}};
   EXPECT_EQ(SweepRecord::fromJson(sweep.toJson(), "sweep.json").toJson(), sweep.toJson());
+}
+
+// The reproduction's summary survives its writer and reader, a NaN (written as null) included.
+TEST(Records, ThePapersSummaryRoundTrips) {
+  PaperSummary s;
+  s.program = Program::current();
+  s.command = "gso reproduce --out outputs/paper";
+  s.scale = {20, 3600.0, 1200.0, false};
+  s.scenes = {"fig3_speed.yaml", "sphere_unguided.yaml", "fig2_barrel.yaml"};
+  s.failures = {{3, 3, "diverged at t = 5 s"}};
+  ClaimResult c;
+  c.guided = {2, 4.0, 1.0, {3.0, 5.0}};
+  c.unguided = {2, 1.0, 0.5, {0.5, 1.5}};
+  c.ratio = 4.0;
+  c.welch_t = 3.5;
+  c.welch_df = 1.2;
+  c.p_value = std::nan("");
+  c.hedges_g = 2.0;
+  c.hedges_g_ci95 = {1.0, 3.0};
+  c.pass = false;
+  c.metric = "mean speed |v| [m/s] per run";
+  c.claim = "guided runs about twice as fast";
+  c.paper_ratio = "about 2";
+  c.min_ratio = 1.8;
+  c.max_p = 0.01;
+  s.claims["fig3"] = c;
+  s.fig2.window_s = {29.28, 89.28};
+  s.fig2.window_rule = "centred";
+  s.fig2.sustained_reversals_s = {59.28, 76.76};
+  s.fig2.counting_s = 600.0;
+  s.fig2.velocity_reversals = 12;
+  s.runs["fig3_speed"] = {{0, 0, 4.5, 0.5, "fig3_speed/run-000/meta.json"}};
+  s.videos["speed_guided"] = {"videos/speed_guided.mp4", "videos/speed_guided-run-007", {1794.0, 1806.0}, "run 7"};
+  const Json j = Json::parse(s.toJson().dump());  // as the file holds it: the NaN as null
+  EXPECT_TRUE(j["fig3"]["p_value"].is_null());
+  const PaperSummary back = PaperSummary::fromJson(j, "summary.json", {"fig3"});
+  EXPECT_TRUE(std::isnan(back.claims.at("fig3").p_value));
+  EXPECT_EQ(back.toJson().dump(), j.dump());
+  EXPECT_THAT(userErrorOf([&] {
+                PaperSummary::fromJson(j, "summary.json", {"fig3", "fig4"});
+              }),
+              HasSubstr("summary.json: the reproduction's summary has no object 'fig4'"));
 }
 
 // What a batch or sweep says when a directory holds another: each field that differs, by name.
