@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <filesystem>
 #include <optional>
 #include <string>
@@ -16,6 +17,7 @@
 #include "campaign/sweep.h"
 #include "core/error.h"
 #include "core/version.h"
+#include "physics/robot.h"
 #include "run/run.h"
 #include "run/scenes.h"
 #include "store/csv.h"
@@ -72,9 +74,12 @@ py::tuple readTraceArray(const std::string& file) {
 
 // For every column of the run's trace: (name, unit, meaning), from the schema its scene gives.
 std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(const std::string& run_dir) {
-  const auto scene = sceneOfRun(fs::path(run_dir) / gso::store::RunRecord::kCompleteFile);
+  const fs::path meta = fs::path(run_dir) / gso::store::RunRecord::kCompleteFile;
+  const auto scene = sceneOfRun(meta);
+  const bool external = gso::store::RunRecord::read(meta).driver == "external";
   std::vector<std::tuple<std::string, std::string, std::string>> out;
-  const gso::run::RecordSchema schema = gso::run::traceSchema(*scene);
+  const gso::run::RecordSchema schema =
+      gso::run::traceSchema(*scene, external ? gso::run::Driver::External : gso::run::Driver::Scene);
   for (const gso::ColumnGroup& g : schema.groups()) {
     for (const std::string& name : g.names()) out.emplace_back(name, g.unit, g.description);
   }
@@ -112,6 +117,96 @@ std::string runScene(const std::string& scene_file, const std::vector<std::strin
   return options.out_dir;
 }
 
+// gso.Simulation's native part: a scene and the run session stepping it, its motors set from Python.
+class Simulation {
+ public:
+  Simulation(const std::string& scene_file, const std::vector<std::string>& sets,
+             const std::optional<std::string>& seed, const std::optional<std::string>& duration,
+             const std::string& out) {
+    scene_ = gso::run::openScene(scene_file, sets);
+    if (seed) scene_->table.applyValue("seed", seed->empty() ? "''" : *seed, "--seed");
+    if (duration) scene_->table.applyValue("duration", duration->empty() ? "''" : *duration, "--duration");
+    options_.out_dir = out.empty() ? "outputs/" + scene_->params.name : out;
+    session_ = std::make_unique<gso::run::Session>(*scene_, options_, gso::run::Driver::External);
+    sliders_ = gso::physics::defineRobot(scene_->params.robot).numSliders();
+  }
+
+  int numSensors() const { return session_->numSensors(); }
+  int numMotors() const { return session_->numMotors(); }
+  bool done() const { return !session_ || session_->done(); }
+  const std::string& dir() const { return options_.out_dir; }
+
+  py::dict observe() const {
+    requireOpen();
+    if (session_->done()) throw gso::UserError("gso.Simulation: the run is done (simulated to its duration)");
+    const gso::physics::Observation& o = session_->observation();
+    auto array = [](const double* v, size_t n) {
+      py::array_t<double> a(n);
+      std::copy(v, v + n, a.mutable_data());
+      return a;
+    };
+    py::dict d;
+    d["t"] = o.time;
+    d["sensors"] = array(session_->sensors().data(), session_->sensors().size());
+    d["seen_sensors"] = array(session_->seenSensors().data(), session_->seenSensors().size());
+    d["reward"] = session_->reward();
+    d["position"] = array(o.position.data(), 3);
+    d["quaternion"] = array(o.quaternion.data(), 4);
+    d["velocity"] = array(o.velocity.data(), 3);
+    d["omega"] = array(o.omega.data(), 3);
+    d["sliders"] = array(o.sliders.data(), static_cast<size_t>(sliders_));
+    return d;
+  }
+
+  void step(const py::array_t<double, py::array::c_style | py::array::forcecast>& motors) {
+    requireOpen();
+    if (session_->done()) throw gso::UserError("gso.Simulation: the run is done (simulated to its duration)");
+    if (motors.ndim() != 1 || motors.shape(0) != session_->numMotors()) {
+      throw gso::UserError("gso.Simulation.step: expects " + std::to_string(session_->numMotors()) +
+                           " motor values, got an array of shape " + shapeText(motors));
+    }
+    for (py::ssize_t i = 0; i < motors.shape(0); ++i) {
+      if (!std::isfinite(motors.at(i))) {
+        throw gso::UserError("gso.Simulation.step: motor " + std::to_string(i) + " is not a finite number");
+      }
+    }
+    const std::vector<double> y(motors.data(), motors.data() + motors.shape(0));
+    {
+      py::gil_scoped_release release;
+      session_->step(y.data());
+    }
+    if (session_->diverged()) {
+      const std::string why = session_->error();
+      session_.reset();
+      throw Diverged(why + " (details in " + options_.out_dir + "/error.json)");
+    }
+  }
+
+  // Writes meta.json; returns the run directory.
+  std::string close() {
+    requireOpen();
+    const gso::run::RunResult r = session_->finish();
+    session_.reset();
+    if (!r.ok) throw Diverged(r.error + " (details in " + options_.out_dir + "/error.json)");
+    return options_.out_dir;
+  }
+
+ private:
+  void requireOpen() const {
+    if (!session_) throw gso::UserError("gso.Simulation: the run is closed");
+  }
+  static std::string shapeText(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+  }
+
+  std::unique_ptr<gso::Scene> scene_;  // outlives the session, which refers to it
+  gso::run::RunOptions options_;
+  std::unique_ptr<gso::run::Session> session_;
+  int sliders_ = 0;
+};
+
 py::dict batchResult(const gso::campaign::BatchResult& r) {
   py::dict d;
   d["complete"] = r.complete;
@@ -137,6 +232,18 @@ PYBIND11_MODULE(_gso, m) {
       error(e.what());
     }
   });
+
+  py::class_<Simulation>(m, "Simulation")
+      .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,
+                    const std::optional<std::string>&, const std::string&>(),
+           py::arg("scene"), py::arg("sets"), py::arg("seed"), py::arg("duration"), py::arg("out"))
+      .def_property_readonly("num_sensors", &Simulation::numSensors)
+      .def_property_readonly("num_motors", &Simulation::numMotors)
+      .def_property_readonly("done", &Simulation::done)
+      .def_property_readonly("dir", &Simulation::dir)
+      .def("observe", &Simulation::observe)
+      .def("step", &Simulation::step, py::arg("motors"))
+      .def("close", &Simulation::close);
 
   m.def("read_trace", &readTraceArray, py::arg("file"));
   m.def("read_table", &readTable, py::arg("file"));

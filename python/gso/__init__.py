@@ -31,6 +31,7 @@ __all__ = [
     "Run",
     "Batch",
     "Sweep",
+    "Simulation",
     "open_run",
     "open_batch",
     "open_sweep",
@@ -144,6 +145,79 @@ def open_sweep(dir: str) -> Sweep:
     """The finished sweep in ``dir``; its grid keys are typed columns of both tables."""
     record = json.loads(_gso.sweep_record(dir))
     return Sweep(dir, _table(os.path.join(dir, "runs.csv")), _table(os.path.join(dir, "cells.csv")), record)
+
+
+class Simulation:
+    """A scene run one control step at a time, its motors set from Python in place of the scene's controller.
+
+        with gso.Simulation("scenes/sphere_sine.yaml", seed=1, duration="60s", out="outputs/py") as sim:
+            while not sim.done:
+                o = sim.observe()              # sensors, seen_sensors (with the scene's noise), reward, pose, ...
+                sim.step(np.tanh(C @ o["seen_sensors"] + h))
+        run = sim.run                          # trace.csv and meta.json, as any run; `gso render` films it
+
+    The scene's robot, sensor noise and reward run as in `gso run`; the trace records the given motors (no
+    controller internals) and meta.json says "driver": "external". close() (or leaving the with block) writes
+    meta.json, also before the duration is reached; a Simulation dropped unclosed leaves no trace. The GIL is
+    released while the physics steps run. A diverged step raises gso.DivergedError (its error.json is written)."""
+
+    def __init__(
+        self,
+        scene: str,
+        *,
+        seed: Optional[int] = None,
+        duration: Optional[object] = None,
+        set: Optional[Mapping[str, object]] = None,
+        out: Optional[str] = None,
+    ) -> None:
+        self._sim = _gso.Simulation(
+            os.fspath(scene),
+            _sets(set),
+            None if seed is None else str(seed),
+            None if duration is None else str(duration),
+            "" if out is None else os.fspath(out),
+        )
+        self.run: Optional[Run] = None
+
+    @property
+    def num_sensors(self) -> int:
+        return self._sim.num_sensors
+
+    @property
+    def num_motors(self) -> int:
+        return self._sim.num_motors
+
+    @property
+    def done(self) -> bool:
+        """Simulated to the scene's duration (or closed)."""
+        return self._sim.done
+
+    @property
+    def dir(self) -> str:
+        return self._sim.dir
+
+    def observe(self) -> dict:
+        """The pending control step: t [s], sensors x, seen_sensors (x with the scene's noise, what a controller
+        sees), reward, position [m], quaternion (w, x, y, z), velocity [m/s], omega [rad/s], sliders [m]."""
+        return self._sim.observe()
+
+    def step(self, motors) -> None:
+        """Sets the motors (num_motors values in [-1, 1]) for this control step, records it, and simulates to the
+        next one."""
+        self._sim.step(np.asarray(motors, dtype=float))
+
+    def close(self) -> Run:
+        """Writes meta.json and returns the run."""
+        if self.run is None:
+            self.run = open_run(self._sim.close())
+        return self.run
+
+    def __enter__(self) -> "Simulation":
+        return self
+
+    def __exit__(self, kind, value, traceback) -> None:
+        if kind is None:
+            self.close()
 
 
 def _sets(set: Optional[Mapping[str, object]]) -> list:

@@ -53,50 +53,37 @@ struct Moments {
 
 }  // namespace
 
-RecordSchema traceSchema(const Scene& scene) {
+RecordSchema traceSchema(const Scene& scene, Driver driver) {
   const physics::RobotDefinition robot = physics::defineRobot(scene.params.robot);
+  if (driver == Driver::External)
+    return RecordSchema::run(robot.numSensors(), robot.numSliders(), robot.numSliders(), {});
   Streams streams(scene.params.seed);
   const auto controller = makeController(scene.params, robot.numSensors(), robot.numSliders(), streams.controller);
   return RecordSchema::run(robot.numSensors(), robot.numSliders(), robot.numSliders(), controller->internalColumns());
 }
 
-RunResult runScene(const Scene& scene, const RunOptions& options) {
-  const SceneParams& p = scene.params;
-  namespace fs = std::filesystem;
-
-  // Everything that can be refused is checked before the first byte is written.
-  Streams streams(p.seed);
-  physics::Robot robot(p.robot, p.physics, streams.robot);
-  const int n = robot.numSensors(), m = robot.numMotors();
-  std::unique_ptr<control::Controller> controller = makeController(p, n, m, streams.controller);
-  control::ColoredUniformNoise noise(n, p.noise.strength, p.noise.tau, streams.noise);
-  const control::RewardParams& reward_params = p.reward;
-  control::validate(reward_params);
-  const RecordSchema schema = RecordSchema::run(n, m, robot.definition().numSliders(), controller->internalColumns());
-  std::vector<double> internals(controller->internalNames().size()), row(schema.size());
-  ensureWritableDirectory(options.out_dir);
-  const fs::path dir(options.out_dir);
-  // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
+// The loop of runScene, one control interval at a time: the state between control steps, and what the summary
+// accumulates over them.
+struct Session::Impl {
+  const Scene& scene;
+  const SceneParams& p;
+  Driver driver;
+  Streams streams;
+  physics::Robot robot;
+  int n, m;
+  std::unique_ptr<control::Controller> controller;  // none when driven from outside
+  control::ColoredUniformNoise noise;
+  RecordSchema schema;
+  std::vector<double> internals, row;
+  std::filesystem::path dir;
   RunResult result;
-  for (const char* stale :
-       {store::RunRecord::kCompleteFile, store::RunRecord::kDivergedFile, "trace.csv", "trace.csv.tmp", "video.mp4"}) {
-    std::error_code ec;
-    if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
-    removeOldFile((dir / stale).string());
-    result.removed.push_back(stale);
-  }
+  std::unique_ptr<CsvSink> trace;
 
-  CsvSink trace((dir / "trace.csv").string(), schema,
-                options.background_trace ? Formatting::Background : Formatting::Inline);
-
-  const double dt = p.physics.dt;
-  const long long interval = p.physics.control_interval;
-  const long long steps = std::llround(p.duration / dt);
-  // The first control step whose time is at or after output.trace_from; rows keep the phase of step 0.
-  const long long first_row_step =
-      static_cast<long long>(std::ceil(p.output.trace_from / (dt * static_cast<double>(interval)) - 1e-9));
+  double dt;
+  long long interval, steps, first_row_step;
+  long long k = 0;  // the next physics step
   long long rows = 0;
-  std::vector<double> x(n), xn(n), y(m, 0.0);
+  std::vector<double> x, xn, y;
   Moments speed, omega_z;
   store::RunSummary s;
   double first_rolling = -1.0;  // [s] none yet
@@ -104,115 +91,222 @@ RunResult runScene(const Scene& scene, const RunOptions& options) {
   double slip_energy = 0.0;   // [W] the friction's power summed over the control steps after the first
   double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
   long long window_steps = 0;
-  long long window = 0;  // the current minute's index
+  long long window = 0;           // the current minute's index
+  physics::Observation start, o;  // o: the observation of the pending control step
+  double r = 0.0;                 // ... its reward
+  double last_xy[2] = {0.0, 0.0};
+  std::string started_utc;
+  std::chrono::steady_clock::time_point t0;
+  bool diverged = false, finished = false;
+
+  Impl(const Scene& sc, const RunOptions& options, Driver d)
+      : scene(sc),
+        p(sc.params),
+        driver(d),
+        streams(p.seed),
+        robot(p.robot, p.physics, streams.robot),
+        n(robot.numSensors()),
+        m(robot.numMotors()),
+        controller(d == Driver::Scene ? makeController(p, n, m, streams.controller) : nullptr),
+        noise(n, p.noise.strength, p.noise.tau, streams.noise),
+        schema(RecordSchema::run(n, m, robot.definition().numSliders(),
+                                 controller ? controller->internalColumns() : std::vector<ColumnGroup>{})),
+        internals(controller ? controller->internalNames().size() : 0),
+        row(schema.size()),
+        dir(options.out_dir),
+        dt(p.physics.dt),
+        interval(p.physics.control_interval),
+        steps(std::llround(p.duration / dt)),
+        // The first control step whose time is at or after output.trace_from; rows keep the phase of step 0.
+        first_row_step(
+            static_cast<long long>(std::ceil(p.output.trace_from / (dt * static_cast<double>(interval)) - 1e-9))),
+        x(n),
+        xn(n),
+        y(m, 0.0) {
+    namespace fs = std::filesystem;
+    // Everything that can be refused is checked before the first byte is written.
+    control::validate(p.reward);
+    ensureWritableDirectory(options.out_dir);
+    // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
+    for (const char* stale : {store::RunRecord::kCompleteFile, store::RunRecord::kDivergedFile, "trace.csv",
+                              "trace.csv.tmp", "video.mp4"}) {
+      std::error_code ec;
+      if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
+      removeOldFile((dir / stale).string());
+      result.removed.push_back(stale);
+    }
+    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema,
+                                      options.background_trace ? Formatting::Background : Formatting::Inline);
+    start = robot.observe();
+    last_xy[0] = start.position[0];
+    last_xy[1] = start.position[1];
+    started_utc = utcNow();
+    t0 = std::chrono::steady_clock::now();
+    if (steps > 0) sense();
+  }
+
   // A minute that ends: the robot first rolls at its start if none has yet and its mean |v| exceeds kRollingSpeed.
-  auto closeWindow = [&] {
+  void closeWindow() {
     if (first_rolling < 0 && window_steps > 0 && window_speed / window_steps > store::kRollingSpeed) {
       first_rolling = static_cast<double>(window) * store::kRollingWindow;
     }
-  };
-  const physics::Observation start = robot.observe();
-  double last_xy[2] = {start.position[0], start.position[1]};
-  ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), p.duration / 60.0, "min");
+  }
 
-  const std::string started_utc = utcNow();
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    for (long long k = 0; k < steps; ++k) {
-      if (k % interval == 0) {
-        const physics::Observation o = robot.observe();
-        robot.sensors(x.data());
-        noise.apply(x.data(), xn.data());
-        const double r = control::reward(reward_params, o.velocity.data(), o.omega.data());
-        controller->step(o.time, xn.data(), r, y.data());
-        robot.setMotors(y.data());
-        const double v_abs = norm3(o.velocity.data());
-        speed.add(v_abs);
-        omega_z.add(std::abs(o.omega[2]));
-        if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
-          ++contact_samples;
-          if (o.contact.points == 0) ++airborne;
-          if (o.contact.points > 0 && o.contact.slip_speed > store::kSlipSpeed) ++slipping;
-          slip_energy += o.contact.slip_power;
-        }
-        const long long minute = static_cast<long long>(std::floor(o.time / store::kRollingWindow + 1e-9));
-        if (minute != window) {
-          closeWindow();
-          window = minute;
-          window_speed = 0.0;
-          window_steps = 0;
-        }
-        window_speed += v_abs;
-        ++window_steps;
-        s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
-        last_xy[0] = o.position[0];
-        last_xy[1] = o.position[1];
-        if (s.control_steps >= first_row_step && s.control_steps % p.output.trace_every == 0) {
-          if (!internals.empty()) controller->internals(internals.data());
-          schema.flatten(StepRecord{o.time, x.data(), xn.data(), y.data(), r, internals.data(), &o}, row.data());
-          trace.write(row.data());
-          ++rows;
-        }
-        ++s.control_steps;
-        if ((s.control_steps & 1023) == 0) bar.update(o.time / 60.0);
-      }
-      robot.step();
-      ++s.physics_steps;
+  // The pending control step's observation, sensors (with the scene's noise) and reward.
+  void sense() {
+    o = robot.observe();
+    robot.sensors(x.data());
+    noise.apply(x.data(), xn.data());
+    r = control::reward(p.reward, o.velocity.data(), o.omega.data());
+  }
+
+  // The pending control step with these motors (or the controller's), then the physics steps to the next one.
+  void step(const double* motors) {
+    if (controller) {
+      controller->step(o.time, xn.data(), r, y.data());
+    } else {
+      for (int i = 0; i < m; ++i) y[i] = motors[i];
     }
-  } catch (const SimulationError& e) {
-    bar.finish();
+    robot.setMotors(y.data());
+    const double v_abs = norm3(o.velocity.data());
+    speed.add(v_abs);
+    omega_z.add(std::abs(o.omega[2]));
+    if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
+      ++contact_samples;
+      if (o.contact.points == 0) ++airborne;
+      if (o.contact.points > 0 && o.contact.slip_speed > store::kSlipSpeed) ++slipping;
+      slip_energy += o.contact.slip_power;
+    }
+    const long long minute = static_cast<long long>(std::floor(o.time / store::kRollingWindow + 1e-9));
+    if (minute != window) {
+      closeWindow();
+      window = minute;
+      window_speed = 0.0;
+      window_steps = 0;
+    }
+    window_speed += v_abs;
+    ++window_steps;
+    s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
+    last_xy[0] = o.position[0];
+    last_xy[1] = o.position[1];
+    if (s.control_steps >= first_row_step && s.control_steps % p.output.trace_every == 0) {
+      if (!internals.empty()) controller->internals(internals.data());
+      schema.flatten(StepRecord{o.time, x.data(), xn.data(), y.data(), r, internals.data(), &o}, row.data());
+      trace->write(row.data());
+      ++rows;
+    }
+    ++s.control_steps;
+    try {
+      do {
+        robot.step();
+        ++s.physics_steps;
+        ++k;
+      } while (k < steps && k % interval != 0);
+    } catch (const SimulationError& e) {
+      diverge(e);
+      return;
+    }
+    if (k < steps) sense();
+  }
+
+  void diverge(const SimulationError& e) {
     store::RunRecord record = store::runRecordOf(scene, started_utc);
+    record.driver = driver == Driver::External ? "external" : "";
     record.status = store::RunStatus::Diverged;
     record.error = e.what();
     record.time = e.time();
     record.quantity = e.quantity();
     writeFileAtomically((dir / store::RunRecord::kDivergedFile).string(), record.toJson().dump(2) + "\n");
     result.error = e.what();
-    return result;  // the trace's temporary file is removed by its destructor
+    diverged = true;
+    trace.reset();  // its temporary file goes
+  }
+
+  RunResult finish() {
+    namespace fs = std::filesystem;
+    finished = true;
+    if (diverged) return result;
+    const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const physics::Observation end = robot.observe();
+    s.mean_speed = speed.mean;
+    s.std_speed = speed.stddev();
+    s.mean_abs_omega_z = omega_z.mean;
+    s.std_abs_omega_z = omega_z.stddev();
+    s.displacement = std::hypot(end.position[0] - start.position[0], end.position[1] - start.position[1]);
+    s.simulated_time = end.time;
+    // 0 over no sample (a run of one control step), as always.
+    const double samples = static_cast<double>(std::max(contact_samples, 1LL));
+    s.airborne_fraction = static_cast<double>(airborne) / samples;
+    s.slip_fraction = static_cast<double>(slipping) / samples;
+    s.mean_slip_power = slip_energy / samples;
+    // The last minute counts only when whole.
+    if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
+    if (first_rolling >= 0) s.first_rolling_s = first_rolling;
+    s.real_time_factor = wall_time > 0 ? s.simulated_time / wall_time : 0.0;
+
+    trace->commit();
+    // A trace under its final name stands only with its meta.json: if that cannot be written (a full disk,
+    // out of memory), the trace goes too.
+    try {
+      store::RunRecord record = store::runRecordOf(scene, started_utc);
+      record.driver = driver == Driver::External ? "external" : "";
+      record.status = store::RunStatus::Complete;
+      record.wall_time_s = wall_time;
+      record.summary = s;
+      // What a complete run's trace must be, checked before a batch keeps the run (store::checkRun) ...
+      const FileDigest digest = trace->digest();
+      record.trace = {"trace.csv", rows, digest.bytes, digest.fnv1a64};
+      // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
+      record.summary_fnv1a64 = fnv1a64Of(s.toJson().dump());
+      writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), record.toJson().dump(2) + "\n");
+    } catch (...) {
+      std::error_code ec;
+      fs::remove(dir / "trace.csv", ec);
+      throw;
+    }
+    result.ok = true;
+    result.summary = s;
+    result.wall_time = wall_time;
+    return result;
+  }
+};
+
+Session::Session(const Scene& scene, const RunOptions& options, Driver driver)
+    : impl_(std::make_unique<Impl>(scene, options, driver)) {}
+Session::~Session() = default;
+
+int Session::numSensors() const { return impl_->n; }
+int Session::numMotors() const { return impl_->m; }
+bool Session::done() const { return impl_->diverged || impl_->k >= impl_->steps; }
+bool Session::diverged() const { return impl_->diverged; }
+const std::string& Session::error() const { return impl_->result.error; }
+double Session::time() const { return impl_->o.time; }
+double Session::reward() const { return impl_->r; }
+const std::vector<double>& Session::sensors() const { return impl_->x; }
+const std::vector<double>& Session::seenSensors() const { return impl_->xn; }
+const physics::Observation& Session::observation() const { return impl_->o; }
+
+void Session::step(const double* motors) {
+  GSO_CHECK(!done() && !impl_->finished, "a step of a session that is done");
+  GSO_CHECK(motors != nullptr || impl_->controller != nullptr, "an external session's step without motors");
+  impl_->step(motors);
+}
+
+RunResult Session::finish() {
+  GSO_CHECK(!impl_->finished, "a session finished twice");
+  return impl_->finish();
+}
+
+RunResult runScene(const Scene& scene, const RunOptions& options) {
+  Session session(scene, options, Driver::Scene);
+  ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), scene.params.duration / 60.0, "min");
+  long long control_steps = 0;
+  while (!session.done()) {
+    session.step(nullptr);
+    if ((++control_steps & 1023) == 0) bar.update(session.time() / 60.0);
   }
   bar.finish();
-  const double wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-  const physics::Observation end = robot.observe();
-  s.mean_speed = speed.mean;
-  s.std_speed = speed.stddev();
-  s.mean_abs_omega_z = omega_z.mean;
-  s.std_abs_omega_z = omega_z.stddev();
-  s.displacement = std::hypot(end.position[0] - start.position[0], end.position[1] - start.position[1]);
-  s.simulated_time = end.time;
-  // 0 over no sample (a run of one control step), as always.
-  const double samples = static_cast<double>(std::max(contact_samples, 1LL));
-  s.airborne_fraction = static_cast<double>(airborne) / samples;
-  s.slip_fraction = static_cast<double>(slipping) / samples;
-  s.mean_slip_power = slip_energy / samples;
-  // The last minute counts only when whole.
-  if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
-  if (first_rolling >= 0) s.first_rolling_s = first_rolling;
-  s.real_time_factor = wall_time > 0 ? s.simulated_time / wall_time : 0.0;
-
-  trace.commit();
-  // A trace under its final name stands only with its meta.json: if that cannot be written (a full disk,
-  // out of memory), the trace goes too.
-  try {
-    store::RunRecord record = store::runRecordOf(scene, started_utc);
-    record.status = store::RunStatus::Complete;
-    record.wall_time_s = wall_time;
-    record.summary = s;
-    // What a complete run's trace must be, checked before a batch keeps the run (store::checkRun) ...
-    const FileDigest digest = trace.digest();
-    record.trace = {"trace.csv", rows, digest.bytes, digest.fnv1a64};
-    // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
-    record.summary_fnv1a64 = fnv1a64Of(s.toJson().dump());
-    writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), record.toJson().dump(2) + "\n");
-  } catch (...) {
-    std::error_code ec;
-    fs::remove(dir / "trace.csv", ec);
-    throw;
-  }
-  result.ok = true;
-  result.summary = s;
-  result.wall_time = wall_time;
-  return result;
+  return session.finish();
 }
 
 }  // namespace gso::run

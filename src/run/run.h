@@ -3,6 +3,7 @@
 #pragma once
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -27,8 +28,48 @@ struct RunResult {
   std::vector<std::string> removed;  // files of an earlier run found in out_dir and removed first
 };
 
-// The columns trace.csv of this scene has: its robot's sensors, motors and sliders, its controller's internals.
-RecordSchema traceSchema(const Scene& scene);
+// Who sets the motors: the scene's controller, or a caller from outside (a Python controller: gso.Simulation).
+enum class Driver { Scene, External };
+
+// The columns trace.csv of this scene has: its robot's sensors, motors and sliders, and (driven by the scene's
+// controller) the controller's internals.
+RecordSchema traceSchema(const Scene& scene, Driver driver = Driver::Scene);
+
+// A run one control step at a time: runScene's loop, which it runs, opened for a caller that sets the motors
+// itself (Driver::External). Each step takes the pending control step's sensors (observed, and with the scene's
+// noise as a controller sees them) and reward, sets the motors (the controller's, or the given ones, clipped to
+// [-1, 1] by the robot), records its row and runs the physics steps to the next control step. finish() writes
+// meta.json (marked "driver": "external" when driven from outside) as a run's, so `gso render` films it. A
+// diverged session writes error.json and is done; one destroyed without finish() leaves no trace.
+class Session {
+ public:
+  // Throws UserError for bad parameters before anything is written.
+  Session(const Scene& scene, const RunOptions& options, Driver driver);
+  ~Session();
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  int numSensors() const;
+  int numMotors() const;
+  // Simulated to the scene's duration, or diverged.
+  bool done() const;
+  bool diverged() const;
+  const std::string& error() const;  // why it diverged
+  // The pending control step (valid while !done()).
+  double time() const;  // [s]
+  double reward() const;
+  const std::vector<double>& sensors() const;      // x
+  const std::vector<double>& seenSensors() const;  // xn: x with the scene's sensor noise
+  const physics::Observation& observation() const;
+  // One control step: `motors` (numMotors() values) for Driver::External; nullptr for the scene's controller.
+  void step(const double* motors);
+  // Writes meta.json (or returns the divergence) and ends the session; a session may finish before it is done.
+  RunResult finish();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 // Runs the scene and writes out_dir/trace.csv and out_dir/meta.json, each atomically; meta.json is
 // written last, so its presence marks a complete run. A diverging run writes no trace: it writes

@@ -141,6 +141,7 @@ Json RunRecord::toJson() const {
   j["format"] = kFormat;
   j["program"] = program.toJson();
   j["started_utc"] = started_utc;
+  if (!driver.empty()) j["driver"] = driver;  // absent for a run of the scene's controller, as always
   if (status == RunStatus::Diverged) {
     j["status"] = "diverged";
     j["error"] = error;
@@ -166,6 +167,7 @@ RunRecord RunRecord::fromJson(const Json& j, const fs::path& file) {
   r.params = f.object("params");
   r.program = Program::fromJson(f.object("program"), file);
   r.started_utc = f.has("started_utc") ? f.string("started_utc") : "";
+  r.driver = f.has("driver") ? f.string("driver") : "";
   const std::string status = f.string("status");
   if (status == "diverged") {
     r.status = RunStatus::Diverged;

@@ -79,6 +79,7 @@ struct RunRecord {
   Json params = Json::object();  // every parameter of the scene, by key (ParamTable::toJson)
   Program program;
   std::string started_utc;
+  std::string driver;  // "" (the scene's controller) or "external" (motors set from outside, gso.Simulation)
   RunStatus status = RunStatus::Complete;
   // A complete run:
   double wall_time_s = 0.0;

@@ -136,3 +136,58 @@ def test_sweep_tables_read_with_typed_grid_columns(tmp_path):
     assert isinstance(gso.open_sweep(str(tmp_path / "cli")).cells, pd.DataFrame)
     with pytest.raises(gso.Error, match="holds no sweep"):
         gso.open_sweep(str(tmp_path / "py" / "physics.contact.friction=0.8,robot.servo.enabled=true"))
+
+
+def sine_motors(t):
+    """The motors of scenes/sphere_sine.yaml's sine controller (src/control/open_loop.cpp), in Python."""
+    import math
+    amplitude, frequency, phase = (0.8, 0.8, 0.8), (0.25, 0.15, 0.2), (0.0, 1.0, 2.0)
+    return [max(-1.0, min(1.0, a * math.sin(2.0 * math.pi * f * t + p))) for a, f, p in zip(amplitude, frequency, phase)]
+
+
+def test_a_python_controller_steps_the_robot_as_the_scenes_controller_would(tmp_path):
+    with gso.Simulation(SINE, seed=2, duration="10s", out=str(tmp_path / "py")) as sim:
+        assert (sim.num_sensors, sim.num_motors) == (3, 3)
+        steps = 0
+        while not sim.done:
+            o = sim.observe()
+            assert o["sensors"].shape == (3,) and o["sliders"].shape == (3,) and o["quaternion"].shape == (4,)
+            sim.step(sine_motors(o["t"]))
+            steps += 1
+    assert steps == 500  # 10 s at 50 Hz
+    c = cli("run", SINE, "--seed", "2", "--duration", "10s", "--out", str(tmp_path / "cli"))
+    assert c.returncode == 0, c.stderr
+    # The same motors at the same sensors: the same run, to the last bit of every column.
+    assert (tmp_path / "py" / "trace.csv").read_bytes() == (tmp_path / "cli" / "trace.csv").read_bytes()
+    py, ref = stable(tmp_path / "py" / "meta.json"), stable(tmp_path / "cli" / "meta.json")
+    assert py.pop("driver") == "external"
+    assert py == ref
+    assert sim.run.summary["mean_speed"] == pytest.approx(gso.open_run(str(tmp_path / "cli")).summary["mean_speed"])
+    r = cli("render", str(tmp_path / "py"), "--set", "video.width=64", "--set", "video.height=48", "--set",
+            "video.fps=5", "--set", "video.msaa=0")
+    assert r.returncode == 0, r.stderr
+    assert (tmp_path / "py" / "video.mp4").stat().st_size > 0
+
+
+def test_a_simulation_refuses_bad_motors_and_records_only_when_closed(tmp_path):
+    sim = gso.Simulation(SINE, duration="1s", out=str(tmp_path / "a"))
+    with pytest.raises(gso.Error, match=r"expects 3 motor values, got an array of shape \(2,\)"):
+        sim.step([0.1, 0.2])
+    with pytest.raises(gso.Error, match="motor 1 is not a finite number"):
+        sim.step([0.1, float("nan"), 0.0])
+    for _ in range(10):
+        sim.step([1.0, 0.0, 0.0])
+    run = sim.close()  # before the duration: the run as far as it went
+    assert run.summary["simulated_time"] == pytest.approx(0.2)
+    assert len(run.trace) == 10
+    with pytest.raises(gso.Error, match="closed"):
+        sim.observe()
+    dropped = gso.Simulation(SINE, duration="1s", out=str(tmp_path / "b"))
+    dropped.step([0.0, 0.0, 0.0])
+    del dropped
+    assert not (tmp_path / "b" / "trace.csv").exists() and not (tmp_path / "b" / "meta.json").exists()
+    with pytest.raises(gso.DivergedError, match="mechanical energy"):
+        with gso.Simulation(SINE, duration="2s", set={"physics.max_energy": 1}, out=str(tmp_path / "c")) as s:
+            while not s.done:
+                s.step([0.0, 0.0, 0.0])
+    assert json.loads((tmp_path / "c" / "error.json").read_text())["driver"] == "external"
