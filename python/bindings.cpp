@@ -16,6 +16,7 @@
 #include "campaign/batch.h"
 #include "campaign/sweep.h"
 #include "core/error.h"
+#include "core/rng.h"
 #include "core/version.h"
 #include "physics/robot.h"
 #include "run/run.h"
@@ -131,6 +132,7 @@ class Simulation {
     sliders_ = gso::physics::defineRobot(scene_->params.robot).numSliders();
   }
 
+  long long seed() const { return scene_->params.seed; }
   int numSensors() const { return session_->numSensors(); }
   int numMotors() const { return session_->numMotors(); }
   bool done() const { return !session_ || session_->done(); }
@@ -237,6 +239,7 @@ PYBIND11_MODULE(_gso, m) {
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,
                     const std::optional<std::string>&, const std::string&>(),
            py::arg("scene"), py::arg("sets"), py::arg("seed"), py::arg("duration"), py::arg("out"))
+      .def_property_readonly("seed", &Simulation::seed)
       .def_property_readonly("num_sensors", &Simulation::numSensors)
       .def_property_readonly("num_motors", &Simulation::numMotors)
       .def_property_readonly("done", &Simulation::done)
@@ -244,6 +247,14 @@ PYBIND11_MODULE(_gso, m) {
       .def("observe", &Simulation::observe)
       .def("step", &Simulation::step, py::arg("motors"))
       .def("close", &Simulation::close);
+
+  // gso's random number generator (core/rng.h), so that a Python controller can draw what a C++ one would: a run's
+  // streams are Rng(seed).split() for the robot, then the controller, then the sensor noise (run/loop.cpp).
+  py::class_<gso::Rng>(m, "Rng")
+      .def(py::init<std::uint64_t>(), py::arg("seed"))
+      .def("uniform", &gso::Rng::uniform, py::arg("lo"), py::arg("hi"))
+      .def("uniform01", &gso::Rng::uniform01)
+      .def("split", &gso::Rng::split);
 
   m.def("read_trace", &readTraceArray, py::arg("file"));
   m.def("read_table", &readTable, py::arg("file"));

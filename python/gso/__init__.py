@@ -32,6 +32,8 @@ __all__ = [
     "Batch",
     "Sweep",
     "Simulation",
+    "Rng",
+    "streams",
     "open_run",
     "open_batch",
     "open_sweep",
@@ -45,6 +47,13 @@ __all__ = [
 Error = _gso.Error  # refused input: the command line's message (file, line, key, value); a ValueError
 DivergedError = _gso.DivergedError  # a run diverged; its error.json says when and what
 version = _gso.version
+Rng = _gso.Rng  # gso's generator: Rng(seed).split() gives a run's robot, controller and noise streams in turn
+
+
+def streams(seed: int):
+    """The random streams of a run with this seed, as gso makes them: (robot, controller, noise)."""
+    master = Rng(seed)
+    return master.split(), master.split(), master.split()
 
 
 def _frame(header: Sequence[str], rows: Sequence[Sequence[str]]) -> pd.DataFrame:
@@ -178,6 +187,11 @@ class Simulation:
             "" if out is None else os.fspath(out),
         )
         self.run: Optional[Run] = None
+
+    @property
+    def seed(self) -> int:
+        """The seed in force (the scene's, or the one given): gso.streams(seed) gives its random streams."""
+        return self._sim.seed
 
     @property
     def num_sensors(self) -> int:

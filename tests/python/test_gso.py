@@ -191,3 +191,24 @@ def test_a_simulation_refuses_bad_motors_and_records_only_when_closed(tmp_path):
             while not s.done:
                 s.step([0.0, 0.0, 0.0])
     assert json.loads((tmp_path / "c" / "error.json").read_text())["driver"] == "external"
+
+
+def test_the_papers_controller_in_numpy_drives_the_sphere_as_the_cpp_one(tmp_path):
+    """examples/homeokinetic.py, the homeokinetic controller in numpy through the step API, against the C++
+    controller on the same scene and seed for 10 s (500 control steps, 449 of them learning): every column the two
+    traces share agrees to round-off."""
+    import sys
+    sys.path.insert(0, str(Path(os.environ["GSO_SOURCE_DIR"]) / "examples"))
+    import homeokinetic
+
+    scene = str(SCENES / "sphere_homeokinetic.yaml")
+    py = homeokinetic.run(scene, "10s", str(tmp_path / "py"))
+    cpp = gso.run(scene, duration="10s", out=str(tmp_path / "cpp"))
+    shared = [c for c in py.trace.columns if c in cpp.trace.columns]
+    assert len(shared) == len(py.trace.columns) == 29  # all but the controller's internals
+    assert len(py.trace) == len(cpp.trace) == 500
+    for c in shared:
+        scale = max(1.0, float(np.abs(cpp.trace[c]).max()))
+        assert np.abs(py.trace[c] - cpp.trace[c]).max() <= 1e-12 * scale, c
+    assert not np.array_equal(py.trace["y0"][:60], py.trace["y0"][:60] * 0)  # it moved
+    assert cpp.trace["C_0_0"].iloc[-1] != 1.0  # and the C++ controller learnt in that time
