@@ -101,9 +101,7 @@ std::string runRecordJson(const std::string& run_dir) {
 std::string runScene(const std::string& scene_file, const std::vector<std::string>& sets,
                      const std::optional<std::string>& seed, const std::optional<std::string>& duration,
                      const std::string& out) {
-  auto scene = gso::run::openScene(scene_file, sets);
-  if (seed) scene->table.applyValue("seed", seed->empty() ? "''" : *seed, "--seed");
-  if (duration) scene->table.applyValue("duration", duration->empty() ? "''" : *duration, "--duration");
+  const auto scene = gso::run::openSceneWithFlags(scene_file, sets, seed, duration);
   gso::run::RunOptions options;
   options.out_dir = out.empty() ? "outputs/" + scene->params.name : out;
   options.background_trace = true;
@@ -124,9 +122,7 @@ class Simulation {
   Simulation(const std::string& scene_file, const std::vector<std::string>& sets,
              const std::optional<std::string>& seed, const std::optional<std::string>& duration,
              const std::string& out) {
-    scene_ = gso::run::openScene(scene_file, sets);
-    if (seed) scene_->table.applyValue("seed", seed->empty() ? "''" : *seed, "--seed");
-    if (duration) scene_->table.applyValue("duration", duration->empty() ? "''" : *duration, "--duration");
+    scene_ = gso::run::openSceneWithFlags(scene_file, sets, seed, duration);
     options_.out_dir = out.empty() ? "outputs/" + scene_->params.name : out;
     session_ = std::make_unique<gso::run::Session>(*scene_, options_, gso::run::Driver::External);
     sliders_ = gso::physics::defineRobot(scene_->params.robot).numSliders();

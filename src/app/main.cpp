@@ -124,10 +124,7 @@ void addSceneFlags(CLI::App* cmd, SceneFlags& f) {
 }
 
 std::unique_ptr<gso::Scene> load(const SceneFlags& f) {
-  auto scene = gso::run::openScene(resolveScene(f.scene), f.sets);
-  if (f.seed) scene->table.applyValue("seed", f.seed->empty() ? "''" : *f.seed, "--seed");
-  if (f.duration) scene->table.applyValue("duration", f.duration->empty() ? "''" : *f.duration, "--duration");
-  return scene;
+  return gso::run::openSceneWithFlags(resolveScene(f.scene), f.sets, f.seed, f.duration);
 }
 
 void reportVideo(const gso::run::VideoResult& v) {

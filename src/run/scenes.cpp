@@ -48,6 +48,15 @@ std::unique_ptr<Scene> openScene(const std::string& file, const std::vector<std:
   return scene;
 }
 
+std::unique_ptr<Scene> openSceneWithFlags(const std::string& file, const std::vector<std::string>& overrides,
+                                          const std::optional<std::string>& seed,
+                                          const std::optional<std::string>& duration) {
+  auto scene = openScene(file, overrides);
+  if (seed) scene->table.applyValue("seed", seed->empty() ? "''" : *seed, "--seed");
+  if (duration) scene->table.applyValue("duration", duration->empty() ? "''" : *duration, "--duration");
+  return scene;
+}
+
 SceneSource::SceneSource(const std::string& file, std::vector<std::string> overrides)
     : file_(file),
       text_(std::make_shared<const std::string>(file.empty() ? "" : ParamTable::readYamlFile(file))),

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,6 +15,13 @@ namespace gso::run {
 std::unique_ptr<Scene> newScene();
 // The defaults, then the scene file (if not empty), then each "key=value" override (loadScene).
 std::unique_ptr<Scene> openScene(const std::string& file, const std::vector<std::string>& overrides);
+
+// A scene as `gso run SCENE --set ... [--seed S] [--duration D]` opens it: the overrides, then the seed and the
+// duration as the flags give them (an empty text is refused; the flags are named as the values' origin). gso.run
+// and gso.Simulation open their scenes through it too.
+std::unique_ptr<Scene> openSceneWithFlags(const std::string& file, const std::vector<std::string>& overrides,
+                                          const std::optional<std::string>& seed,
+                                          const std::optional<std::string>& duration);
 
 // A scene file read once, with its overrides: every scene a campaign opens from it sees the same text, however
 // long the campaign runs and whatever happens to the file meanwhile, and the file is read once rather than at
