@@ -19,8 +19,11 @@
 #include "core/rng.h"
 #include "core/version.h"
 #include "physics/robot.h"
+#include "physics/robot_definition.h"
+#include "render/frame_renderer.h"
 #include "run/run.h"
 #include "run/scenes.h"
+#include "run/video.h"
 #include "store/csv.h"
 #include "store/metrics.h"
 #include "store/records.h"
@@ -180,6 +183,30 @@ class Simulation {
     }
   }
 
+  // The pending control step drawn by gso's off-screen renderer with the scene's video.* settings (camera, size),
+  // as a height x width x 3 array of RGB bytes: a Gymnasium environment's rgb_array.
+  py::array_t<std::uint8_t> render() {
+    requireOpen();
+    if (session_->done()) throw gso::UserError("gso.Simulation: the run is done (simulated to its duration)");
+    const gso::render::VideoParams& v = scene_->params.video;
+    if (!renderer_) {
+      gso::run::checkFilming(scene_->params);
+      renderer_ = gso::render::makeRenderer(v.render, v.renderer == gso::render::RendererKind::Null);
+    }
+    const gso::physics::Observation& o = session_->observation();
+    gso::Pose pose;
+    pose.p = o.position;
+    pose.q = o.quaternion;
+    const gso::physics::RobotDefinition robot = gso::physics::defineRobot(scene_->params.robot);
+    {
+      py::gil_scoped_release release;
+      renderer_->render(gso::physics::describe(robot, pose, o.sliders.data(), o.time), {}, image_);
+    }
+    py::array_t<std::uint8_t> out({image_.height, image_.width, 3});
+    std::copy(image_.rgb.begin(), image_.rgb.end(), out.mutable_data());
+    return out;
+  }
+
   // Writes meta.json; returns the run directory.
   std::string close() {
     requireOpen();
@@ -203,6 +230,8 @@ class Simulation {
   gso::run::RunOptions options_;
   std::unique_ptr<gso::run::Session> session_;
   int sliders_ = 0;
+  std::unique_ptr<gso::render::FrameRenderer> renderer_;  // made by the first render()
+  gso::render::Image image_;
 };
 
 py::dict batchResult(const gso::campaign::BatchResult& r) {
@@ -242,6 +271,7 @@ PYBIND11_MODULE(_gso, m) {
       .def_property_readonly("dir", &Simulation::dir)
       .def("observe", &Simulation::observe)
       .def("step", &Simulation::step, py::arg("motors"))
+      .def("render", &Simulation::render)
       .def("close", &Simulation::close);
 
   // gso's random number generator (core/rng.h), so that a Python controller can draw what a C++ one would: a run's

@@ -212,3 +212,57 @@ def test_the_papers_controller_in_numpy_drives_the_sphere_as_the_cpp_one(tmp_pat
         assert np.abs(py.trace[c] - cpp.trace[c]).max() <= 1e-12 * scale, c
     assert not np.array_equal(py.trace["y0"][:60], py.trace["y0"][:60] * 0)  # it moved
     assert cpp.trace["C_0_0"].iloc[-1] != 1.0  # and the C++ controller learnt in that time
+
+
+def test_the_environments_follow_the_gymnasium_api(tmp_path):
+    """gso.envs' Sphere and Barrel against Gymnasium's contract, checked here without the gymnasium package (not in
+    Debian 12): reset gives (observation, info), step a 5-tuple, actions clipped to [-1, 1], episodes truncated at
+    the scene's duration and reproducible from their seed, rgb_array frames, and every episode a gso run."""
+    from gso.envs import BarrelEnv, SphereEnv
+
+    small = {"video.width": 64, "video.height": 48, "video.msaa": 0}
+    env = SphereEnv(duration="0.5s", render_mode="rgb_array", set=small, out=str(tmp_path / "sphere"))
+    assert env.observation_shape == (3,) and env.action_shape == (3,)
+
+    def episode(seed):
+        obs, info = env.reset(seed=seed)
+        observations, rewards, frames = [obs], [], [env.render()]
+        while True:
+            obs, reward, terminated, truncated, info = env.step([2.0, -0.3, 0.1])  # 2.0 is clipped to 1
+            assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
+            if terminated or truncated:
+                return np.array(observations), rewards, frames, truncated, info
+            assert obs.shape == (3,) and obs.dtype == np.float64 and np.all(np.isfinite(obs))
+            observations.append(obs)
+            rewards.append(reward)
+            frames.append(env.render())
+
+    a, rewards, frames, truncated, info = episode(5)
+    assert truncated and len(a) == 25  # 0.5 s at 50 Hz
+    assert frames[0].shape == (48, 64, 3) and frames[0].dtype == np.uint8 and frames[0].std() > 0
+    b, *_ = episode(5)
+    assert np.array_equal(a, b), "the same seed gives the same episode"
+    c, _, _, _, info = episode(6)
+    assert not np.array_equal(a, c), "another seed another episode (the sensor noise)"
+    run = gso.open_run(info["dir"])
+    assert run.record["driver"] == "external" and run.provenance["seed"] == 6
+    assert run.trace["y0"].max() == 1.0, "the action was clipped to [-1, 1]"
+    env.close()
+
+    barrel = BarrelEnv(duration="0.2s", observables=True, out=str(tmp_path / "barrel"))
+    obs, info = barrel.reset()
+    assert obs.shape == (2 + 3 + 4 + 3 + 3 + 2,) and barrel.action_shape == (2,)
+    obs, reward, terminated, truncated, info = barrel.step([0.5, -0.5])
+    assert obs.shape == (17,) and not terminated and not truncated
+    barrel.close()  # an episode cut short is recorded as far as it went
+    assert gso.open_run(str(tmp_path / "barrel" / "episode-0000")).summary["simulated_time"] == pytest.approx(0.02)
+
+
+def test_gymnasiums_own_checker_passes_where_gymnasium_is_installed():
+    gymnasium = pytest.importorskip("gymnasium", reason="gymnasium is not a Debian 12 package")
+    from gymnasium.utils.env_checker import check_env
+
+    import gso.envs  # registers gso/Sphere-v0 and gso/Barrel-v0
+
+    for env_id in ("gso/Sphere-v0", "gso/Barrel-v0"):
+        check_env(gymnasium.make(env_id, duration="1s").unwrapped)

@@ -1,0 +1,139 @@
+"""gso's robots as Gymnasium environments: gso/Sphere-v0 and gso/Barrel-v0.
+
+observation: the robot's sensors (what the paper's controller sees: with the scene's sensor noise), optionally
+followed by the observables (position, quaternion, velocity, angular velocity, slider positions); action: the
+motors in [-1, 1]; reward: the scene's reward at the step reached (speed or spin, as `reward.type` says; 0 for
+none); an episode ends by time (truncated) at the scene's duration, or when the run diverges (terminated).
+`render_mode="rgb_array"` draws the current step with gso's off-screen renderer at the scene's video size.
+
+Every episode is recorded as a gso run (trace.csv and meta.json, "driver": "external") in `out` (a temporary
+directory unless given), so `gso render` films it. With the gymnasium package installed the classes are
+gymnasium.Env subclasses with Box spaces and are registered under those ids; without it they keep the same API
+(reset, step, render, close) for any loop written against it.
+"""
+
+from __future__ import annotations
+
+import os
+import tempfile
+from typing import Optional
+
+import numpy as np
+
+from . import DivergedError, Simulation
+
+try:  # gymnasium is optional: not a Debian 12 package
+    import gymnasium
+    from gymnasium import spaces
+
+    _Base = gymnasium.Env
+except ImportError:  # pragma: no cover - depends on the machine
+    gymnasium = None
+    spaces = None
+    _Base = object
+
+
+
+
+def _scenes_dir() -> str:
+    """The shipped scenes: $GSO_SCENES, else beside the package as installed (PREFIX/share/gso/scenes) or as built
+    (the source tree's scenes/, three levels above build/python/gso)."""
+    here = os.path.dirname(os.path.abspath(__file__))
+    candidates = [os.environ.get("GSO_SCENES", ""), os.path.join(here, "..", "..", "..", "..", "share", "gso", "scenes"),
+                  os.path.join(here, "..", "..", "..", "scenes")]
+    for c in candidates:
+        if c and os.path.isfile(os.path.join(c, "sphere_sine.yaml")):
+            return os.path.normpath(c)
+    raise FileNotFoundError("gso.envs: no scenes directory found (set GSO_SCENES); looked in " + ", ".join(candidates[1:]))
+_OBSERVABLES = ("position", "quaternion", "velocity", "omega", "sliders")
+
+
+class RobotEnv(_Base):
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 50}
+
+    def __init__(self, scene: str, *, duration="60s", observables: bool = False, render_mode: Optional[str] = None,
+                 set: Optional[dict] = None, out: Optional[str] = None) -> None:
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode {render_mode!r}: gso draws only 'rgb_array'")
+        self.scene, self.duration, self.observables = scene, duration, observables
+        self.render_mode, self.settings = render_mode, dict(set or {})
+        self.out = out or tempfile.mkdtemp(prefix="gso-env-")
+        self.episode = -1
+        self._sim: Optional[Simulation] = None
+        # The robot's sizes and the scene's seed, from a probe that records nothing (never closed).
+        probe_dir = os.path.join(self.out, "probe")
+        probe = Simulation(scene, duration="1s", set=self.settings, out=probe_dir)
+        self.num_sensors, self.num_motors, self._seed = probe.num_sensors, probe.num_motors, probe.seed
+        self._sliders = len(probe.observe()["sliders"])
+        del probe
+        os.rmdir(probe_dir)
+        size = self.num_sensors + (3 + 4 + 3 + 3 + self._sliders if observables else 0)
+        self.observation_shape, self.action_shape = (size,), (self.num_motors,)
+        if spaces is not None:
+            self.observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float64)
+            self.action_space = spaces.Box(-1.0, 1.0, shape=(self.num_motors,), dtype=np.float64)
+
+    def _observation(self, o: dict) -> np.ndarray:
+        parts = [o["seen_sensors"]] + ([o[k] for k in _OBSERVABLES] if self.observables else [])
+        return np.concatenate(parts).astype(np.float64)
+
+    def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        if seed is not None:
+            self._seed = int(seed)
+        elif self.episode >= 0:
+            self._seed += 1  # each episode its own seed, in order, so a sequence of episodes is reproducible
+        self._close()
+        self.episode += 1
+        self._sim = Simulation(self.scene, seed=self._seed, duration=self.duration, set=self.settings,
+                               out=os.path.join(self.out, f"episode-{self.episode:04d}"))
+        o = self._sim.observe()
+        return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
+
+    def step(self, action):
+        if self._sim is None:
+            raise RuntimeError("gso env: step() before reset()")
+        a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.action_shape), -1.0, 1.0)
+        try:
+            self._sim.step(a)
+        except DivergedError as e:
+            self._sim = None
+            return np.zeros(self.observation_shape), 0.0, True, False, {"diverged": str(e)}
+        if self._sim.done:
+            run = self._sim.close()
+            return (np.zeros(self.observation_shape), 0.0, False, True,
+                    {"t": run.summary["simulated_time"], "dir": run.dir, "summary": run.summary})
+        o = self._sim.observe()
+        return self._observation(o), float(o["reward"]), False, False, {"t": o["t"]}
+
+    def render(self):
+        if self.render_mode != "rgb_array" or self._sim is None or self._sim.done:
+            return None
+        return self._sim._sim.render()
+
+    def _close(self) -> None:
+        if self._sim is not None and not self._sim.done:
+            self._sim.close()  # an episode cut short is recorded as far as it went
+        self._sim = None
+
+    def close(self) -> None:
+        self._close()
+
+
+class SphereEnv(RobotEnv):
+    """gso/Sphere-v0: the Sphere of scenes/sphere_sine.yaml (the April-2007 robot), its motors set by the agent."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(kwargs.pop("scene", os.path.join(_scenes_dir(), "sphere_sine.yaml")), **kwargs)
+
+
+class BarrelEnv(RobotEnv):
+    """gso/Barrel-v0: the Barrel of scenes/barrel_sine.yaml, two sliders and two sensors."""
+
+    def __init__(self, **kwargs) -> None:
+        super().__init__(kwargs.pop("scene", os.path.join(_scenes_dir(), "barrel_sine.yaml")), **kwargs)
+
+
+if gymnasium is not None:  # pragma: no cover - depends on the machine
+    for _id, _entry in (("gso/Sphere-v0", "gso.envs:SphereEnv"), ("gso/Barrel-v0", "gso.envs:BarrelEnv")):
+        if _id not in gymnasium.registry:
+            gymnasium.register(id=_id, entry_point=_entry)
