@@ -139,7 +139,6 @@ class Simulation {
 
   py::dict observe() const {
     requireOpen();
-    if (session_->done()) throw gso::UserError("gso.Simulation: the run is done (simulated to its duration)");
     const gso::physics::Observation& o = session_->observation();
     auto array = [](const double* v, size_t n) {
       py::array_t<double> a(n);
@@ -172,9 +171,13 @@ class Simulation {
       }
     }
     const std::vector<double> y(motors.data(), motors.data() + motors.shape(0));
-    {
+    const Busy busy(busy_);
+    try {
       py::gil_scoped_release release;
       session_->step(y.data());
+    } catch (...) {
+      session_.reset();  // a step that failed (a full disk) leaves no half-written run behind
+      throw;
     }
     if (session_->diverged()) {
       const std::string why = session_->error();
@@ -187,10 +190,9 @@ class Simulation {
   // as a height x width x 3 array of RGB bytes: a Gymnasium environment's rgb_array.
   py::array_t<std::uint8_t> render() {
     requireOpen();
-    if (session_->done()) throw gso::UserError("gso.Simulation: the run is done (simulated to its duration)");
+    const Busy busy(busy_);
     const gso::render::VideoParams& v = scene_->params.video;
     if (!renderer_) {
-      gso::run::checkFilming(scene_->params);
       renderer_ = gso::render::makeRenderer(v.render, v.renderer == gso::render::RendererKind::Null);
     }
     const gso::physics::Observation& o = session_->observation();
@@ -207,11 +209,15 @@ class Simulation {
     return out;
   }
 
+  // Ends the run without recording it (the trace's temporary file goes).
+  void abort() { session_.reset(); }
+
   // Writes meta.json; returns the run directory.
   std::string close() {
     requireOpen();
-    const gso::run::RunResult r = session_->finish();
-    session_.reset();
+    const Busy busy(busy_);
+    std::unique_ptr<gso::run::Session> session = std::move(session_);
+    const gso::run::RunResult r = session->finish();
     if (!r.ok) throw Diverged(r.error + " (details in " + options_.out_dir + "/error.json)");
     return options_.out_dir;
   }
@@ -220,6 +226,15 @@ class Simulation {
   void requireOpen() const {
     if (!session_) throw gso::UserError("gso.Simulation: the run is closed");
   }
+  // The session is used by one call at a time: another thread's call while one runs without the GIL is refused.
+  struct Busy {
+    explicit Busy(bool& flag) : flag_(flag) {
+      if (flag_) throw gso::UserError("gso.Simulation: used from two threads at once");
+      flag_ = true;
+    }
+    ~Busy() { flag_ = false; }
+    bool& flag_;
+  };
   static std::string shapeText(const py::array& a) {
     std::string s = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
@@ -230,6 +245,7 @@ class Simulation {
   gso::run::RunOptions options_;
   std::unique_ptr<gso::run::Session> session_;
   int sliders_ = 0;
+  bool busy_ = false;                                     // read and set with the GIL held
   std::unique_ptr<gso::render::FrameRenderer> renderer_;  // made by the first render()
   gso::render::Image image_;
 };
@@ -272,7 +288,8 @@ PYBIND11_MODULE(_gso, m) {
       .def("observe", &Simulation::observe)
       .def("step", &Simulation::step, py::arg("motors"))
       .def("render", &Simulation::render)
-      .def("close", &Simulation::close);
+      .def("close", &Simulation::close)
+      .def("abort", &Simulation::abort);
 
   // gso's random number generator (core/rng.h), so that a Python controller can draw what a C++ one would: a run's
   // streams are Rng(seed).split() for the robot, then the controller, then the sensor noise (run/loop.cpp).

@@ -211,8 +211,9 @@ class Simulation:
         return self._sim.dir
 
     def observe(self) -> dict:
-        """The pending control step: t [s], sensors x, seen_sensors (x with the scene's noise, what a controller
-        sees), reward, position [m], quaternion (w, x, y, z), velocity [m/s], omega [rad/s], sliders [m]."""
+        """The pending control step (once done, the state the run ends in): t [s], sensors x, seen_sensors (x with
+        the scene's noise, what a controller sees), reward, position [m], quaternion (w, x, y, z), velocity [m/s],
+        omega [rad/s], sliders [m]."""
         return self._sim.observe()
 
     def step(self, motors) -> None:
@@ -229,9 +230,15 @@ class Simulation:
     def __enter__(self) -> "Simulation":
         return self
 
+    def abort(self) -> None:
+        """Ends the run without recording it: no trace.csv or meta.json is left."""
+        self._sim.abort()
+
     def __exit__(self, kind, value, traceback) -> None:
         if kind is None:
             self.close()
+        else:
+            self.abort()
 
 
 def _sets(set: Optional[Mapping[str, object]]) -> list:

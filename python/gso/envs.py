@@ -7,7 +7,7 @@ none); an episode ends by time (truncated) at the scene's duration, or when the 
 `render_mode="rgb_array"` draws the current step with gso's off-screen renderer at the scene's video size.
 
 Every episode is recorded as a gso run (trace.csv and meta.json, "driver": "external") in `out` (a temporary
-directory unless given), so `gso render` films it. With the gymnasium package installed the classes are
+directory unless given, removed by close()), so `gso render` films it. With the gymnasium package installed the classes are
 gymnasium.Env subclasses with Box spaces and are registered under those ids; without it they keep the same API
 (reset, step, render, close) for any loop written against it.
 """
@@ -57,15 +57,18 @@ class RobotEnv(_Base):
             raise ValueError(f"render_mode {render_mode!r}: gso draws only 'rgb_array'")
         self.scene, self.duration, self.observables = scene, duration, observables
         self.render_mode, self.settings = render_mode, dict(set or {})
-        self.out = out or tempfile.mkdtemp(prefix="gso-env-")
+        self._own_out = out is None  # a temporary directory of ours goes with close()
+        self.out = tempfile.mkdtemp(prefix="gso-env-") if out is None else out
+        os.makedirs(self.out, exist_ok=True)
         self.episode = -1
         self._sim: Optional[Simulation] = None
-        # The robot's sizes and the scene's seed, from a probe that records nothing (never closed).
-        probe_dir = os.path.join(self.out, "probe")
+        self._ended: Optional[str] = None  # why the episode ended, for a step after it
+        # The robot's sizes and the scene's seed, from a probe that records nothing (aborted).
+        probe_dir = tempfile.mkdtemp(prefix="probe-", dir=self.out)
         probe = Simulation(scene, duration="1s", set=self.settings, out=probe_dir)
         self.num_sensors, self.num_motors, self._seed = probe.num_sensors, probe.num_motors, probe.seed
         self._sliders = len(probe.observe()["sliders"])
-        del probe
+        probe.abort()
         os.rmdir(probe_dir)
         size = self.num_sensors + (3 + 4 + 3 + 3 + self._sliders if observables else 0)
         self.observation_shape, self.action_shape = (size,), (self.num_motors,)
@@ -78,45 +81,57 @@ class RobotEnv(_Base):
         return np.concatenate(parts).astype(np.float64)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
+        """A new episode, seeded by `seed` (else the scene's seed for the first, then one more for each)."""
+        if gymnasium is not None:
+            super().reset(seed=seed)
         if seed is not None:
             self._seed = int(seed)
         elif self.episode >= 0:
             self._seed += 1  # each episode its own seed, in order, so a sequence of episodes is reproducible
         self._close()
         self.episode += 1
+        self._ended = None
         self._sim = Simulation(self.scene, seed=self._seed, duration=self.duration, set=self.settings,
-                               out=os.path.join(self.out, f"episode-{self.episode:04d}"))
+                               out=tempfile.mkdtemp(prefix=f"episode-{self.episode:04d}-", dir=self.out))
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 
     def step(self, action):
         if self._sim is None:
-            raise RuntimeError("gso env: step() before reset()")
+            raise RuntimeError(f"gso env: step() {self._ended or 'before reset()'}; reset() starts an episode")
         a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.action_shape), -1.0, 1.0)
         try:
             self._sim.step(a)
         except DivergedError as e:
-            self._sim = None
+            self._sim, self._ended = None, "after the episode diverged"
             return np.zeros(self.observation_shape), 0.0, True, False, {"diverged": str(e)}
-        if self._sim.done:
-            run = self._sim.close()
-            return (np.zeros(self.observation_shape), 0.0, False, True,
-                    {"t": run.summary["simulated_time"], "dir": run.dir, "summary": run.summary})
-        o = self._sim.observe()
-        return self._observation(o), float(o["reward"]), False, False, {"t": o["t"]}
+        o = self._sim.observe()  # once done, the state the run ends in
+        observation, reward, info = self._observation(o), float(o["reward"]), {"t": o["t"], "dir": self._sim.dir}
+        if self._sim.done:  # the scene's duration: a time limit, not an end of the task
+            self._frame = self.render()
+            self._sim._sim.close()  # meta.json, without reading the run back
+            self._sim, self._ended = None, "after the episode's time limit"
+            return observation, reward, False, True, info
+        return observation, reward, False, False, info
 
     def render(self):
-        if self.render_mode != "rgb_array" or self._sim is None or self._sim.done:
+        if self.render_mode != "rgb_array":
             return None
+        if self._sim is None:
+            return getattr(self, "_frame", None)  # the last step's, after the episode's end
         return self._sim._sim.render()
 
     def _close(self) -> None:
-        if self._sim is not None and not self._sim.done:
-            self._sim.close()  # an episode cut short is recorded as far as it went
+        if self._sim is not None:
+            self._sim._sim.close()  # an episode cut short is recorded as far as it went
         self._sim = None
 
     def close(self) -> None:
         self._close()
+        if self._own_out:
+            import shutil
+
+            shutil.rmtree(self.out, ignore_errors=True)
 
 
 class SphereEnv(RobotEnv):

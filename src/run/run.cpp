@@ -165,7 +165,12 @@ struct Session::Impl {
     if (controller) {
       controller->step(o.time, xn.data(), r, y.data());
     } else {
-      for (int i = 0; i < m; ++i) y[i] = motors[i];
+      // Recorded as the robot applies them: clipped to [-1, 1], as the controllers' are.
+      for (int i = 0; i < m; ++i) {
+        if (!std::isfinite(motors[i]))
+          throw UserError(fmt::format("motor {} = {} is not a finite number", i, motors[i]));
+        y[i] = std::clamp(motors[i], -1.0, 1.0);
+      }
     }
     robot.setMotors(y.data());
     const double v_abs = norm3(o.velocity.data());
@@ -206,7 +211,9 @@ struct Session::Impl {
       diverge(e);
       return;
     }
-    if (k < steps) sense();
+    // The next control step's observation, and after the last interval the state the run ends in (what a caller
+    // stepping from outside sees last; nothing records it).
+    sense();
   }
 
   void diverge(const SimulationError& e) {

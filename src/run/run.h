@@ -55,7 +55,7 @@ class Session {
   bool done() const;
   bool diverged() const;
   const std::string& error() const;  // why it diverged
-  // The pending control step (valid while !done()).
+  // The pending control step; once done, the state the run ends in (not after a divergence).
   double time() const;  // [s]
   double reward() const;
   const std::vector<double>& sensors() const;      // x

@@ -176,8 +176,9 @@ def test_a_simulation_refuses_bad_motors_and_records_only_when_closed(tmp_path):
     with pytest.raises(gso.Error, match="motor 1 is not a finite number"):
         sim.step([0.1, float("nan"), 0.0])
     for _ in range(10):
-        sim.step([1.0, 0.0, 0.0])
+        sim.step([3.0, -2.0, 0.0])
     run = sim.close()  # before the duration: the run as far as it went
+    assert run.trace["y0"].max() == 1.0 and run.trace["y1"].min() == -1.0, "recorded as applied: clipped"
     assert run.summary["simulated_time"] == pytest.approx(0.2)
     assert len(run.trace) == 10
     with pytest.raises(gso.Error, match="closed"):
@@ -231,6 +232,7 @@ def test_the_environments_follow_the_gymnasium_api(tmp_path):
             obs, reward, terminated, truncated, info = env.step([2.0, -0.3, 0.1])  # 2.0 is clipped to 1
             assert isinstance(reward, float) and isinstance(terminated, bool) and isinstance(truncated, bool)
             if terminated or truncated:
+                assert np.all(np.isfinite(obs)) and np.any(obs != 0), "the final observation is the state reached"
                 return np.array(observations), rewards, frames, truncated, info
             assert obs.shape == (3,) and obs.dtype == np.float64 and np.all(np.isfinite(obs))
             observations.append(obs)
@@ -239,6 +241,7 @@ def test_the_environments_follow_the_gymnasium_api(tmp_path):
 
     a, rewards, frames, truncated, info = episode(5)
     assert truncated and len(a) == 25  # 0.5 s at 50 Hz
+    assert env.render() is not None, "the last frame stays after the time limit"
     assert frames[0].shape == (48, 64, 3) and frames[0].dtype == np.uint8 and frames[0].std() > 0
     b, *_ = episode(5)
     assert np.array_equal(a, b), "the same seed gives the same episode"
@@ -250,12 +253,17 @@ def test_the_environments_follow_the_gymnasium_api(tmp_path):
     env.close()
 
     barrel = BarrelEnv(duration="0.2s", observables=True, out=str(tmp_path / "barrel"))
-    obs, info = barrel.reset()
+    obs, reset_info = barrel.reset()
     assert obs.shape == (2 + 3 + 4 + 3 + 3 + 2,) and barrel.action_shape == (2,)
     obs, reward, terminated, truncated, info = barrel.step([0.5, -0.5])
     assert obs.shape == (17,) and not terminated and not truncated
     barrel.close()  # an episode cut short is recorded as far as it went
-    assert gso.open_run(str(tmp_path / "barrel" / "episode-0000")).summary["simulated_time"] == pytest.approx(0.02)
+    assert gso.open_run(reset_info["dir"]).summary["simulated_time"] == pytest.approx(0.02)
+    assert [p.name for p in (tmp_path / "barrel").iterdir()] == [Path(reset_info["dir"]).name], "no probe left"
+    own = SphereEnv(duration="0.1s")
+    own.reset()
+    own.close()
+    assert not Path(own.out).exists(), "an environment's own temporary directory goes with it"
 
 
 def test_gymnasiums_own_checker_passes_where_gymnasium_is_installed():
