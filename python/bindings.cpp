@@ -27,6 +27,7 @@
 #include "store/csv.h"
 #include "store/metrics.h"
 #include "store/records.h"
+#include "store/run_dirs.h"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -128,7 +129,6 @@ class Simulation {
     scene_ = gso::run::openSceneWithFlags(scene_file, sets, seed, duration);
     options_.out_dir = out.empty() ? "outputs/" + scene_->params.name : out;
     session_ = std::make_unique<gso::run::Session>(*scene_, options_, gso::run::Driver::External);
-    sliders_ = gso::physics::defineRobot(scene_->params.robot).numSliders();
   }
 
   long long seed() const { return scene_->params.seed; }
@@ -154,7 +154,7 @@ class Simulation {
     d["quaternion"] = array(o.quaternion.data(), 4);
     d["velocity"] = array(o.velocity.data(), 3);
     d["omega"] = array(o.omega.data(), 3);
-    d["sliders"] = array(o.sliders.data(), static_cast<size_t>(sliders_));
+    d["sliders"] = array(o.sliders.data(), static_cast<size_t>(session_->robot().numSliders()));
     return d;
   }
 
@@ -199,10 +199,9 @@ class Simulation {
     gso::Pose pose;
     pose.p = o.position;
     pose.q = o.quaternion;
-    const gso::physics::RobotDefinition robot = gso::physics::defineRobot(scene_->params.robot);
     {
       py::gil_scoped_release release;
-      renderer_->render(gso::physics::describe(robot, pose, o.sliders.data(), o.time), {}, image_);
+      renderer_->render(gso::physics::describe(session_->robot(), pose, o.sliders.data(), o.time), {}, image_);
     }
     py::array_t<std::uint8_t> out({image_.height, image_.width, 3});
     std::copy(image_.rgb.begin(), image_.rgb.end(), out.mutable_data());
@@ -244,7 +243,6 @@ class Simulation {
   std::unique_ptr<gso::Scene> scene_;  // outlives the session, which refers to it
   gso::run::RunOptions options_;
   std::unique_ptr<gso::run::Session> session_;
-  int sliders_ = 0;
   bool busy_ = false;                                     // read and set with the GIL held
   std::unique_ptr<gso::render::FrameRenderer> renderer_;  // made by the first render()
   gso::render::Image image_;
@@ -303,6 +301,7 @@ PYBIND11_MODULE(_gso, m) {
   m.def("read_table", &readTable, py::arg("file"));
   m.def("trace_columns", &traceColumns, py::arg("run_dir"));
   m.def("run_record", &runRecordJson, py::arg("run_dir"));
+  m.def("run_dir_name", &gso::store::runDirName, py::arg("index"), py::arg("runs"));
   m.def("batch_record", [](const std::string& dir) { return gso::store::BatchRecord::read(dir).toJson().dump(); });
   m.def("batch_summary", [](const std::string& dir) { return gso::store::BatchSummary::read(dir).toJson().dump(); });
   m.def("sweep_record", [](const std::string& dir) { return gso::store::SweepRecord::read(dir).toJson().dump(); });

@@ -121,12 +121,7 @@ class Batch:
     record: dict
 
     def run(self, index: int) -> Run:
-        return open_run(os.path.join(self.dir, _run_dir_name(index, self.record["runs"])))
-
-
-def _run_dir_name(index: int, runs: int) -> str:
-    width = max(3, len(str(max(0, runs - 1))))
-    return f"run-{index:0{width}d}"
+        return open_run(os.path.join(self.dir, _gso.run_dir_name(index, self.record["runs"])))
 
 
 def open_batch(dir: str) -> Batch:

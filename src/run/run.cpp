@@ -216,9 +216,15 @@ struct Session::Impl {
     sense();
   }
 
-  void diverge(const SimulationError& e) {
+  // The run's record with its provenance and driver; the status and what follows it are the caller's.
+  store::RunRecord newRecord() const {
     store::RunRecord record = store::runRecordOf(scene, started_utc);
     record.driver = driver == Driver::External ? "external" : "";
+    return record;
+  }
+
+  void diverge(const SimulationError& e) {
+    store::RunRecord record = newRecord();
     record.status = store::RunStatus::Diverged;
     record.error = e.what();
     record.time = e.time();
@@ -255,8 +261,7 @@ struct Session::Impl {
     // A trace under its final name stands only with its meta.json: if that cannot be written (a full disk,
     // out of memory), the trace goes too.
     try {
-      store::RunRecord record = store::runRecordOf(scene, started_utc);
-      record.driver = driver == Driver::External ? "external" : "";
+      store::RunRecord record = newRecord();
       record.status = store::RunStatus::Complete;
       record.wall_time_s = wall_time;
       record.summary = s;
@@ -292,6 +297,7 @@ double Session::reward() const { return impl_->r; }
 const std::vector<double>& Session::sensors() const { return impl_->x; }
 const std::vector<double>& Session::seenSensors() const { return impl_->xn; }
 const physics::Observation& Session::observation() const { return impl_->o; }
+const physics::RobotDefinition& Session::robot() const { return impl_->robot.definition(); }
 
 void Session::step(const double* motors) {
   GSO_CHECK(!done() && !impl_->finished, "a step of a session that is done");

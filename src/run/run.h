@@ -11,6 +11,10 @@
 #include "scene/scene_params.h"
 #include "store/records.h"
 
+namespace gso::physics {
+struct RobotDefinition;
+}  // namespace gso::physics
+
 namespace gso::run {
 
 struct RunOptions {
@@ -61,6 +65,7 @@ class Session {
   const std::vector<double>& sensors() const;      // x
   const std::vector<double>& seenSensors() const;  // xn: x with the scene's sensor noise
   const physics::Observation& observation() const;
+  const physics::RobotDefinition& robot() const;  // what the robot is (its sliders, its picture)
   // One control step: `motors` (numMotors() values) for Driver::External; nullptr for the scene's controller.
   void step(const double* motors);
   // Writes meta.json (or returns the divergence) and ends the session; a session may finish before it is done.
