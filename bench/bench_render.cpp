@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "physics/robot_definition.h"
-#include "render/frame_renderer.h"
 #include "render/golden.h"
 #include "render/overlay.h"
+#include "render/renderers.h"
 #include "render/video_encoder.h"
 
 namespace {

@@ -10,7 +10,9 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(gso_python MODULE bindings.cpp)
 set_target_properties(gso_python PROPERTIES OUTPUT_NAME _gso LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gso)
-target_link_libraries(gso_python PRIVATE gso_paper gso_campaign gso_run gso_physics gso_render gso_store gso_scene gso_core)
+target_link_libraries(gso_python PRIVATE gso_paper gso_campaign gso_run gso_physics gso_render_api gso_store gso_scene
+                                         gso_core)
+add_dependencies(gso_python gso_video)  # Simulation.render() loads it
 file(GLOB gso_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gso/*.py)
 foreach(f ${gso_python_sources})
   get_filename_component(name ${f} NAME)
@@ -24,4 +26,11 @@ execute_process(
           "import site, sys; p = site.getsitepackages()[0]; print(p.split('/local/', 1)[1] if '/local/' in p else p[len(sys.prefix) + 1:])"
   OUTPUT_VARIABLE gso_python_site OUTPUT_STRIP_TRAILING_WHITESPACE)
 install(TARGETS gso_python LIBRARY DESTINATION ${gso_python_site}/gso)
+# The module finds gso-video.so relative to its own file: in the build tree at build/gso-video.so, installed in
+# the video module's install directory.
+file(RELATIVE_PATH gso_video_from_built ${CMAKE_BINARY_DIR}/python/gso ${CMAKE_BINARY_DIR}/gso-video.so)
+file(RELATIVE_PATH gso_video_from_installed ${CMAKE_INSTALL_PREFIX}/${gso_python_site}/gso
+     ${CMAKE_INSTALL_PREFIX}/${GSO_VIDEO_MODULE_INSTALL_DIR}/gso-video.so)
+target_compile_definitions(gso_python PRIVATE GSO_VIDEO_MODULE_FROM_BUILT_PACKAGE="${gso_video_from_built}"
+                                              GSO_VIDEO_MODULE_FROM_INSTALLED_PACKAGE="${gso_video_from_installed}")
 install(FILES ${gso_python_sources} DESTINATION ${gso_python_site}/gso)

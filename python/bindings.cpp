@@ -7,6 +7,8 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <dlfcn.h>
+
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -21,6 +23,8 @@
 #include "physics/robot.h"
 #include "physics/robot_definition.h"
 #include "render/frame_renderer.h"
+#include "render/video_module.h"
+#include "render/video_writer.h"
 #include "run/run.h"
 #include "run/scenes.h"
 #include "run/video.h"
@@ -38,6 +42,23 @@ namespace {
 struct Diverged : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+// Where gso-video.so may be, in order: beside the gso of the build tree this module was built in, else where the
+// install put it; both relative to this module's own file.
+const std::vector<std::string>& videoModulePlaces() {
+  static const std::vector<std::string> places = [] {
+    std::vector<std::string> p;
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&videoModulePlaces), &info) == 0 || info.dli_fname == nullptr) return p;
+    std::error_code ec;
+    const fs::path dir = fs::absolute(info.dli_fname, ec).parent_path();
+    for (const char* rel : {GSO_VIDEO_MODULE_FROM_BUILT_PACKAGE, GSO_VIDEO_MODULE_FROM_INSTALLED_PACKAGE}) {
+      p.push_back((dir / rel).lexically_normal().string());
+    }
+    return p;
+  }();
+  return places;
+}
 
 // The scene a run's meta.json records, as `gso render` rebuilds it.
 std::unique_ptr<gso::Scene> sceneOfRun(const fs::path& meta_file) {
@@ -193,7 +214,8 @@ class Simulation {
     const Busy busy(busy_);
     const gso::render::VideoParams& v = scene_->params.video;
     if (!renderer_) {
-      renderer_ = gso::render::makeRenderer(v.render, v.renderer == gso::render::RendererKind::Null);
+      renderer_ = gso::render::loadVideoModule(videoModulePlaces())
+                      .make_renderer(v.render, v.renderer == gso::render::RendererKind::Null);
     }
     const gso::physics::Observation& o = session_->observation();
     gso::Pose pose;
@@ -264,6 +286,7 @@ PYBIND11_MODULE(_gso, m) {
   m.attr("version") = std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")";
   static py::exception<gso::UserError> error(m, "Error", PyExc_ValueError);
   static py::exception<Diverged> diverged(m, "DivergedError", error.ptr());
+  static py::exception<gso::render::VideoModuleError> video_error(m, "VideoError", PyExc_RuntimeError);
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
@@ -271,8 +294,19 @@ PYBIND11_MODULE(_gso, m) {
       diverged(e.what());
     } catch (const gso::UserError& e) {
       error(e.what());
+    } catch (const gso::render::VideoModuleError& e) {
+      video_error(e.what());
+    } catch (const gso::render::GlError& e) {
+      video_error(e.what());
+    } catch (const gso::render::VideoEncoderError& e) {
+      video_error(e.what());
     }
   });
+  m.def("video_module", [] {
+    const std::string found = gso::render::findVideoModule(videoModulePlaces());
+    return found.empty() ? std::optional<std::string>() : std::optional<std::string>(found);
+  });
+  m.def("video_module_places", &videoModulePlaces);
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,

@@ -1,18 +1,40 @@
 # render/: everything that turns a GL-free SceneDescription into pixels, overlays and video.
 # Never depends on Simbody or the controller (GUIDE.md, "Modules and who may include whom").
+#
+# Three targets. gso_render_api is what the program links: the interface (video_api.h and the plain types it
+# passes), the parameters' checks and the loader of the video module, without GL, OpenCV or FFmpeg. gso_render is
+# the renderer, overlay and encoder themselves, for the module and for programs that draw in-process (the tests,
+# bench). gso_video is the module, gso-video.so, which the program opens with dlopen only to film.
+
+add_library(gso_render_api STATIC
+  golden_data.cpp
+  overlay_data.cpp
+  render_params.cpp
+  video_module.cpp)
+gso_module_headers(gso_render_api render ${CMAKE_CURRENT_SOURCE_DIR})
+gso_params_header(gso_render_params render ${CMAKE_CURRENT_SOURCE_DIR}/render_params.h)
+target_link_libraries(gso_render_api PUBLIC gso_core PRIVATE ${CMAKE_DL_LIBS})
 
 add_library(gso_render STATIC
+  builtin_video_api.cpp
   camera.cpp
-  frame_renderer.cpp
   golden.cpp
   mesh.cpp
   overlay.cpp
+  renderers.cpp
   text.cpp
-  render_params.cpp
   video_encoder.cpp)
-gso_module_headers(gso_render render ${CMAKE_CURRENT_SOURCE_DIR})
-gso_params_header(gso_render_params render ${CMAKE_CURRENT_SOURCE_DIR}/render_params.h)
-target_link_libraries(gso_render PUBLIC gso_core ${OpenCV_LIBS} PRIVATE PkgConfig::LIBAV Threads::Threads)
+target_link_libraries(gso_render PUBLIC gso_render_api gso_core ${OpenCV_LIBS} PRIVATE PkgConfig::LIBAV Threads::Threads)
+
+# The module exports gso_video_api alone: the static libraries in it keep their symbols to themselves.
+include(GNUInstallDirs)
+set(GSO_VIDEO_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gso CACHE INTERNAL "where gso-video.so is installed")
+add_library(gso_video MODULE video_module_entry.cpp)
+target_link_libraries(gso_video PRIVATE gso_render)
+target_link_options(gso_video PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)
+set_target_properties(gso_video PROPERTIES PREFIX "" OUTPUT_NAME gso-video SUFFIX .so
+                                           LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+install(TARGETS gso_video LIBRARY DESTINATION ${GSO_VIDEO_MODULE_INSTALL_DIR})
 
 if(GSO_WITH_OSMESA)
   # The GLSL sources stay in shaders/ and are embedded into the library at build time, so a binary runs from

@@ -1,8 +1,8 @@
-// The interface the experiment loop talks to: one SceneDescription in, one Image out.
+// The interface the experiment loop talks to: one SceneDescription in, one Image out. GL-free: the renderers
+// themselves (renderers.h) live in the video module, which the program loads only to film (video_api.h).
 #pragma once
 
 #include <array>
-#include <memory>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -33,34 +33,5 @@ class FrameRenderer {
   virtual std::string description() const = 0;
   virtual const RenderParams& params() const = 0;
 };
-
-// Fills a plain background and records what it was asked to draw; lets the loop, the encoder and the CLI be
-// tested without OSMesa.
-class NullRenderer : public FrameRenderer {
- public:
-  static constexpr std::array<uint8_t, 3> kBackground{96, 112, 128};
-
-  explicit NullRenderer(const RenderParams& params);
-  void render(const SceneDescription& scene, const TrailPoints& trail, Image& out) override;
-  std::string description() const override { return "null renderer"; }
-  const RenderParams& params() const override { return params_; }
-
-  int calls() const { return calls_; }
-  double lastTime() const { return last_time_; }
-  size_t lastPrimitiveCount() const { return last_primitives_; }
-  size_t lastTrailCount() const { return last_trail_; }
-
- private:
-  RenderParams params_;
-  int calls_ = 0;
-  double last_time_ = 0.0;
-  size_t last_primitives_ = 0;
-  size_t last_trail_ = 0;
-};
-
-// Validates `params` (UserError naming the field) and creates the OSMesa renderer, or the NullRenderer when
-// `null_renderer` is set. Throws UserError("... built without OSMesa") when GL is asked for but not compiled
-// in.
-std::unique_ptr<FrameRenderer> makeRenderer(const RenderParams& params, bool null_renderer = false);
 
 }  // namespace gso::render

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <sstream>
+#include <string>
 
 #include "core/error.h"
 
@@ -72,6 +73,23 @@ void validate(const RenderParams& p) {
                     "): choose one anti-aliasing method");
   }
   validate(p.camera);
+}
+
+void checkVideoSettings(double fps, int width, int height, const EncoderParams& params) {
+  validate(params);
+  if (!(fps > 0.0 && fps <= 240.0)) {
+    std::ostringstream s;
+    s << "video: fps = " << fps << " is out of range (0, 240]";
+    throw UserError(s.str());
+  }
+  if (width < 16 || width > 7680 || height < 16 || height > 4320) {
+    throw UserError("video: resolution " + std::to_string(width) + "x" + std::to_string(height) +
+                    " is out of range [16, 7680] x [16, 4320]");
+  }
+  if (width % 2 != 0 || height % 2 != 0) {
+    throw UserError("video: resolution " + std::to_string(width) + "x" + std::to_string(height) +
+                    " must be even in both directions (4:2:0 chroma)");
+  }
 }
 
 }  // namespace gso::render

@@ -93,5 +93,8 @@ void validate(const CameraParams& p);
 void validate(const RenderParams& p);
 // Throws UserError naming the video.* field and its value.
 void validate(const EncoderParams& p);
+// What an encoder checks of its settings before it opens a file: validate(params), fps in (0, 240], a size in
+// [16, 7680] x [16, 4320] and even (4:2:0 chroma). Throws UserError naming the value.
+void checkVideoSettings(double fps, int width, int height, const EncoderParams& params);
 
 }  // namespace gso::render

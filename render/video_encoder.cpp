@@ -19,6 +19,7 @@ extern "C" {
 }
 
 #include "core/error.h"
+#include "render/overlay.h"
 
 namespace gso::render {
 namespace fs = std::filesystem;
@@ -194,27 +195,10 @@ long long packetsInFile(const std::string& file) {
 
 }  // namespace
 
-void VideoEncoder::checkSettings(double fps, int width, int height, const EncoderParams& params) {
-  validate(params);
-  if (!(fps > 0.0 && fps <= 240.0)) {
-    std::ostringstream s;
-    s << "video: fps = " << fps << " is out of range (0, 240]";
-    throw UserError(s.str());
-  }
-  if (width < 16 || width > 7680 || height < 16 || height > 4320) {
-    throw UserError("video: resolution " + std::to_string(width) + "x" + std::to_string(height) +
-                    " is out of range [16, 7680] x [16, 4320]");
-  }
-  if (width % 2 != 0 || height % 2 != 0) {
-    throw UserError("video: resolution " + std::to_string(width) + "x" + std::to_string(height) +
-                    " must be even in both directions (4:2:0 chroma)");
-  }
-}
-
 VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params,
                            WriteHook hook)
     : path_(path), codec_(codecName(params.codec)), width_(width), height_(height), hook_(std::move(hook)) {
-  checkSettings(fps, width, height, params);
+  checkVideoSettings(fps, width, height, params);
   const fs::path p(path);
   if (!p.has_extension() || p.stem().empty()) {
     throw UserError("video: path '" + path +

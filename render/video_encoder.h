@@ -23,28 +23,12 @@
 #include <vector>
 
 #include "render/image.h"
-#include "render/overlay.h"
 #include "render/render_params.h"
+#include "render/video_writer.h"
 
 namespace gso::render {
 
-// Encoding failed after the file was opened (on the encoder thread, or while closing the file). The message
-// names the file, the frame and the cause (libav's text for the error, e.g. "No space left on device"); the
-// partial file is already removed when it is thrown.
-class VideoEncoderError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
-
-// One frame in flight: the rendered picture and, when `draw_overlay` is set, the overlay the encoder thread
-// draws into it before encoding.
-struct VideoFrame {
-  Image image;
-  OverlayData overlay;
-  bool draw_overlay = false;
-};
-
-class VideoEncoder {
+class VideoEncoder final : public VideoWriter {
  public:
   static constexpr size_t kQueueDepth = 4;  // frames in flight; acquire() blocks beyond that
 
@@ -58,32 +42,29 @@ class VideoEncoder {
   // the encoder or the file. H.264 falls back to mp4v with a warning on stderr when libx264 is missing.
   VideoEncoder(const std::string& path, double fps, int width, int height, const EncoderParams& params = {},
                WriteHook hook = {});
-  // The constructor's checks of the settings alone (encoder parameters, fps, size), for a caller that checks
-  // them before it has anything to film.
-  static void checkSettings(double fps, int width, int height, const EncoderParams& params);
   // Without finish(): stops the encoder thread and deletes the partial file.
-  ~VideoEncoder();
+  ~VideoEncoder() override;
   VideoEncoder(const VideoEncoder&) = delete;
   VideoEncoder& operator=(const VideoEncoder&) = delete;
 
   // A free frame buffer with `image` sized to the opened size, for the caller to fill and submit(); blocks
   // while kQueueDepth frames are in flight. Throws VideoEncoderError once the encoder thread has failed.
-  VideoFrame& acquire();
+  VideoFrame& acquire() override;
   // Queues a buffer returned by acquire(). Throws VideoEncoderError once the encoder thread has failed.
-  void submit(VideoFrame& frame);
+  void submit(VideoFrame& frame) override;
   // acquire(), a copy of an RGB frame of the opened size without overlay, submit().
   void push(const Image& frame);
   // Drains the queue, flushes the encoder, writes the index, closes and reads back the file, and renames it
   // into place. Throws VideoEncoderError if any of that failed, UserError if nothing was encoded or the
   // rename fails; no file is left in either case.
-  void finish();
+  void finish() override;
   // Stops without producing a file (also what the destructor does).
-  void abort();
+  void abort() override;
 
-  const std::string& path() const { return path_; }
+  const std::string& path() const override { return path_; }
   const std::string& partialPath() const { return partial_; }
-  const std::string& codec() const { return codec_; }  // the codec actually used, after any fallback
-  int framesWritten() const;
+  const std::string& codec() const override { return codec_; }
+  int framesWritten() const override;
 
  private:
   struct Libav;  // libavcodec/libavformat/libswscale state, kept out of this header

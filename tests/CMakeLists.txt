@@ -38,7 +38,7 @@ add_test(NAME include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/ch
 add_test(NAME include_rules_catch_a_violation
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/fixture)
 set_tests_properties(include_rules_catch_a_violation PROPERTIES
-  PASS_REGULAR_EXPRESSION "src/control/violation.h:4:physics/robot.h: .*\nsrc/scene/violation.cpp:3:control/homeokinetic.h: .*\nsrc/store/violation.h:4:run/record.h: .*\nsrc/campaign/violation.cpp:3:paper/report.h: campaign never includes paper"
+  PASS_REGULAR_EXPRESSION "src/control/violation.h:4:physics/robot.h: .*\nsrc/scene/violation.cpp:3:control/homeokinetic.h: .*\nsrc/store/violation.h:4:run/record.h: .*\nsrc/app/violation.cpp:3:render/video_encoder.h: the program loads the renderer as the video module.*\nsrc/campaign/violation.cpp:3:paper/report.h: campaign never includes paper"
   FAIL_REGULAR_EXPRESSION "violation.cpp:2:|violation.h:3:")
 set_tests_properties(include_rules include_rules_catch_a_violation PROPERTIES LABELS unit)
 

@@ -28,6 +28,7 @@ from . import _gso
 __all__ = [
     "Error",
     "DivergedError",
+    "VideoError",
     "Run",
     "Batch",
     "Sweep",
@@ -42,12 +43,21 @@ __all__ = [
     "sweep",
     "metrics",
     "version",
+    "video_module",
 ]
 
 Error = _gso.Error  # refused input: the command line's message (file, line, key, value); a ValueError
 DivergedError = _gso.DivergedError  # a run diverged; its error.json says when and what
+# Filming failed: the video module (gso-video.so) cannot be loaded, or its renderer or encoder failed; a RuntimeError
+VideoError = _gso.VideoError
 version = _gso.version
 Rng = _gso.Rng  # gso's generator: Rng(seed).split() gives a run's robot, controller and noise streams in turn
+
+
+def video_module() -> Optional[str]:
+    """The file of gso's video module (the renderer behind Simulation.render), or None when it is not installed.
+    It is loaded only when the first frame is drawn: importing gso loads no GL, OpenCV or FFmpeg."""
+    return _gso.video_module()
 
 
 def streams(seed: int):
@@ -215,6 +225,12 @@ class Simulation:
         """Sets the motors (num_motors values in [-1, 1]) for this control step, records it, and simulates to the
         next one."""
         self._sim.step(np.asarray(motors, dtype=float))
+
+    def render(self) -> np.ndarray:
+        """The pending control step drawn by gso's off-screen renderer with the scene's video.* settings (camera,
+        size): a height x width x 3 array of RGB bytes. The first call loads the video module (gso.video_module());
+        raises gso.VideoError when it cannot be loaded or the renderer fails."""
+        return self._sim.render()
 
     def close(self) -> Run:
         """Writes meta.json and returns the run."""

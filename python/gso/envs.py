@@ -119,7 +119,7 @@ class RobotEnv(_Base):
             return None
         if self._sim is None:
             return getattr(self, "_frame", None)  # the last step's, after the episode's end
-        return self._sim._sim.render()
+        return self._sim.render()
 
     def _close(self) -> None:
         if self._sim is not None:

@@ -1,5 +1,9 @@
 add_executable(gso main.cpp)
-target_link_libraries(gso PRIVATE gso_paper gso_campaign gso_run gso_store gso_scene gso_render gso_core CLI11::CLI11 fmt::fmt)
+target_link_libraries(gso PRIVATE gso_paper gso_campaign gso_run gso_store gso_scene gso_render_api gso_core CLI11::CLI11
+                                  fmt::fmt)
+# gso films through the video module, which it loads only to film: building gso builds the module, so that the
+# two always come from the same sources (render/video_module.h refuses a module of other sources).
+add_dependencies(gso gso_video)
 set_target_properties(gso PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
 
 # gso finds its scenes relative to its own executable, so an installed tree can be moved: the path from the
@@ -9,7 +13,10 @@ include(GNUInstallDirs)
 set(gso_scenes_install_dir ${CMAKE_INSTALL_DATADIR}/gso/scenes)
 file(RELATIVE_PATH gso_scenes_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
      ${CMAKE_INSTALL_PREFIX}/${gso_scenes_install_dir})
-target_compile_definitions(gso PRIVATE GSO_INSTALLED_SCENES_FROM_BIN="${gso_scenes_from_bin}")
+file(RELATIVE_PATH gso_video_module_from_bin ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}
+     ${CMAKE_INSTALL_PREFIX}/${GSO_VIDEO_MODULE_INSTALL_DIR}/gso-video.so)
+target_compile_definitions(gso PRIVATE GSO_INSTALLED_SCENES_FROM_BIN="${gso_scenes_from_bin}"
+                                       GSO_VIDEO_MODULE_FROM_BIN="${gso_video_module_from_bin}")
 file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/gso-source-tree CONTENT "${PROJECT_SOURCE_DIR}\n")
 
 install(TARGETS gso RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,7 +1,9 @@
 // The gso command line. User errors (bad scene, flag or path) and a machine that cannot run it (disk full,
 // out of memory) print one message and exit 2; a run
 // that diverged, or a batch or sweep that is not complete (`gso merge`), exits 3; a failure of the renderer
-// or the video encoder exits 4; internal invariant failures abort.
+// or the video encoder, or a video module that cannot be loaded, exits 4; internal invariant failures abort. The
+// renderer and encoder are a module loaded only to film (render/video_module.h): every other command starts without
+// GL, OpenCV or FFmpeg.
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <unistd.h>
@@ -15,6 +17,7 @@
 #include <exception>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <new>
@@ -31,7 +34,8 @@
 #include "paper/reproduce.h"
 #include "paper/studies.h"
 #include "render/frame_renderer.h"
-#include "render/video_encoder.h"
+#include "render/video_module.h"
+#include "render/video_writer.h"
 #include "run/golden_scenes.h"
 #include "run/replay.h"
 #include "run/run.h"
@@ -58,6 +62,7 @@ struct Locations {
   fs::path source_tree;  // empty unless this gso runs from its build directory
   fs::path scenes;       // empty when neither layout has one
   std::vector<fs::path> scenes_tried;
+  std::vector<std::string> video_module_places;  // where gso-video.so may be, in order
 
   static Locations find() {
     Locations l;
@@ -77,6 +82,9 @@ struct Locations {
         break;
       }
     }
+    // The video module: beside a gso in its build directory, else where the install put it.
+    if (!l.source_tree.empty()) l.video_module_places.push_back((l.exe_dir / gso::render::kVideoModuleFile).string());
+    l.video_module_places.push_back((l.exe_dir / GSO_VIDEO_MODULE_FROM_BIN).lexically_normal().string());
     return l;
   }
 
@@ -90,6 +98,22 @@ struct Locations {
 const Locations& locations() {
   static const Locations l = Locations::find();
   return l;
+}
+
+// The renderer, overlay and encoder, loaded when the first thing is to be filmed: before a run that is to be
+// filmed is simulated, so that a missing module is reported before the run, not after it.
+const gso::render::VideoApi& videoModule() { return gso::render::loadVideoModule(locations().video_module_places); }
+
+std::string versionText() {
+  std::string text = fmt::format("gso {} ({})\nphysics: {}\n", gso::kVersion, gso::kGitDescribe, gso::kSimbodyBuild);
+  const std::string module = gso::render::findVideoModule(locations().video_module_places);
+  if (module.empty()) {
+    text += fmt::format("filming: not available: no video module {} (looked for {})", gso::render::kVideoModuleFile,
+                        fmt::join(locations().video_module_places, ", "));
+  } else {
+    text += "filming: video module " + module + " (loaded only to film)";
+  }
+  return text;
 }
 
 // A scene argument that is not an existing file but a bare name ("fig3_speed", "fig3_speed.yaml") names a
@@ -137,7 +161,11 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
   // Every video.* setting is checked before the run, which would otherwise be simulated and left without its video.
-  if (video) gso::run::checkFilming(scene.params);
+  const gso::render::VideoApi* video_api = nullptr;
+  if (video) {
+    gso::run::checkFilming(scene.params);
+    video_api = &videoModule();
+  }
   gso::run::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
@@ -158,7 +186,7 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
     gso::run::VideoOptions vo;
     vo.progress = true;
-    reportVideo(gso::run::renderRunVideo(opt.out_dir, vo));
+    reportVideo(gso::run::renderRunVideo(opt.out_dir, vo, *video_api));
   }
   return 0;
 }
@@ -170,7 +198,7 @@ int cmdRender(const std::string& dir, const std::string& camera, const std::stri
   vo.overrides = sets;
   if (!camera.empty()) vo.overrides.push_back("video.camera=" + camera);
   vo.progress = true;
-  reportVideo(gso::run::renderRunVideo(dir, vo));
+  reportVideo(gso::run::renderRunVideo(dir, vo, videoModule()));
   return 0;
 }
 
@@ -188,7 +216,7 @@ int cmdGolden(bool update, std::string dir) {
     }
     dir = (source / "tests" / "golden").string();
   }
-  const int n = gso::run::updateGoldenImages(dir);
+  const int n = gso::run::updateGoldenImages(dir, videoModule());
   std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
   return 0;
 }
@@ -440,7 +468,7 @@ int cmdAnalyse(const std::string& what, const std::string& dir) {
   return 0;
 }
 
-int cmdReproduce(gso::paper::ReproduceOptions o) {
+int cmdReproduce(gso::paper::ReproduceOptions o, bool videos) {
   if (o.scenes_dir.empty()) {
     if (locations().scenes.empty()) {
       throw gso::UserError("gso reproduce: no scenes directory found (looked in " + locations().triedList() +
@@ -448,6 +476,7 @@ int cmdReproduce(gso::paper::ReproduceOptions o) {
     }
     o.scenes_dir = locations().scenes.string();
   }
+  if (videos) o.video = &videoModule();
   const long long failed = gso::paper::reproducePaper(o);
   std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
                o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");
@@ -502,7 +531,8 @@ int cmdParams(const SceneFlags& f, bool json) {
 int main(int argc, char** argv) {
   std::set_terminate(onTerminate);
   CLI::App app{"gso: guided self-organisation experiments, recorded"};
-  app.set_version_flag("--version", std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")");
+  app.set_version_flag("--version", std::function<std::string()>(versionText),
+                       "print the version, the physics engine's build and whether filming is available");
   app.require_subcommand(1);
 
   SceneFlags run_flags, params_flags;
@@ -648,8 +678,7 @@ int main(int argc, char** argv) {
     if (*run) return cmdRun(run_flags, run_out, run_video);
     if (*render) return cmdRender(render_dir, render_camera, render_out, render_sets);
     if (*reproduce) {
-      repro.videos = !repro_no_video;
-      return cmdReproduce(repro);
+      return cmdReproduce(repro, !repro_no_video);
     }
     if (*figure) return cmdFigure(figure_name, figure_in, figure_out, figure_x, figure_metric, figure_by, figure_where);
     if (*golden) return cmdGolden(golden_update, golden_dir);
@@ -683,6 +712,9 @@ int main(int argc, char** argv) {
                  "gso: error: out of memory (a memory limit such as ulimit -v, or too many --jobs for this "
                  "machine); complete runs are kept, so rerunning with fewer jobs resumes\n");
     return kExitUserError;
+  } catch (const gso::render::VideoModuleError& e) {
+    std::fprintf(stderr, "gso: error: %s\n", e.what());
+    return kExitRenderFailed;
   } catch (const gso::render::GlError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitRenderFailed;

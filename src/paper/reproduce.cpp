@@ -160,7 +160,7 @@ long long reproducePaper(const ReproduceOptions& o) {
   plotBarrelFigure(barrel_run, barrel, (fig_dir / kBarrel.figure).string());
 
   const auto t_videos = std::chrono::steady_clock::now();
-  if (o.videos) {
+  if (o.video != nullptr) {
     // A typical run is the one with the median run mean in its group. It is simulated again, its trace kept at
     // every control step from the strip charts' reach before the clip, and kClip seconds around the middle of
     // its duration are filmed at 540p and kFps: three clips take under a quarter of a full-scale reproduction's
@@ -227,7 +227,7 @@ long long reproducePaper(const ReproduceOptions& o) {
       vo.overrides = {fmt::format("video.start={}", clip_start), fmt::format("video.end={}", clip_end),
                       fmt::format("video.fps={}", kFps), "video.width=960", "video.height=540"};
       vo.progress = true;
-      if (!f.current || !fs::exists(vo.out_file)) run::renderRunVideo(f.run_dir.string(), vo);
+      if (!f.current || !fs::exists(vo.out_file)) run::renderRunVideo(f.run_dir.string(), vo, *o.video);
       s.videos[p.name] = {
           fs::relative(vo.out_file, out).string(),
           fs::relative(f.run_dir, out).string(),
@@ -237,7 +237,7 @@ long long reproducePaper(const ReproduceOptions& o) {
     }
   }
   const auto t_end = std::chrono::steady_clock::now();
-  if (o.videos) {
+  if (o.video != nullptr) {
     std::fprintf(stderr, "reproduce: videos: %zu filmed in %.1f s of %.1f s\n", s.videos.size(),
                  std::chrono::duration<double>(t_end - t_videos).count(),
                  std::chrono::duration<double>(t_end - t0).count());

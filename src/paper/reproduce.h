@@ -6,6 +6,10 @@
 #include <optional>
 #include <string>
 
+namespace gso::render {
+struct VideoApi;
+}
+
 namespace gso::paper {
 
 struct ReproduceOptions {
@@ -16,7 +20,8 @@ struct ReproduceOptions {
   int jobs = 0;                           // worker threads; 0: all cores
   std::string out_dir = "outputs/paper";
   std::string scenes_dir;  // where fig3_speed.yaml etc. live
-  bool videos = true;      // render a typical guided and unguided run
+  // Films a typical guided and unguided run with it (the loaded video module); none: no videos.
+  const render::VideoApi* video = nullptr;
 };
 
 // Redraws one figure (fig2, fig3, fig4) from the runs of an earlier reproduce in `in_dir`, as

@@ -6,9 +6,7 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "physics/robot_definition.h"
-#include "render/frame_renderer.h"
-#include "render/golden.h"
-#include "render/overlay.h"
+#include "render/golden_data.h"
 
 namespace gso::run {
 
@@ -42,15 +40,15 @@ SceneDescription goldenBarrelScene() {
   return robotAt("barrel", pose({0.0, 0.0, 0.5}, q), {0.22, -0.16}, 7.0);
 }
 
-int updateGoldenImages(const std::string& golden_dir) {
+int updateGoldenImages(const std::string& golden_dir, const render::VideoApi& video) {
   using namespace render;
   ensureWritableDirectory(golden_dir);
-  auto renderer = makeRenderer(goldenRenderParams());
+  auto renderer = video.make_renderer(goldenRenderParams(), false);
   Image img;
   int written = 0;
   auto save = [&](const std::string& name, const Image& image) {
     const std::string path = golden_dir + "/" + name;
-    if (!writePng(path, image)) throw UserError("cannot write golden image '" + path + "'");
+    if (!video.write_png(path, image)) throw UserError("cannot write golden image '" + path + "'");
     ++written;
   };
   renderer->render(goldenSphereScene(), goldenTrail(), img);
@@ -58,7 +56,7 @@ int updateGoldenImages(const std::string& golden_dir) {
   renderer->render(goldenBarrelScene(), {}, img);
   save("barrel.png", img);
   Image overlay = goldenOverlayBackground();
-  drawOverlay(overlay, goldenOverlayData());
+  video.draw_overlay(overlay, goldenOverlayData());
   save("overlay.png", overlay);
   writeFileAtomically(golden_dir + "/MESA_VERSION.txt",
                       renderer->description() +

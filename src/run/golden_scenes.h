@@ -6,14 +6,15 @@
 #include <string>
 
 #include "core/scene_description.h"
+#include "render/video_api.h"
 
 namespace gso::run {
 
 SceneDescription goldenSphereScene();  // tilted Sphere of the default parameters, masses displaced
 SceneDescription goldenBarrelScene();  // Barrel lying on the ground, rolled by 30 degrees
 
-// Renders the goldens with the GL renderer and writes sphere.png, barrel.png, overlay.png and
+// Renders the goldens with `video`'s GL renderer and overlay and writes sphere.png, barrel.png, overlay.png and
 // MESA_VERSION.txt into golden_dir. Returns the number of images written. Throws UserError without OSMesa.
-int updateGoldenImages(const std::string& golden_dir);
+int updateGoldenImages(const std::string& golden_dir, const render::VideoApi& video);
 
 }  // namespace gso::run

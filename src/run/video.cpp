@@ -12,9 +12,6 @@
 #include "core/error.h"
 #include "core/progress.h"
 #include "physics/robot_definition.h"
-#include "render/frame_renderer.h"
-#include "render/overlay.h"
-#include "render/video_encoder.h"
 #include "run/record.h"
 #include "run/scenes.h"
 #include "scene/scene_params.h"
@@ -106,7 +103,7 @@ long long frameCount(const render::VideoParams& v, double t_start, double t_end)
 void checkFilming(const SceneParams& p) {
   const render::VideoParams& v = p.video;
   render::validate(v.render);
-  render::VideoEncoder::checkSettings(v.fps, v.render.width, v.render.height, v.encoder);
+  render::checkVideoSettings(v.fps, v.render.width, v.render.height, v.encoder);
   // The recording will run from output.trace_from (its first row at or after it) to the run's duration.
   const double t_end = v.end > 0 ? std::min(v.end, p.duration) : p.duration;
   if (v.start > t_end) {
@@ -124,7 +121,7 @@ void checkFilming(const SceneParams& p) {
   frameCount(v, t_start, t_end);
 }
 
-VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options) {
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const render::VideoApi& video) {
   const fs::path dir(run_dir);
   const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
   if (!fs::exists(meta_file)) {
@@ -152,11 +149,12 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
-  auto renderer = render::makeRenderer(rp, v.renderer == render::RendererKind::Null);
+  auto renderer = video.make_renderer(rp, v.renderer == render::RendererKind::Null);
   VideoResult result;
   result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
-  render::VideoEncoder encoder(result.file, v.fps, rp.width, rp.height, v.encoder);
-  result.codec = encoder.codec();
+  const std::unique_ptr<render::VideoWriter> encoder =
+      video.open_video(result.file, v.fps, rp.width, rp.height, v.encoder);
+  result.codec = encoder->codec();
   result.renderer = renderer->description();
 
   const double t_end = v.end > 0 ? std::min(v.end, rec.t.back()) : rec.t.back();
@@ -218,7 +216,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       trail.push_back({pose.p[0], pose.p[1], 0.0});
     }
     // Rendered here while the encoder thread overlays and encodes the frames before this one.
-    render::VideoFrame& frame = encoder.acquire();
+    render::VideoFrame& frame = encoder->acquire();
     renderer->render(scene_now, trail, frame.image);
 
     frame.draw_overlay = v.overlay;
@@ -257,10 +255,10 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       fillSeries(motion.series[0], spin ? "|ω_z|" : "|v|", {240, 240, 240}, rec.t, spin ? rec.omega_z : rec.speed,
                  first, row, max_points, spin);
     }
-    encoder.submit(frame);
+    encoder->submit(frame);
     if ((k & 7) == 0) bar.update(static_cast<double>(k));
   }
-  encoder.finish();
+  encoder->finish();
   bar.finish();
   result.frames = frames;
   result.video_seconds = static_cast<double>(frames) / v.fps;

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "render/video_api.h"
 #include "scene/scene_params.h"
 
 namespace gso::run {
@@ -25,8 +26,9 @@ struct VideoResult {
   std::string codec;           // as opened (avc1, or mp4v after a fallback)
 };
 
+// Films with `video`'s renderer, overlay and encoder (the loaded video module, or render::builtinVideoApi()).
 // Throws UserError when the directory holds no complete run, or for bad video parameters.
-VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options);
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const render::VideoApi& video);
 
 // Every check of the scene's video.* settings that needs no recording (the renderer's and the encoder's
 // parameters, the window against the run's duration, the number of frames), so that `gso run --video` refuses

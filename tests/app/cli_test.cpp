@@ -1051,11 +1051,12 @@ TEST(Failure, AFullDiskIsReportedAndLeavesNoFinalFile) {
 
 // Under memory limits from too small to enough, a batch either completes, or stops with the reason (never a
 // signal or an internal error), keeps its complete runs, and resumes without the limit.
-// Where the limit bites depends on the C library's arenas, so a range of limits is tried.
+// Where the limit bites depends on the C library's arenas, so a range of limits is tried (about 225 MB for 8 jobs
+// here, since gso maps no video libraries for a batch).
 TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
   const fs::path d = tempDir("ulimit");
   int out_of_memory = 0;
-  for (int mb = 450; mb <= 700; mb += 25) {
+  for (int mb = 100; mb <= 350; mb += 25) {
     SCOPED_TRACE(mb);
     const fs::path out = d / std::to_string(mb);
     const std::string batch = "batch " + kScenes + "sphere_sine.yaml --runs 16 --set duration=1s --out " + out.string();
@@ -1080,7 +1081,7 @@ TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
       EXPECT_TRUE(fs::exists(out / "summary.csv"));
     }
   }
-  if (out_of_memory == 0) GTEST_SKIP() << "no limit from 450 to 700 MB made this batch run out of memory here";
+  if (out_of_memory == 0) GTEST_SKIP() << "no limit from 100 to 350 MB made this batch run out of memory here";
 }
 
 }  // namespace

@@ -194,6 +194,29 @@ def test_a_simulation_refuses_bad_motors_and_records_only_when_closed(tmp_path):
     assert json.loads((tmp_path / "c" / "error.json").read_text())["driver"] == "external"
 
 
+def test_importing_gso_loads_no_video_library_until_a_frame_is_drawn(tmp_path):
+    # In a fresh interpreter: what /proc/self/maps holds after `import gso`, then after the first frame.
+    probe = f"""
+import re, gso
+video = re.compile(r"libOSMesa|libLLVM|libopencv|libavcodec|libavformat|libswscale|gso-video")
+def loaded():
+    return sorted({{m.group(0) for m in video.finditer(open("/proc/self/maps").read())}})
+print(loaded())
+with gso.Simulation({SINE!r}, duration="0.2s", set={{"video.width": 64, "video.height": 48}},
+                    out={str(tmp_path / "sim")!r}) as sim:
+    frame = sim.render()
+print(frame.shape, loaded())
+"""
+    r = subprocess.run(["/usr/bin/python3", "-c", probe], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    before, after = r.stdout.splitlines()
+    assert before == "[]"
+    assert after.startswith("(48, 64, 3)")
+    for lib in ("gso-video", "libOSMesa", "libLLVM"):
+        assert lib in after
+    assert gso.video_module() is not None and gso.video_module().endswith("gso-video.so")
+
+
 def test_the_papers_controller_in_numpy_drives_the_sphere_as_the_cpp_one(tmp_path):
     """examples/homeokinetic.py, the homeokinetic controller in numpy through the step API, against the C++
     controller on the same scene and seed for 10 s (500 control steps, 449 of them learning): every column the two

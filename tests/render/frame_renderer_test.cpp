@@ -1,4 +1,4 @@
-#include "render/frame_renderer.h"
+#include "render/renderers.h"
 
 #include <gtest/gtest.h>
 

@@ -1,4 +1,5 @@
 #include "render/video_encoder.h"
+#include "render/overlay.h"
 
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>

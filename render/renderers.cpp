@@ -1,4 +1,4 @@
-#include "render/frame_renderer.h"
+#include "render/renderers.h"
 
 #include "core/error.h"
 #ifdef GSO_HAVE_OSMESA

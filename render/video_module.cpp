@@ -1,0 +1,78 @@
+#include "render/video_module.h"
+
+#include <dlfcn.h>
+
+#include <filesystem>
+#include <mutex>
+
+#include "core/version.h"
+
+namespace gso::render {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string listed(const std::vector<std::string>& places) {
+  std::string s;
+  for (const std::string& p : places) s += (s.empty() ? "'" : ", '") + p + "'";
+  return s.empty() ? "(no place is known: the program's own path cannot be read)" : s;
+}
+
+// A module that is refused is unloaded again; one that is taken stays loaded.
+[[noreturn]] void refuse(void* handle, const std::string& what) {
+  ::dlclose(handle);
+  throw VideoModuleError(what);
+}
+
+const VideoApi& open(const std::string& file) {
+  const std::string where = "the video module '" + file + "'";
+  // RTLD_NOW: a missing library or symbol of the module is reported here, not in the middle of a video.
+  void* handle = ::dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (handle == nullptr) {
+    const char* why = ::dlerror();
+    throw VideoModuleError(where + " cannot be loaded: " + (why != nullptr ? why : "dlopen failed"));
+  }
+  ::dlerror();
+  void* entry = ::dlsym(handle, kVideoApiSymbol);
+  if (entry == nullptr) refuse(handle, where + " is not gso's: it has no function " + kVideoApiSymbol);
+  const VideoApi* api = reinterpret_cast<VideoApiEntry>(entry)();
+  if (api == nullptr) refuse(handle, where + " returned no interface");
+  if (api->version != kVideoApiVersion || api->layout != videoApiLayout()) {
+    refuse(handle, where + " has interface version " + std::to_string(api->version) + " (layout " +
+                       std::to_string(api->layout) + "), this gso needs version " + std::to_string(kVideoApiVersion) +
+                       " (layout " + std::to_string(videoApiLayout()) +
+                       "): it was built from other sources; rebuild or reinstall gso");
+  }
+  if (std::string(api->build) != kGitDescribe) {
+    refuse(handle, where + " was built from gso " + api->build + ", this gso is " + kGitDescribe +
+                       ": rebuild or reinstall gso");
+  }
+  return *api;
+}
+
+}  // namespace
+
+std::string findVideoModule(const std::vector<std::string>& places) {
+  for (const std::string& p : places) {
+    std::error_code ec;
+    if (fs::is_regular_file(p, ec)) return p;
+  }
+  return {};
+}
+
+const VideoApi& loadVideoModule(const std::vector<std::string>& places) {
+  static std::mutex mutex;
+  static const VideoApi* loaded = nullptr;
+  const std::lock_guard<std::mutex> lock(mutex);
+  if (loaded != nullptr) return *loaded;
+  const std::string file = findVideoModule(places);
+  if (file.empty()) {
+    throw VideoModuleError("filming needs the video module " + std::string(kVideoModuleFile) +
+                           ", which is not installed: looked for " + listed(places));
+  }
+  loaded = &open(file);
+  return *loaded;
+}
+
+}  // namespace gso::render
