@@ -19,6 +19,13 @@ namespace {
 
 constexpr int kMaxContacts = 2;
 
+// The elements of a Simbody vector as an array: its operator[] is an out-of-line call per element. Every vector
+// used here (the state's q and u, the work space) is contiguous.
+double* elements(Vector& v) {
+  GSO_CHECK(v.size() == 0 || v.hasContiguousData(), "a Simbody vector without contiguous elements");
+  return v.size() == 0 ? nullptr : v.updContiguousScalarData();
+}
+
 // Rotations that map the slider frame's x axis onto body axis i (Simbody sliders move along x).
 Rotation sliderFrame(int i) {
   if (i == 0) return Rotation();
@@ -74,6 +81,7 @@ struct Robot::Impl {
   int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
   int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
   std::array<int, kMaxSliders> slider_u{};
+  std::array<int, kMaxSliders> slider_q{};
 
   // Work space, allocated once.
   Vector mobility_forces, udot, u_star, u_free, u_predicted, u_start, qdot, generalized, column, momentum,
@@ -112,10 +120,11 @@ struct Robot::Impl {
     }
     return V;
   }
-  // Slider i's axis in the ground frame (valid at Stage::Position).
-  Vec3 sliderAxis(int i) const {
-    return shell.getBodyRotation(state) * Vec3(UnitVec3(CoordinateAxis(def.slider_axes[i])));
-  }
+  // Slider i's axis in the ground frame, given the shell's rotation R (valid at Stage::Position).
+  Vec3 sliderAxis(const Rotation& R, int i) const { return R * Vec3(UnitVec3(CoordinateAxis(def.slider_axes[i]))); }
+  Vec3 sliderAxis(int i) const { return sliderAxis(shell.getBodyRotation(state), i); }
+  // Slider i's position [m]: its one q, read by index (MobilizedBody::getOneQ looks the index up at every call).
+  double sliderQ(int i) const { return state.getQ()[slider_q[i]]; }
   int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
   void applyForces();
   void solveImpulses();
@@ -189,7 +198,10 @@ void Robot::Impl::build(Rng& rng) {
   first_quaternion_q = shell.getFirstQIndex(state);
   shell_w = shell.getFirstUIndex(state);
   shell_v = carrier.getFirstUIndex(state);
-  for (int i = 0; i < num_sliders; ++i) slider_u[i] = sliders[i].getFirstUIndex(state);
+  for (int i = 0; i < num_sliders; ++i) {
+    slider_u[i] = sliders[i].getFirstUIndex(state);
+    slider_q[i] = sliders[i].getFirstQIndex(state);
+  }
   for (int i = 0; i < num_sliders; ++i) servos.emplace_back(def.servo, pp.dt);
 
   const int nu = state.getNU();
@@ -290,17 +302,19 @@ void Robot::Impl::factorShellInertia() {
 // articulated-body algorithm's outward pass in closed form. The shell's speeds change by dV = (dw, dv); a mass on
 // its frictionless slider keeps its velocity along the slider, so that its speed relative to the shell changes
 // by -a_i . (dv + dw x r_i).
-void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const {
+void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u_vector) const {
   const Vec3 dw(dV[0], dV[1], dV[2]), dv(dV[3], dV[4], dV[5]);
+  double* u = elements(u_vector);
   for (int k = 0; k < 3; ++k) {
     u[shell_w + k] += dw[k];
     u[shell_v + k] += dv[k];
   }
+  const Rotation& R = shell.getBodyRotation(state);
   for (int i = 0; i < num_sliders; ++i) {
-    const Vec3 a = sliderAxis(i);
+    const Vec3 a = sliderAxis(R, i);
     // (The dw x r_i term is zero for a slider through the centre, a_i . (dw x q_i a_i) = 0; kept as the general
     // form, and so that the outputs stay those of docs/results to the bit.)
-    u[slider_u[i]] -= dot(a, dv + cross(dw, sliders[i].getOneQ(state, 0) * a));
+    u[slider_u[i]] -= dot(a, dv + cross(dw, sliderQ(i) * a));
   }
 }
 
@@ -392,7 +406,7 @@ void Robot::Impl::solveImpulses() {
     int rows = contact_rows;
     std::array<int, kMaxSliders> slider_row{-1, -1, -1};
     for (int i = 0; i < num_sliders; ++i) {
-      const double qi = sliders[i].getOneQ(state, 0);
+      const double qi = sliderQ(i);
       // Every pass starts from the same u_free, so it takes the stops of the first pass (within 1 mm) and adds
       // those that an earlier pass pushed past.
       const double predicted = qi + dt * u_free[slider_u[i]];
@@ -466,7 +480,7 @@ void Robot::Impl::solveImpulses() {
     bool violated = false;
     for (int i = 0; i < num_sliders; ++i) {
       if (slider_row[i] >= 0) continue;
-      const double predicted = sliders[i].getOneQ(state, 0) + dt * u_star[slider_u[i]];
+      const double predicted = sliderQ(i) + dt * u_star[slider_u[i]];
       if (std::abs(predicted) > stop) {
         forced[i] = predicted > 0 ? 1 : -1;
         violated = true;
@@ -513,9 +527,11 @@ void Robot::Impl::integratePositions() {
 void Robot::Impl::drift(const Vector& u) {
   shell_abi_valid = false;
   matter.multiplyByN(state, false, u, qdot);
-  Vector& q = state.updQ();
-  const int nq = q.size();
-  for (int k = 0; k < nq; ++k) q[k] += h * qdot[k];
+  Vector& q_vector = state.updQ();
+  const int nq = q_vector.size();
+  double* q = elements(q_vector);
+  const double* rate = elements(qdot);
+  for (int k = 0; k < nq; ++k) q[k] += h * rate[k];
   const int k0 = first_quaternion_q;
   const double norm = std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
   for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
@@ -591,15 +607,17 @@ void Robot::Impl::substep() {
 void Robot::Impl::calcMomentumForce(Vector& g) const {
   g = 0;
   const Vec3 w = shellAngularVelocity();
+  const Rotation& R = shell.getBodyRotation(state);
   for (int i = 0; i < num_sliders; ++i) {
-    g[slider_u[i]] = def.mass * sliders[i].getOneQ(state, 0) * cross(w, sliderAxis(i)).normSqr();
+    g[slider_u[i]] = def.mass * sliderQ(i) * cross(w, sliderAxis(R, i)).normSqr();
   }
 }
 
 // r_G: the offset of the robot's centre of mass from the shell's centre, ground frame (valid at Stage::Position).
 Vec3 Robot::Impl::centreOfMassOffset() const {
   Vec3 sum(0);
-  for (int i = 0; i < num_sliders; ++i) sum += def.mass * sliders[i].getOneQ(state, 0) * sliderAxis(i);
+  const Rotation& R = shell.getBodyRotation(state);
+  for (int i = 0; i < num_sliders; ++i) sum += def.mass * sliderQ(i) * sliderAxis(R, i);
   return sum / total_mass;
 }
 
@@ -657,7 +675,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   std::array<int, kMaxSliders> stopped{};
   int stop_rows = 0;
   for (int i = 0; i < num_sliders; ++i) {
-    if (stop > 0.0 && std::abs(sliders[i].getOneQ(state, 0)) < stop - 1e-6) continue;
+    if (stop > 0.0 && std::abs(sliderQ(i)) < stop - 1e-6) continue;
     column = 0;
     column[slider_u[i]] = 1;
     matter.multiplyByMInv(state, column, projection_columns[stop_rows]);
@@ -744,14 +762,27 @@ void Robot::Impl::momentumStep() {
   applyForces();
   calcMomentumForce(momentum_force);
   matter.multiplyBySystemJacobianTranspose(state, body_forces, generalized);
-  for (int k = 0; k < generalized.size(); ++k) {
-    generalized[k] = h * (generalized[k] + mobility_forces[k] + momentum_force[k]);
+  const int nu = generalized.size();
+  {
+    double* f = elements(generalized);
+    const double* mobility = elements(mobility_forces);
+    const double* coupling = elements(momentum_force);
+    for (int k = 0; k < nu; ++k) f[k] = h * (f[k] + mobility[k] + coupling[k]);
   }
   matter.multiplyByMInv(state, generalized, u_star);
-  for (int k = 0; k < u_star.size(); ++k) u_star[k] += u_free[k];
+  {
+    double* u = elements(u_star);
+    const double* free = elements(u_free);
+    for (int k = 0; k < nu; ++k) u[k] += free[k];
+  }
   solveImpulses();
   state.updU() = u_star;
-  for (int k = 0; k < momentum.size(); ++k) momentum[k] += generalized[k] + impulse[k];
+  {
+    double* p = elements(momentum);
+    const double* f = elements(generalized);
+    const double* j = elements(impulse);
+    for (int k = 0; k < nu; ++k) p[k] += f[k] + j[k];
+  }
   momentum_valid = true;
   checkFinite();
 }
@@ -759,7 +790,7 @@ void Robot::Impl::momentumStep() {
 // The servo forces from the sliders' positions and speeds, held over the physics step.
 void Robot::Impl::stepServos() {
   for (int i = 0; i < num_sliders; ++i) {
-    servo_force[i] = servos[i].step(targets[i], sliders[i].getOneQ(state, 0), state.getU()[slider_u[i]]);
+    servo_force[i] = servos[i].step(targets[i], sliderQ(i), state.getU()[slider_u[i]]);
   }
 }
 
@@ -815,7 +846,7 @@ Observation Robot::observe() const {
     o.omega[k] = w[k];
   }
   for (int k = 0; k < 4; ++k) o.quaternion[k] = quat[k];
-  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = m.sliders[i].getOneQ(m.state, 0);
+  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = m.sliderQ(i);
   o.contact = m.contact_state;
   o.kinetic_energy = m.system.calcKineticEnergy(m.state);
   o.potential_energy = m.potentialEnergy();
