@@ -307,6 +307,11 @@ PYBIND11_MODULE(_gso, m) {
     return found.empty() ? std::optional<std::string>() : std::optional<std::string>(found);
   });
   m.def("video_module_places", &videoModulePlaces);
+  // Loads the video module now (gso.VideoError when it cannot be), for a caller that will draw later.
+  m.def("load_video_module", [] {
+    gso::render::loadVideoModule(videoModulePlaces());
+    return gso::render::findVideoModule(videoModulePlaces());
+  });
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,

@@ -6,6 +6,21 @@
 # the renderer, overlay and encoder themselves, for the module and for programs that draw in-process (the tests,
 # bench). gso_video is the module, gso-video.so, which the program opens with dlopen only to film.
 
+# The interface's fingerprint (cmake/video_interface.cmake), regenerated whenever one of its headers changes.
+set(gso_video_interface_headers video_api.h frame_renderer.h video_writer.h image.h overlay_data.h render_params.h)
+set(gso_video_interface_files ${PROJECT_SOURCE_DIR}/src/core/scene_description.h)
+foreach(h ${gso_video_interface_headers})
+  list(APPEND gso_video_interface_files ${CMAKE_CURRENT_SOURCE_DIR}/${h})
+endforeach()
+set(gso_video_interface ${CMAKE_BINARY_DIR}/generated/render/video_interface.h)
+string(REPLACE ";" "|" gso_video_interface_arg "${gso_video_interface_files}")
+add_custom_command(OUTPUT ${gso_video_interface}
+  COMMAND ${CMAKE_COMMAND} -DOUT=${gso_video_interface} -DFILES=${gso_video_interface_arg}
+          -P ${PROJECT_SOURCE_DIR}/cmake/video_interface.cmake
+  DEPENDS ${gso_video_interface_files} ${PROJECT_SOURCE_DIR}/cmake/video_interface.cmake
+  COMMENT "Fingerprinting the video module's interface" VERBATIM)
+add_custom_target(gso_video_interface DEPENDS ${gso_video_interface})
+
 add_library(gso_render_api STATIC
   golden_data.cpp
   overlay_data.cpp
@@ -14,6 +29,7 @@ add_library(gso_render_api STATIC
 gso_module_headers(gso_render_api render ${CMAKE_CURRENT_SOURCE_DIR})
 gso_params_header(gso_render_params render ${CMAKE_CURRENT_SOURCE_DIR}/render_params.h)
 target_link_libraries(gso_render_api PUBLIC gso_core PRIVATE ${CMAKE_DL_LIBS})
+add_dependencies(gso_render_api gso_video_interface)
 
 add_library(gso_render STATIC
   builtin_video_api.cpp
@@ -25,10 +41,17 @@ add_library(gso_render STATIC
   text.cpp
   video_encoder.cpp)
 target_link_libraries(gso_render PUBLIC gso_render_api gso_core ${OpenCV_LIBS} PRIVATE PkgConfig::LIBAV Threads::Threads)
+add_dependencies(gso_render gso_video_interface)
 
 # The module exports gso_video_api alone: the static libraries in it keep their symbols to themselves.
 include(GNUInstallDirs)
-set(GSO_VIDEO_MODULE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/gso CACHE INTERNAL "where gso-video.so is installed")
+# Relative to the prefix, as the programs find it from their own files (an absolute libdir is taken as given).
+if(IS_ABSOLUTE "${CMAKE_INSTALL_LIBDIR}")
+  file(RELATIVE_PATH gso_libdir ${CMAKE_INSTALL_PREFIX} ${CMAKE_INSTALL_LIBDIR})
+else()
+  set(gso_libdir ${CMAKE_INSTALL_LIBDIR})
+endif()
+set(GSO_VIDEO_MODULE_INSTALL_DIR ${gso_libdir}/gso CACHE INTERNAL "where gso-video.so is installed, relative to the prefix")
 add_library(gso_video MODULE video_module_entry.cpp)
 target_link_libraries(gso_video PRIVATE gso_render)
 target_link_options(gso_video PRIVATE -Wl,--exclude-libs,ALL -Wl,--no-undefined)

@@ -4,6 +4,7 @@
 #include "render/renderers.h"
 #include "render/video_api.h"
 #include "render/video_encoder.h"
+#include "render/video_interface.h"
 
 namespace gso::render {
 
@@ -21,8 +22,8 @@ std::unique_ptr<VideoWriter> openVideo(const std::string& path, double fps, int 
 }  // namespace
 
 const VideoApi& builtinVideoApi() {
-  static const VideoApi api{kVideoApiVersion, videoApiLayout(), kGitDescribe, &makeFrameRenderer,
-                            &openVideo,       &drawOverlay,     &writePng};
+  static const VideoApi api{kVideoApiVersion, kVideoInterfaceHash, kGitDescribe, &makeFrameRenderer,
+                            &openVideo,       &drawOverlay,        &writePng};
   return api;
 }
 

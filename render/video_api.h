@@ -5,7 +5,6 @@
 // tests, a benchmark) takes builtinVideoApi() instead. GL-, OpenCV- and libav-free.
 #pragma once
 
-#include <cstddef>
 #include <memory>
 #include <string>
 
@@ -21,23 +20,11 @@ namespace gso::render {
 // Raised whenever the table changes; a module of another version is refused.
 inline constexpr int kVideoApiVersion = 1;
 
-// The sizes of the types that cross between the program and the module, folded into one number: a module built
-// from sources whose structs differ (a stale build) is refused, not called.
-constexpr std::size_t videoApiLayout() {
-  std::size_t h = 14695981039346656037ull;
-  for (std::size_t s : {sizeof(RenderParams), sizeof(CameraParams), sizeof(EncoderParams), sizeof(VideoParams),
-                        sizeof(Image), sizeof(Series), sizeof(Chart), sizeof(OverlayData), sizeof(VideoFrame),
-                        sizeof(SceneDescription), sizeof(Primitive), sizeof(Pose), sizeof(std::string)}) {
-    h = (h ^ s) * 1099511628211ull;
-  }
-  return h;
-}
-
 struct VideoApi {
   // These three stay first in every version, so that a program reads them from any module.
-  int version;         // kVideoApiVersion of the module's sources
-  std::size_t layout;  // videoApiLayout() of the module's sources
-  const char* build;   // gso::kGitDescribe of the module's build
+  int version;            // kVideoApiVersion of the module's sources
+  const char* interface;  // kVideoInterfaceHash of the module's build: the SHA-256 of the interface's headers
+  const char* build;      // gso::kGitDescribe of the module's build
 
   // Validates `params` (UserError naming the field) and creates the OSMesa renderer, or the null renderer (a
   // plain background) when `null_renderer` is set. Throws GlError when GL fails.

@@ -6,6 +6,7 @@
 #include <mutex>
 
 #include "core/version.h"
+#include "render/video_interface.h"
 
 namespace gso::render {
 
@@ -19,11 +20,9 @@ std::string listed(const std::vector<std::string>& places) {
   return s.empty() ? "(no place is known: the program's own path cannot be read)" : s;
 }
 
-// A module that is refused is unloaded again; one that is taken stays loaded.
-[[noreturn]] void refuse(void* handle, const std::string& what) {
-  ::dlclose(handle);
-  throw VideoModuleError(what);
-}
+// A module that is refused stays loaded, unused: its libraries' initialisers have run, and unloading them (OpenCV,
+// Mesa) is less safe than leaving them. The process is about to exit 4, or a Python caller goes on without it.
+[[noreturn]] void refuse(const std::string& what) { throw VideoModuleError(what); }
 
 const VideoApi& open(const std::string& file) {
   const std::string where = "the video module '" + file + "'";
@@ -35,18 +34,20 @@ const VideoApi& open(const std::string& file) {
   }
   ::dlerror();
   void* entry = ::dlsym(handle, kVideoApiSymbol);
-  if (entry == nullptr) refuse(handle, where + " is not gso's: it has no function " + kVideoApiSymbol);
+  if (entry == nullptr) refuse(where + " is not gso's: it has no function " + kVideoApiSymbol);
   const VideoApi* api = reinterpret_cast<VideoApiEntry>(entry)();
-  if (api == nullptr) refuse(handle, where + " returned no interface");
-  if (api->version != kVideoApiVersion || api->layout != videoApiLayout()) {
-    refuse(handle, where + " has interface version " + std::to_string(api->version) + " (layout " +
-                       std::to_string(api->layout) + "), this gso needs version " + std::to_string(kVideoApiVersion) +
-                       " (layout " + std::to_string(videoApiLayout()) +
-                       "): it was built from other sources; rebuild or reinstall gso");
+  if (api == nullptr) refuse(where + " returned no interface");
+  if (api->version != kVideoApiVersion || api->interface == nullptr ||
+      std::string(api->interface) != kVideoInterfaceHash) {
+    refuse(where + " has interface version " + std::to_string(api->version) + " (" +
+           (api->interface != nullptr ? std::string(api->interface).substr(0, 12) : "no fingerprint") +
+           "), this gso needs version " + std::to_string(kVideoApiVersion) + " (" +
+           std::string(kVideoInterfaceHash).substr(0, 12) +
+           "): it was built from other sources; rebuild or reinstall gso");
   }
   if (std::string(api->build) != kGitDescribe) {
-    refuse(handle, where + " was built from gso " + api->build + ", this gso is " + kGitDescribe +
-                       ": rebuild or reinstall gso");
+    refuse(where + " was built from gso " + api->build + ", this gso is " + kGitDescribe +
+           ": rebuild or reinstall gso");
   }
   return *api;
 }

@@ -20,7 +20,7 @@ from typing import Optional
 
 import numpy as np
 
-from . import DivergedError, Simulation
+from . import DivergedError, Simulation, _gso
 
 try:  # gymnasium is optional: not a Debian 12 package
     import gymnasium
@@ -55,6 +55,8 @@ class RobotEnv(_Base):
                  set: Optional[dict] = None, out: Optional[str] = None) -> None:
         if render_mode not in (None, "rgb_array"):
             raise ValueError(f"render_mode {render_mode!r}: gso draws only 'rgb_array'")
+        if render_mode == "rgb_array":
+            _gso.load_video_module()  # gso.VideoError now, not at an episode's end, when it cannot be loaded
         self.scene, self.duration, self.observables = scene, duration, observables
         self.render_mode, self.settings = render_mode, dict(set or {})
         self._own_out = out is None  # a temporary directory of ours goes with close()
@@ -108,9 +110,11 @@ class RobotEnv(_Base):
         o = self._sim.observe()  # once done, the state the run ends in
         observation, reward, info = self._observation(o), float(o["reward"]), {"t": o["t"], "dir": self._sim.dir}
         if self._sim.done:  # the scene's duration: a time limit, not an end of the task
-            self._frame = self.render()
-            self._sim._sim.close()  # meta.json, without reading the run back
-            self._sim, self._ended = None, "after the episode's time limit"
+            try:
+                self._frame = self.render()
+            finally:  # the episode is recorded even when its last frame cannot be drawn
+                self._sim._sim.close()  # meta.json, without reading the run back
+                self._sim, self._ended = None, "after the episode's time limit"
             return observation, reward, False, True, info
         return observation, reward, False, False, info
 

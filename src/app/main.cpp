@@ -82,9 +82,12 @@ struct Locations {
         break;
       }
     }
-    // The video module: beside a gso in its build directory, else where the install put it.
-    if (!l.source_tree.empty()) l.video_module_places.push_back((l.exe_dir / gso::render::kVideoModuleFile).string());
-    l.video_module_places.push_back((l.exe_dir / GSO_VIDEO_MODULE_FROM_BIN).lexically_normal().string());
+    // The video module: beside gso (where the build puts it), and for a gso outside its build directory also
+    // where the install put it.
+    l.video_module_places.push_back((l.exe_dir / gso::render::kVideoModuleFile).string());
+    if (l.source_tree.empty()) {
+      l.video_module_places.push_back((l.exe_dir / GSO_VIDEO_MODULE_FROM_BIN).lexically_normal().string());
+    }
     return l;
   }
 
@@ -101,8 +104,16 @@ const Locations& locations() {
 }
 
 // The renderer, overlay and encoder, loaded when the first thing is to be filmed: before a run that is to be
-// filmed is simulated, so that a missing module is reported before the run, not after it.
-const gso::render::VideoApi& videoModule() { return gso::render::loadVideoModule(locations().video_module_places); }
+// filmed is simulated, so that a missing module is reported before the run, not after it. `without` says how to
+// do the rest without it.
+const gso::render::VideoApi& videoModule(const char* without = nullptr) {
+  try {
+    return gso::render::loadVideoModule(locations().video_module_places);
+  } catch (const gso::render::VideoModuleError& e) {
+    if (without == nullptr) throw;
+    throw gso::render::VideoModuleError(std::string(e.what()) + "; " + without);
+  }
+}
 
 std::string versionText() {
   std::string text = fmt::format("gso {} ({})\nphysics: {}\n", gso::kVersion, gso::kGitDescribe, gso::kSimbodyBuild);
@@ -111,7 +122,7 @@ std::string versionText() {
     text += fmt::format("filming: not available: no video module {} (looked for {})", gso::render::kVideoModuleFile,
                         fmt::join(locations().video_module_places, ", "));
   } else {
-    text += "filming: video module " + module + " (loaded only to film)";
+    text += "filming: video module " + module + " (found; loaded and checked only to film)";
   }
   return text;
 }
@@ -164,7 +175,10 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   const gso::render::VideoApi* video_api = nullptr;
   if (video) {
     gso::run::checkFilming(scene.params);
-    video_api = &videoModule();
+    video_api = &videoModule("without --video, gso runs the scene unfilmed");
+    // A renderer that cannot start (no GL context, a shader that does not build) is also reported before the run.
+    const gso::render::VideoParams& v = scene.params.video;
+    video_api->make_renderer(v.render, v.renderer == gso::render::RendererKind::Null);
   }
   gso::run::RunOptions opt;
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
@@ -186,7 +200,8 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
     gso::run::VideoOptions vo;
     vo.progress = true;
-    reportVideo(gso::run::renderRunVideo(opt.out_dir, vo, *video_api));
+    reportVideo(
+        gso::run::renderRunVideo(opt.out_dir, vo, [&]() -> const gso::render::VideoApi& { return *video_api; }));
   }
   return 0;
 }
@@ -198,7 +213,7 @@ int cmdRender(const std::string& dir, const std::string& camera, const std::stri
   vo.overrides = sets;
   if (!camera.empty()) vo.overrides.push_back("video.camera=" + camera);
   vo.progress = true;
-  reportVideo(gso::run::renderRunVideo(dir, vo, videoModule()));
+  reportVideo(gso::run::renderRunVideo(dir, vo, []() -> const gso::render::VideoApi& { return videoModule(); }));
   return 0;
 }
 
@@ -216,7 +231,7 @@ int cmdGolden(bool update, std::string dir) {
     }
     dir = (source / "tests" / "golden").string();
   }
-  const int n = gso::run::updateGoldenImages(dir, videoModule());
+  const int n = gso::run::updateGoldenImages(dir, []() -> const gso::render::VideoApi& { return videoModule(); });
   std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
   return 0;
 }
@@ -476,7 +491,7 @@ int cmdReproduce(gso::paper::ReproduceOptions o, bool videos) {
     }
     o.scenes_dir = locations().scenes.string();
   }
-  if (videos) o.video = &videoModule();
+  if (videos) o.video = &videoModule("gso reproduce --no-video reproduces the paper without its videos");
   const long long failed = gso::paper::reproducePaper(o);
   std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
                o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");

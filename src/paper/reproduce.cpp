@@ -227,7 +227,8 @@ long long reproducePaper(const ReproduceOptions& o) {
       vo.overrides = {fmt::format("video.start={}", clip_start), fmt::format("video.end={}", clip_end),
                       fmt::format("video.fps={}", kFps), "video.width=960", "video.height=540"};
       vo.progress = true;
-      if (!f.current || !fs::exists(vo.out_file)) run::renderRunVideo(f.run_dir.string(), vo, *o.video);
+      if (!f.current || !fs::exists(vo.out_file))
+        run::renderRunVideo(f.run_dir.string(), vo, [&]() -> const render::VideoApi& { return *o.video; });
       s.videos[p.name] = {
           fs::relative(vo.out_file, out).string(),
           fs::relative(f.run_dir, out).string(),

@@ -40,9 +40,10 @@ SceneDescription goldenBarrelScene() {
   return robotAt("barrel", pose({0.0, 0.0, 0.5}, q), {0.22, -0.16}, 7.0);
 }
 
-int updateGoldenImages(const std::string& golden_dir, const render::VideoApi& video) {
+int updateGoldenImages(const std::string& golden_dir, const VideoSource& video_source) {
   using namespace render;
   ensureWritableDirectory(golden_dir);
+  const VideoApi& video = video_source();
   auto renderer = video.make_renderer(goldenRenderParams(), false);
   Image img;
   int written = 0;

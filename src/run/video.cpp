@@ -121,7 +121,7 @@ void checkFilming(const SceneParams& p) {
   frameCount(v, t_start, t_end);
 }
 
-VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const render::VideoApi& video) {
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video) {
   const fs::path dir(run_dir);
   const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
   if (!fs::exists(meta_file)) {
@@ -149,14 +149,6 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
-  auto renderer = video.make_renderer(rp, v.renderer == render::RendererKind::Null);
-  VideoResult result;
-  result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
-  const std::unique_ptr<render::VideoWriter> encoder =
-      video.open_video(result.file, v.fps, rp.width, rp.height, v.encoder);
-  result.codec = encoder->codec();
-  result.renderer = renderer->description();
-
   const double t_end = v.end > 0 ? std::min(v.end, rec.t.back()) : rec.t.back();
   if (v.start > t_end) {
     throw UserError(fmt::format("video.start = {} s is after the end of the recording ({} s)", v.start, t_end));
@@ -172,6 +164,18 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
         fmt::format("video.end = {} s is before the first row of the recording ({} s)", v.end, rec.t.front()));
   }
   const long long frames = frameCount(v, t_start, t_end);
+  render::validate(rp);
+  render::checkVideoSettings(v.fps, rp.width, rp.height, v.encoder);
+
+  const render::VideoApi& api = video();
+  auto renderer = api.make_renderer(rp, v.renderer == render::RendererKind::Null);
+  VideoResult result;
+  result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
+  const std::unique_ptr<render::VideoWriter> encoder =
+      api.open_video(result.file, v.fps, rp.width, rp.height, v.encoder);
+  result.codec = encoder->codec();
+  result.renderer = renderer->description();
+
   const bool spin = p.reward.type == control::RewardParams::Type::Spin;
   const std::string reward_name = names["reward"]["type"].get<std::string>();
   const std::string controller_name = names["controller"]["type"].get<std::string>();

@@ -3,6 +3,7 @@
 // both come here, so a video is always regenerable from run data alone.
 #pragma once
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -26,9 +27,13 @@ struct VideoResult {
   std::string codec;           // as opened (avc1, or mp4v after a fallback)
 };
 
-// Films with `video`'s renderer, overlay and encoder (the loaded video module, or render::builtinVideoApi()).
-// Throws UserError when the directory holds no complete run, or for bad video parameters.
-VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const render::VideoApi& video);
+// What films: the renderer, overlay and encoder of the loaded video module, or render::builtinVideoApi(). Asked for
+// only once there is something to film, so that a bad directory or setting is reported as such first.
+using VideoSource = std::function<const render::VideoApi&()>;
+
+// Films with `video`'s renderer, overlay and encoder. Throws UserError when the directory holds no complete run, or
+// for bad video parameters (both before `video` is asked for).
+VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video);
 
 // Every check of the scene's video.* settings that needs no recording (the renderer's and the encoder's
 // parameters, the window against the run's duration, the number of frames), so that `gso run --video` refuses

@@ -106,10 +106,31 @@ TEST(VideoModule, WithoutItGsoWorksAndFilmingExits4NamingIt) {
                                   "looked for '" +
                                   gso.module().string() + "'"));
   EXPECT_FALSE(fs::exists(gso.dir / "filmed")) << "refused before the run";
+  EXPECT_THAT(r.output, HasSubstr("; without --video, gso runs the scene unfilmed"));
   r = gso("render " + (gso.dir / "run").string());
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_THAT(r.output, HasSubstr("filming needs the video module gso-video.so"));
   EXPECT_FALSE(fs::exists(gso.dir / "run" / "video.mp4"));
+  // What is wrong with the input is said first: the module is asked for only when there is something to film.
+  r = gso("render " + (gso.dir / "no-such-run").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds no complete run"));
+  r = gso("render " + (gso.dir / "run").string() + " --set video.fps=500");
+  EXPECT_EQ(r.status, 2) << r.output;
+  r = gso("reproduce --quick --out " + (gso.dir / "paper").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("; gso reproduce --no-video reproduces the paper without its videos"));
+  EXPECT_FALSE(fs::exists(gso.dir / "paper")) << "refused before its runs";
+}
+
+// A renderer that cannot start (here: Mesa told to offer OpenGL 2.1, below the shaders' 3.3) is reported before
+// the run that was to be filmed, not after it.
+TEST(VideoModule, ARendererThatCannotStartIsReportedBeforeTheRun) {
+  const fs::path d = gso::testing_support::freshDir("gso_video_module_", "no_gl");
+  const Result r = shell("MESA_GL_VERSION_OVERRIDE=2.1 " + std::string(GSO_EXE) + " run " + kScene +
+                         " --duration 1s --video --out " + (d / "run").string());
+  EXPECT_EQ(r.status, 4) << r.output;
+  EXPECT_FALSE(fs::exists(d / "run")) << r.output;
 }
 
 // A module that cannot be read as a library (unreadable to anyone but root, and garbage to root), one that is not
@@ -125,7 +146,9 @@ TEST(VideoModule, AModuleThatIsNotThisGsosIsRefusedByName) {
   const fs::path other = fs::path(GSO_OTHER_VIDEO_MODULE_DIR);
   for (const Case& c : {Case{"garbage", where + " cannot be loaded: " + gso.module().string()},
                         Case{"no-entry.so", where + " is not gso's: it has no function gso_video_api"},
-                        Case{"other-build.so", where + " was built from gso 0.0.0-other, this gso is "}}) {
+                        Case{"other-build.so", where + " was built from gso 0.0.0-other, this gso is "},
+                        Case{"other-interface.so", where + " has interface version 1 (0123456789ab), this gso needs "
+                                                           "version 1 ("}}) {
     fs::remove(gso.module());
     if (c.name == "garbage") {
       std::ofstream(gso.module()) << "not a shared library\n";
@@ -136,6 +159,9 @@ TEST(VideoModule, AModuleThatIsNotThisGsosIsRefusedByName) {
     Result r = gso(render);
     EXPECT_EQ(r.status, 4) << c.name << ": " << r.output;
     EXPECT_THAT(r.output, HasSubstr(c.message)) << c.name;
+    r = gso("--version");  // the file is there: --version does not load it
+    EXPECT_THAT(r.output, HasSubstr("filming: video module " + gso.module().string() +
+                                    " (found; loaded and checked only to film)"));
     EXPECT_FALSE(fs::exists(gso.dir / "run" / "video.mp4"));
     r = gso("params sphere_sine");
     EXPECT_EQ(r.status, 0) << c.name << ": " << r.output;

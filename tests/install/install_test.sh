@@ -4,7 +4,7 @@
 #   install_test.sh CMAKE BUILD_DIR SOURCE_DIR
 set -eu
 cmake=$1 build=$2 source=$3
-tmp=$(mktemp -d "${TMPDIR:-/tmp}/gso-install-test.XXXXXX")
+tmp=$(cd "$(mktemp -d "${TMPDIR:-/tmp}/gso-install-test.XXXXXX")" && pwd -P)  # as gso sees its own path
 trap 'rm -rf "$tmp"' EXIT
 fail() { echo "install test: $*" >&2; exit 1; }
 
@@ -32,7 +32,7 @@ rows=$(wc -l < "$tmp/run/trace.csv")
 [ "$rows" = 51 ] || fail "trace.csv has $rows lines, expected 50 rows (2 s at fig2_barrel's 25 Hz) and a header"
 # The video module, found relative to the moved binary, films the run.
 "$p/bin/gso" --version > "$tmp/version.txt" || fail "gso --version failed"
-grep -qF "filming: video module $module (loaded only to film)" "$tmp/version.txt" ||
+grep -qF "filming: video module $module (found; loaded and checked only to film)" "$tmp/version.txt" ||
   { cat "$tmp/version.txt"; fail "gso --version does not name the installed video module"; }
 "$p/bin/gso" render "$tmp/run" --set video.width=64 --set video.height=48 --set video.fps=5 2> "$tmp/render.log" ||
   { cat "$tmp/render.log"; fail "gso render with the installed video module failed"; }

@@ -217,6 +217,36 @@ print(frame.shape, loaded())
     assert gso.video_module() is not None and gso.video_module().endswith("gso-video.so")
 
 
+def test_without_the_video_module_only_drawing_fails(tmp_path):
+    # A copy of the package where neither of its places holds gso-video.so: it runs, and render() says what is missing.
+    import shutil
+
+    package = tmp_path / "a" / "b" / "gso"
+    shutil.copytree(Path(gso.__file__).parent, package)
+    probe = f"""
+import gso
+assert gso.video_module() is None, gso.video_module()
+with gso.Simulation({SINE!r}, duration="0.2s", out={str(tmp_path / "sim")!r}) as sim:
+    sim.step([0.0, 0.0, 0.0])
+    try:
+        sim.render()
+    except gso.VideoError as e:
+        print(e)
+import gso.envs
+try:  # an environment that is to draw says so when it is made, not at an episode's end
+    gso.envs.SphereEnv(render_mode="rgb_array", duration="1s", out={str(tmp_path / "env")!r})
+except gso.VideoError as e:
+    print("env:", e)
+gso.envs.SphereEnv(duration="1s", out={str(tmp_path / "env2")!r}).close()
+"""
+    env = dict(os.environ, PYTHONPATH=str(package.parent), GSO_SCENES=str(SCENES))
+    r = subprocess.run(["/usr/bin/python3", "-c", probe], capture_output=True, text=True, env=env)
+    assert r.returncode == 0, r.stderr
+    assert "filming needs the video module gso-video.so, which is not installed: looked for" in r.stdout
+    assert str(tmp_path / "a" / "gso-video.so") in r.stdout
+    assert "env: filming needs the video module" in r.stdout
+
+
 def test_the_papers_controller_in_numpy_drives_the_sphere_as_the_cpp_one(tmp_path):
     """examples/homeokinetic.py, the homeokinetic controller in numpy through the step API, against the C++
     controller on the same scene and seed for 10 s (500 control steps, 449 of them learning): every column the two

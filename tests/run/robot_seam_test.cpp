@@ -110,14 +110,14 @@ TEST(RobotSeam, ATestRobotRunsRecordsAndRenders) {
   run::VideoOptions vo;
   vo.out_file = (d / "seam.mp4").string();
   vo.overrides = {"video.renderer=blank", "video.width=64", "video.height=48", "video.fps=10", "video.codec=mp4v"};
-  const run::VideoResult v = run::renderRunVideo((d / "run").string(), vo, render::builtinVideoApi());
+  const run::VideoResult v = run::renderRunVideo((d / "run").string(), vo, render::builtinVideoApi);
   EXPECT_EQ(v.frames, 40);  // 0 .. 3.98 s at 10 fps: the last row is at t = 3.98 s
   EXPECT_EQ(v.renderer, "null renderer");
   EXPECT_GT(fs::file_size(vo.out_file), 0u);
 #ifdef GSO_HAVE_OSMESA
   vo.out_file = (d / "seam-gl.mp4").string();
   vo.overrides = {"video.width=64", "video.height=48", "video.fps=2", "video.codec=mp4v", "video.msaa=0"};
-  const run::VideoResult gl = run::renderRunVideo((d / "run").string(), vo, render::builtinVideoApi());
+  const run::VideoResult gl = run::renderRunVideo((d / "run").string(), vo, render::builtinVideoApi);
   EXPECT_EQ(gl.frames, 8);
   EXPECT_NE(gl.renderer.find("llvmpipe"), std::string::npos) << gl.renderer;
 #endif
