@@ -8,6 +8,7 @@ endif()
 set(PYTHON_EXECUTABLE ${Python3_EXECUTABLE})
 find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
 find_package(pybind11 CONFIG REQUIRED)
+include(GNUInstallDirs)
 pybind11_add_module(gso_python MODULE bindings.cpp)
 set_target_properties(gso_python PROPERTIES OUTPUT_NAME _gso LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gso)
 target_link_libraries(gso_python PRIVATE gso_paper gso_campaign gso_run gso_physics gso_render_api gso_store gso_scene
@@ -31,6 +32,12 @@ install(TARGETS gso_python LIBRARY DESTINATION ${gso_python_site}/gso)
 file(RELATIVE_PATH gso_video_from_built ${CMAKE_BINARY_DIR}/python/gso ${CMAKE_BINARY_DIR}/gso-video.so)
 file(RELATIVE_PATH gso_video_from_installed ${CMAKE_INSTALL_PREFIX}/${gso_python_site}/gso
      ${CMAKE_INSTALL_PREFIX}/${GSO_VIDEO_MODULE_INSTALL_DIR}/gso-video.so)
+# And the shipped scenes: installed in share/gso/scenes; in the build tree, the source tree's, which a file beside the
+# built module names (not installed).
+file(RELATIVE_PATH gso_scenes_from_installed ${CMAKE_INSTALL_PREFIX}/${gso_python_site}/gso
+     ${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DATADIR}/gso/scenes)
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/python/gso/gso-source-tree CONTENT "${PROJECT_SOURCE_DIR}\n")
 target_compile_definitions(gso_python PRIVATE GSO_VIDEO_MODULE_FROM_BUILT_PACKAGE="${gso_video_from_built}"
-                                              GSO_VIDEO_MODULE_FROM_INSTALLED_PACKAGE="${gso_video_from_installed}")
+                                              GSO_VIDEO_MODULE_FROM_INSTALLED_PACKAGE="${gso_video_from_installed}"
+                                              GSO_SCENES_FROM_INSTALLED_PACKAGE="${gso_scenes_from_installed}")
 install(FILES ${gso_python_sources} DESTINATION ${gso_python_site}/gso)

@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -58,6 +59,25 @@ const std::vector<std::string>& videoModulePlaces() {
     return p;
   }();
   return places;
+}
+
+// The shipped scenes, for bare scene names as the command line takes them: where the install put them relative to
+// this module's file, else the source tree that a file beside the built module names.
+const gso::run::ShippedScenes& shippedScenes() {
+  static const gso::run::ShippedScenes scenes = [] {
+    std::vector<std::string> places;
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&shippedScenes), &info) != 0 && info.dli_fname != nullptr) {
+      std::error_code ec;
+      const fs::path dir = fs::absolute(info.dli_fname, ec).parent_path();
+      places.push_back((dir / GSO_SCENES_FROM_INSTALLED_PACKAGE).lexically_normal().string());
+      std::ifstream recorded(dir / "gso-source-tree");
+      std::string line;
+      if (std::getline(recorded, line) && !line.empty()) places.push_back((fs::path(line) / "scenes").string());
+    }
+    return gso::run::ShippedScenes(places);
+  }();
+  return scenes;
 }
 
 // The scene a run's meta.json records, as `gso render` rebuilds it.
@@ -307,6 +327,12 @@ PYBIND11_MODULE(_gso, m) {
     return found.empty() ? std::optional<std::string>() : std::optional<std::string>(found);
   });
   m.def("video_module_places", &videoModulePlaces);
+  m.def(
+      "resolve_scene", [](const std::string& arg) { return shippedScenes().resolve(arg); }, py::arg("scene"));
+  m.def("scenes_dir", [] {
+    const std::string& d = shippedScenes().dir();
+    return d.empty() ? std::optional<std::string>() : std::optional<std::string>(d);
+  });
   // Loads the video module now (gso.VideoError when it cannot be), for a caller that will draw later.
   m.def("load_video_module", [] {
     gso::render::loadVideoModule(videoModulePlaces());

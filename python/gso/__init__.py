@@ -44,6 +44,7 @@ __all__ = [
     "metrics",
     "version",
     "video_module",
+    "scenes_dir",
 ]
 
 Error = _gso.Error  # refused input: the command line's message (file, line, key, value); a ValueError
@@ -52,6 +53,16 @@ DivergedError = _gso.DivergedError  # a run diverged; its error.json says when a
 VideoError = _gso.VideoError
 version = _gso.version
 Rng = _gso.Rng  # gso's generator: Rng(seed).split() gives a run's robot, controller and noise streams in turn
+
+
+def _scene(scene) -> str:
+    """A scene argument as gso's command line takes it: a file, or a shipped scene's bare name ("fig3_speed")."""
+    return _gso.resolve_scene(os.fspath(scene))
+
+
+def scenes_dir() -> Optional[str]:
+    """The directory of the shipped scenes (scenes/ of the source tree, or PREFIX/share/gso/scenes), or None."""
+    return _gso.scenes_dir()
 
 
 def video_module() -> Optional[str]:
@@ -185,7 +196,7 @@ class Simulation:
         out: Optional[str] = None,
     ) -> None:
         self._sim = _gso.Simulation(
-            os.fspath(scene),
+            _scene(scene),
             _sets(set),
             None if seed is None else str(seed),
             None if duration is None else str(duration),
@@ -276,11 +287,12 @@ def run(
     set: Optional[Mapping[str, object]] = None,
     out: Optional[str] = None,
 ) -> Run:
-    """Runs a scene file as ``gso run SCENE [--seed S] [--duration D] [--set K=V ...] --out OUT`` does, writing the
+    """Runs a scene (a file, or a shipped scene's name such as "fig3_speed") as
+    ``gso run SCENE [--seed S] [--duration D] [--set K=V ...] --out OUT`` does, writing the
     same trace.csv and meta.json, and returns the run. Raises gso.Error for refused input, gso.DivergedError when
     the run diverges (its error.json is written)."""
     dir = _gso.run(
-        os.fspath(scene),
+        _scene(scene),
         _sets(set),
         None if seed is None else str(seed),
         None if duration is None else str(duration),
@@ -299,7 +311,7 @@ def batch(
     set: Optional[Mapping[str, object]] = None,
 ) -> Batch:
     """Runs ``gso batch SCENE --runs N --seed0 S --jobs J --out OUT``; resumes as it does."""
-    _gso.batch(os.fspath(scene), int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    _gso.batch(_scene(scene), int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
     return open_batch(out)
 
 
@@ -315,5 +327,5 @@ def sweep(
 ) -> Sweep:
     """Runs ``gso sweep SCENE --grid K=V1,V2 ... --runs N --out OUT``; the cells are the grid's product."""
     axes = [f"{key}=" + ",".join(str(v) for v in values) for key, values in grid.items()]
-    _gso.sweep(os.fspath(scene), axes, int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    _gso.sweep(_scene(scene), axes, int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
     return open_sweep(out)

@@ -35,16 +35,6 @@ except ImportError:  # pragma: no cover - depends on the machine
 
 
 
-def _scenes_dir() -> str:
-    """The shipped scenes: $GSO_SCENES, else beside the package as installed (PREFIX/share/gso/scenes) or as built
-    (the source tree's scenes/, three levels above build/python/gso)."""
-    here = os.path.dirname(os.path.abspath(__file__))
-    candidates = [os.environ.get("GSO_SCENES", ""), os.path.join(here, "..", "..", "..", "..", "share", "gso", "scenes"),
-                  os.path.join(here, "..", "..", "..", "scenes")]
-    for c in candidates:
-        if c and os.path.isfile(os.path.join(c, "sphere_sine.yaml")):
-            return os.path.normpath(c)
-    raise FileNotFoundError("gso.envs: no scenes directory found (set GSO_SCENES); looked in " + ", ".join(candidates[1:]))
 _OBSERVABLES = ("position", "quaternion", "velocity", "omega", "sliders")
 
 
@@ -142,14 +132,14 @@ class SphereEnv(RobotEnv):
     """gso/Sphere-v0: the Sphere of scenes/sphere_sine.yaml (the April-2007 robot), its motors set by the agent."""
 
     def __init__(self, **kwargs) -> None:
-        super().__init__(kwargs.pop("scene", os.path.join(_scenes_dir(), "sphere_sine.yaml")), **kwargs)
+        super().__init__(kwargs.pop("scene", "sphere_sine"), **kwargs)
 
 
 class BarrelEnv(RobotEnv):
     """gso/Barrel-v0: the Barrel of scenes/barrel_sine.yaml, two sliders and two sensors."""
 
     def __init__(self, **kwargs) -> None:
-        super().__init__(kwargs.pop("scene", os.path.join(_scenes_dir(), "barrel_sine.yaml")), **kwargs)
+        super().__init__(kwargs.pop("scene", "barrel_sine"), **kwargs)
 
 
 if gymnasium is not None:  # pragma: no cover - depends on the machine

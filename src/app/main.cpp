@@ -59,9 +59,8 @@ constexpr int kExitRenderFailed = 4;
 struct Locations {
   fs::path exe;  // this gso's own path; empty when /proc/self/exe cannot be read
   fs::path exe_dir;
-  fs::path source_tree;  // empty unless this gso runs from its build directory
-  fs::path scenes;       // empty when neither layout has one
-  std::vector<fs::path> scenes_tried;
+  fs::path source_tree;                          // empty unless this gso runs from its build directory
+  gso::run::ShippedScenes scenes{{}};            // the installed layout's, else the source tree's
   std::vector<std::string> video_module_places;  // where gso-video.so may be, in order
 
   static Locations find() {
@@ -74,14 +73,9 @@ struct Locations {
     std::ifstream recorded(l.exe_dir / "gso-source-tree");
     std::string line;
     if (std::getline(recorded, line) && !line.empty() && fs::is_directory(line, ec)) l.source_tree = line;
-    l.scenes_tried.push_back((l.exe_dir / GSO_INSTALLED_SCENES_FROM_BIN).lexically_normal());
-    if (!l.source_tree.empty()) l.scenes_tried.push_back(l.source_tree / "scenes");
-    for (const fs::path& d : l.scenes_tried) {
-      if (fs::is_directory(d, ec)) {
-        l.scenes = d;
-        break;
-      }
-    }
+    std::vector<std::string> scene_places{(l.exe_dir / GSO_INSTALLED_SCENES_FROM_BIN).lexically_normal().string()};
+    if (!l.source_tree.empty()) scene_places.push_back((l.source_tree / "scenes").string());
+    l.scenes = gso::run::ShippedScenes(scene_places);
     // The video module: beside gso (where the build puts it), and for a gso outside its build directory also
     // where the install put it.
     l.video_module_places.push_back((l.exe_dir / gso::render::kVideoModuleFile).string());
@@ -89,12 +83,6 @@ struct Locations {
       l.video_module_places.push_back((l.exe_dir / GSO_VIDEO_MODULE_FROM_BIN).lexically_normal().string());
     }
     return l;
-  }
-
-  std::string triedList() const {
-    std::string s;
-    for (const fs::path& d : scenes_tried) s += (s.empty() ? "" : ", ") + ("'" + d.string() + "'");
-    return s.empty() ? "(the executable's path is unknown)" : s;
   }
 };
 
@@ -127,23 +115,8 @@ std::string versionText() {
   return text;
 }
 
-// A scene argument that is not an existing file but a bare name ("fig3_speed", "fig3_speed.yaml") names a
-// shipped scene. Paths with a directory part go to loadScene as given, which names them when missing.
-std::string resolveScene(const std::string& arg) {
-  std::error_code ec;
-  if (arg.empty()) throw gso::UserError("scene: the argument is empty (a scene file, or a shipped scene's name)");
-  if (arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
-  const std::string file = fs::path(arg).extension() == ".yaml" ? arg : arg + ".yaml";
-  const Locations& l = locations();
-  if (l.scenes.empty()) {
-    throw gso::UserError("scene '" + arg + "' is not a file, and no scenes directory was found (looked in " +
-                         l.triedList() + ")");
-  }
-  const fs::path shipped = l.scenes / file;
-  if (fs::is_regular_file(shipped, ec)) return shipped.string();
-  throw gso::UserError("scene '" + arg + "' not found: tried '" + (fs::current_path(ec) / arg).string() + "' and '" +
-                       shipped.string() + "'");
-}
+// A scene argument: a file, or a shipped scene's bare name ("fig3_speed", "fig3_speed.yaml").
+std::string resolveScene(const std::string& arg) { return locations().scenes.resolve(arg); }
 
 struct SceneFlags {
   std::string scene;
@@ -485,11 +458,11 @@ int cmdAnalyse(const std::string& what, const std::string& dir) {
 
 int cmdReproduce(gso::paper::ReproduceOptions o, bool videos) {
   if (o.scenes_dir.empty()) {
-    if (locations().scenes.empty()) {
-      throw gso::UserError("gso reproduce: no scenes directory found (looked in " + locations().triedList() +
+    if (locations().scenes.dir().empty()) {
+      throw gso::UserError("gso reproduce: no scenes directory found (looked in " + locations().scenes.triedList() +
                            "); pass --scenes DIR");
     }
-    o.scenes_dir = locations().scenes.string();
+    o.scenes_dir = locations().scenes.dir();
   }
   if (videos) o.video = &videoModule("gso reproduce --no-video reproduces the paper without its videos");
   const long long failed = gso::paper::reproducePaper(o);

@@ -1,5 +1,7 @@
 #include "run/scenes.h"
 
+#include <filesystem>
+
 #include "core/error.h"
 #include "physics/robot_definition.h"
 #include "run/loop.h"
@@ -77,6 +79,38 @@ std::unique_ptr<Scene> SceneSource::open(const std::vector<std::string>& more) c
   loadSceneText(*scene, file_, *text_, all);
   checkAcross(*scene);
   return scene;
+}
+
+ShippedScenes::ShippedScenes(std::vector<std::string> places) : places_(std::move(places)) {
+  for (const std::string& d : places_) {
+    std::error_code ec;
+    if (std::filesystem::is_directory(d, ec)) {
+      dir_ = d;
+      break;
+    }
+  }
+}
+
+std::string ShippedScenes::triedList() const {
+  std::string s;
+  for (const std::string& d : places_) s += (s.empty() ? "'" : ", '") + d + "'";
+  return s.empty() ? "(the program's own path is unknown)" : s;
+}
+
+std::string ShippedScenes::resolve(const std::string& arg) const {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  if (arg.empty()) throw UserError("scene: the argument is empty (a scene file, or a shipped scene's name)");
+  if (arg.find('/') != std::string::npos || fs::exists(arg, ec)) return arg;
+  const std::string file = fs::path(arg).extension() == ".yaml" ? arg : arg + ".yaml";
+  if (dir_.empty()) {
+    throw UserError("scene '" + arg + "' is not a file, and no scenes directory was found (looked in " + triedList() +
+                    ")");
+  }
+  const fs::path shipped = fs::path(dir_) / file;
+  if (fs::is_regular_file(shipped, ec)) return shipped.string();
+  throw UserError("scene '" + arg + "' not found: tried '" + (fs::current_path(ec) / arg).string() + "' and '" +
+                  shipped.string() + "'");
 }
 
 }  // namespace gso::run

@@ -44,4 +44,24 @@ class SceneSource {
   std::vector<std::string> overrides_;
 };
 
+// The shipped scenes (scenes/*.yaml, installed as PREFIX/share/gso/scenes), which a bare name such as "fig3_speed"
+// names: found by the command line relative to its executable and by the Python module relative to its own file,
+// so that both take the same names.
+class ShippedScenes {
+ public:
+  // The first of `places` that is a directory holds the scenes; none when none is.
+  explicit ShippedScenes(std::vector<std::string> places);
+  const std::string& dir() const { return dir_; }  // empty when no place is a directory
+  // The places looked in, quoted and separated by commas, for messages.
+  std::string triedList() const;
+  // A scene argument as a file to open: an existing file, or any path with a directory part, as given (a missing
+  // one is named when it is opened); otherwise a bare name ("fig3_speed", "fig3_speed.yaml") of a shipped scene.
+  // Throws UserError naming the argument and what was tried.
+  std::string resolve(const std::string& arg) const;
+
+ private:
+  std::vector<std::string> places_;
+  std::string dir_;
+};
+
 }  // namespace gso::run

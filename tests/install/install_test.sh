@@ -55,7 +55,7 @@ site=$(find "$p/lib" -path '*-packages/gso/__init__.py' 2>/dev/null | head -n 1)
 if [ -n "$site" ] && [ -x /usr/bin/python3 ]; then
   PYTHONPATH=$(dirname "$(dirname "$site")") /usr/bin/python3 -c "
 import gso, sys
-r = gso.run('$p/share/gso/scenes/fig2_barrel.yaml', duration='2s', out='$tmp/pyrun')
+r = gso.run('fig2_barrel', duration='2s', out='$tmp/pyrun')  # a bare name, as the command line took it
 assert len(r.trace) == 50, len(r.trace)
 assert gso.video_module() == '$module', gso.video_module()
 with gso.Simulation('$p/share/gso/scenes/sphere_sine.yaml', duration='1s', out='$tmp/pysim',

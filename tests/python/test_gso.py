@@ -48,6 +48,20 @@ def test_run_writes_what_the_command_line_writes(tmp_path):
     assert r.params["physics"]["dt"] == 0.005
 
 
+def test_a_shipped_scene_is_named_as_on_the_command_line(tmp_path):
+    assert gso.scenes_dir() == str(SCENES)
+    r = gso.run("sphere_sine", duration="1s", out=str(tmp_path / "py"))
+    c = cli("run", "sphere_sine.yaml", "--duration", "1s", "--out", str(tmp_path / "cli"), cwd=str(tmp_path))
+    assert c.returncode == 0, c.stderr
+    assert (tmp_path / "py" / "trace.csv").read_bytes() == (tmp_path / "cli" / "trace.csv").read_bytes()
+    assert r.params == stable(tmp_path / "cli" / "meta.json")["params"]
+    assert stable(tmp_path / "py" / "meta.json")["scene"] == stable(tmp_path / "cli" / "meta.json")["scene"]
+    with pytest.raises(gso.Error) as e:
+        gso.run("no_such_scene", out=str(tmp_path / "none"))
+    c = cli("run", "no_such_scene", "--out", str(tmp_path / "none"), cwd=os.getcwd())
+    assert "gso: error: " + str(e.value) in c.stderr
+
+
 def test_a_run_reads_as_a_dataframe_with_its_units(tmp_path):
     r = gso.run(SINE, duration="2s", out=str(tmp_path / "run"))
     listed = cli("columns", SINE).stdout
@@ -239,7 +253,7 @@ except gso.VideoError as e:
     print("env:", e)
 gso.envs.SphereEnv(duration="1s", out={str(tmp_path / "env2")!r}).close()
 """
-    env = dict(os.environ, PYTHONPATH=str(package.parent), GSO_SCENES=str(SCENES))
+    env = dict(os.environ, PYTHONPATH=str(package.parent))
     r = subprocess.run(["/usr/bin/python3", "-c", probe], capture_output=True, text=True, env=env)
     assert r.returncode == 0, r.stderr
     assert "filming needs the video module gso-video.so, which is not installed: looked for" in r.stdout
