@@ -100,25 +100,44 @@ long long frameCount(const render::VideoParams& v, double t_start, double t_end)
 
 }  // namespace
 
-void checkFilming(const SceneParams& p) {
-  const render::VideoParams& v = p.video;
+namespace {
+
+// What is filmed: video.start to video.end within what is recorded, from `first` (the first row: output.trace_from
+// before the run) to `last` (the last row: the run's duration before the run), and how many frames that takes.
+// `recorded` and `rows` name the two in messages ("the run" and "the trace" before it, "the recording" after).
+// The renderer's and the encoder's settings are checked first.
+struct FilmingWindow {
+  double start = 0.0, end = 0.0;  // [s]
+  long long frames = 0;
+};
+
+FilmingWindow filmingWindow(const render::VideoParams& v, double first, double last, const char* recorded,
+                            const char* rows) {
   render::validate(v.render);
   render::checkVideoSettings(v.fps, v.render.width, v.render.height, v.encoder);
-  // The recording will run from output.trace_from (its first row at or after it) to the run's duration.
-  const double t_end = v.end > 0 ? std::min(v.end, p.duration) : p.duration;
-  if (v.start > t_end) {
-    throw UserError(fmt::format("video.start = {} s is after the end of the run ({} s)", v.start, t_end));
+  FilmingWindow w;
+  w.end = v.end > 0 ? std::min(v.end, last) : last;
+  if (v.start > w.end) {
+    throw UserError(fmt::format("video.start = {} s is after the end of {} ({} s)", v.start, recorded, w.end));
   }
-  if (v.start > 0 && v.start < p.output.trace_from - 1e-9) {
-    throw UserError(fmt::format("video.start = {} s is before the trace starts (output.trace_from = {} s)", v.start,
-                                p.output.trace_from));
+  // video.start = 0 films from the first row, which is later than 0 in a trace kept from output.trace_from on.
+  if (v.start > 0 && v.start < first - 1e-9) {
+    throw UserError(fmt::format("video.start = {} s is before the first row of {} ({} s, output.trace_from)", v.start,
+                                rows, first));
   }
-  const double t_start = std::max(v.start, p.output.trace_from);
-  if (t_end < t_start) {
-    throw UserError(fmt::format("video.end = {} s is before the trace starts (output.trace_from = {} s)", v.end,
-                                p.output.trace_from));
+  w.start = std::max(v.start, first);
+  if (w.end < w.start) {
+    throw UserError(
+        fmt::format("video.end = {} s is before the first row of {} ({} s, output.trace_from)", v.end, rows, first));
   }
-  frameCount(v, t_start, t_end);
+  w.frames = frameCount(v, w.start, w.end);
+  return w;
+}
+
+}  // namespace
+
+void checkFilming(const SceneParams& p) {
+  filmingWindow(p.video, p.output.trace_from, p.duration, "the run", "the trace");
 }
 
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video) {
@@ -149,23 +168,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
-  const double t_end = v.end > 0 ? std::min(v.end, rec.t.back()) : rec.t.back();
-  if (v.start > t_end) {
-    throw UserError(fmt::format("video.start = {} s is after the end of the recording ({} s)", v.start, t_end));
-  }
-  // video.start = 0 films from the first row, which is later than 0 in a trace kept from output.trace_from on.
-  if (v.start > 0 && v.start < rec.t.front() - 1e-9) {
-    throw UserError(fmt::format("video.start = {} s is before the first row of the recording ({} s, output.trace_from)",
-                                v.start, rec.t.front()));
-  }
-  const double t_start = std::max(v.start, rec.t.front());
-  if (t_end < t_start) {
-    throw UserError(
-        fmt::format("video.end = {} s is before the first row of the recording ({} s)", v.end, rec.t.front()));
-  }
-  const long long frames = frameCount(v, t_start, t_end);
-  render::validate(rp);
-  render::checkVideoSettings(v.fps, rp.width, rp.height, v.encoder);
+  const FilmingWindow window = filmingWindow(v, rec.t.front(), rec.t.back(), "the recording", "the recording");
+  const double t_start = window.start;
+  const long long frames = window.frames;
 
   const render::VideoApi& api = video();
   auto renderer = api.make_renderer(rp, v.renderer == render::RendererKind::Null);

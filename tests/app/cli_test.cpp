@@ -259,7 +259,8 @@ TEST(Cli, RunVideoRefusesBadVideoSettingsBeforeSimulating) {
   for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
            {"--duration 2s --set video.width=17", "video: resolution 17x720 must be even in both directions"},
            {"--duration 2s --set video.start=100", "video.start = 100 s is after the end of the run (2 s)"},
-           {"--duration 2s --set video.end=0.5 --set output.trace_from=1", "video.end = 0.5 s is before the trace"},
+           {"--duration 2s --set video.end=0.5 --set output.trace_from=1",
+            "video.end = 0.5 s is before the first row of the trace (1 s, output.trace_from)"},
            {"--duration 2h --set video.fps=240 --set video.playback_speed=0.01", "would take 1.73e+08 frames"},
            {"--duration 2s --set video.encoder.crf=99", "video.crf"}}) {
     const Result r = gso("run " + kScenes + "sphere_sine.yaml --video " + set + " --out " + (d / "run").string());
@@ -585,7 +586,8 @@ TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
   EXPECT_FALSE(fs::exists(d / "early.mp4"));
   r = gso("render " + (d / "run").string() + " --set video.end=0.5 --out " + (d / "early.mp4").string());
   EXPECT_EQ(r.status, 2) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("video.end = 0.5 s is before the first row of the recording (1 s)"));
+  EXPECT_THAT(r.output,
+              HasSubstr("video.end = 0.5 s is before the first row of the recording (1 s, output.trace_from)"));
   EXPECT_FALSE(fs::exists(d / "early.mp4"));
 }
 
