@@ -44,17 +44,26 @@ struct Diverged : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// This module's own directory (the built package's build/python/gso, or the installed site's gso/), from which it
+// finds the video module and the shipped scenes; empty when the loader cannot say.
+const fs::path& packageDir() {
+  static const fs::path dir = [] {
+    Dl_info info{};
+    if (::dladdr(reinterpret_cast<void*>(&packageDir), &info) == 0 || info.dli_fname == nullptr) return fs::path();
+    std::error_code ec;
+    return fs::absolute(info.dli_fname, ec).parent_path();
+  }();
+  return dir;
+}
+
 // Where gso-video.so may be, in order: beside the gso of the build tree this module was built in, else where the
-// install put it; both relative to this module's own file.
+// install put it.
 const std::vector<std::string>& videoModulePlaces() {
   static const std::vector<std::string> places = [] {
     std::vector<std::string> p;
-    Dl_info info{};
-    if (::dladdr(reinterpret_cast<void*>(&videoModulePlaces), &info) == 0 || info.dli_fname == nullptr) return p;
-    std::error_code ec;
-    const fs::path dir = fs::absolute(info.dli_fname, ec).parent_path();
+    if (packageDir().empty()) return p;
     for (const char* rel : {GSO_VIDEO_MODULE_FROM_BUILT_PACKAGE, GSO_VIDEO_MODULE_FROM_INSTALLED_PACKAGE}) {
-      p.push_back((dir / rel).lexically_normal().string());
+      p.push_back((packageDir() / rel).lexically_normal().string());
     }
     return p;
   }();
@@ -66,12 +75,9 @@ const std::vector<std::string>& videoModulePlaces() {
 const gso::run::ShippedScenes& shippedScenes() {
   static const gso::run::ShippedScenes scenes = [] {
     std::vector<std::string> places;
-    Dl_info info{};
-    if (::dladdr(reinterpret_cast<void*>(&shippedScenes), &info) != 0 && info.dli_fname != nullptr) {
-      std::error_code ec;
-      const fs::path dir = fs::absolute(info.dli_fname, ec).parent_path();
-      places.push_back((dir / GSO_SCENES_FROM_INSTALLED_PACKAGE).lexically_normal().string());
-      std::ifstream recorded(dir / "gso-source-tree");
+    if (!packageDir().empty()) {
+      places.push_back((packageDir() / GSO_SCENES_FROM_INSTALLED_PACKAGE).lexically_normal().string());
+      std::ifstream recorded(packageDir() / "gso-source-tree");
       std::string line;
       if (std::getline(recorded, line) && !line.empty()) places.push_back((fs::path(line) / "scenes").string());
     }
@@ -290,6 +296,20 @@ class Simulation {
   gso::render::Image image_;
 };
 
+// The options a batch and a sweep share (campaign::BatchOptions, SweepOptions), as their flags set them.
+template <typename Options>
+Options campaignOptions(const std::string& scene, const std::vector<std::string>& sets, long long runs, long long seed0,
+                        int jobs, const std::string& out) {
+  Options o;
+  o.scene_file = scene;
+  o.overrides = sets;
+  o.runs = runs;
+  o.seed0 = seed0;
+  o.jobs = jobs;
+  o.out_dir = out;
+  return o;
+}
+
 py::dict batchResult(const gso::campaign::BatchResult& r) {
   py::dict d;
   d["complete"] = r.complete;
@@ -334,10 +354,7 @@ PYBIND11_MODULE(_gso, m) {
     return d.empty() ? std::optional<std::string>() : std::optional<std::string>(d);
   });
   // Loads the video module now (gso.VideoError when it cannot be), for a caller that will draw later.
-  m.def("load_video_module", [] {
-    gso::render::loadVideoModule(videoModulePlaces());
-    return gso::render::findVideoModule(videoModulePlaces());
-  });
+  m.def("load_video_module", [] { gso::render::loadVideoModule(videoModulePlaces()); });
 
   py::class_<Simulation>(m, "Simulation")
       .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,
@@ -383,13 +400,7 @@ PYBIND11_MODULE(_gso, m) {
       "batch",
       [](const std::string& scene, long long runs, long long seed0, int jobs, const std::vector<std::string>& sets,
          const std::string& out) {
-        gso::campaign::BatchOptions o;
-        o.scene_file = scene;
-        o.overrides = sets;
-        o.runs = runs;
-        o.seed0 = seed0;
-        o.jobs = jobs;
-        o.out_dir = out;
+        const auto o = campaignOptions<gso::campaign::BatchOptions>(scene, sets, runs, seed0, jobs, out);
         gso::campaign::BatchResult r;
         {
           py::gil_scoped_release release;
@@ -402,14 +413,8 @@ PYBIND11_MODULE(_gso, m) {
       "sweep",
       [](const std::string& scene, const std::vector<std::string>& grid, long long runs, long long seed0, int jobs,
          const std::vector<std::string>& sets, const std::string& out) {
-        gso::campaign::SweepOptions o;
-        o.scene_file = scene;
-        o.overrides = sets;
+        auto o = campaignOptions<gso::campaign::SweepOptions>(scene, sets, runs, seed0, jobs, out);
         for (const std::string& g : grid) o.grid.push_back(gso::campaign::parseGridAxis(g));
-        o.runs = runs;
-        o.seed0 = seed0;
-        o.jobs = jobs;
-        o.out_dir = out;
         gso::campaign::SweepResult r;
         {
           py::gil_scoped_release release;

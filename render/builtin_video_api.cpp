@@ -10,10 +10,6 @@ namespace gso::render {
 
 namespace {
 
-std::unique_ptr<FrameRenderer> makeFrameRenderer(const RenderParams& params, bool null_renderer) {
-  return makeRenderer(params, null_renderer);
-}
-
 std::unique_ptr<VideoWriter> openVideo(const std::string& path, double fps, int width, int height,
                                        const EncoderParams& params) {
   return std::make_unique<VideoEncoder>(path, fps, width, height, params);
@@ -22,7 +18,7 @@ std::unique_ptr<VideoWriter> openVideo(const std::string& path, double fps, int 
 }  // namespace
 
 const VideoApi& builtinVideoApi() {
-  static const VideoApi api{kVideoApiVersion, kVideoInterfaceHash, kGitDescribe, &makeFrameRenderer,
+  static const VideoApi api{kVideoApiVersion, kVideoInterfaceHash, kGitDescribe, &makeRenderer,
                             &openVideo,       &drawOverlay,        &writePng};
   return api;
 }

@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <mutex>
 
+#include "core/quote.h"
 #include "core/version.h"
 #include "render/video_interface.h"
 
@@ -15,9 +16,7 @@ namespace {
 namespace fs = std::filesystem;
 
 std::string listed(const std::vector<std::string>& places) {
-  std::string s;
-  for (const std::string& p : places) s += (s.empty() ? "'" : ", '") + p + "'";
-  return s.empty() ? "(no place is known: the program's own path cannot be read)" : s;
+  return places.empty() ? "(no place is known: the program's own path cannot be read)" : quotePlaces(places);
 }
 
 // A module that is refused stays loaded, unused: its libraries' initialisers have run, and unloading them (OpenCV,

@@ -47,4 +47,10 @@ std::string quoteValue(std::string_view text) {
   return out + "' (" + std::to_string(text.size()) + " characters)";
 }
 
+std::string quotePlaces(const std::vector<std::string>& places) {
+  std::string s;
+  for (const std::string& p : places) s += (s.empty() ? "'" : ", '") + p + "'";
+  return s;
+}
+
 }  // namespace gso

@@ -5,10 +5,14 @@
 
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace gso {
 
 // "'abc'"; "'a\x00b'"; "'12345...6789' (100000 characters)".
 std::string quoteValue(std::string_view text);
+
+// The places a search looked in, each between single quotes, as given: "'/a/scenes', '/b/scenes'"; "" for none.
+std::string quotePlaces(const std::vector<std::string>& places);
 
 }  // namespace gso

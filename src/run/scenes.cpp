@@ -3,6 +3,7 @@
 #include <filesystem>
 
 #include "core/error.h"
+#include "core/quote.h"
 #include "physics/robot_definition.h"
 #include "run/loop.h"
 
@@ -92,9 +93,7 @@ ShippedScenes::ShippedScenes(std::vector<std::string> places) : places_(std::mov
 }
 
 std::string ShippedScenes::triedList() const {
-  std::string s;
-  for (const std::string& d : places_) s += (s.empty() ? "'" : ", '") + d + "'";
-  return s.empty() ? "(the program's own path is unknown)" : s;
+  return places_.empty() ? "(the program's own path is unknown)" : quotePlaces(places_);
 }
 
 std::string ShippedScenes::resolve(const std::string& arg) const {
