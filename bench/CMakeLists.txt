@@ -13,4 +13,7 @@ pkg_check_modules(ODE QUIET IMPORTED_TARGET ode)
 if(ODE_FOUND)
   add_executable(gso_ode_2007 ode_check/ode_2007.cpp)
   target_link_libraries(gso_ode_2007 PRIVATE PkgConfig::ODE)
+  # The paper's closed loop on ODE's Sphere with gso's controller, noise and reward (bench/ode-closed-loop).
+  add_executable(gso_ode_closed_loop ode_check/ode_closed_loop.cpp)
+  target_link_libraries(gso_ode_closed_loop PRIVATE PkgConfig::ODE gso_run gso_physics gso_scene gso_control gso_store fmt::fmt)
 endif()

@@ -1,12 +1,17 @@
-# Fig. 3: the Sphere guided by the speed reward r = |v|/scale - 1 (paper Sec. 5.1: scale 3; April-2007 code: tanh(|v|/4 - 1)).
+# Fig. 3: the Sphere guided by the speed reward r = |v|/3 - 1 (paper Sec. 5.1; April-2007 code: tanh(|v|/4 - 1)).
 # Settings from the April-2007 experiment code (reinforcement/main.cpp, docs/model.md §9); every key not
 # set here is the default listed by `gso params`.
 name: fig3_speed
 robot:
   type: sphere
   range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
+  # The April-2007 program's start (docs/model.md §8): upright, body axes on the world's, at rest, C = I; runs
+  # differ by their seed only. robot.initial.orientation=random is the variant reported beside it.
   initial:
-    orientation: random        # random initial conditions: the orientation is drawn from the seed
+    orientation: identity
+  # The original's slider: the servo drives shell minus mass, a positive motor puts the mass on the negative side
+  # of its axis (docs/model.md §1). The default, written here because the figures rest on it.
+  slider_sign: shell_minus_mass
 physics:
   # The step at which the Sphere's pirouette is resolved (docs/model.md §3, "The sine drive against the step"):
   # at dt 0.01 gso's rigid-body step loses the spin of a Sphere turning 10 rad/s (0.1 rad per step), and the
@@ -36,12 +41,10 @@ noise:
   tau: 0.25
 reward:
   type: speed
-  # The paper sets the scale so that "for the average velocity of the normal runs the reward is about
-  # zero" (Sec. 5.1); its 3 fits its ODE robot. The same rule applied to this robot: the mean of 10 unguided
-  # calibration runs (`gso batch scenes/sphere_unguided.yaml --runs 10 --seed0 100`, seeds disjoint from the
-  # figure's 0..19) is 1.48 m/s on the April-2007 contact at dt 0.0025, so scale = 1.5 (docs/model.md §7). The
-  # paper's formula, not the code's tanh(|v|/4 - 1): the paper states r and the rule that sets its scale.
-  scale: 1.5
+  # The paper's reward, r = |v|/3 - 1 (Sec. 5.1), with its constant; not the April-2007 code's tanh(|v|/4 - 1).
+  # The paper's "for the average velocity of the normal runs the reward is about zero" is a check, reported with
+  # the unguided runs' mean reward (docs/model.md §7), not a rule that sets the scale.
+  scale: 3
   offset: 1.0
 duration: 60m
 output:

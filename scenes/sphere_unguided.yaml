@@ -5,8 +5,13 @@ name: sphere_unguided
 robot:
   type: sphere
   range: 0.15                  # code: pendularrange 0.15 (paper text: half the radius)
+  # The April-2007 program's start (docs/model.md §8): upright, body axes on the world's, at rest, C = I; runs
+  # differ by their seed only. robot.initial.orientation=random is the variant reported beside it.
   initial:
-    orientation: random        # random initial conditions: the orientation is drawn from the seed
+    orientation: identity
+  # The original's slider: the servo drives shell minus mass, a positive motor puts the mass on the negative side
+  # of its axis (docs/model.md §1). The default, written here because the figures rest on it.
+  slider_sign: shell_minus_mass
 physics:
   # The step at which the Sphere's pirouette is resolved (docs/model.md §3, "The sine drive against the step"):
   # at dt 0.01 gso's rigid-body step loses the spin of a Sphere turning 10 rad/s (0.1 rad per step), and the

@@ -27,6 +27,7 @@ struct StepState {
   bool touching = false;
   double slip_speed = 0.0;  // [m/s] tangential speed of the shell's material point at the contact
   double slip_power = 0.0;  // [W] taken out by friction, -F_t . v_t
+  double depth = 0.0;       // [m] the deepest compression of the contact, as found at the step's start
 };
 
 class Engine {

@@ -49,6 +49,18 @@ enum class ShellInertia {
   Thin,   // a thin shell (a sphere's surface; a cylinder's mantle), closer to a real shell
 };
 
+// Which way a positive motor value moves a mass (docs/model.md §1, "Which way a positive motor moves a mass"). The
+// servo drives the slider coordinate s_i to y_i * range * diameter; the key says how s_i is counted along body
+// axis i.
+enum class SliderSign {
+  // s_i = (shell centre - mass) . a_i, as the original measured it: its slider joints joined the shell (ODE's body
+  // 1) to the mass (body 2), and ODE counts a slider as (body 1 - body 2) . axis. A positive motor puts mass i at
+  // -y_i * range * diameter, on the negative side of its axis.
+  ShellMinusMass,
+  // s_i = (mass - shell centre) . a_i: the mirrored robot, a positive motor puts the mass on the positive side.
+  MassMinusShell,
+};
+
 enum class InitialOrientation {
   Identity,  // body axes on the robot's resting axes
   Random,    // drawn from the run's seed, as the robot defines it (robot_definition.h)
@@ -64,6 +76,7 @@ struct RobotParams {
   double mass_radius = 1.0 / 14.0;  // [m] radius of each internal mass (diameter/7 in the original)
   double range = 0.15;              // travel of each mass as a fraction of the diameter (paper text: 0.25)
   double stop_factor = 1.3;         // the joint stops sit at +-stop_factor*range*diameter
+  SliderSign slider_sign = SliderSign::ShellMinusMass;
   ServoParams servo;
   InitialOrientation initial_orientation = InitialOrientation::Identity;
   std::vector<double> initial_position{0.0, 0.0};  // [m] x, y of the centre on the ground

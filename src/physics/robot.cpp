@@ -497,6 +497,7 @@ void Robot::Impl::observeContacts(const Rows& J, int contact_blocks) {
   ContactObservation& o = contact_state;
   o = ContactObservation{};
   o.points = num_contacts;
+  for (int c = 0; c < num_contacts; ++c) o.max_depth = std::max(o.max_depth, contacts[c].depth);
   const Eigen::Matrix<double, 6, 1> V = shellSpeeds(u_star);
   if (pp.contact.normal == NormalContact::Explicit) {
     for (int c = 0; c < num_contacts; ++c) o.normal_force += contacts[c].normal;
@@ -575,7 +576,10 @@ const RobotDefinition& Robot::definition() const { return impl_->def; }
 int Robot::numMotors() const { return impl_->num_sliders; }
 double Robot::dt() const { return impl_->pp.dt; }
 void Robot::setMotors(const double* y) {
-  for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = std::clamp(y[i], -1.0, 1.0) * impl_->travel;
+  // targets[] are in Simbody's slider coordinate q_i, the mass's offset from the centre along body axis i (the servo
+  // law is odd in the error and the speed, so driving q_i to d y travel is driving the original's coordinate).
+  const double d = impl_->def.motor_direction;
+  for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = d * std::clamp(y[i], -1.0, 1.0) * impl_->travel;
 }
 
 void Robot::Impl::substep() {
@@ -831,6 +835,8 @@ void Robot::sensors(double* x) const {
   for (size_t i = 0; i < axes.size(); ++i) x[i] = R[2][axes[i]];
 }
 
+const ContactObservation& Robot::contact() const { return impl_->contact_state; }
+
 Observation Robot::observe() const {
   const Impl& m = *impl_;
   m.system.realize(m.state, Stage::Velocity);  // the cache is mutable; a no-op when already realised
@@ -846,7 +852,7 @@ Observation Robot::observe() const {
     o.omega[k] = w[k];
   }
   for (int k = 0; k < 4; ++k) o.quaternion[k] = quat[k];
-  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = m.sliderQ(i);
+  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = -m.sliderQ(i);  // shell minus mass
   o.contact = m.contact_state;
   o.kinetic_energy = m.system.calcKineticEnergy(m.state);
   o.potential_energy = m.potentialEnergy();
@@ -867,8 +873,9 @@ void RobotProbe::setSliders(const std::vector<double>& q, const std::vector<doub
   Robot::Impl& m = *robot_.impl_;
   m.momentum_valid = false;
   m.shell_abi_valid = false;
-  for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, q[i]);
-  for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, u[i]);
+  // As Observation::sliders counts them: shell minus mass, Simbody's q and u with the opposite sign.
+  for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, -q[i]);
+  for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, -u[i]);
   m.system.realize(m.state, Stage::Velocity);
 }
 

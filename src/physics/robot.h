@@ -34,19 +34,22 @@ struct ContactObservation {
   double slip_speed = 0.0;                 // [m/s] the fastest touching material point's tangential speed
   double slip_power = 0.0;                 // [W] taken out by friction: -F_t . v_t summed over the points
   bool sliding = false;                    // a point's friction is at its Coulomb bound
+  double max_depth = 0.0;                  // [m] the deepest touching point's compression at the step's start
 };
 
 // What the rest of the program may know about the robot after a step: world frame, SI units.
 struct Observation {
-  double time = 0.0;                          // [s]
-  std::array<double, 3> position{};           // shell centre [m]
-  std::array<double, 4> quaternion{};         // body to world (w, x, y, z)
-  std::array<double, 3> velocity{};           // shell centre [m/s]
-  std::array<double, 3> omega{};              // shell angular velocity [rad/s]
-  std::array<double, kMaxSliders> sliders{};  // mass positions along their axes [m] (unused entries 0)
-  double kinetic_energy = 0.0;                // [J]
-  double potential_energy = 0.0;              // [J] gravity (relative to z = 0) and contact springs
-  ContactObservation contact;                 // of the last physics step
+  double time = 0.0;                   // [s]
+  std::array<double, 3> position{};    // shell centre [m]
+  std::array<double, 4> quaternion{};  // body to world (w, x, y, z)
+  std::array<double, 3> velocity{};    // shell centre [m/s]
+  std::array<double, 3> omega{};       // shell angular velocity [rad/s]
+  // [m] each slider's position as the original measured it: the shell's centre minus the mass, along the slider's
+  // body axis (ODE's slider position with the shell as body 1). Unused entries 0.
+  std::array<double, kMaxSliders> sliders{};
+  double kinetic_energy = 0.0;    // [J]
+  double potential_energy = 0.0;  // [J] gravity (relative to z = 0) and contact springs
+  ContactObservation contact;     // of the last physics step
   double energy() const { return kinetic_energy + potential_energy; }
 };
 
@@ -64,7 +67,9 @@ class Robot {
   int numMotors() const;
   double dt() const;
 
-  // Motor values y in [-1, 1] (clipped) set the servo targets y * range * diameter.
+  // Motor values y in [-1, 1] (clipped) set the servo targets: slider i's coordinate, counted as
+  // robot.slider_sign says, driven to y_i * range * diameter. With the original's sign a positive y_i puts mass i
+  // at -y_i * range * diameter along body axis i.
   void setMotors(const double* y);
   // One physics step. Throws SimulationError if the state becomes non-finite or the energy runs away.
   void step();
@@ -72,6 +77,8 @@ class Robot {
   // The paper's sensors: the world z-component of each body axis (x, y, z for the Sphere; x, y for the Barrel).
   void sensors(double* x) const;
   Observation observe() const;
+  // What the last physics step's contact did (observe().contact, without the rest of the observation).
+  const ContactObservation& contact() const;
 
  private:
   friend class RobotProbe;  // robot_probe.h

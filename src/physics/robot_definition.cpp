@@ -56,6 +56,7 @@ RobotDefinition baseDefinition(const RobotParams& p) {
   d.mass_radius = p.mass_radius;
   d.travel = p.range * p.diameter;
   d.stop = p.stop_factor * d.travel;
+  d.motor_direction = p.slider_sign == SliderSign::ShellMinusMass ? -1.0 : 1.0;
   d.servo = p.servo;
   d.rail_half_length = 0.96 * d.radius;
   return d;
@@ -130,7 +131,7 @@ SceneDescription describe(const RobotDefinition& robot, const Pose& body, const 
     s.primitives.push_back(rail);
     Primitive mass;
     mass.shape = Primitive::Shape::Sphere;
-    mass.pose.p = arr(c + sliders[i] * a);
+    mass.pose.p = arr(c - sliders[i] * a);  // sliders[i] = (c - mass) . a
     mass.pose.q = body.q;
     mass.radius = robot.mass_radius;
     mass.rgba = kMassColors[static_cast<size_t>(i) % kMassColors.size()];

@@ -42,8 +42,11 @@ struct RobotDefinition {
   double mass_radius = 0.07;  // [m] each internal mass (inertia and drawing)
   // One slider per entry: the body axis (0 = x, 1 = y, 2 = z) its mass moves along. Motor i drives slider i.
   std::vector<int> slider_axes;
-  double travel = 0.15;  // [m] the servo target is y * travel for motor value y in [-1, 1]
-  double stop = 0.195;   // [m] the joint stops at +-stop
+  double travel = 0.15;  // [m] the servo drives the slider coordinate to y * travel for motor value y in [-1, 1]
+  // The way a positive motor moves each mass along its body axis: -1 for RobotParams::slider_sign ShellMinusMass
+  // (the original's: the slider coordinate is shell minus mass), +1 for MassMinusShell.
+  double motor_direction = -1.0;
+  double stop = 0.195;  // [m] the joint stops at +-stop
   // Sensor i is the world z-component of body axis sensor_axes[i] (the paper's sensors).
   std::vector<int> sensor_axes;
   ServoParams servo;
@@ -74,8 +77,9 @@ std::vector<std::string> robotTypes();
 // inconsistent parameters (e.g. stops outside the shell).
 RobotDefinition defineRobot(const RobotParams& params);
 
-// The robot as drawable primitives at `body` with slider positions `sliders` [m] (numSliders() of them):
-// a rail and a mass per slider, then the translucent shell (drawn last).
+// The robot as drawable primitives at `body` with slider positions `sliders` [m] (numSliders() of them, each the
+// shell's centre minus the mass along its body axis, as Observation::sliders and the trace count them): a rail and
+// a mass per slider, then the translucent shell (drawn last).
 SceneDescription describe(const RobotDefinition& robot, const Pose& body, const double* sliders, double time);
 
 }  // namespace gso::physics

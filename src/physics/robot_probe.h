@@ -15,6 +15,7 @@ class RobotProbe {
  public:
   explicit RobotProbe(Robot& robot) : robot_(robot) {}
   void setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega);
+  // Positions [m] and speeds [m/s] of the sliders as Observation::sliders counts them (shell minus mass).
   void setSliders(const std::vector<double>& q, const std::vector<double>& u);
   void setShellPosition(const std::array<double, 3>& p);
   void setShellOrientation(const std::array<double, 4>& quaternion);  // body to world (w, x, y, z)

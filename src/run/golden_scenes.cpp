@@ -30,14 +30,14 @@ SceneDescription robotAt(const std::string& type, const Pose& body, const std::v
 
 SceneDescription goldenSphereScene() {
   const Eigen::Quaterniond q(Eigen::AngleAxisd(35.0 * M_PI / 180.0, Eigen::Vector3d(1.0, 2.0, 0.5).normalized()));
-  return robotAt("sphere", pose({0.0, 0.0, 0.5}, q), {0.20, -0.14, 0.10}, 12.5);
+  return robotAt("sphere", pose({0.0, 0.0, 0.5}, q), {-0.20, 0.14, -0.10}, 12.5);
 }
 
 SceneDescription goldenBarrelScene() {
   // Body z (the barrel's axis) along world y, then rolled 30 degrees about that axis.
   const Eigen::Quaterniond q = Eigen::AngleAxisd(30.0 * M_PI / 180.0, Eigen::Vector3d::UnitY()) *
                                Eigen::AngleAxisd(-M_PI / 2, Eigen::Vector3d::UnitX());
-  return robotAt("barrel", pose({0.0, 0.0, 0.5}, q), {0.22, -0.16}, 7.0);
+  return robotAt("barrel", pose({0.0, 0.0, 0.5}, q), {-0.22, 0.16}, 7.0);
 }
 
 int updateGoldenImages(const std::string& golden_dir, const VideoSource& video_source) {

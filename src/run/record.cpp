@@ -55,7 +55,9 @@ RecordSchema RecordSchema::run(int sensors, int motors, int sliders, const std::
   s.groups_.push_back(G::labelled("vel", {"x", "y", "z"}, "m/s", "velocity of the shell centre, world frame"));
   s.groups_.push_back(G::labelled("omega", {"x", "y", "z"}, "rad/s", "angular velocity of the shell, world frame"));
   s.groups_.push_back(G::scalar(column::kSpeed, "m/s", "|v| of the shell centre"));
-  s.groups_.push_back(G::vector("slider", sliders, "", "m", "mass positions along their sliders"));
+  s.groups_.push_back(G::vector("slider", sliders, "", "m",
+                                "slider positions as the original counted them: shell centre minus mass along the "
+                                "slider's body axis"));
   s.groups_.push_back(G::scalar(column::kEnergy, "J", "mechanical energy: kinetic, gravity and contact springs"));
   s.size_ = static_cast<size_t>(sizeOf(s.groups_));
   return s;

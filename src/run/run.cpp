@@ -87,7 +87,8 @@ struct Session::Impl {
   Moments speed, omega_z;
   store::RunSummary s;
   double first_rolling = -1.0;  // [s] none yet
-  long long airborne = 0, slipping = 0, contact_samples = 0;
+  long long airborne = 0, slipping = 0, contact_samples = 0, spinning = 0;
+  double max_depth = 0.0;     // [m]
   double slip_energy = 0.0;   // [W] the friction's power summed over the control steps after the first
   double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
   long long window_steps = 0;
@@ -176,6 +177,7 @@ struct Session::Impl {
     const double v_abs = norm3(o.velocity.data());
     speed.add(v_abs);
     omega_z.add(std::abs(o.omega[2]));
+    if (std::abs(o.omega[2]) > store::kSpinningSpeed) ++spinning;
     if (k > 0) {  // the contact of the physics step before; at t = 0 there is none yet
       ++contact_samples;
       if (o.contact.points == 0) ++airborne;
@@ -204,6 +206,7 @@ struct Session::Impl {
     try {
       do {
         robot.step();
+        max_depth = std::max(max_depth, robot.contact().max_depth);
         ++s.physics_steps;
         ++k;
       } while (k < steps && k % interval != 0);
@@ -252,6 +255,8 @@ struct Session::Impl {
     s.airborne_fraction = static_cast<double>(airborne) / samples;
     s.slip_fraction = static_cast<double>(slipping) / samples;
     s.mean_slip_power = slip_energy / samples;
+    s.spin_fraction = static_cast<double>(spinning) / static_cast<double>(std::max(s.control_steps, 1LL));
+    s.max_contact_depth = max_depth;
     // The last minute counts only when whole.
     if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
     if (first_rolling >= 0) s.first_rolling_s = first_rolling;

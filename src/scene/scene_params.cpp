@@ -50,6 +50,11 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
             "mass travel as a fraction of the diameter: targets are y*range*diameter (code 0.15, paper text 0.25)");
   t.addReal("robot.stop_factor", &r.stop_factor, 1.0, 3.0, "",
             "joint stops at +-stop_factor*range*diameter (the original servo set 1.3)");
+  t.addChoice("robot.slider_sign", &r.slider_sign,
+              {{"shell_minus_mass", SliderSign::ShellMinusMass}, {"mass_minus_shell", SliderSign::MassMinusShell}},
+              "how the servo counts the slider coordinate it drives to y*range*diameter: shell minus mass (the "
+              "original's ODE slider; a positive motor moves the mass to the negative side of its axis) or mass minus "
+              "shell (the mirrored robot)");
   t.addChoice("robot.servo.variant", &r.servo.variant,
               {{"pid_2006", ServoVariant::Pid2006},
                {"pid_2007_04", ServoVariant::Pid2007April},

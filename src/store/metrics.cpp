@@ -41,6 +41,10 @@ const std::vector<MetricInfo>& table() {
       {M::FirstRolling, "first_rolling_s", "s", "t_roll", "time to the first rolling window [s]",
        fmt::format("start of the first whole {}-s window whose mean |v| exceeds {} m/s; null when none does",
                    kRollingWindow, kRollingSpeed)},
+      {M::SpinFraction, "spin_fraction", "1", "spinning", "fraction of control steps spinning",
+       fmt::format("fraction of the control steps with |ω_z| above {} rad/s", kSpinningSpeed)},
+      {M::MaxContactDepth, "max_contact_depth", "m", "δ_max", "deepest contact compression [m]",
+       "the deepest a contact point was pressed into the ground over the run"},
       {M::FirstSustainedRolling, "first_sustained_rolling_s", "s", "t_sustained",
        "time to the first sustained rolling [s]",
        "start of the first sustained rolling (|smoothed roll rate| >= 2 rad/s for 10 s); the run's duration when "
@@ -82,7 +86,7 @@ const std::vector<Metric>& runSummaryMetrics() {
   static const std::vector<Metric> metrics{M::MeanSpeed,     M::StdSpeed,     M::MeanAbsOmegaZ,    M::StdAbsOmegaZ,
                                            M::Distance,      M::Displacement, M::SimulatedTime,    M::RealTimeFactor,
                                            M::PhysicsSteps,  M::ControlSteps, M::AirborneFraction, M::SlipFraction,
-                                           M::MeanSlipPower, M::FirstRolling};
+                                           M::MeanSlipPower, M::FirstRolling, M::SpinFraction,     M::MaxContactDepth};
   return metrics;
 }
 

@@ -27,6 +27,8 @@ enum class Metric {
   SlipFraction,
   MeanSlipPower,
   FirstRolling,
+  SpinFraction,
+  MaxContactDepth,
   // Of a Barrel run, from its trace (paper/analysis.h, BarrelRule).
   FirstSustainedRolling,
   SustainedReversalRate,
@@ -70,6 +72,7 @@ std::string metricNames(const std::vector<Metric>& metrics);
 inline constexpr double kSlipSpeed = 0.01;            // [m/s] SlipFraction: a touching point slides faster
 inline constexpr double kRollingSpeed = 0.5;          // [m/s] FirstRolling: a window's mean |v| beyond this
 inline constexpr double kRollingWindow = 60.0;        // [s] FirstRolling: the windows, from t = 0
+inline constexpr double kSpinningSpeed = 3.0;         // [rad/s] SpinFraction: |w_z| beyond this
 inline constexpr double kReversalRatePeriod = 600.0;  // [s] SustainedReversalRate: reversals per this time
 
 }  // namespace gso::store

@@ -81,6 +81,10 @@ double RunSummary::value(Metric m) const {
       return mean_slip_power.value_or(std::nan(""));
     case Metric::FirstRolling:
       return first_rolling_s.value_or(std::nan(""));
+    case Metric::SpinFraction:
+      return spin_fraction.value_or(std::nan(""));
+    case Metric::MaxContactDepth:
+      return max_contact_depth.value_or(std::nan(""));
     default:
       break;
   }
@@ -99,8 +103,9 @@ Json RunSummary::toJson() const {
     } else if (m == Metric::FirstRolling) {
       j[name] = nullable(first_rolling_s);
     } else if (std::isnan(value(m)) &&
-               (m == Metric::AirborneFraction || m == Metric::SlipFraction || m == Metric::MeanSlipPower)) {
-      continue;  // a record of a gso before the contact was measured: the keys stay absent
+               (m == Metric::AirborneFraction || m == Metric::SlipFraction || m == Metric::MeanSlipPower ||
+                m == Metric::SpinFraction || m == Metric::MaxContactDepth)) {
+      continue;  // a record of a gso before these were measured: the keys stay absent
     } else {
       j[name] = value(m);
     }
@@ -127,6 +132,8 @@ RunSummary RunSummary::fromJson(const Json& j, const fs::path& file) {
   s.slip_fraction = f.optionalNumber(metricName(Metric::SlipFraction));
   s.mean_slip_power = f.optionalNumber(metricName(Metric::MeanSlipPower));
   s.first_rolling_s = f.optionalNumber(metricName(Metric::FirstRolling));
+  s.spin_fraction = f.optionalNumber(metricName(Metric::SpinFraction));
+  s.max_contact_depth = f.optionalNumber(metricName(Metric::MaxContactDepth));
   return s;
 }
 

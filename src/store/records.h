@@ -50,6 +50,9 @@ struct RunSummary {
   std::optional<double> slip_fraction;
   std::optional<double> mean_slip_power;  // [W]
   std::optional<double> first_rolling_s;  // [s] none when the robot never rolls
+  // None in the records of a gso before they were measured.
+  std::optional<double> spin_fraction;
+  std::optional<double> max_contact_depth;  // [m]
 
   // The metric's value (NaN for one the record lacks: FirstRolling when the robot never rolled, the contact's in
   // an older record); GSO_CHECK fails for a metric a run's summary does not hold (the Barrel's).

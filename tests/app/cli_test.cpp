@@ -518,15 +518,15 @@ TEST(Replay, RefusesBadSensorFiles) {
 namespace {
 
 TEST(Behaviour, TheSphereStartsRollingByItself) {
-  // C = I, A = I, no reward, at rest: the homeokinetic controller amplifies the sensor noise into a
-  // rolling mode. With seed 1 the speed stays below 0.1 m/s on average in the first minute and a rolling
-  // mode sets in after ~13 simulated minutes (measured one-minute means: 0.54 m/s in minute 13, 2.2 m/s in
-  // minute 16). When exactly it takes over depends on round-off-level detail of the trajectory (the onset
-  // is chaotic), so the test asks for a quiet first minute (< 0.2 m/s) and, within 18 minutes, one minute
-  // of rolling (> 1 m/s on average). 18 minutes simulate in ~4 s.
+  // C = I, A = I, no reward, at rest, on the April-2007 contact (the figures' unguided Sphere): the homeokinetic
+  // controller amplifies the sensor noise into a rolling mode. With seed 1 the first minute's mean speed is
+  // 0.38 m/s and the Sphere rolls at 1-2 m/s from the third minute on (measured one-minute means: 0.78, 1.04, 0.99,
+  // 1.27 m/s in minutes 2-5). When exactly it takes over depends on round-off-level detail of the trajectory (the
+  // onset is chaotic), so the test asks for a first minute below the rolling threshold (0.5 m/s) and, within 18
+  // minutes, one minute of rolling (> 1 m/s on average).
   const fs::path d = tempDir("behaviour");
   const Result r =
-      gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 18m --seed 1 --set output.trace_every=50 --out " +
+      gso("run " + kScenes + "sphere_unguided.yaml --duration 18m --seed 1 --set output.trace_every=50 --out " +
           (d / "out").string());
   ASSERT_EQ(r.status, 0) << r.output;
   const auto rows = readCsv(d / "out" / "trace.csv");
@@ -540,7 +540,7 @@ TEST(Behaviour, TheSphereStartsRollingByItself) {
     ++count[minute];
   }
   ASSERT_GT(count[0], 0);
-  EXPECT_LT(sum[0] / count[0], 0.2);
+  EXPECT_LT(sum[0] / count[0], 0.5);
   double fastest = 0.0;
   for (size_t m = 1; m < sum.size(); ++m) {
     if (count[m] > 0) fastest = std::max(fastest, sum[m] / count[m]);

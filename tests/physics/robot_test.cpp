@@ -55,9 +55,10 @@ TEST(Sphere, OneMassHeldAtItsLimitRollsAQuarterTurn) {
   const Observation o = r.observe();
   double x[3];
   r.sensors(x);
-  // The displaced mass ends straight below the centre: body x points down. The servo holds the mass
-  // off-centre only along the axis, so the equilibrium is exact; 1e-3 allows the last of the rocking.
-  EXPECT_NEAR(x[0], -1.0, 1e-3);
+  // The displaced mass (at -travel along body x: the original's sign) ends straight below the centre: body x points
+  // up. The servo holds the mass off-centre only along the axis, so the equilibrium is exact; 1e-3 allows the last
+  // of the rocking.
+  EXPECT_NEAR(x[0], 1.0, 1e-3);
   EXPECT_NEAR(x[2], 0.0, 3e-2);
   // Rolled a quarter of the circumference, pi/2 * R, without slip: within 1 % (the residual rocking).
   const double distance = std::hypot(o.position[0], o.position[1]);
@@ -154,8 +155,9 @@ TEST(Sphere, SmallRockingHasTheLinearisedPeriod) {
     s.physics.dt = dt;
     Rng rng(1);
     Robot r(s.robot, s.physics, rng);
-    // Body x straight down, the held mass at its equilibrium: a quarter turn about the world y axis.
-    RobotProbe(r).setShellOrientation({std::sqrt(0.5), 0, std::sqrt(0.5), 0});
+    // Body x straight up and the mass held at -travel along it (y = +1, the original's sign), below the centre at
+    // its equilibrium: a quarter turn about the world y axis.
+    RobotProbe(r).setShellOrientation({std::sqrt(0.5), 0, -std::sqrt(0.5), 0});
     const RobotDefinition& d = r.definition();
     RobotProbe(r).setSliders({d.travel + d.mass * s.physics.gravity / (d.servo.kp * (1 + d.servo.ki)), 0, 0},
                              {0, 0, 0});
@@ -520,12 +522,13 @@ double spinEnergyGain(Integrator integrator, double max_rotation_per_step) {
   s.physics.max_rotation_per_step = max_rotation_per_step;
   Rng rng(1);
   Robot r(s.robot, s.physics, rng);
-  // A pirouette: 40 rad/s about the vertical, all masses pressed against their stops by the servos.
-  RobotProbe(r).setSliders({-0.19, -0.19, -0.19}, {0, 0, 0});
+  // A pirouette: 40 rad/s about the vertical, all masses pressed against their stops by the servos (each at -0.19 m
+  // along its axis: shell minus mass 0.19 m, driven towards -travel by y = +1).
+  RobotProbe(r).setSliders({0.19, 0.19, 0.19}, {0, 0, 0});
   RobotProbe(r).setShellVelocity({0, 0, 0}, {0.3, -0.2, 40.0});
   const double e0 = r.observe().energy();
   double worst = 0;
-  const double y[3] = {-1, -1, -1};
+  const double y[3] = {1, 1, 1};
   r.setMotors(y);
   for (int k = 0; k < 500; ++k) {
     r.step();

@@ -164,8 +164,9 @@ TEST(RobotSeam, TheDescriptionHasARailAndAMassPerSlider) {
   ASSERT_EQ(s.primitives.size(), 5u);
   EXPECT_EQ(s.primitives[0].role, "axis");
   EXPECT_EQ(s.primitives[1].role, "mass");
-  EXPECT_NEAR(s.primitives[1].pose.p[0], 0.1, 1e-15);
-  EXPECT_NEAR(s.primitives[3].pose.p[1], -0.05, 1e-15);
+  // Sliders count shell minus mass, as the trace does: each mass sits at minus its slider along its axis.
+  EXPECT_NEAR(s.primitives[1].pose.p[0], -0.1, 1e-15);
+  EXPECT_NEAR(s.primitives[3].pose.p[1], 0.05, 1e-15);
   EXPECT_EQ(s.primitives[4].role, "shell");
   EXPECT_EQ(s.primitives[4].radius, 0.5);
   EXPECT_EQ(s.time, 1.5);

@@ -156,7 +156,35 @@ TEST(SceneParams, DefaultsAreTheOriginalExperiment) {
   EXPECT_EQ(s.params.robot.range, 0.15);
   EXPECT_EQ(s.table.toJson()["robot"]["servo"]["variant"], "pid_2007_04");
   EXPECT_EQ(s.params.robot.servo.kp, 150.0);
+  EXPECT_EQ(s.params.robot.slider_sign, physics::SliderSign::ShellMinusMass);
+  EXPECT_EQ(s.params.robot.initial_orientation, physics::InitialOrientation::Identity);
   EXPECT_GT(s.table.keys().size(), 30u);
+}
+
+// The figure scenes run the paper's rewards with their constant, r = |v|/3 - 1 and r = |w_z|/3 - 1 (Sec. 5.1, 5.2),
+// from the April-2007 program's start: upright, body axes on the world's, at rest in the centre, C = A = I, on the
+// original's slider sign.
+TEST(SceneParams, TheFigureScenesHaveThePapersRewardsAndTheProgramsStart) {
+  const std::string dir = std::string(GSO_SOURCE_DIR) + "/scenes/";
+  for (const char* name : {"sphere_unguided", "fig3_speed", "fig4_spin"}) {
+    Scene s(kRobots);
+    loadScene(s, dir + name + ".yaml", {});
+    const SceneParams& p = s.params;
+    EXPECT_EQ(p.robot.initial_orientation, physics::InitialOrientation::Identity) << name;
+    EXPECT_EQ(p.robot.initial_position, (std::vector<double>{0.0, 0.0})) << name;
+    EXPECT_EQ(p.robot.slider_sign, physics::SliderSign::ShellMinusMass) << name;
+    EXPECT_EQ(p.controller.homeokinetic.cInit, 1.0) << name;
+    EXPECT_EQ(p.reward.scale, 3.0) << name;
+    EXPECT_EQ(p.reward.offset, 1.0) << name;
+    EXPECT_FALSE(p.reward.squash) << name;
+  }
+  Scene speed(kRobots), spin(kRobots), none(kRobots);
+  loadScene(speed, dir + "fig3_speed.yaml", {});
+  loadScene(spin, dir + "fig4_spin.yaml", {});
+  loadScene(none, dir + "sphere_unguided.yaml", {});
+  EXPECT_EQ(speed.params.reward.type, control::RewardParams::Type::Speed);
+  EXPECT_EQ(spin.params.reward.type, control::RewardParams::Type::Spin);
+  EXPECT_EQ(none.params.reward.type, control::RewardParams::Type::None);
 }
 
 // The April-2007 contact as one named setup: the preset fills each of its keys that the scene does not set,
