@@ -245,6 +245,7 @@ GroupRuns collectGroup(const std::string& batch_dir) {
     g.std_speed.push_back(r.summary.std_speed);
     g.mean_abs_omega_z.push_back(r.summary.mean_abs_omega_z);
     g.std_abs_omega_z.push_back(r.summary.std_abs_omega_z);
+    g.spin_fraction.push_back(r.summary.spin_fraction.value_or(std::nan("")));
     g.index.push_back(i);
     g.seed.push_back(r.seed);
   }
@@ -282,8 +283,9 @@ GroupComparison compareGroups(const GroupRuns& guided, const GroupRuns& unguided
 
 namespace {
 
-store::GroupStatistics groupStatistics(const store::SampleStats& st, const std::vector<double>& runs) {
-  return {st.n, st.mean, st.std, runs};
+store::GroupStatistics groupStatistics(const store::SampleStats& st, const std::vector<double>& runs,
+                                       const GroupRuns& group) {
+  return {st.n, st.mean, st.std, runs, store::describe(group.spin_fraction).mean};
 }
 
 }  // namespace
@@ -292,8 +294,8 @@ store::ClaimResult checkClaim(const SphereClaim& claim, const GroupRuns& guided,
   const GroupComparison g = compareGroups(guided, unguided, claim.metric, claim.min_ratio, claim.max_p);
   const store::Comparison& c = g.stats;
   store::ClaimResult r;
-  r.guided = groupStatistics(c.a, g.guided);
-  r.unguided = groupStatistics(c.b, g.unguided);
+  r.guided = groupStatistics(c.a, g.guided, guided);
+  r.unguided = groupStatistics(c.b, g.unguided, unguided);
   r.ratio = c.ratio;
   r.welch_t = c.t;
   r.welch_df = c.df;

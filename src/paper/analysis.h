@@ -101,6 +101,7 @@ struct GroupRuns {
   std::vector<long long> index;  // run index of each complete run
   std::vector<long long> seed;   // its seed, from its meta.json
   std::vector<double> mean_speed, std_speed, mean_abs_omega_z, std_abs_omega_z;
+  std::vector<double> spin_fraction;  // NaN for a run of a gso before it was measured
   std::vector<RunFailure> failures;
   long long missing = 0;  // runs without a meta.json (neither complete nor failed)
 };

@@ -32,6 +32,7 @@ struct RunMeasures {
   double slip_fraction = 0.0;
   double airborne_fraction = 0.0;
   double mean_slip_power = 0.0;  // [W]
+  double spin_fraction = 0.0;
   double simulated_time = 0.0;   // [s]
   double first_rolling_s = 0.0;  // the run's duration when it never rolls
   bool rolled = false;
@@ -63,10 +64,10 @@ Group readGroup(const fs::path& batch_dir) {
           fmt::format("'{}': the run is not complete: rerun bench/sphere-study, which resumes", meta_file.string()));
     }
     const store::RunSummary& s = meta.summary;
-    if (!s.slip_fraction || !s.airborne_fraction || !s.mean_slip_power) {
+    if (!s.slip_fraction || !s.airborne_fraction || !s.mean_slip_power || !s.spin_fraction) {
       throw UserError(
-          fmt::format("'{}': the run's summary has no contact measures (slip_fraction, "
-                      "airborne_fraction, mean_slip_power): it was run by an older gso; run it again",
+          fmt::format("'{}': the run's summary lacks slip_fraction, airborne_fraction, mean_slip_power or "
+                      "spin_fraction: it was run by an older gso; run it again",
                       meta_file.string()));
     }
     RunMeasures m;
@@ -76,6 +77,7 @@ Group readGroup(const fs::path& batch_dir) {
     m.slip_fraction = *s.slip_fraction;
     m.airborne_fraction = *s.airborne_fraction;
     m.mean_slip_power = *s.mean_slip_power;
+    m.spin_fraction = *s.spin_fraction;
     m.simulated_time = s.simulated_time;
     m.rolled = s.first_rolling_s.has_value();
     m.first_rolling_s = s.first_rolling_s.value_or(s.simulated_time);
@@ -123,12 +125,12 @@ long long writeSphereStudyTables(const std::string& dir) {
   auto c = std::back_inserter(cells_csv);
   fmt::format_to(r,
                  "cell,group,seed,mean_speed,mean_abs_omega_z,slip_fraction,airborne_fraction,mean_slip_power,"
-                 "first_rolling_s\n");
+                 "spin_fraction,first_rolling_s\n");
   fmt::format_to(
       c,
       "cell,group,n,duration_s,reward_scale,reward_offset,reward_squash,mean_speed,std_speed,mean_abs_omega_z,"
       "std_abs_omega_z,ratio,p,hedges_g,g_low,g_high,slip_fraction,airborne_fraction,mean_slip_power,"
-      "first_rolling_median_s,never_rolling\n");
+      "spin_fraction,first_rolling_median_s,never_rolling\n");
   long long read = 0;
   for (const fs::path& cell : cells) {
     const std::string name = cell.filename().string();
@@ -146,8 +148,8 @@ long long writeSphereStudyTables(const std::string& dir) {
         std::find_if(groups.begin(), groups.end(), [](const Group& g) { return g.name == "unguided"; });
     for (const Group& g : groups) {
       for (const RunMeasures& m : g.runs) {
-        fmt::format_to(r, "{},{},{},{},{},{},{},{},{}\n", name, g.name, m.seed, m.mean_speed, m.mean_abs_omega_z,
-                       m.slip_fraction, m.airborne_fraction, m.mean_slip_power,
+        fmt::format_to(r, "{},{},{},{},{},{},{},{},{},{}\n", name, g.name, m.seed, m.mean_speed, m.mean_abs_omega_z,
+                       m.slip_fraction, m.airborne_fraction, m.mean_slip_power, m.spin_fraction,
                        m.rolled ? fmt::format("{}", m.first_rolling_s) : "");
         ++read;
       }
@@ -161,12 +163,13 @@ long long writeSphereStudyTables(const std::string& dir) {
       }
       const long long never =
           std::count_if(g.runs.begin(), g.runs.end(), [](const RunMeasures& m) { return !m.rolled; });
-      fmt::format_to(c, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.name, v.n,
+      fmt::format_to(c, "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", name, g.name, v.n,
                      number(store::describe(column(g, &RunMeasures::simulated_time)).mean), g.scale, g.offset, g.squash,
                      number(v.mean), number(v.std), number(w.mean), number(w.std), compared,
                      number(store::describe(column(g, &RunMeasures::slip_fraction)).mean),
                      number(store::describe(column(g, &RunMeasures::airborne_fraction)).mean),
                      number(store::describe(column(g, &RunMeasures::mean_slip_power)).mean),
+                     number(store::describe(column(g, &RunMeasures::spin_fraction)).mean),
                      number(median(column(g, &RunMeasures::first_rolling_s))), never);
     }
   }

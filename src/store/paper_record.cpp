@@ -36,11 +36,15 @@ std::vector<double> readNumbers(const Fields& f, const char* key) {
   return out;
 }
 
-Json groupJson(const GroupStatistics& g) { return {{"n", g.n}, {"mean", g.mean}, {"std", g.std}, {"runs", g.runs}}; }
+Json groupJson(const GroupStatistics& g) {
+  return {{"n", g.n}, {"mean", g.mean}, {"std", g.std}, {"runs", g.runs}, {"spin_fraction", g.spin_fraction}};
+}
 
 GroupStatistics readGroup(const Json& j, const fs::path& file, const std::string& where) {
   const Fields f(j, file, where);
-  return {f.integer("n"), f.numberOrNaN("mean"), f.numberOrNaN("std"), readNumbers(f, "runs")};
+  // A summary of a gso before the spin fraction was measured has none.
+  return {f.integer("n"), f.numberOrNaN("mean"), f.numberOrNaN("std"), readNumbers(f, "runs"),
+          f.has("spin_fraction") ? f.number("spin_fraction") : std::nan("")};
 }
 
 Json claimJson(const ClaimResult& c) {

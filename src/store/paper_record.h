@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -20,6 +21,8 @@ struct GroupStatistics {
   long long n = 0;
   double mean = 0.0, std = 0.0;
   std::vector<double> runs;
+  // The mean over the runs of Metric::SpinFraction (the fraction of time spinning); NaN when a run lacks it.
+  double spin_fraction = std::nan("");
 };
 
 // A claim of the paper (Figs. 3 and 4), checked: summary.json's "fig3" and "fig4".
