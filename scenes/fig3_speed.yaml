@@ -13,13 +13,12 @@ robot:
   # of its axis (docs/model.md §1). The default, written here because the figures rest on it.
   slider_sign: shell_minus_mass
 physics:
-  # The step at which the Sphere's pirouette is resolved (docs/model.md §3, "The sine drive against the step"):
-  # at dt 0.01 gso's rigid-body step loses the spin of a Sphere turning 10 rad/s (0.1 rad per step), and the
-  # unguided runs' mean |w_z| is 5.3, 6.2 and 7.5 rad/s at dt 0.01, 0.005 and 0.0025 (40 seeds); at 0.0025 the
-  # deterministic drive is within 1-3 % of dt 0.00125 and of ODE at any step. The controller keeps the
-  # program's 50 Hz: 8 steps of 0.0025 s.
-  dt: 0.0025
-  control_interval: 8
+  # The program's step, chosen by convergence (docs/model.md §3, "The figure scenes' step, chosen by
+  # convergence"; bench/step-convergence, 40 seeds x 60 min of each figure scene at dt 0.01, 0.005 and 0.0025):
+  # mean |v|, mean |w_z| and the fraction of time spinning at dt 0.01 lie within 1.7 standard errors of dt 0.0025
+  # in all three scenes. The controller at the program's 50 Hz: 2 steps of 0.01 s.
+  dt: 0.01
+  control_interval: 2
   contact:
     # The April-2007 program's contact (docs/model.md §3, chosen by its source: bench/sphere-study): the Sphere
     # of substance foam(0.1) on the plastic ground, ODE's soft contact (952 N/m: it sinks 3.4 cm), mu 1.6 with

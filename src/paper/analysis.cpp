@@ -306,6 +306,7 @@ store::ClaimResult checkClaim(const SphereClaim& claim, const GroupRuns& guided,
   r.metric = claim.metric_text;
   r.claim = claim.claim;
   r.paper_ratio = claim.paper_ratio;
+  r.paper_spinning = claim.paper_spinning;
   r.min_ratio = claim.min_ratio;
   r.max_p = claim.max_p;
   return r;

@@ -23,16 +23,17 @@ inline constexpr SphereGroup kUnguided{"unguided", "sphere_unguided.yaml"};
 
 // A claim of the paper about the Sphere (Figs. 3 and 4): its guided group against kUnguided.
 struct SphereClaim {
-  const char* figure;       // the key in summary.json and the figure's file name: "fig3"
-  const char* title;        // the report's section: "Fig. 3: speed reward"
-  SphereGroup guided;       // the guided group
-  store::Metric metric;     // what is compared, per run (its symbol and unit: the metric table)
-  const char* metric_text;  // that measure in words, for summary.json
-  const char* claim;        // the paper's claim, in the report's words
-  const char* paper_ratio;  // what the paper says of the ratio
-  double min_ratio;         // the criterion: guided / unguided mean >= min_ratio ...
-  double max_p;             // ... and Welch's p < max_p
-  const char* video;        // the name of the typical run's clip
+  const char* figure;          // the key in summary.json and the figure's file name: "fig3"
+  const char* title;           // the report's section: "Fig. 3: speed reward"
+  SphereGroup guided;          // the guided group
+  store::Metric metric;        // what is compared, per run (its symbol and unit: the metric table)
+  const char* metric_text;     // that measure in words, for summary.json
+  const char* claim;           // the paper's claim, in the report's words
+  const char* paper_ratio;     // what the paper says of the ratio
+  const char* paper_spinning;  // what the paper says of the time spent spinning (Metric::SpinFraction)
+  double min_ratio;            // the criterion: guided / unguided mean >= min_ratio ...
+  double max_p;                // ... and Welch's p < max_p
+  const char* video;           // the name of the typical run's clip
 };
 
 inline const std::array<SphereClaim, 2>& sphereClaims() {
@@ -44,6 +45,7 @@ inline const std::array<SphereClaim, 2>& sphereClaims() {
        "mean speed |v| [m/s] per run",
        "guided runs about twice as fast",
        "about 2",
+       "—",
        1.8,
        0.01,
        "speed_guided"},
@@ -54,6 +56,7 @@ inline const std::array<SphereClaim, 2>& sphereClaims() {
        "mean |omega_z| [rad/s] per run",
        "nearly all guided runs spin fast; unguided rarely",
        "\"tremendous\"",
+       "guided: nearly all spin fast; unguided: \"in a normal setup rarely performs spinning motion\"",
        3.0,
        0.01,
        "spin_guided"},

@@ -97,7 +97,7 @@ std::vector<std::vector<Spans>> comparisonTable(const store::ClaimResult& f, con
        {text(fmt::format("{} [{}, {}]", fmtNum(f.hedges_g, 2), fmtNum(f.hedges_g_ci95[0], 2),
                          fmtNum(f.hedges_g_ci95[1], 2)))}},
       {{text(fmt::format("fraction of time spinning (|ω_z| > {} rad/s), guided / unguided", store::kSpinningSpeed))},
-       {text("spin reward: nearly all guided runs spin fast; \"in a normal setup rarely\"")},
+       {text(f.paper_spinning.empty() ? "—" : f.paper_spinning)},
        {text(fmt::format("{} / {}", fmtNum(f.guided.spin_fraction, 3), fmtNum(f.unguided.spin_fraction, 3)))}},
       {{text("meets the criterion")}, {}, {strong(yesNo(f.pass))}},
   };

@@ -60,6 +60,7 @@ Json claimJson(const ClaimResult& c) {
           {"metric", c.metric},
           {"claim", c.claim},
           {"paper_ratio", c.paper_ratio},
+          {"paper_spinning", c.paper_spinning},
           {"criterion", {{"min_ratio", c.min_ratio}, {"max_p", c.max_p}}}};
 }
 
@@ -78,6 +79,8 @@ ClaimResult readClaim(const Json& j, const fs::path& file, const std::string& ke
   c.metric = f.string("metric");
   c.claim = f.string("claim");
   c.paper_ratio = f.string("paper_ratio");
+  // Absent in the summary of a gso before the spin fraction was measured.
+  c.paper_spinning = f.has("paper_spinning") ? f.string("paper_spinning") : "";
   const Fields crit(f.object("criterion"), file, "the criterion of '" + key + "'");
   c.min_ratio = crit.number("min_ratio");
   c.max_p = crit.number("max_p");

@@ -31,10 +31,11 @@ struct ClaimResult {
   double ratio = 0.0, welch_t = 0.0, welch_df = 0.0, p_value = 0.0, hedges_g = 0.0;
   std::array<double, 2> hedges_g_ci95{};
   bool pass = false;
-  std::string metric;       // what was compared, in words: "mean speed |v| [m/s] per run"
-  std::string claim;        // the paper's claim, in the report's words
-  std::string paper_ratio;  // what the paper says of the ratio
-  double min_ratio = 0.0;   // the criterion checked: ratio >= min_ratio and p < max_p
+  std::string metric;          // what was compared, in words: "mean speed |v| [m/s] per run"
+  std::string claim;           // the paper's claim, in the report's words
+  std::string paper_ratio;     // what the paper says of the ratio
+  std::string paper_spinning;  // what the paper says of the time spent spinning
+  double min_ratio = 0.0;      // the criterion checked: ratio >= min_ratio and p < max_p
   double max_p = 0.0;
 };
 

@@ -520,10 +520,10 @@ namespace {
 TEST(Behaviour, TheSphereStartsRollingByItself) {
   // C = I, A = I, no reward, at rest, on the April-2007 contact (the figures' unguided Sphere): the homeokinetic
   // controller amplifies the sensor noise into a rolling mode. With seed 1 the first minute's mean speed is
-  // 0.38 m/s and the Sphere rolls at 1-2 m/s from the third minute on (measured one-minute means: 0.78, 1.04, 0.99,
-  // 1.27 m/s in minutes 2-5). When exactly it takes over depends on round-off-level detail of the trajectory (the
-  // onset is chaotic), so the test asks for a first minute below the rolling threshold (0.5 m/s) and, within 18
-  // minutes, one minute of rolling (> 1 m/s on average).
+  // 0.30 m/s and the Sphere rolls at 1-3 m/s from the third minute on (measured one-minute means: 0.58, 1.01, 0.80,
+  // 1.34 m/s in minutes 2-5, 2.8 in minute 9). When exactly it takes over depends on round-off-level detail of the
+  // trajectory (the onset is chaotic), so the test asks for a first minute below the rolling threshold (0.5 m/s)
+  // and, within 18 minutes, one minute of rolling (> 1 m/s on average).
   const fs::path d = tempDir("behaviour");
   const Result r =
       gso("run " + kScenes + "sphere_unguided.yaml --duration 18m --seed 1 --set output.trace_every=50 --out " +

@@ -155,6 +155,8 @@ TEST(Records, ThePapersSummaryRoundTrips) {
   c.metric = "mean speed |v| [m/s] per run";
   c.claim = "guided runs about twice as fast";
   c.paper_ratio = "about 2";
+  c.paper_spinning = "rarely";
+  c.guided.spin_fraction = 0.25;
   c.min_ratio = 1.8;
   c.max_p = 0.01;
   s.claims["fig3"] = c;
