@@ -6,11 +6,11 @@
 # no S term; the controller at 25 Hz (control interval 4); the Dec-2006 servo law with its constants (KP 200,
 # KI 2, KD 0.3); noise s = 0.03, tau = 0.05; the Dec-2006 hull contact (mu 2, no rolling friction); and no clip
 # of v, which entered the code in Oct 2007, after the paper. Why: of all setups the study measured, this one is
-# closest to the paper's description of Fig. 2. Over 8 seeds it rolls after 24 +- 3 s ("after a short time"),
-# reverses between sustained rolling in opposite directions 5.5 times per 10 minutes with interval CV 0.28
-# (the most regular sweep), and C is a scaled rotation to 2.9 % (median residual 0.029 +- 0.002; the paper's
-# "scaled SO(2) structure"), with phi running over 9.8 rad in the first 10 minutes. Every setup with the clip
-# of v keeps the residual at 0.4-1.7.
+# closest to the paper's description of Fig. 2, on the mirrored robot and again on the original's (the study rerun
+# on 2026-12-22). Over 8 seeds it rolls after 15 +- 4 s ("after a short time"), reverses between sustained rolling
+# in opposite directions 5.5 times per 10 minutes with interval CV 0.013 (the most regular sweep: a limit cycle),
+# and C is a scaled rotation to 2.5 % (median residual 0.025 +- 0.003; the paper's "scaled SO(2) structure"), with
+# phi running over 8.4 rad in the first 10 minutes. Every setup with the clip of v keeps the residual at 0.2-2.5.
 name: fig2_barrel
 robot:
   type: barrel
