@@ -37,14 +37,18 @@ std::vector<double> readNumbers(const Fields& f, const char* key) {
 }
 
 Json groupJson(const GroupStatistics& g) {
-  return {{"n", g.n}, {"mean", g.mean}, {"std", g.std}, {"runs", g.runs}, {"spin_fraction", g.spin_fraction}};
+  return {{"n", g.n},
+          {"mean", g.mean},
+          {"std", g.std},
+          {"runs", g.runs},
+          {metricName(Metric::SpinFraction), g.spin_fraction}};
 }
 
 GroupStatistics readGroup(const Json& j, const fs::path& file, const std::string& where) {
   const Fields f(j, file, where);
   // A summary of a gso before the spin fraction was measured has none.
   return {f.integer("n"), f.numberOrNaN("mean"), f.numberOrNaN("std"), readNumbers(f, "runs"),
-          f.has("spin_fraction") ? f.number("spin_fraction") : std::nan("")};
+          f.has(metricName(Metric::SpinFraction)) ? f.number(metricName(Metric::SpinFraction)) : std::nan("")};
 }
 
 Json claimJson(const ClaimResult& c) {
