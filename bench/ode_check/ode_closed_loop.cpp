@@ -36,6 +36,7 @@
 #include "physics/robot_definition.h"
 #include "run/loop.h"
 #include "scene/scene_params.h"
+#include "store/first_rolling.h"
 #include "store/metrics.h"
 #include "store/records.h"
 #include "store/stats.h"
@@ -69,14 +70,9 @@ Measures runOne(const gso::Scene& scene, double dt) {
   Measures r;
   double x[3], xn[3], y[3] = {0, 0, 0};
   long long control_steps = 0, spinning = 0, airborne = 0, contact_samples = 0;
-  double speed_sum = 0, spin_sum = 0, window_speed = 0;
-  long long window_steps = 0, window = 0;
+  double speed_sum = 0, spin_sum = 0;
+  gso::store::FirstRolling first_rolling;
   StepState s;  // the state the pending control step senses (at t = 0: at rest, no contact yet)
-  auto closeWindow = [&] {
-    if (r.first_rolling_s < 0 && window_steps > 0 && window_speed / window_steps > gso::store::kRollingSpeed) {
-      r.first_rolling_s = static_cast<double>(window) * gso::store::kRollingWindow;
-    }
-  };
   for (long long k = 0; k < steps; ++k) {
     if (k % interval == 0) {
       const double t = static_cast<double>(k) * dt;
@@ -95,24 +91,14 @@ Measures runOne(const gso::Scene& scene, double dt) {
         ++contact_samples;
         if (!s.touching) ++airborne;
       }
-      const long long minute = static_cast<long long>(std::floor(t / gso::store::kRollingWindow + 1e-9));
-      if (minute != window) {
-        closeWindow();
-        window = minute;
-        window_speed = 0;
-        window_steps = 0;
-      }
-      window_speed += v_abs;
-      ++window_steps;
+      first_rolling.add(t, v_abs);
       ++control_steps;
     }
     s = sphere.step();
     r.max_contact_depth = std::max(r.max_contact_depth, s.depth);
     if (!std::isfinite(s.energy)) throw std::runtime_error("the ODE Sphere diverged at t = " + std::to_string(k * dt));
   }
-  if (static_cast<double>(window + 1) * gso::store::kRollingWindow <= static_cast<double>(steps) * dt + 1e-9) {
-    closeWindow();
-  }
+  r.first_rolling_s = first_rolling.result(static_cast<double>(steps) * dt).value_or(-1.0);
   const double c = static_cast<double>(std::max(control_steps, 1LL));
   r.mean_speed = speed_sum / c;
   r.mean_abs_omega_z = spin_sum / c;

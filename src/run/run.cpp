@@ -22,6 +22,7 @@
 #include "physics/robot.h"
 #include "run/loop.h"
 #include "run/record.h"
+#include "store/first_rolling.h"
 #include "store/provenance.h"
 #include "store/records.h"
 
@@ -86,13 +87,10 @@ struct Session::Impl {
   std::vector<double> x, xn, y;
   Moments speed, omega_z;
   store::RunSummary s;
-  double first_rolling = -1.0;  // [s] none yet
+  store::FirstRolling first_rolling;
   long long airborne = 0, slipping = 0, contact_samples = 0, spinning = 0;
-  double max_depth = 0.0;     // [m]
-  double slip_energy = 0.0;   // [W] the friction's power summed over the control steps after the first
-  double window_speed = 0.0;  // |v| summed over the current whole minute, and its control steps
-  long long window_steps = 0;
-  long long window = 0;           // the current minute's index
+  double max_depth = 0.0;         // [m]
+  double slip_energy = 0.0;       // [W] the friction's power summed over the control steps after the first
   physics::Observation start, o;  // o: the observation of the pending control step
   double r = 0.0;                 // ... its reward
   double last_xy[2] = {0.0, 0.0};
@@ -146,13 +144,6 @@ struct Session::Impl {
     if (steps > 0) sense();
   }
 
-  // A minute that ends: the robot first rolls at its start if none has yet and its mean |v| exceeds kRollingSpeed.
-  void closeWindow() {
-    if (first_rolling < 0 && window_steps > 0 && window_speed / window_steps > store::kRollingSpeed) {
-      first_rolling = static_cast<double>(window) * store::kRollingWindow;
-    }
-  }
-
   // The pending control step's observation, sensors (with the scene's noise) and reward.
   void sense() {
     o = robot.observe();
@@ -184,15 +175,7 @@ struct Session::Impl {
       if (o.contact.points > 0 && o.contact.slip_speed > store::kSlipSpeed) ++slipping;
       slip_energy += o.contact.slip_power;
     }
-    const long long minute = static_cast<long long>(std::floor(o.time / store::kRollingWindow + 1e-9));
-    if (minute != window) {
-      closeWindow();
-      window = minute;
-      window_speed = 0.0;
-      window_steps = 0;
-    }
-    window_speed += v_abs;
-    ++window_steps;
+    first_rolling.add(o.time, v_abs);
     s.distance += std::hypot(o.position[0] - last_xy[0], o.position[1] - last_xy[1]);
     last_xy[0] = o.position[0];
     last_xy[1] = o.position[1];
@@ -257,9 +240,7 @@ struct Session::Impl {
     s.mean_slip_power = slip_energy / samples;
     s.spin_fraction = static_cast<double>(spinning) / static_cast<double>(std::max(s.control_steps, 1LL));
     s.max_contact_depth = max_depth;
-    // The last minute counts only when whole.
-    if ((window + 1) * store::kRollingWindow <= end.time + 1e-9) closeWindow();
-    if (first_rolling >= 0) s.first_rolling_s = first_rolling;
+    s.first_rolling_s = first_rolling.result(end.time);
     s.real_time_factor = wall_time > 0 ? s.simulated_time / wall_time : 0.0;
 
     trace->commit();
