@@ -240,6 +240,7 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   fs::remove_all(dir);
   run::RunOptions ro;
   ro.out_dir = dir.string();
+  ro.lock = false;  // held above
   const run::RunResult r = run::runScene(*scene, ro);
   report.outcome = r.ok ? Outcome::Complete : Outcome::Failed;
   report.error = r.error;

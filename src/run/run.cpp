@@ -16,8 +16,10 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file_digest.h"
+#include "core/file_lock.h"
 #include "core/norm3.h"
 #include "core/progress.h"
+#include "core/quote.h"
 #include "core/rng.h"
 #include "physics/robot.h"
 #include "run/loop.h"
@@ -25,6 +27,7 @@
 #include "store/first_rolling.h"
 #include "store/provenance.h"
 #include "store/records.h"
+#include "store/run_dirs.h"
 
 namespace gso::run {
 
@@ -52,6 +55,24 @@ struct Moments {
   double stddev() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n - 1)) : 0.0; }
 };
 
+// The lock a run directory DIR/NAME is written under, DIR/.locks/NAME (the path a batch DIR locks its run NAME by),
+// taken without waiting. Throws UserError naming the directory when another process holds it.
+std::unique_ptr<FileLock> lockRunDirectory(const std::string& out_dir) {
+  namespace fs = std::filesystem;
+  fs::path dir = fs::absolute(fs::path(out_dir)).lexically_normal();
+  if (dir.filename().empty()) dir = dir.parent_path();
+  const fs::path parent = dir.parent_path();
+  ensureWritableDirectory((parent / store::kLockDir).string());
+  auto lock = std::make_unique<FileLock>(store::runLockPath(parent.string(), dir.filename().string()));
+  if (!lock->locked()) {
+    throw UserError(
+        fmt::format("{} is being written by another run (its lock {} is held): wait for that run to end, "
+                    "or give another output directory",
+                    quoteValue(out_dir), quoteValue(store::runLockPath(parent.string(), dir.filename().string()))));
+  }
+  return lock;
+}
+
 }  // namespace
 
 RecordSchema traceSchema(const Scene& scene, Driver driver) {
@@ -78,6 +99,7 @@ struct Session::Impl {
   std::vector<double> internals, row;
   std::filesystem::path dir;
   RunResult result;
+  std::unique_ptr<FileLock> lock;  // the run's lock (RunOptions::lock), held while the session lives
   std::unique_ptr<CsvSink> trace;
 
   double dt;
@@ -126,6 +148,7 @@ struct Session::Impl {
     // Everything that can be refused is checked before the first byte is written.
     control::validate(p.reward);
     ensureWritableDirectory(options.out_dir);
+    if (options.lock) lock = lockRunDirectory(options.out_dir);
     // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
     for (const char* stale : {store::RunRecord::kCompleteFile, store::RunRecord::kDivergedFile, "trace.csv",
                               "trace.csv.tmp", "video.mp4"}) {

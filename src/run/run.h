@@ -22,6 +22,10 @@ struct RunOptions {
   bool progress = false;  // a progress bar on stderr
   // Format trace.csv on a second thread (record.h): for a single run; batches keep every core busy with runs.
   bool background_trace = false;
+  // Take the run's lock (store::runLockPath of out_dir's parent and name, the lock a batch takes for its runs) for
+  // as long as the run is open, and refuse to start when another process holds it. false only for a caller that
+  // holds that lock already (a batch).
+  bool lock = true;
 };
 
 struct RunResult {

@@ -299,6 +299,44 @@ TEST(Cli, TwoBatchesStartedTogetherNeverBothRun) {
   }
 }
 
+// Two runs into one directory: the second is refused at once, naming the directory, and touches none of the
+// first's files, which completes as if alone. The same lock keeps a lone run out of a batch's run directory.
+TEST(Cli, TwoRunsIntoOneDirectoryNeverBothRun) {
+  const fs::path d = tempDir("two_runs");
+  const fs::path out = d / "c";
+  const std::string first = std::string(GSO_EXE) + " run " + kScenes +
+                            "sphere_homeokinetic.yaml --duration 20m --out " + out.string() + " > " +
+                            (d / "first.log").string() + " 2>&1; echo $? > " + (d / "first.rc").string();
+  const std::string second =
+      std::string(GSO_EXE) + " run " + kScenes + "sphere_sine.yaml --duration 5m --out " + out.string();
+  // The second starts once the first has written its trace's first rows, and must be refused before the first ends.
+  auto waitFor = [](const fs::path& file) {  // at most 10 s
+    return "i=0; while [ ! -e " + file.string() + " ] && [ $i -lt 1000 ]; do sleep 0.01; i=$((i+1)); done; ";
+  };
+  const Result r = shell("(" + first + ") & " + waitFor(out / "trace.csv.tmp") + second + "; echo \"second=$?\"; wait");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("second=2")) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("is being written by another run")) << r.output;
+  EXPECT_EQ(readFile(d / "first.rc"), "0\n") << readFile(d / "first.log");
+  EXPECT_EQ(nlohmann::json::parse(readFile(out / "meta.json"))["scene"]["name"], "sphere_homeokinetic");
+  const Result again =
+      gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 20m --out " + (d / "alone").string());
+  ASSERT_EQ(again.status, 0) << again.output;
+  EXPECT_EQ(readFile(out / "trace.csv"), readFile(d / "alone" / "trace.csv")) << "the first run was not disturbed";
+
+  // A lone run into a batch's run directory while the batch holds it.
+  const fs::path batch = d / "batch";
+  const std::string b = std::string(GSO_EXE) + " batch " + kScenes +
+                        "sphere_homeokinetic.yaml --runs 1 --set duration=20m --out " + batch.string() + " > " +
+                        (d / "batch.log").string() + " 2>&1; echo $? > " + (d / "batch.rc").string();
+  const Result rb =
+      shell("(" + b + ") & " + waitFor(batch / "run-000" / "trace.csv.tmp") + second.substr(0, second.find(" --out ")) +
+            " --out " + (batch / "run-000").string() + "; echo \"lone=$?\"; wait");
+  ASSERT_EQ(rb.status, 0) << rb.output;
+  EXPECT_THAT(rb.output, HasSubstr("lone=2")) << rb.output;
+  EXPECT_EQ(readFile(d / "batch.rc"), "0\n") << readFile(d / "batch.log");
+}
+
 // Issue 25, item 8: messages name what was given, whole but at most about 80 characters of it, and say what is
 // wrong with it.
 TEST(Cli, MessagesNameWhatWasGivenInFewWords) {

@@ -208,6 +208,22 @@ def test_a_simulation_refuses_bad_motors_and_records_only_when_closed(tmp_path):
     assert json.loads((tmp_path / "c" / "error.json").read_text())["driver"] == "external"
 
 
+def test_two_simulations_never_write_one_directory(tmp_path):
+    out = str(tmp_path / "s")
+    first = gso.Simulation(SINE, duration="1s", out=out)
+    first.step([0.1, 0.0, 0.0])
+    with pytest.raises(gso.Error, match="is being written by another run"):
+        gso.Simulation(SINE, duration="1s", out=out)
+    with pytest.raises(gso.Error, match="is being written by another run"):
+        gso.run(SINE, duration="1s", out=out)
+    while not first.done:
+        first.step([0.1, 0.0, 0.0])
+    run = first.close()
+    assert len(run.trace) == 50, "the first run was not disturbed"
+    with gso.Simulation(SINE, duration="1s", out=out) as again:  # its lock went with it
+        again.step([0.0, 0.0, 0.0])
+
+
 def test_importing_gso_loads_no_video_library_until_a_frame_is_drawn(tmp_path):
     # In a fresh interpreter: what /proc/self/maps holds after `import gso`, then after the first frame.
     probe = f"""
@@ -326,7 +342,9 @@ def test_the_environments_follow_the_gymnasium_api(tmp_path):
     assert obs.shape == (17,) and not terminated and not truncated
     barrel.close()  # an episode cut short is recorded as far as it went
     assert gso.open_run(reset_info["dir"]).summary["simulated_time"] == pytest.approx(0.02)
-    assert [p.name for p in (tmp_path / "barrel").iterdir()] == [Path(reset_info["dir"]).name], "no probe left"
+    # Besides the episodes only the run locks' directory (.locks, beside every run gso writes).
+    entries = [p.name for p in (tmp_path / "barrel").iterdir() if p.name != ".locks"]
+    assert entries == [Path(reset_info["dir"]).name], "no probe left"
     own = SphereEnv(duration="0.1s")
     own.reset()
     own.close()
