@@ -14,6 +14,7 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/file_lock.h"
 #include "run/scenes.h"
 #include "store/csv.h"
 #include "store/json_file.h"
@@ -214,10 +215,24 @@ SweepResult runSweep(const SweepOptions& o) {
   const PreparedSweep p = prepareSweep(o);
   const fs::path dir(o.out_dir);
   ensureWritableDirectory(o.out_dir);
+  ensureWritableDirectory((dir / store::kLockDir).string());
+  // As a batch's (batch.cpp, createDirectory): every gso process working on the sweep holds its lock shared until it
+  // is done, and the record is replaced only under the lock held alone, so two sweeps never both run in one place.
+  FileLock lock(store::sweepLockPath(o.out_dir), FileLock::Mode::Shared);
+  if (!lock.locked()) {
+    throw UserError(fmt::format("'{}': another gso process is replacing its sweep record; try again", o.out_dir));
+  }
   const std::string text = p.record.toJson().dump(2) + "\n";
   const fs::path record_file = dir / store::SweepRecord::kFile;
   if (!createFileExclusively(record_file.string(), text) && checkSameSweep(dir, p.record)) {
+    if (!lock.change(FileLock::Mode::Exclusive)) {
+      throw UserError(
+          fmt::format("'{}' holds a different sweep that another gso process is running; wait for it, or "
+                      "use another output directory",
+                      o.out_dir));
+    }
     writeFileAtomically(record_file.string(), text);
+    lock.change(FileLock::Mode::Shared);
   }
 
   const std::vector<std::string> stale{(dir / kRunsTable).string(), (dir / kCellsTable).string()};

@@ -20,4 +20,8 @@ std::string batchLockPath(const std::string& batch_dir) {
   return (std::filesystem::path(batch_dir) / kLockDir / "batch").string();
 }
 
+std::string sweepLockPath(const std::string& sweep_dir) {
+  return (std::filesystem::path(sweep_dir) / kLockDir / "sweep").string();
+}
+
 }  // namespace gso::store

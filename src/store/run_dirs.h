@@ -17,5 +17,7 @@ std::string runLockPath(const std::string& batch_dir, const std::string& run_nam
 // The batch's own lock (DIR/.locks/batch): held shared by every process that runs the batch, alone by one that
 // replaces its record.
 std::string batchLockPath(const std::string& batch_dir);
+// The sweep's own lock (DIR/.locks/sweep), held the same way by every process that runs the sweep.
+std::string sweepLockPath(const std::string& sweep_dir);
 
 }  // namespace gso::store

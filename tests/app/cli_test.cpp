@@ -299,6 +299,27 @@ TEST(Cli, TwoBatchesStartedTogetherNeverBothRun) {
   }
 }
 
+// Two different sweeps started into one directory: the second is refused at once and the first completes with its
+// own record; the same sweep started twice (as shards do) is not refused.
+TEST(Cli, TwoDifferentSweepsIntoOneDirectoryNeverBothRun) {
+  const fs::path d = tempDir("two_sweeps");
+  const fs::path out = d / "sx";
+  const std::string sweep = std::string(GSO_EXE) + " sweep " + kScenes +
+                            "sphere_homeokinetic.yaml --runs 2 --jobs 1 --set duration=20m --out " + out.string();
+  const Result r = shell("(" + sweep + " --grid robot.shell_mass=0.3,0.4 > " + (d / "a.log").string() +
+                         " 2>&1; echo $? > " + (d / "a.rc").string() + ") & i=0; while [ ! -e " +
+                         (out / "sweep.json").string() + " ] && [ $i -lt 1000 ]; do sleep 0.01; i=$((i+1)); done; " +
+                         sweep + " --grid robot.shell_mass=0.3,0.5; echo \"second=$?\"; wait");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("second=2")) << r.output;
+  EXPECT_THAT(r.output, AnyOf(HasSubstr("holds a different sweep that another gso process is running"),
+                              HasSubstr("holds a different sweep (")))
+      << r.output;
+  EXPECT_EQ(readFile(d / "a.rc"), "0\n") << readFile(d / "a.log");
+  EXPECT_THAT(readFile(out / "sweep.json"), HasSubstr("0.4"));
+  EXPECT_FALSE(fs::exists(out / "robot.shell_mass=0.5")) << "no cell of the refused sweep";
+}
+
 // Two runs into one directory: the second is refused at once, naming the directory, and touches none of the
 // first's files, which completes as if alone. The same lock keeps a lone run out of a batch's run directory.
 TEST(Cli, TwoRunsIntoOneDirectoryNeverBothRun) {
