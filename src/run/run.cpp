@@ -56,19 +56,27 @@ struct Moments {
 };
 
 // The lock a run directory DIR/NAME is written under, DIR/.locks/NAME (the path a batch DIR locks its run NAME by),
-// taken without waiting. Throws UserError naming the directory when another process holds it.
+// taken without waiting; where DIR is not writable (a run directory at the top of a read-only tree, where no batch
+// can be either), DIR/NAME/.lock. Throws UserError naming the directory when another process holds it.
 std::unique_ptr<FileLock> lockRunDirectory(const std::string& out_dir) {
   namespace fs = std::filesystem;
   fs::path dir = fs::absolute(fs::path(out_dir)).lexically_normal();
   if (dir.filename().empty()) dir = dir.parent_path();
   const fs::path parent = dir.parent_path();
-  ensureWritableDirectory((parent / store::kLockDir).string());
-  auto lock = std::make_unique<FileLock>(store::runLockPath(parent.string(), dir.filename().string()));
+  std::string path = store::runLockPath(parent.string(), dir.filename().string());
+  std::unique_ptr<FileLock> lock;
+  try {
+    ensureWritableDirectory((parent / store::kLockDir).string());
+    lock = std::make_unique<FileLock>(path);
+  } catch (const UserError&) {
+    path = (dir / ".lock").string();
+    lock = std::make_unique<FileLock>(path);
+  }
   if (!lock->locked()) {
     throw UserError(
         fmt::format("{} is being written by another run (its lock {} is held): wait for that run to end, "
                     "or give another output directory",
-                    quoteValue(out_dir), quoteValue(store::runLockPath(parent.string(), dir.filename().string()))));
+                    quoteValue(out_dir), quoteValue(path)));
   }
   return lock;
 }

@@ -356,6 +356,13 @@ TEST(Cli, TwoRunsIntoOneDirectoryNeverBothRun) {
   ASSERT_EQ(rb.status, 0) << rb.output;
   EXPECT_THAT(rb.output, HasSubstr("lone=2")) << rb.output;
   EXPECT_EQ(readFile(d / "batch.rc"), "0\n") << readFile(d / "batch.log");
+
+  // Where the parent cannot hold .locks (here a file of that name; a read-only parent alike), the run locks itself.
+  fs::create_directories(d / "ro");
+  std::ofstream(d / "ro" / ".locks") << "";
+  const Result fallback = gso("run " + kScenes + "sphere_sine.yaml --duration 2s --out " + (d / "ro" / "c").string());
+  ASSERT_EQ(fallback.status, 0) << fallback.output;
+  EXPECT_TRUE(fs::exists(d / "ro" / "c" / ".lock"));
 }
 
 // Issue 25, item 8: messages name what was given, whole but at most about 80 characters of it, and say what is
