@@ -265,7 +265,7 @@ SweepOptions readSweepRecord(const std::string& dir) {
   return o;
 }
 
-SweepResult mergeSweep(const std::string& dir) {
+void requireCompleteSweep(const std::string& dir) {
   const SweepOptions o = readSweepRecord(dir);
   const std::vector<SweepCell> cells = sweepCells(o.grid);
   std::vector<MissingRun> missing;
@@ -284,6 +284,12 @@ SweepResult mergeSweep(const std::string& dir) {
                                          o.runs * static_cast<long long>(cells.size()));
     throw IncompleteError(what, std::move(missing));
   }
+}
+
+SweepResult mergeSweep(const std::string& dir) {
+  requireCompleteSweep(dir);
+  const SweepOptions o = readSweepRecord(dir);
+  const std::vector<SweepCell> cells = sweepCells(o.grid);
   SweepResult r;
   r.cells = static_cast<long long>(cells.size());
   for (const SweepCell& c : cells) {

@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "campaign/batch.h"
 #include "campaign/sweep.h"
 #include "paper/analysis.h"
 #include "store/records.h"
@@ -65,6 +66,32 @@ TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
   ASSERT_EQ(stats.size(), 2 * store::barrelMetrics().size());
   EXPECT_EQ(stats[0].metric, "first_sustained_rolling_s");
   EXPECT_EQ(stats[0].values.at("controller.c_init"), "1");
+}
+
+// An incomplete sweep is refused as gso merge refuses it, naming the missing runs, and no table is written.
+TEST(Sweep, TheBarrelTablesRefuseAnIncompleteSweep) {
+  const fs::path d = testing_support::freshDir("gso_barrel_study_", "incomplete");
+  const std::string scene = writeScene(d,
+                                       "robot: {type: barrel, range: 0.3, shell_mass: 1}\n"
+                                       "controller: {type: homeokinetic, model_s: none}\n"
+                                       "duration: 5s\n");
+  campaign::SweepOptions o;
+  o.scene_file = scene;
+  o.grid = {campaign::parseGridAxis("controller.c_init=1,0.5")};
+  o.runs = 2;
+  o.out_dir = (d / "out").string();
+  campaign::runSweep(o);
+  fs::remove(d / "out" / "controller.c_init=0.5" / "run-001" / "meta.json");
+  try {
+    writeBarrelStudyTables(o.out_dir);
+    FAIL() << "an incomplete sweep was analysed";
+  } catch (const campaign::IncompleteError& e) {
+    EXPECT_NE(std::string(e.what()).find("1 of 4 runs are not done"), std::string::npos) << e.what();
+    ASSERT_EQ(e.missing().size(), 1u);
+    EXPECT_NE(e.missing()[0].dir.find("controller.c_init=0.5/run-001"), std::string::npos) << e.missing()[0].dir;
+  }
+  EXPECT_FALSE(fs::exists(d / "out" / "barrel_runs.csv"));
+  EXPECT_FALSE(fs::exists(d / "out" / "barrel_cells.csv"));
 }
 
 }  // namespace
