@@ -103,7 +103,9 @@ long long frameCount(const render::VideoParams& v, double t_start, double t_end)
 namespace {
 
 // What is filmed: video.start to video.end within what is recorded, from `first` (the first row: output.trace_from
-// before the run) to `last` (the last row: the run's duration before the run), and how many frames that takes.
+// before the run) to `last` (the last row: the run's duration before the run), and how many frames that takes. A
+// video.end past the run's `duration` is refused, as a video.start past its end is; one within the duration but
+// after the last row (rows are kept every output.trace_every control steps) films to the last row.
 // `recorded` and `rows` name the two in messages ("the run" and "the trace" before it, "the recording" after).
 // The renderer's and the encoder's settings are checked first.
 struct FilmingWindow {
@@ -111,10 +113,14 @@ struct FilmingWindow {
   long long frames = 0;
 };
 
-FilmingWindow filmingWindow(const render::VideoParams& v, double first, double last, const char* recorded,
-                            const char* rows) {
+FilmingWindow filmingWindow(const render::VideoParams& v, double first, double last, double duration,
+                            const char* recorded, const char* rows) {
   render::validate(v.render);
   render::checkVideoSettings(v.fps, v.render.width, v.render.height, v.encoder);
+  if (v.end > duration + 1e-9) {
+    throw UserError(
+        fmt::format("video.end = {} s is after the end of {} ({} s); 0 films to the end", v.end, recorded, duration));
+  }
   FilmingWindow w;
   w.end = v.end > 0 ? std::min(v.end, last) : last;
   if (v.start > w.end) {
@@ -137,7 +143,7 @@ FilmingWindow filmingWindow(const render::VideoParams& v, double first, double l
 }  // namespace
 
 void checkFilming(const SceneParams& p) {
-  filmingWindow(p.video, p.output.trace_from, p.duration, "the run", "the trace");
+  filmingWindow(p.video, p.output.trace_from, p.duration, p.duration, "the run", "the trace");
 }
 
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video) {
@@ -168,7 +174,8 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
-  const FilmingWindow window = filmingWindow(v, rec.t.front(), rec.t.back(), "the recording", "the recording");
+  const FilmingWindow window =
+      filmingWindow(v, rec.t.front(), rec.t.back(), p.duration, "the recording", "the recording");
   const double t_start = window.start;
   const long long frames = window.frames;
 

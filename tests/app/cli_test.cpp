@@ -655,6 +655,19 @@ TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
   EXPECT_THAT(r.output,
               HasSubstr("video.end = 0.5 s is before the first row of the recording (1 s, output.trace_from)"));
   EXPECT_FALSE(fs::exists(d / "early.mp4"));
+  // Past the run's end is refused as video.start past it is; up to it films to the last row (2.98 s).
+  r = gso("render " + (d / "run").string() + " --set video.end=4 --out " + (d / "late.mp4").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("video.end = 4 s is after the end of the recording (3 s); 0 films to the end"));
+  EXPECT_FALSE(fs::exists(d / "late.mp4"));
+  r = gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 3s --set video.end=4 --video --out " +
+          (d / "late").string() + kSmallVideo);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("video.end = 4 s is after the end of the run (3 s)"));
+  EXPECT_FALSE(fs::exists(d / "late" / "trace.csv"));
+  r = gso("render " + (d / "run").string() + " --set video.end=3 --out " + (d / "whole.mp4").string() + kSmallVideo);
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_EQ(ffprobe(d / "whole.mp4"), "h264,320,240,2.000000,20\n");
 }
 
 // A trace edited by hand or damaged: gso render says which row is wrong, and films nothing.
