@@ -265,8 +265,8 @@ SweepOptions readSweepRecord(const std::string& dir) {
   return o;
 }
 
-void requireCompleteSweep(const std::string& dir) {
-  const SweepOptions o = readSweepRecord(dir);
+void requireCompleteSweep(const SweepOptions& o) {
+  const std::string& dir = o.out_dir;
   const std::vector<SweepCell> cells = sweepCells(o.grid);
   std::vector<MissingRun> missing;
   for (const SweepCell& c : cells) {
@@ -287,8 +287,8 @@ void requireCompleteSweep(const std::string& dir) {
 }
 
 SweepResult mergeSweep(const std::string& dir) {
-  requireCompleteSweep(dir);
   const SweepOptions o = readSweepRecord(dir);
+  requireCompleteSweep(o);
   const std::vector<SweepCell> cells = sweepCells(o.grid);
   SweepResult r;
   r.cells = static_cast<long long>(cells.size());

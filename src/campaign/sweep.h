@@ -59,8 +59,8 @@ SweepOptions readSweepRecord(const std::string& dir);
 // Writes every cell's summaries and the sweep's tables once every run is done; throws IncompleteError naming
 // the missing runs otherwise, and writes nothing.
 SweepResult mergeSweep(const std::string& dir);
-// Throws IncompleteError listing every run of the sweep in `dir` that is neither complete nor failed (what gso merge
-// refuses to summarise, and what a study of the sweep must not skip unnamed).
-void requireCompleteSweep(const std::string& dir);
+// Throws IncompleteError listing every run of the sweep `o` (as readSweepRecord reads it) that is neither complete
+// nor failed: what gso merge refuses to summarise, and what a study of the sweep must not skip unnamed.
+void requireCompleteSweep(const SweepOptions& o);
 
 }  // namespace gso::campaign

@@ -50,7 +50,7 @@ double measure(const BarrelAnalysis& a, store::Metric m, double duration) {
 
 long long writeBarrelStudyTables(const std::string& dir) {
   // An incomplete sweep is refused as gso merge refuses it (exit 3, the missing runs named), not analysed in part.
-  campaign::requireCompleteSweep(dir);
+  campaign::requireCompleteSweep(campaign::readSweepRecord(dir));
   const store::SweepRecord o = store::SweepRecord::read(dir);
   const std::vector<store::SweepCell> cells = campaign::sweepCells(o.grid);
   const std::vector<store::Metric>& metrics = store::barrelMetrics();

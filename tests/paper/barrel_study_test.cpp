@@ -30,20 +30,26 @@ std::vector<std::string> lines(const std::string& text) {
   return v;
 }
 
-// gso analyse barrel on a real (short) Barrel sweep: one row per run with the analysis's own numbers, and
-// cells.csv's layout for the cells, which gso figure sweep reads.
-TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
-  const fs::path d = testing_support::freshDir("gso_barrel_study_", "barrel");
-  const std::string scene = writeScene(d,
-                                       "robot: {type: barrel, range: 0.3, shell_mass: 1}\n"
-                                       "controller: {type: homeokinetic, model_s: none}\n"
-                                       "duration: 30s\n");
+// A Barrel sweep over c_init = 1, 0.5 of 2 runs each and `duration`, run into d/out.
+campaign::SweepOptions barrelSweep(const fs::path& d, const std::string& duration) {
   campaign::SweepOptions o;
-  o.scene_file = scene;
+  o.scene_file = writeScene(d,
+                            "robot: {type: barrel, range: 0.3, shell_mass: 1}\n"
+                            "controller: {type: homeokinetic, model_s: none}\n"
+                            "duration: " +
+                                duration + "\n");
   o.grid = {campaign::parseGridAxis("controller.c_init=1,0.5")};
   o.runs = 2;
   o.out_dir = (d / "out").string();
   campaign::runSweep(o);
+  return o;
+}
+
+// gso analyse barrel on a real (short) Barrel sweep: one row per run with the analysis's own numbers, and
+// cells.csv's layout for the cells, which gso figure sweep reads.
+TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
+  const fs::path d = testing_support::freshDir("gso_barrel_study_", "barrel");
+  const campaign::SweepOptions o = barrelSweep(d, "30s");
   EXPECT_EQ(writeBarrelStudyTables(o.out_dir), 4);
   const auto runs = lines(readFile(d / "out" / "barrel_runs.csv"));
   ASSERT_EQ(runs.size(), 5u);
@@ -71,16 +77,7 @@ TEST(Sweep, BarrelTablesHoldEachRunsMeasuresAndTheCellsStatistics) {
 // An incomplete sweep is refused as gso merge refuses it, naming the missing runs, and no table is written.
 TEST(Sweep, TheBarrelTablesRefuseAnIncompleteSweep) {
   const fs::path d = testing_support::freshDir("gso_barrel_study_", "incomplete");
-  const std::string scene = writeScene(d,
-                                       "robot: {type: barrel, range: 0.3, shell_mass: 1}\n"
-                                       "controller: {type: homeokinetic, model_s: none}\n"
-                                       "duration: 5s\n");
-  campaign::SweepOptions o;
-  o.scene_file = scene;
-  o.grid = {campaign::parseGridAxis("controller.c_init=1,0.5")};
-  o.runs = 2;
-  o.out_dir = (d / "out").string();
-  campaign::runSweep(o);
+  const campaign::SweepOptions o = barrelSweep(d, "5s");
   fs::remove(d / "out" / "controller.c_init=0.5" / "run-001" / "meta.json");
   try {
     writeBarrelStudyTables(o.out_dir);
