@@ -86,11 +86,10 @@ const gso::run::ShippedScenes& shippedScenes() {
   return scenes;
 }
 
-// The scene a run's meta.json records, as `gso render` rebuilds it.
-std::unique_ptr<gso::Scene> sceneOfRun(const fs::path& meta_file) {
-  const nlohmann::json params = gso::store::completeRunParams(meta_file);
+// The scene a complete run's record gives, as `gso render` rebuilds it.
+std::unique_ptr<gso::Scene> sceneOfRun(const gso::store::RunRecord& record, const fs::path& run_dir) {
   auto scene = gso::run::newScene();
-  scene->table.loadYamlString(params.dump(), meta_file.string());
+  scene->table.loadYamlString(record.params.dump(), (run_dir / gso::store::RunRecord::kCompleteFile).string());
   return scene;
 }
 
@@ -126,9 +125,9 @@ py::tuple readTraceArray(const std::string& file) {
 
 // For every column of the run's trace: (name, unit, meaning), from the schema its scene gives.
 std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(const std::string& run_dir) {
-  const fs::path meta = fs::path(run_dir) / gso::store::RunRecord::kCompleteFile;
-  const auto scene = sceneOfRun(meta);
-  const bool external = gso::store::RunRecord::read(meta).driver == "external";
+  const gso::store::RunRecord record = gso::store::requireCompleteRun(run_dir);
+  const auto scene = sceneOfRun(record, run_dir);
+  const bool external = record.driver == "external";
   std::vector<std::tuple<std::string, std::string, std::string>> out;
   const gso::run::RecordSchema schema =
       gso::run::traceSchema(*scene, external ? gso::run::Driver::External : gso::run::Driver::Scene);
@@ -138,14 +137,12 @@ std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(cons
   return out;
 }
 
+// The run's record, as the one check of a run's files finds it (a trace cut short or another run's is refused); a
+// diverged run's error.json.
 std::string runRecordJson(const std::string& run_dir) {
-  const fs::path meta = fs::path(run_dir) / gso::store::RunRecord::kCompleteFile;
-  if (!fs::exists(meta)) {
-    const fs::path error = fs::path(run_dir) / gso::store::RunRecord::kDivergedFile;
-    if (fs::exists(error)) return gso::store::RunRecord::read(error).toJson().dump();
-    throw gso::UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
-  }
-  return gso::store::RunRecord::read(meta).toJson().dump();
+  const gso::store::RunCheck check = gso::store::checkRunFiles(run_dir);
+  if (check.state == gso::store::RunCheck::State::Failed) return check.record->toJson().dump();
+  return gso::store::requireCompleteRun(run_dir).toJson().dump();
 }
 
 // What the command line's `gso run` does with --set, --seed and --duration, then the run itself.

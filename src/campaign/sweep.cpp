@@ -277,6 +277,20 @@ void requireCompleteSweep(const SweepOptions& o) {
       }
       continue;
     }
+    // The cell's batch must be the one the sweep runs there (its scene, overrides with the cell's values, runs and
+    // seed0), as gso sweep refuses a directory holding another: a batch run there by hand is not the cell.
+    store::BatchRecord wanted;
+    wanted.scene_file = recordedScenePath(b.scene_file);
+    wanted.overrides = b.overrides;
+    wanted.runs = b.runs;
+    wanted.seed0 = b.seed0;
+    const std::vector<std::string> diffs = store::BatchRecord::read(b.out_dir).differencesFrom(wanted);
+    if (!diffs.empty()) {
+      throw UserError(
+          fmt::format("'{}' holds a batch that is not the sweep's cell {} ({}: {}); remove it and run the "
+                      "sweep again to run the cell",
+                      b.out_dir, c.dir, store::BatchRecord::kFile, fmt::join(diffs, "; ")));
+    }
     for (MissingRun& m : missingRuns(readBatchRecord(b.out_dir))) missing.push_back(std::move(m));
   }
   if (!missing.empty()) {

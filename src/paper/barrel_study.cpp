@@ -70,8 +70,7 @@ long long writeBarrelStudyTables(const std::string& dir) {
     std::vector<std::vector<double>> columns(metrics.size());
     for (long long i = 0; i < o.runs; ++i) {
       const fs::path run = fs::path(dir) / cell.dir / store::runDirName(i, o.runs);
-      const fs::path meta = run / store::RunRecord::kCompleteFile;
-      if (!fs::exists(meta) || store::RunRecord::read(meta).status != store::RunStatus::Complete) continue;
+      if (store::checkRunFiles(run).state != store::RunCheck::State::Complete) continue;  // diverged
       const BarrelAnalysis a = analyseBarrelRun(run.string());
       const double duration = a.roll_smooth.empty() ? 0.0 : a.timing.rowInterval() * (a.roll_smooth.size() - 1);
       fmt::format_to(r, "{}{},{}", prefix, i, o.seed0 + i);

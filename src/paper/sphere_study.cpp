@@ -57,12 +57,15 @@ Group readGroup(const fs::path& batch_dir) {
     g.squash = r->value("squash", false);
   }
   for (long long i = 0; i < runs; ++i) {
-    const fs::path meta_file = batch_dir / store::runDirName(i, runs) / store::RunRecord::kCompleteFile;
-    const store::RunRecord meta = store::RunRecord::read(meta_file);
-    if (meta.status != store::RunStatus::Complete) {
-      throw UserError(
-          fmt::format("'{}': the run is not complete: rerun bench/sphere-study, which resumes", meta_file.string()));
+    const fs::path run_dir = batch_dir / store::runDirName(i, runs);
+    const fs::path meta_file = run_dir / store::RunRecord::kCompleteFile;
+    const store::RunCheck check = store::checkRunFiles(run_dir);
+    if (check.state != store::RunCheck::State::Complete) {
+      throw UserError(fmt::format("'{}': the run is not complete ({}): rerun bench/sphere-study, which resumes",
+                                  run_dir.string(),
+                                  check.state == store::RunCheck::State::Failed ? "it diverged" : check.reason));
     }
+    const store::RunRecord& meta = *check.record;
     const store::RunSummary& s = meta.summary;
     if (!s.slip_fraction || !s.airborne_fraction || !s.mean_slip_power || !s.spin_fraction) {
       throw UserError(

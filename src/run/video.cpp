@@ -149,11 +149,9 @@ void checkFilming(const SceneParams& p) {
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video) {
   const fs::path dir(run_dir);
   const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
-  if (!fs::exists(meta_file)) {
-    throw UserError("'" + run_dir + "' holds no complete run (no meta.json; run it with gso run first)");
-  }
-  if (!fs::exists(dir / "trace.csv")) throw UserError("'" + run_dir + "' has meta.json but no trace.csv");
-  const nlohmann::json params = store::completeRunParams(meta_file);
+  // The one check of a run's files against its record: a trace cut short, with rows dropped, or another run's is
+  // refused, not filmed.
+  const nlohmann::json params = store::requireCompleteRun(dir).params;
   const auto scene = newScene();
   scene->table.loadYamlString(params.dump(), meta_file.string());
   // Filming never changes the run: only video.* keys may be set (robot.type=barrel would draw another robot).

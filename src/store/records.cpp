@@ -203,16 +203,6 @@ RunRecord RunRecord::fromJson(const Json& j, const fs::path& file) {
 
 RunRecord RunRecord::read(const fs::path& file) { return fromJson(readJsonFile(file), file); }
 
-Json completeRunParams(const fs::path& meta_file) {
-  const Json j = readJsonFile(meta_file);
-  const Fields f(j, meta_file, "the run's record");
-  if (f.at("status") != "complete") {
-    throw UserError(fmt::format("{}: not the record of a complete gso run (status {})", meta_file.string(),
-                                f.at("status").is_null() ? "missing" : f.at("status").dump()));
-  }
-  return f.object("params");
-}
-
 // --- the completeness check
 
 namespace {
@@ -243,18 +233,34 @@ std::string completeProblem(const fs::path& run_dir, const Json& meta) {
   return "";
 }
 
-}  // namespace
+// The record in `file`, or why it cannot be read; nothing when there is no such file.
+std::optional<Json> recordIn(const fs::path& file, std::string& problem) {
+  std::error_code ec;
+  if (fs::symlink_status(file, ec).type() == fs::file_type::not_found) return std::nullopt;
+  try {
+    return readJsonFile(file);
+  } catch (const UserError& e) {
+    problem = fmt::format("its {} is damaged: {}", file.filename().string(), e.what());
+    return std::nullopt;
+  }
+}
 
-RunCheck checkRun(const fs::path& run_dir, const Json& params) {
+RunCheck check(const fs::path& run_dir, const Json* params) {
   RunCheck c;
   const fs::path meta_file = run_dir / RunRecord::kCompleteFile;
-  const std::optional<Json> meta = readJsonFileIfValid(meta_file);
-  if (meta && meta->value("status", "") == "complete") {
+  std::string problem;
+  const std::optional<Json> meta = recordIn(meta_file, problem);
+  if (meta || !problem.empty()) {
     c.had_complete_record = true;
-    if (meta->value("params", Json()) != params) {
-      c.reason = "its meta.json is from other parameters";
-    } else if (std::string problem = completeProblem(run_dir, *meta); !problem.empty()) {
+    if (!meta) {
       c.reason = std::move(problem);
+    } else if (meta->value("status", Json()) != "complete") {
+      c.reason = fmt::format("its meta.json is damaged: status {}, not \"complete\"",
+                             meta->value("status", Json()).is_null() ? "missing" : meta->at("status").dump());
+    } else if (params && meta->value("params", Json()) != *params) {
+      c.reason = "its meta.json is from other parameters";
+    } else if (std::string p = completeProblem(run_dir, *meta); !p.empty()) {
+      c.reason = std::move(p);
     } else {
       try {
         c.record = RunRecord::fromJson(*meta, meta_file);
@@ -266,8 +272,8 @@ RunCheck checkRun(const fs::path& run_dir, const Json& params) {
     return c;
   }
   const fs::path error_file = run_dir / RunRecord::kDivergedFile;
-  if (const std::optional<Json> err = readJsonFileIfValid(error_file)) {
-    if (err->value("params", Json()) != params) {
+  if (const std::optional<Json> err = recordIn(error_file, problem)) {
+    if (params && err->value("params", Json()) != *params) {
       c.reason = "its error.json is from other parameters";
       return c;
     }
@@ -279,9 +285,30 @@ RunCheck checkRun(const fs::path& run_dir, const Json& params) {
     }
     return c;
   }
+  if (!problem.empty()) {
+    c.reason = std::move(problem);
+    return c;
+  }
   std::error_code ec;
   c.reason = fs::exists(run_dir, ec) ? "not finished (no meta.json or error.json)" : "not run";
   return c;
+}
+
+}  // namespace
+
+RunCheck checkRun(const fs::path& run_dir, const Json& params) { return check(run_dir, &params); }
+
+RunCheck checkRunFiles(const fs::path& run_dir) { return check(run_dir, nullptr); }
+
+RunRecord requireCompleteRun(const fs::path& run_dir) {
+  RunCheck c = checkRunFiles(run_dir);
+  if (c.state == RunCheck::State::Complete) return std::move(*c.record);
+  if (c.state == RunCheck::State::Failed) {
+    throw UserError(fmt::format("'{}' holds a run that diverged at t = {} s ({}), not a complete run", run_dir.string(),
+                                c.record->time, c.record->error));
+  }
+  throw UserError(fmt::format("'{}' holds no complete run: {}{}", run_dir.string(), c.reason,
+                              c.had_complete_record ? "; run it again" : " (run it with gso run first)"));
 }
 
 // --- Statistic

@@ -103,22 +103,23 @@ struct RunRecord {
   static RunRecord read(const std::filesystem::path& file);
 };
 
-// The parameters of the complete run whose meta.json this is (what filming and the trace's timing read): only
-// its status and params are required, so a run of any gso version can be filmed. Throws UserError.
-Json completeRunParams(const std::filesystem::path& meta_file);
-
-// What a run directory holds, checked against the parameters it should have been run with: the one
-// completeness check of gso. Complete: meta.json says complete with those parameters, its summary has the
-// hash it records and trace.csv the size and hash. Failed: error.json with those parameters. Missing: anything
-// else, with why.
+// What a run directory holds, checked against its record: the one check of a run's files, which filming, reading
+// (gso.open_run), merging, resuming and analysing all make. Complete: meta.json says complete, its summary has the
+// hash it records and trace.csv the size and hash (so a trace cut short, with rows dropped or swapped for another
+// run's, is never taken for the run). Failed: a readable error.json. Missing: anything else, with why (a damaged
+// meta.json or error.json is named as damaged, with what is wrong).
 struct RunCheck {
   enum class State { Complete, Failed, Missing } state = State::Missing;
   std::optional<RunRecord> record;  // the run's meta.json or error.json, when Complete or Failed
   std::string reason;               // when Missing
-  // Only for Missing: a complete meta.json that is stale or damaged (a batch says why it runs it again).
+  // Only for Missing: there is a meta.json, but stale or damaged (a batch says why it runs the run again).
   bool had_complete_record = false;
 };
+RunCheck checkRunFiles(const std::filesystem::path& run_dir);
+// checkRunFiles, and the record's parameters must be `params` (what a batch or sweep should have run).
 RunCheck checkRun(const std::filesystem::path& run_dir, const Json& params);
+// The record of the complete run in run_dir, by checkRunFiles; else UserError naming the directory and why.
+RunRecord requireCompleteRun(const std::filesystem::path& run_dir);
 
 // A statistic over runs, as summary.json and cells.csv hold it: no mean without a run, no std below two.
 struct Statistic {

@@ -5,6 +5,7 @@
 #include "support/test_files.h"
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -36,6 +37,26 @@ const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
 
 // A double as gso writes it (shortest form that reads back the same), via the JSON library's writer.
 std::string fmt(double v) { return nlohmann::json(v).dump(); }
+
+// The 64-bit FNV-1a hash of text as 16 lower-case hex digits, computed here as the record's check should.
+std::string fnv1a64(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// meta.json of run_dir rewritten to record `trace` as its trace.csv, as if the run had written it.
+void vouchFor(const fs::path& run_dir, const std::string& trace) {
+  nlohmann::json meta = nlohmann::json::parse(readFile(run_dir / "meta.json"));
+  meta["trace"]["bytes"] = trace.size();
+  meta["trace"]["fnv1a64"] = fnv1a64(trace);
+  std::ofstream(run_dir / "meta.json", std::ios::binary) << meta.dump(2) << "\n";
+}
 
 TEST(Run, WritesTraceAndMetadata) {
   const fs::path d = tempDir("run");
@@ -390,6 +411,7 @@ TEST(Cli, MessagesNameWhatWasGivenInFewWords) {
   const size_t last = trace.rfind('\n', trace.size() - 2) + 1;
   trace = trace.substr(0, last) + "1e300" + trace.substr(trace.find(',', last));
   std::ofstream(d / "run" / "trace.csv", std::ios::binary) << trace;
+  vouchFor(d / "run", trace);
   r = gso("render " + (d / "run").string());
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("would take 3e+301 frames"));
@@ -671,6 +693,36 @@ TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
 }
 
 // A trace edited by hand or damaged: gso render says which row is wrong, and films nothing.
+// A trace that is not the one its meta.json records (cut short, a row dropped, another run's) is refused before a
+// frame is drawn: the one check of a run's files against its record (store::checkRunFiles). Issue 32, item 4.
+TEST(Video, RenderRefusesATraceItsRecordDoesNotVouchFor) {
+  const fs::path d = tempDir("render_record");
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 2s --out " + (d / "run").string()).status, 0);
+  ASSERT_EQ(gso("run " + kScenes + "sphere_homeokinetic.yaml --duration 2s --out " + (d / "other").string()).status, 0);
+  const std::string good = readFile(d / "run" / "trace.csv");
+  const size_t second_row = good.find('\n', good.find('\n') + 1) + 1;
+  const std::string dropped = good.substr(0, second_row) + good.substr(good.find('\n', second_row) + 1);
+  const std::string render = "render " + (d / "run").string() + " --out " + (d / "v.mp4").string() + kSmallVideo;
+  for (const auto& [trace, message] : std::vector<std::pair<std::string, std::string>>{
+           {good.substr(0, good.size() / 2), "its trace.csv has another size than its meta.json records"},
+           {dropped, "its trace.csv has another size than its meta.json records"},
+           {readFile(d / "other" / "trace.csv"), "its trace.csv has another size than its meta.json records"},
+           {std::string(good).replace(good.size() / 2, 1, good[good.size() / 2] == '1' ? "2" : "1"),
+            "its trace.csv has another hash than its meta.json records"}}) {
+    std::ofstream(d / "run" / "trace.csv", std::ios::binary) << trace;
+    const Result r = gso(render);
+    EXPECT_EQ(r.status, 2) << message << r.output;
+    EXPECT_THAT(r.output, HasSubstr("'" + (d / "run").string() + "' holds no complete run: " + message));
+    EXPECT_FALSE(fs::exists(d / "v.mp4"));
+  }
+  std::ofstream(d / "run" / "meta.json", std::ios::binary) << "{\"status\": \"complete\", \"params\"";
+  const Result r = gso(render);
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("holds no complete run: its meta.json is damaged: '" +
+                                  (d / "run" / "meta.json").string() + "' is not valid JSON"));
+  EXPECT_FALSE(fs::exists(d / "v.mp4"));
+}
+
 TEST(Video, RenderRefusesTracesItCannotFilmAndKeysThatAreNotVideo) {
   const fs::path d = tempDir("render_bad");
   ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 2s --out " + (d / "run").string()).status, 0);
@@ -690,14 +742,17 @@ TEST(Video, RenderRefusesTracesItCannotFilmAndKeysThatAreNotVideo) {
   auto column = [&](const std::string& name) {
     return static_cast<size_t>(std::find(rows[0].begin(), rows[0].end(), name) - rows[0].begin());
   };
+  // The edited trace, and a meta.json that vouches for it (else the record's check refuses it first).
   auto writeWith = [&](size_t row, const std::vector<std::pair<std::string, std::string>>& cells) {
     auto copy = rows;
     for (const auto& [name, value] : cells) copy[row][column(name)] = value;
-    std::ofstream out(d / "run" / "trace.csv", std::ios::binary);
+    std::string text;
     for (const auto& r : copy) {
-      for (size_t i = 0; i < r.size(); ++i) out << (i ? "," : "") << r[i];
-      out << "\n";
+      for (size_t i = 0; i < r.size(); ++i) text += (i ? "," : "") + r[i];
+      text += "\n";
     }
+    std::ofstream(d / "run" / "trace.csv", std::ios::binary) << text;
+    vouchFor(d / "run", text);
   };
   const std::string render = "render " + (d / "run").string() + " --out " + (d / "v.mp4").string() + kSmallVideo;
   for (const auto& [cells, row, message] :
@@ -715,6 +770,7 @@ TEST(Video, RenderRefusesTracesItCannotFilmAndKeysThatAreNotVideo) {
     EXPECT_FALSE(fs::exists(d / "v.mp4"));
   }
   std::ofstream(d / "run" / "trace.csv", std::ios::binary) << good;
+  vouchFor(d / "run", good);
   const Result r = gso(render + " --set robot.type=barrel");
   EXPECT_EQ(r.status, 2) << r.output;
   EXPECT_THAT(r.output, HasSubstr("--set 'robot.type=barrel': only video.* keys can be set"));
@@ -830,7 +886,7 @@ TEST(Video, BadInputIsRefused) {
   fs::create_directories(d / "empty");
   Result r = gso("render " + (d / "empty").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.output, HasSubstr("holds no complete run (no meta.json"));
+  EXPECT_THAT(r.output, HasSubstr("holds no complete run: not finished (no meta.json or error.json)"));
   r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --video --set video.codec=xvid --out " +
           (d / "a").string());
   EXPECT_EQ(r.status, 2);
@@ -848,7 +904,7 @@ TEST(Video, BadInputIsRefused) {
   fs::remove(d / "run" / "trace.csv");
   r = gso("render " + (d / "run").string());
   EXPECT_EQ(r.status, 2);
-  EXPECT_THAT(r.output, HasSubstr("has meta.json but no trace.csv"));
+  EXPECT_THAT(r.output, HasSubstr("holds no complete run: its trace.csv is missing"));
   r = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run2").string());
   ASSERT_EQ(r.status, 0) << r.output;
   r = gso("render " + (d / "run2").string() + " --out /nonexistent/dir/v.mp4");

@@ -491,6 +491,27 @@ TEST(Batch, ARunWhoseSummaryWasEditedLaterIsRunAgain) {
   EXPECT_EQ(readFile(d / "out" / "summary.csv"), summary);
 }
 
+// A meta.json that is not JSON any more (cut short, as a full disk leaves one) is named as damaged, by resume and by
+// merge, and the run is run again; it was taken for a run never finished, unnamed. Issue 32, item 14.
+TEST(Batch, ARunWhoseMetaJsonIsDamagedIsNamedAndRunAgain) {
+  const fs::path d = tempDir("damaged_meta");
+  const std::string scene = writeScene(d, kShortScene);
+  BatchOptions o = options(scene, d / "out", 2, 2);
+  runBatch(o);
+  const std::string summary = readFile(d / "out" / "summary.csv");
+  const fs::path meta = d / "out" / "run-001" / "meta.json";
+  fs::resize_file(meta, 40);
+  const std::string damaged = "run-001: its meta.json is damaged: '" + meta.string() + "' is not valid JSON";
+  const std::vector<MissingRun> missing = missingRuns(readBatchRecord((d / "out").string()));
+  ASSERT_EQ(missing.size(), 1u);
+  EXPECT_THAT(missing[0].dir + ": " + missing[0].reason, HasSubstr(damaged));
+  const auto [r, log] = runBatchLogged(o);
+  EXPECT_EQ(r.skipped_existing, 1);
+  EXPECT_THAT(log, HasSubstr(damaged));
+  EXPECT_THAT(log, HasSubstr("; running it again"));
+  EXPECT_EQ(readFile(d / "out" / "summary.csv"), summary);
+}
+
 // The same batch spelled otherwise (overrides in another order, a duration in other units, the scene by a
 // path through a symbolic link) is the same batch: it resumes instead of being refused.
 TEST(Batch, TheSameBatchSpelledOtherwiseResumes) {

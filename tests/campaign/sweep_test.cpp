@@ -196,5 +196,34 @@ TEST(Sweep, AnIncompleteSweepIsNotMergedAndAChangedOneIsRefused) {
   EXPECT_THAT(userErrorOf([&] { runSweep(changed); }), HasSubstr("runs was 2, now 3"));
 }
 
+// A cell holding a batch of other parameters (run there by hand, into the cell's directory) is not taken for the
+// cell: gso merge refuses it, naming the difference, as gso sweep refuses the directory, instead of labelling its
+// runs with the cell's grid value. Issue 32, item 3.
+TEST(Sweep, AMergeRefusesACellHoldingAnotherBatch) {
+  const fs::path d = tempDir("foreign_cell");
+  const std::string scene = writeScene(d, kShortScene);
+  SweepOptions o = options(scene, d / "out");
+  o.grid = {parseGridAxis("physics.contact.friction=0.8,1.6")};
+  runSweep(o);
+  const fs::path cell = d / "out" / "physics.contact.friction=0.8";
+  fs::remove_all(cell);
+  BatchOptions foreign;
+  foreign.scene_file = scene;
+  foreign.overrides = {"physics.contact.friction=1.2"};
+  foreign.runs = 2;
+  foreign.seed0 = 3;
+  foreign.jobs = 1;
+  foreign.out_dir = cell.string();
+  runBatch(foreign);
+  const std::string cells = readFile(d / "out" / "cells.csv");
+  const std::string msg = userErrorOf([&] { mergeSweep((d / "out").string()); });
+  EXPECT_THAT(msg, HasSubstr("'" + cell.string() +
+                             "' holds a batch that is not the sweep's cell "
+                             "physics.contact.friction=0.8 (batch.json: overrides was "
+                             "[\"physics.contact.friction=1.2\"], now [\"physics.contact.friction=0.8\"])"));
+  EXPECT_EQ(readFile(d / "out" / "cells.csv"), cells) << "the tables are not rewritten";
+  EXPECT_THAT(userErrorOf([&] { runSweep(o); }), HasSubstr("holds a different batch"));
+}
+
 }  // namespace
 }  // namespace gso::campaign

@@ -115,7 +115,8 @@ TEST(SphereStudy, RefusesACellWithoutUnguidedRunsAndARunThatIsNotComplete) {
   j["status"] = "running";
   std::ofstream(meta) << j.dump();
   EXPECT_THAT(userErrorOf([&] { writeSphereStudyTables((d / "study").string()); }),
-              HasSubstr("unguided/run-001/meta.json: the run's record has status 'running', not 'complete'"));
+              HasSubstr("unguided/run-001': the run is not complete (its meta.json is damaged: status \"running\", "
+                        "not \"complete\")"));
   EXPECT_FALSE(fs::exists(d / "study" / "sphere_cells.csv")) << "nothing half-written";
   EXPECT_THAT(userErrorOf([&] { writeSphereStudyTables((d / "nothing").string()); }), HasSubstr("not a directory"));
 }

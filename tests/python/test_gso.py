@@ -108,7 +108,7 @@ def test_a_damaged_record_raises_what_the_readers_say(tmp_path):
     j = json.loads(meta.read_text())
     del j["summary"]["mean_speed"]
     meta.write_text(json.dumps(j))
-    with pytest.raises(gso.Error, match=r"meta.json: the summary has no number 'mean_speed'"):
+    with pytest.raises(gso.Error, match=r"holds no complete run: its meta.json's summary has another hash than it records"):
         gso.open_run(str(tmp_path / "run"))
     trace = tmp_path / "run" / "trace.csv"
     lines = trace.read_text().splitlines(keepends=True)
