@@ -71,7 +71,8 @@ struct VideoEncoder::Libav {
   void open(const std::string& path, const std::string& codec_name, const EncoderParams& p, double fps, int w, int h) {
     const AVCodec* encoder = encoderFor(codec_name);
     if (encoder == nullptr) throw VideoEncoderError("video: libavcodec has no encoder for " + codec_name);
-    int rc = avformat_alloc_output_context2(&format, nullptr, nullptr, path.c_str());
+    // MP4 by name, not from the file's extension: the file written is the temporary (*.mp4.tmp).
+    int rc = avformat_alloc_output_context2(&format, nullptr, "mp4", path.c_str());
     if (rc < 0 || format == nullptr)
       fail("video: no container for '" + path + "'", rc < 0 ? rc : AVERROR_MUXER_NOT_FOUND);
     format->flags |= AVFMT_FLAG_BITEXACT;  // no library version strings: the same frames give the same file
@@ -214,8 +215,8 @@ VideoEncoder::VideoEncoder(const std::string& path, double fps, int width, int h
     throw UserError("video: cannot write '" + path + "': directory '" + dir.string() + "' is not writable");
   }
   if (fs::is_directory(p, ec)) throw UserError("video: cannot write '" + path + "': it is a directory");
-  // The temporary keeps the real extension, because libavformat picks the container from it.
-  partial_ = (dir / (p.stem().string() + ".partial" + p.extension().string())).string();
+  // A *.tmp, as every file gso writes before it is whole: what a killed gso leaves, the next run removes and names.
+  partial_ = partialVideoPath(path);
 
   quietLibav();
   if (codec_ == "avc1" && encoderFor(codec_) == nullptr) {

@@ -26,6 +26,9 @@ struct VideoFrame {
   bool draw_overlay = false;
 };
 
+// The file an encoder writes before it is whole and renamed to `path`: "video.mp4" is written as "video.mp4.tmp".
+inline std::string partialVideoPath(const std::string& path) { return path + ".tmp"; }
+
 class VideoWriter {
  public:
   // Without finish(): stops encoding and deletes the partial file.

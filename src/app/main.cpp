@@ -27,6 +27,7 @@
 #include "campaign/slurm.h"
 #include "campaign/sweep.h"
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/process.h"
 #include "core/quote.h"
 #include "core/version.h"
@@ -53,6 +54,9 @@ constexpr int kExitUserError = 2;
 constexpr int kExitDiverged = 3;
 constexpr int kExitIncomplete = 3;
 constexpr int kExitRenderFailed = 4;
+
+// A path or name in a report line, its control and invisible characters escaped: a newline in --out stays on the line.
+std::string shown(const std::string& text) { return gso::escapeInvisible(text); }
 
 // Where gso finds its data: relative to its own executable, so an installed tree can be moved. No source path
 // is compiled in; a gso in its build directory finds the source tree through a file CMake writes beside it.
@@ -138,7 +142,7 @@ std::unique_ptr<gso::Scene> load(const SceneFlags& f) {
 void reportVideo(const gso::run::VideoResult& v) {
   std::fprintf(stderr, "gso: %lld frames (%.1f s of %s video) in %.1f s (%.1f fps) with %s -> %s\n", v.frames,
                v.video_seconds, v.codec.c_str(), v.wall_time, v.frames / std::max(v.wall_time, 1e-9),
-               v.renderer.c_str(), v.file.c_str());
+               v.renderer.c_str(), shown(v.file).c_str());
 }
 
 int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
@@ -159,16 +163,16 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   opt.background_trace = true;
   const auto r = gso::run::runScene(scene, opt);
   if (!r.removed.empty()) {
-    std::fprintf(stderr, "gso: %s held an earlier run: removed its %s first\n", opt.out_dir.c_str(),
+    std::fprintf(stderr, "gso: %s held an earlier run: removed its %s first\n", shown(opt.out_dir).c_str(),
                  fmt::format("{}", fmt::join(r.removed, ", ")).c_str());
   }
   if (!r.ok) {
-    std::fprintf(stderr, "gso: %s (details in %s/error.json)\n", r.error.c_str(), opt.out_dir.c_str());
+    std::fprintf(stderr, "gso: %s (details in %s/error.json)\n", r.error.c_str(), shown(opt.out_dir).c_str());
     return kExitDiverged;
   }
   std::fprintf(stderr, "gso: %s: %.0f s simulated in %.2f s (%.0fx real time), mean speed %.3f m/s -> %s\n",
-               scene.params.name.c_str(), r.summary.simulated_time, r.wall_time, r.summary.real_time_factor,
-               r.summary.mean_speed, opt.out_dir.c_str());
+               shown(scene.params.name).c_str(), r.summary.simulated_time, r.wall_time, r.summary.real_time_factor,
+               r.summary.mean_speed, shown(opt.out_dir).c_str());
   if (video) {
     // Filmed from the recorded trace, exactly as `gso render` would film it afterwards.
     gso::run::VideoOptions vo;
@@ -205,7 +209,7 @@ int cmdGolden(bool update, std::string dir) {
     dir = (source / "tests" / "golden").string();
   }
   const int n = gso::run::updateGoldenImages(dir, []() -> const gso::render::VideoApi& { return videoModule(); });
-  std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, dir.c_str());
+  std::fprintf(stderr, "gso: wrote %d golden images and MESA_VERSION.txt to %s\n", n, shown(dir).c_str());
   return 0;
 }
 
@@ -215,7 +219,7 @@ int cmdReplay(const std::string& sensors, const SceneFlags& f, const std::string
   const std::string dir = out.empty() ? "outputs/replay-" + scene.params.name : out;
   const auto r = gso::run::replaySensors(scene, sensors, dir);
   std::fprintf(stderr, "gso: replayed %lld steps of %d sensors (columns %s*) -> %s\n", r.steps, r.sensors,
-               r.input_columns.c_str(), dir.c_str());
+               r.input_columns.c_str(), shown(dir).c_str());
   return 0;
 }
 
@@ -284,8 +288,8 @@ void addShardAndSlurmFlags(CLI::App* cmd, SlurmFlags& f) {
 fs::path absolute(const std::string& p) { return fs::absolute(p).lexically_normal(); }
 
 int submitted(const gso::campaign::SlurmSubmission& sub, const std::string& dir, bool dry_run) {
-  std::fprintf(stderr, "gso: wrote %s (%lld array tasks) and %s\n", sub.job_script.c_str(), sub.shards,
-               sub.merge_script.c_str());
+  std::fprintf(stderr, "gso: wrote %s (%lld array tasks) and %s\n", shown(sub.job_script).c_str(), sub.shards,
+               shown(sub.merge_script).c_str());
   for (const auto& argv : sub.commands) {
     std::string line;
     for (const auto& a : argv) line += (line.empty() ? "" : " ") + gso::shellQuote(a);
@@ -295,7 +299,7 @@ int submitted(const gso::campaign::SlurmSubmission& sub, const std::string& dir,
     std::fprintf(stderr, "gso: dry run: nothing submitted\n");
   } else {
     std::fprintf(stderr, "gso: submitted array job %s and merge job %s (afterany); logs in %s/slurm/\n",
-                 sub.array_job_id.c_str(), sub.merge_job_id.c_str(), dir.c_str());
+                 sub.array_job_id.c_str(), sub.merge_job_id.c_str(), shown(dir).c_str());
   }
   return 0;
 }
@@ -322,13 +326,13 @@ int submitJob(const SlurmFlags& slurm, const std::string& out_dir, long long ite
 int finished(bool summarised, long long busy, long long failed, const std::string& out_dir, const char* written,
              const char* left_to_merge) {
   if (summarised) {
-    std::fprintf(stderr, " -> %s/%s\n", out_dir.c_str(), written);
+    std::fprintf(stderr, " -> %s/%s\n", shown(out_dir).c_str(), written);
   } else if (busy > 0) {
     std::fprintf(stderr, "; %lld runs were being run by another gso process: gso merge %s once it is done\n", busy,
-                 out_dir.c_str());
+                 shown(out_dir).c_str());
     return kExitIncomplete;
   } else {
-    std::fprintf(stderr, "; the %s: gso merge %s once every shard is done\n", left_to_merge, out_dir.c_str());
+    std::fprintf(stderr, "; the %s: gso merge %s once every shard is done\n", left_to_merge, shown(out_dir).c_str());
   }
   return failed > 0 ? kExitDiverged : 0;
 }
@@ -364,8 +368,8 @@ int cmdBatch(CLI::App* cmd, gso::campaign::BatchOptions opt, const SlurmFlags& s
     return submitJob(slurm, opt.out_dir, opt.runs, task);
   }
   const auto r = gso::campaign::runBatch(opt);
-  std::fprintf(stderr, "gso: batch %s%s: %lld complete (%lld kept from before), %lld failed", opt.scene_file.c_str(),
-               shardText(opt.shard).c_str(), r.complete, r.skipped_existing, r.failed);
+  std::fprintf(stderr, "gso: batch %s%s: %lld complete (%lld kept from before), %lld failed",
+               shown(opt.scene_file).c_str(), shardText(opt.shard).c_str(), r.complete, r.skipped_existing, r.failed);
   return finished(r.summarised, r.busy, r.failed, opt.out_dir, "summary.csv", "summaries");
 }
 
@@ -426,7 +430,8 @@ int cmdFigure(const std::string& name, std::string in, std::string out, const st
   } else {
     gso::paper::drawFigure(name, in, out);
   }
-  std::fprintf(stderr, "gso: wrote %s.png, %s.svg and %s.pdf\n", out.c_str(), out.c_str(), out.c_str());
+  std::fprintf(stderr, "gso: wrote %s.png, %s.svg and %s.pdf\n", shown(out).c_str(), shown(out).c_str(),
+               shown(out).c_str());
   return 0;
 }
 
@@ -436,7 +441,7 @@ int cmdMerge(const std::string& dir) {
     const auto r = gso::campaign::mergeSweep(dir);
     std::fprintf(stderr,
                  "gso: merged a sweep of %lld cells: %lld runs complete, %lld failed -> %s/runs.csv, cells.csv\n",
-                 r.cells, r.complete, r.failed, dir.c_str());
+                 r.cells, r.complete, r.failed, shown(dir).c_str());
     return r.failed > 0 ? kExitDiverged : 0;
   }
   if (!fs::exists(fs::path(dir) / gso::store::BatchRecord::kFile, ec)) {
@@ -444,14 +449,14 @@ int cmdMerge(const std::string& dir) {
   }
   const auto r = gso::campaign::mergeBatch(gso::campaign::readBatchRecord(dir));
   std::fprintf(stderr, "gso: merged a batch: %lld complete, %lld failed -> %s/summary.csv\n", r.complete, r.failed,
-               dir.c_str());
+               shown(dir).c_str());
   return r.failed > 0 ? kExitDiverged : 0;
 }
 
 // gso analyse: a study's measures (paper/studies.h).
 int cmdAnalyse(const std::string& what, const std::string& dir) {
   const gso::paper::StudyTables t = gso::paper::analyseStudy(what, dir);
-  std::fprintf(stderr, "gso: analysed %lld runs of the %s study -> %s/%s\n", t.runs, what.c_str(), dir.c_str(),
+  std::fprintf(stderr, "gso: analysed %lld runs of the %s study -> %s/%s\n", t.runs, what.c_str(), shown(dir).c_str(),
                fmt::format("{}", fmt::join(t.tables, ", ")).c_str());
   return 0;
 }
@@ -467,7 +472,7 @@ int cmdReproduce(gso::paper::ReproduceOptions o, bool videos) {
   if (videos) o.video = &videoModule("gso reproduce --no-video reproduces the paper without its videos");
   const long long failed = gso::paper::reproducePaper(o);
   std::fprintf(stderr, "gso: reproduce: report in %s/report.md and report.html, numbers in %s/summary.json%s\n",
-               o.out_dir.c_str(), o.out_dir.c_str(), failed ? " (some runs failed: see the report)" : "");
+               shown(o.out_dir).c_str(), shown(o.out_dir).c_str(), failed ? " (some runs failed: see the report)" : "");
   return failed > 0 ? kExitDiverged : 0;
 }
 
@@ -694,6 +699,10 @@ int main(int argc, char** argv) {
   } catch (const gso::UserError& e) {
     std::fprintf(stderr, "gso: error: %s\n", e.what());
     return kExitUserError;
+  } catch (const gso::Interrupted& e) {
+    // As a shell reports a process the signal ended; what was being written is removed.
+    std::fprintf(stderr, "gso: %s; the file being written was removed\n", e.what());
+    return 128 + e.signal();
   } catch (const std::bad_alloc&) {
     // Like a full disk, a memory limit is the machine's, not a bug: say so, with what helps.
     std::fprintf(stderr,

@@ -19,6 +19,7 @@
 #include "core/file_digest.h"
 #include "core/file_lock.h"
 #include "core/progress.h"
+#include "core/quote.h"
 #include "core/workers.h"
 #include "run/run.h"
 #include "run/scenes.h"
@@ -139,6 +140,28 @@ void checkOptions(const BatchOptions& o) {
   }
 }
 
+// Refuses a directory whose place of a run (DIR/run-NNN) holds something else than a directory (a file, a link to
+// one), before any run is run: the batch would stop there after the runs before it, or remove the file.
+void checkRunPlaces(const BatchOptions& o) {
+  const std::string first = store::runDirName(0, o.runs);
+  std::error_code ec;
+  for (fs::directory_iterator it(o.out_dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.size() != first.size() || name.rfind("run-", 0) != 0 ||
+        !std::all_of(name.begin() + 4, name.end(), [](char c) { return c >= '0' && c <= '9'; }) ||
+        std::stoll(name.substr(4)) >= o.runs) {
+      continue;
+    }
+    std::error_code type_ec;
+    if (!fs::is_directory(it->path(), type_ec)) {
+      throw UserError(
+          fmt::format("{} is not a directory, and the batch's run {} goes there; remove it or use another "
+                      "output directory",
+                      quoteValue(it->path().string()), name));
+    }
+  }
+}
+
 // A batch checked and ready to run: its options, its scene (read once) and its record, which holds the
 // parameters of its first run (seed0).
 struct Prepared {
@@ -157,6 +180,7 @@ Prepared validate(const BatchOptions& o) {
   // The values the overrides give, before the batch sets the seed (a --set seed=7 is recorded as 7).
   p.record.override_values = overrideValues(p.source.open()->table.toJson(), o.overrides);
   checkSameBatch(fs::path(o.out_dir), p.record);
+  checkRunPlaces(o);
   return p;
 }
 

@@ -9,7 +9,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/names.h"
 #include "core/process.h"
+#include "core/quote.h"
 #include "core/version.h"
 
 namespace gso::campaign {
@@ -69,11 +71,11 @@ void writeScript(const std::string& path, const std::string& text) {
 // A path that goes into a job script: no control character (a newline would end the #SBATCH block and
 // start a shell command), and for #SBATCH --output no whitespace or '%' (sbatch's own syntax).
 void checkScriptPath(const std::string& what, const std::string& path, bool in_sbatch_line) {
+  if (hasControlCharacter(path)) {
+    throw UserError(
+        fmt::format("--slurm: {} {} holds a control character; Slurm scripts cannot carry it", what, quoteValue(path)));
+  }
   for (const char c : path) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      throw UserError(fmt::format("--slurm: {} '{}' holds a control character; Slurm scripts cannot carry it", what,
-                                  path.substr(0, 80)));
-    }
     if (in_sbatch_line && (c == ' ' || c == '\t' || c == '%')) {
       throw UserError(
           fmt::format("--slurm: {} '{}' holds a space or '%', which an #SBATCH line cannot carry", what, path));

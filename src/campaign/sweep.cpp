@@ -15,6 +15,8 @@
 #include "core/atomic_file.h"
 #include "core/error.h"
 #include "core/file_lock.h"
+#include "core/names.h"
+#include "core/quote.h"
 #include "run/scenes.h"
 #include "store/csv.h"
 #include "store/json_file.h"
@@ -177,6 +179,14 @@ std::vector<SweepCell> sweepCells(const std::vector<GridAxis>& grid) {
       }
     }
     cells = std::move(next);
+  }
+  // Each cell is a directory named from its values: the one name rule (core/names.h) refuses a name too long for a
+  // file system here, before anything is written, rather than at the cell's mkdir.
+  for (const SweepCell& c : cells) {
+    if (!isPlainName(c.dir)) {
+      throw UserError(
+          fmt::format("--grid: the cell {} cannot name a directory ({})", quoteValue(c.dir), kPlainNameRule));
+    }
   }
   return cells;
 }

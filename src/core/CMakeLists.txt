@@ -6,7 +6,9 @@ add_custom_target(gso_version
   BYPRODUCTS ${gso_version_header}
   COMMENT "git description for version.h"
   VERBATIM)
-add_library(gso_core STATIC atomic_file.cpp file_digest.cpp file_lock.cpp process.cpp progress.cpp quote.cpp workers.cpp)
+add_library(gso_core STATIC atomic_file.cpp file_digest.cpp file_lock.cpp interrupt.cpp names.cpp process.cpp progress.cpp
+  quote.cpp
+  workers.cpp)
 gso_module_headers(gso_core core ${CMAKE_CURRENT_SOURCE_DIR})
 target_include_directories(gso_core PUBLIC ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(gso_core PUBLIC Eigen3::Eigen PRIVATE fmt::fmt Threads::Threads)

@@ -12,7 +12,9 @@
 
 #include "core/atomic_file.h"
 #include "core/error.h"
+#include "core/names.h"
 #include "core/process.h"
+#include "core/quote.h"
 #include "paper/barrel_study.h"
 #include "paper/figure_style.h"
 #include "run/record.h"
@@ -47,11 +49,9 @@ void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, st
 // `text` as a gnuplot single-quoted string (a ' inside is doubled), so no path or label ends the string; a
 // control character (a newline would start a new gnuplot command) is refused.
 std::string gnuplotString(const std::string& text) {
-  for (const char c : text) {
-    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
-      throw UserError(fmt::format("'{}' holds a control character, which a figure's path or label cannot carry",
-                                  text.substr(0, 80)));
-    }
+  if (hasControlCharacter(text)) {
+    throw UserError(
+        fmt::format("{} holds a control character, which a figure's path or label cannot carry", quoteValue(text)));
   }
   std::string q = "'";
   for (char c : text) q += c == '\'' ? std::string("''") : std::string(1, c);

@@ -22,6 +22,7 @@
 #include "core/quote.h"
 #include "core/rng.h"
 #include "physics/robot.h"
+#include "render/video_writer.h"
 #include "run/loop.h"
 #include "run/record.h"
 #include "store/first_rolling.h"
@@ -158,8 +159,11 @@ struct Session::Impl {
     ensureWritableDirectory(options.out_dir);
     if (options.lock) lock = lockRunDirectory(options.out_dir);
     // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
-    for (const char* stale : {store::RunRecord::kCompleteFile, store::RunRecord::kDivergedFile, "trace.csv",
-                              "trace.csv.tmp", "video.mp4"}) {
+    // (A killed gso render leaves video.mp4.tmp.)
+    for (const std::string& stale :
+         {std::string(store::RunRecord::kCompleteFile), std::string(store::RunRecord::kDivergedFile),
+          std::string("trace.csv"), std::string("trace.csv.tmp"), std::string("video.mp4"),
+          render::partialVideoPath("video.mp4")}) {
       std::error_code ec;
       if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
       removeOldFile((dir / stale).string());

@@ -10,7 +10,9 @@
 #include <nlohmann/json.hpp>
 
 #include "core/error.h"
+#include "core/interrupt.h"
 #include "core/progress.h"
+#include "core/quote.h"
 #include "physics/robot_definition.h"
 #include "run/record.h"
 #include "run/scenes.h"
@@ -146,8 +148,25 @@ void checkFilming(const SceneParams& p) {
   filmingWindow(p.video, p.output.trace_from, p.duration, p.duration, "the run", "the trace");
 }
 
+namespace {
+
+// gso render --out: an MP4 file, in a directory, refused (exit 2) before the video module is loaded.
+void checkVideoTarget(const std::string& out_file) {
+  if (out_file.empty()) return;  // RUN_DIR/video.mp4
+  const fs::path p(out_file);
+  if (p.extension() != ".mp4" || p.stem().empty()) {
+    throw UserError(
+        fmt::format("--out {}: a video is an .mp4 file (gso writes MP4), e.g. --out video.mp4", quoteValue(out_file)));
+  }
+  std::error_code ec;
+  if (fs::is_directory(p, ec)) throw UserError(fmt::format("--out {}: is a directory", quoteValue(out_file)));
+}
+
+}  // namespace
+
 VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& options, const VideoSource& video) {
   const fs::path dir(run_dir);
+  checkVideoTarget(options.out_file);
   const fs::path meta_file = dir / store::RunRecord::kCompleteFile;
   // The one check of a run's files against its record: a trace cut short, with rows dropped, or another run's is
   // refused, not filmed.
@@ -196,7 +215,10 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const size_t max_points = 400;
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;
+  // SIGINT or SIGTERM stops the film between frames: the encoder, unwound unfinished, removes its *.mp4.tmp.
+  const InterruptScope interrupt_scope;
   for (long long k = 0; k < frames; ++k) {
+    stopIfInterrupted();
     const double t = t_start + static_cast<double>(k) * v.playback_speed / v.fps;
     while (row + 1 < rec.t.size() && rec.t[row + 1] <= t) ++row;
     // Interpolate between the trace rows around t: linear in position, normalised linear in orientation.

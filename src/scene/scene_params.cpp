@@ -1,5 +1,6 @@
 #include "scene/scene_params.h"
 
+#include "core/names.h"
 #include "core/quote.h"
 
 #include <algorithm>
@@ -347,15 +348,11 @@ void loadSceneText(Scene& scene, const std::string& file, const std::string& tex
     scene.params.name = std::filesystem::path(file).stem().string();
   }
   checkStrings(scene.table.toJson(), "", file);
-  // A scene name names output directories (outputs/NAME): a name, never a path.
+  // A scene name names output directories (outputs/NAME): a name, never a path (core/names.h, the one name rule).
   const std::string& name = scene.params.name;
-  const bool control =
-      std::any_of(name.begin(), name.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; });
-  if (name.find('/') != std::string::npos || name == "." || name == ".." || control || name.size() > 200) {
-    throw ParamError(
-        fmt::format("{}key 'name' = {} is not a plain name (no '/', not '.' or '..', no control "
-                    "characters, at most 200 bytes)",
-                    file.empty() ? "" : file + ": ", quoteValue(name)));
+  if (!name.empty() && !isPlainName(name)) {
+    throw ParamError(fmt::format("{}key 'name' = {} is not a plain name ({})", file.empty() ? "" : file + ": ",
+                                 quoteValue(name), kPlainNameRule));
   }
 }
 

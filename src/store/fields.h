@@ -55,6 +55,15 @@ class Fields {
     }
     return v.get<long long>();
   }
+  // An integer in [lo, hi]: a record's count or seed, named as the record's field (not as the flag it came from).
+  long long integerIn(const char* key, long long lo, long long hi) const {
+    const long long v = integer(key);
+    if (v < lo || v > hi) {
+      throw UserError(
+          fmt::format("{}: {} has '{}' = {}, not an integer from {} to {}", file_.string(), where_, key, v, lo, hi));
+    }
+    return v;
+  }
   std::uint64_t unsignedInteger(const char* key) const {
     if (!at(key).is_number_unsigned()) fail("has no non-negative integer", key);
     return at(key).get<std::uint64_t>();

@@ -349,8 +349,10 @@ BatchRecord BatchRecord::fromJson(const Json& j, const fs::path& file) {
   r.scene_file = f.string("scene_file");
   r.overrides = f.strings("overrides");
   if (f.has("override_values")) r.override_values = f.stringMap("override_values");
-  r.runs = f.integer("runs");
-  r.seed0 = f.integer("seed0");
+  r.runs = f.integerIn("runs", 1, kMaxRuns);
+  // Its seeds seed0 .. seed0 + runs - 1 fit in a 64-bit seed.
+  r.seed0 =
+      f.integerIn("seed0", std::numeric_limits<long long>::min(), std::numeric_limits<long long>::max() - r.runs + 1);
   r.params = f.object("params");
   return r;
 }
@@ -453,8 +455,10 @@ SweepRecord SweepRecord::fromJson(const Json& j, const fs::path& file) {
     const Fields af(a, file, "a grid axis");
     r.grid.push_back({af.string("key"), af.strings("values")});
   }
-  r.runs = f.integer("runs");
-  r.seed0 = f.integer("seed0");
+  r.runs = f.integerIn("runs", 1, kMaxRuns);
+  // Its seeds seed0 .. seed0 + runs - 1 fit in a 64-bit seed.
+  r.seed0 =
+      f.integerIn("seed0", std::numeric_limits<long long>::min(), std::numeric_limits<long long>::max() - r.runs + 1);
   if (f.has("cells")) {
     for (const Json& c : f.array("cells")) {
       const Fields cf(c, file, "a cell");

@@ -167,7 +167,13 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"", "--seed ''", "--seed: key 'seed' expects an integer, got ''"},
         BadInput{"", "--duration ''", "--duration: key 'duration' expects a duration"},
         BadInput{"", "--set \"$(printf 'duration=1\\n---\\n2')\"", "holds 2 YAML documents, expects one"},
-        BadInput{"robot:\n  type: sphere\n  range: 0.45\n", "", "scene.yaml:3: robot.range x robot.stop_factor"}),
+        BadInput{"robot:\n  type: sphere\n  range: 0.45\n", "", "scene.yaml:3: robot.range x robot.stop_factor"},
+        // Issue 32, items 11 and 15: DEL and a C1 control named a directory; a byte order mark in a key was not shown.
+        BadInput{"name: \"a\\x7fb\"\n", "", "key 'name' = 'a\\x7fb' is not a plain name"},
+        BadInput{"name: \"a\\u0085b\"\n", "", "key 'name' = 'a\\u0085b' is not a plain name"},
+        BadInput{"physics:\n  \xEF\xBB\xBF"
+                 "dt: 0.01\n",
+                 "", "scene.yaml:2: unknown key 'physics.\\ufeffdt'"}),
     [](const ::testing::TestParamInfo<BadInput>& info) { return "case" + std::to_string(info.index); });
 
 // A run into a directory that holds an earlier run removes that run's files first, and says which: a run
@@ -418,6 +424,26 @@ TEST(Cli, MessagesNameWhatWasGivenInFewWords) {
   EXPECT_LT(r.output.size(), 400u);
 }
 
+// Issue 32, item 15: a --out holding a newline was printed raw (a line break in the report line), and gso merge of a
+// batch.json holding runs 0 named a --runs flag merge does not have.
+TEST(Cli, ReportLinesEscapePathsAndRecordsAreNamedByTheirFields) {
+  const fs::path d = tempDir("messages_paths");
+  const std::string out = (d / "a").string() + "\nb";
+  Result r = gso("run sphere_sine --duration 0.1s --out \"$(printf '" + (d / "a").string() + "\\nb')\"");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_TRUE(fs::exists(out));
+  EXPECT_THAT(r.output, HasSubstr("-> " + (d / "a").string() + "\\nb\n"));
+  ASSERT_EQ(gso("batch sphere_sine --runs 2 --set duration=0.1s --out " + (d / "batch").string()).status, 0);
+  nlohmann::json record = nlohmann::json::parse(readFile(d / "batch" / "batch.json"));
+  record["runs"] = 0;
+  std::ofstream(d / "batch" / "batch.json") << record.dump(2);
+  r = gso("merge " + (d / "batch").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr((d / "batch" / "batch.json").string() +
+                                  ": the batch record has 'runs' = 0, not an integer from 1 to 1000000"));
+  EXPECT_THAT(r.output, ::testing::Not(HasSubstr("--runs")));
+}
+
 TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
   const fs::path d = tempDir("numbers");
   for (const auto& [args, message] : std::vector<std::pair<std::string, std::string>>{
@@ -657,7 +683,7 @@ TEST(Video, RunWritesAnMp4ThatFfprobeReadsWhole) {
   ASSERT_EQ(r.status, 0) << r.output;
   // 3 s of trace (last row at 2.98 s) at 10 fps: frames at 0, 0.1, ..., 2.9 s = 30 frames, 3.0 s of video.
   EXPECT_EQ(ffprobe(d / "run" / "video.mp4"), "h264,320,240,3.000000,30\n");
-  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
 }
 
 // A trace kept from output.trace_from on is filmed from its first row; a start before that row is refused.
@@ -826,11 +852,11 @@ TEST(Video, AnEncoderThatCannotStartSaysWhyAndLeavesNoFile) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("key 'video.crf' = 60 is out of range [0, 51]"));
   EXPECT_FALSE(fs::exists(d / "run" / "video.mp4"));
-  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
   // /proc takes no new files, not even from root (for whom every directory passes the access() check).
   r = gso("render " + (d / "run").string() + kSmallVideo + " --out /proc/gso-video.mp4");
   EXPECT_EQ(r.status, 4) << r.output;
-  EXPECT_THAT(r.output, HasSubstr("video: cannot open '/proc/gso-video.partial.mp4' for writing"));
+  EXPECT_THAT(r.output, HasSubstr("video: cannot open '/proc/gso-video.mp4.tmp' for writing"));
   EXPECT_FALSE(fs::exists("/proc/gso-video.mp4"));
 }
 
@@ -853,12 +879,12 @@ TEST(Video, AFailedVideoWriteExitsWithItsCauseAndLeavesNoFile) {
   EXPECT_THAT(r.output, HasSubstr("File too large"));
   EXPECT_TRUE(fs::exists(d / "run" / "meta.json")) << "the run itself completed";
   EXPECT_FALSE(fs::exists(video));
-  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
   r = shell(limit + std::string(GSO_EXE) + " render " + (d / "run").string() + big_video);
   EXPECT_EQ(r.status, 4) << r.output;
   EXPECT_THAT(r.output, HasSubstr("File too large"));
   EXPECT_FALSE(fs::exists(video));
-  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
 }
 
 TEST(Video, AShaderThatDoesNotCompileExitsWithTheFileAndTheLog) {
@@ -878,7 +904,7 @@ TEST(Video, AShaderThatDoesNotCompileExitsWithTheFileAndTheLog) {
   EXPECT_THAT(r.output, HasSubstr("syntax error"));
   EXPECT_THAT(r.output, ::testing::Not(HasSubstr("internal error")));
   EXPECT_FALSE(fs::exists(d / "run" / "video.mp4"));
-  EXPECT_FALSE(fs::exists(d / "run" / "video.partial.mp4"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
 }
 
 TEST(Video, BadInputIsRefused) {
@@ -910,6 +936,58 @@ TEST(Video, BadInputIsRefused) {
   r = gso("render " + (d / "run2").string() + " --out /nonexistent/dir/v.mp4");
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.output, HasSubstr("video: cannot write '/nonexistent/dir/v.mp4'"));
+}
+
+// gso render --out that is not an MP4 file (another extension, the run's own trace, a directory) is refused input
+// naming --out, before the video module is loaded: no FFmpeg message, no file. Issue 32, item 12.
+TEST(Video, RenderRefusesAnOutThatIsNotAnMp4File) {
+  const fs::path d = tempDir("video_out");
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string()).status, 0);
+  const std::string trace = readFile(d / "run" / "trace.csv");
+  fs::create_directories(d / "dir.mp4");
+  for (const auto& [out, message] : std::vector<std::pair<std::string, std::string>>{
+           {(d / "v.txt").string(), "a video is an .mp4 file (gso writes MP4)"},
+           {(d / "v.png").string(), "a video is an .mp4 file"},
+           {(d / "run" / "trace.csv").string(), "a video is an .mp4 file"},
+           {(d / ".mp4").string(), "a video is an .mp4 file"},
+           {(d / "dir.mp4").string(), "is a directory"}}) {
+    const Result r = gso("render " + (d / "run").string() + " --out " + out + kSmallVideo);
+    EXPECT_EQ(r.status, 2) << out << r.output;
+    EXPECT_THAT(r.output, HasSubstr("--out '" + out + "': " + message));
+    EXPECT_THAT(r.output, ::testing::Not(HasSubstr("[")));  // libav's "[mp4 @ 0x...]" noise
+  }
+  EXPECT_EQ(readFile(d / "run" / "trace.csv"), trace);
+  for (const char* f : {"v.txt", "v.txt.tmp", "v.png", "v.partial.txt", ".mp4", ".mp4.tmp"}) {
+    EXPECT_FALSE(fs::exists(d / f)) << f;
+  }
+}
+
+// A render stopped by SIGTERM or SIGINT removes its partial file and exits 128 + the signal; one killed (SIGKILL,
+// which cannot be caught) leaves only video.mp4.tmp, which the next gso run into the directory removes and names.
+// Issue 32, item 5: a stopped render left video.partial.mp4, kept without a word.
+TEST(Video, AStoppedRenderLeavesNoPartialVideo) {
+  const fs::path d = tempDir("video_stopped");
+  ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 60s --out " + (d / "run").string()).status, 0);
+  const std::string film = std::string(GSO_EXE) + " render " + (d / "run").string() +
+                           " --set video.width=640 --set video.height=480 --set video.fps=50";
+  // env --default-signal: a shell's background job starts with SIGINT ignored, and gso keeps an ignored signal so.
+  for (const auto& [signal, status] : std::vector<std::pair<std::string, int>>{{"TERM", 143}, {"INT", 130}}) {
+    const Result r =
+        shell("env --default-signal=INT " + film + " & p=$!; while [ ! -e " + (d / "run" / "video.mp4.tmp").string() +
+              " ]; do sleep 0.05; done; sleep 0.3; kill -" + signal + " $p; wait $p");
+    EXPECT_EQ(r.status, status) << signal << r.output;
+    EXPECT_THAT(r.output, HasSubstr("gso: stopped by SIG" + signal + "; the file being written was removed"));
+    EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp")) << signal;
+    EXPECT_FALSE(fs::exists(d / "run" / "video.mp4")) << signal;
+  }
+  const Result killed = shell(film + " & p=$!; while [ ! -e " + (d / "run" / "video.mp4.tmp").string() +
+                              " ]; do sleep 0.05; done; kill -KILL $p; wait $p");
+  EXPECT_EQ(killed.status, 137) << killed.output;
+  EXPECT_TRUE(fs::exists(d / "run" / "video.mp4.tmp"));
+  const Result next = gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string());
+  ASSERT_EQ(next.status, 0) << next.output;
+  EXPECT_THAT(next.output, HasSubstr("held an earlier run: removed its meta.json, trace.csv, video.mp4.tmp first"));
+  EXPECT_FALSE(fs::exists(d / "run" / "video.mp4.tmp"));
 }
 
 }  // namespace

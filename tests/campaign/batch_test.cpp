@@ -512,6 +512,22 @@ TEST(Batch, ARunWhoseMetaJsonIsDamagedIsNamedAndRunAgain) {
   EXPECT_EQ(readFile(d / "out" / "summary.csv"), summary);
 }
 
+// A file where a run's directory goes is refused before any run is run (it was refused after the runs before it, and
+// the file was never the user's to lose). Issue 32, item 16.
+TEST(Batch, AFileWhereARunGoesIsRefusedBeforeAnyRun) {
+  const fs::path d = tempDir("file_in_place");
+  const std::string scene = writeScene(d, kShortScene);
+  fs::create_directories(d / "out");
+  std::ofstream(d / "out" / "run-002") << "notes\n";
+  const std::string msg = userErrorOf([&] { runBatch(options(scene, d / "out", 3, 1)); });
+  EXPECT_THAT(msg, HasSubstr("'" + (d / "out" / "run-002").string() +
+                             "' is not a directory, and the batch's run run-002 goes there"));
+  EXPECT_FALSE(fs::exists(d / "out" / "run-000"));
+  EXPECT_FALSE(fs::exists(d / "out" / "batch.json"));
+  EXPECT_EQ(readFile(d / "out" / "run-002"), "notes\n");
+  EXPECT_TRUE(runBatch(options(scene, d / "out", 2, 1)).summarised) << "run-002 is not a run of a 2-run batch";
+}
+
 // The same batch spelled otherwise (overrides in another order, a duration in other units, the scene by a
 // path through a symbolic link) is the same batch: it resumes instead of being refused.
 TEST(Batch, TheSameBatchSpelledOtherwiseResumes) {

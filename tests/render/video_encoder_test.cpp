@@ -112,7 +112,7 @@ TEST(VideoEncoder, DestroyedWithoutFinishLeavesNoFile) {
   }
   EXPECT_FALSE(fs::exists(path));
   EXPECT_FALSE(fs::exists(partial));
-  EXPECT_EQ(partial, tempDir() + "/aborted.partial.mp4");
+  EXPECT_EQ(partial, tempDir() + "/aborted.mp4.tmp");
 }
 
 TEST(VideoEncoder, FinishWithoutFramesFailsAndLeavesNoFile) {
