@@ -1,6 +1,7 @@
 // The fuzz test (label `fuzz`): gso run as a careless or hostile user would, on seeded mutations of scene
-// files, flags, sensor CSVs and run directories. For every case: an exit status of 0, 2, 3 or 4 with a
-// message, no signal, no hang, no file under a final name unless the command succeeded, nothing written
+// files, flags, sensor CSVs and run directories, on traces that are not the ones their records vouch for, on
+// render targets, and with two runs or campaigns started into one directory. For every case: an exit status of 0, 2, 3
+// or 4 with a message, no signal, no hang, no file under a final name unless the command succeeded, nothing written
 // outside the case's directory. The cases are the same on every run (one seed per class); a failure names
 // the case, its seed and the command, so it can be replayed by hand. GSO_FUZZ_SALT=N (an integer) adds N to
 // every class's seed, for more rounds by hand: `GSO_FUZZ_SALT=3 ctest --test-dir build -L fuzz`.
@@ -11,6 +12,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -38,6 +42,21 @@ std::string quote(const std::string& s) {
     q += c == '\'' ? std::string("'\\''") : std::string(1, c);
   }
   return q + "'";
+}
+
+// Text for a failure message: control characters shown as \xNN.
+std::string quoteForMessage(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\x%02x", static_cast<unsigned char>(c));
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return "'" + out + "'";
 }
 
 // Everything under `dir`, as relative paths.
@@ -458,6 +477,185 @@ TEST(Fuzz, RunDirectories) {
     if (b.status == 0) {
       EXPECT_EQ(readFile(d / "summary.csv"), readFile(good / "summary.csv")) << what;
     }
+  }
+}
+
+// The 64-bit FNV-1a hash of text (16 lower-case hex digits), computed here as meta.json records it.
+std::string fnv1a64(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
+}
+
+// Every meta.json under dir vouches for the trace.csv beside it (its size and hash): no run directory ever holds
+// one run's record beside another run's trace. What the failure names says which.
+void expectEveryRecordVouchesForItsTrace(const fs::path& dir, const std::string& what) {
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename() != "meta.json") continue;
+    const nlohmann::json meta = nlohmann::json::parse(readFile(it->path()), nullptr, false);
+    ASSERT_FALSE(meta.is_discarded()) << what << ": " << it->path() << " is not JSON";
+    if (!meta.contains("trace")) continue;  // a replay's
+    const std::string trace = readFile(it->path().parent_path() / "trace.csv");
+    EXPECT_EQ(meta["trace"]["bytes"].get<std::uint64_t>(), trace.size()) << what << ": " << it->path();
+    EXPECT_EQ(meta["trace"]["fnv1a64"].get<std::string>(), fnv1a64(trace)) << what << ": " << it->path();
+  }
+}
+
+// Two runs or campaigns started into one directory, the second a random moment after the first: each exits 0, 2
+// or 3 with a message (a refusal names the other process), and whatever is left is whole: every meta.json vouches
+// for its trace, and a batch or sweep that reported success has its summaries.
+TEST(Fuzz, ConcurrentRunsAndCampaigns) {
+  Fuzzer f(515);
+  const std::string sine = quote(kScenes + "sphere_sine.yaml"), homeo = quote(kScenes + "sphere_homeokinetic.yaml");
+  const std::vector<std::string> commands{
+      // Long enough (about 0.2 to 0.4 s each at this machine's speed) for the second to start while the first runs.
+      "run " + sine + " --duration 3m --out out",
+      "run " + homeo + " --duration 3m --out out",
+      "batch " + sine + " --runs 2 --jobs 2 --set duration=2m --out out",
+      "batch " + homeo + " --runs 2 --jobs 2 --set duration=2m --out out",
+      "sweep " + sine + " --grid robot.shell_mass=0.3,0.4 --runs 1 --set duration=2m --out out",
+      "sweep " + sine + " --grid robot.shell_mass=0.3,0.5 --runs 1 --set duration=2m --out out",
+      "run " + sine + " --duration 2m --out out/run-000",
+      "merge out"};
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "concurrent");
+  for (int i = 0; i < 12; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::create_directories(d);
+    const std::string a = f.pick(commands), b = f.pick(commands);
+    const std::string delay = std::to_string(f.below(4) * 0.1);
+    const std::string exe = std::string(GSO_EXE);
+    const gso::testing_support::CommandResult r = gso::testing_support::runCommand(
+        "cd " + quote(d.string()) + " && { timeout 60 " + exe + " " + a + " > a.log 2>&1; echo $? > a.rc; } & sleep " +
+        delay + "; cd " + quote(d.string()) + " && { timeout 60 " + exe + " " + b +
+        " > b.log 2>&1; echo $? > b.rc; }; wait");
+    ASSERT_EQ(r.status, 0) << r.output;
+    const std::string what =
+        "concurrent case " + std::to_string(i) + " (" + a + " | after " + delay + " s | " + b + ")";
+    for (const char* name : {"a", "b"}) {
+      const int status = std::stoi(readFile(d / (std::string(name) + ".rc")));
+      const std::string log = readFile(d / (std::string(name) + ".log"));
+      EXPECT_TRUE(status == 0 || status == 2 || status == 3) << what << ": " << name << " exit " << status << "\n"
+                                                             << log;
+      EXPECT_THAT(log, ::testing::Not(::testing::HasSubstr("internal error"))) << what;
+      if (status != 0) EXPECT_FALSE(log.empty()) << what << ": " << name << " failed without a message";
+      const std::string& cmd = name[0] == 'a' ? a : b;
+      if (status == 0 && cmd.rfind("batch", 0) == 0) EXPECT_TRUE(fs::exists(d / "out" / "summary.json")) << what;
+      if (status == 0 && cmd.rfind("sweep", 0) == 0) EXPECT_TRUE(fs::exists(d / "out" / "cells.csv")) << what;
+    }
+    expectEveryRecordVouchesForItsTrace(d / "out", what);
+  }
+}
+
+// A run's trace that is not the one its meta.json records (cut short, a row dropped or doubled, a digit changed,
+// another run's, a row appended) is never filmed, merged or kept: render refuses it (exit 2), merge names the run
+// missing (exit 3), and a resume runs it again to the same bytes as the batch that ran through.
+TEST(Fuzz, RecordsAgainstDamagedTraces) {
+  Fuzzer f(616);
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "records");
+  const fs::path good = root / "good";
+  const std::string batch = "batch " + quote(kScenes + "sphere_sine.yaml") + " --runs 2 --set duration=1s --out ";
+  ASSERT_EQ(
+      gso::testing_support::runCommand(std::string(GSO_EXE) + " " + batch + quote(good.string()) + " 2>&1").status, 0);
+  ASSERT_EQ(
+      gso::testing_support::runCommand(std::string(GSO_EXE) + " run " + quote(kScenes + "sphere_homeokinetic.yaml") +
+                                       " --duration 1s --out " + quote((root / "other").string()) + " 2>&1")
+          .status,
+      0);
+  const std::string trace = readFile(good / "run-000" / "trace.csv");
+  const std::vector<std::string> others{readFile(good / "run-001" / "trace.csv"),
+                                        readFile(root / "other" / "trace.csv")};
+  auto rowStart = [&](const std::string& t, size_t k) {  // the start of data row k (from 0)
+    size_t p = t.find('\n') + 1;
+    for (; k > 0 && p < t.size(); --k) p = t.find('\n', p) + 1;
+    return p;
+  };
+  const size_t rows = static_cast<size_t>(std::count(trace.begin(), trace.end(), '\n')) - 1;
+  const std::string video = " --set video.width=64 --set video.height=48 --set video.fps=5 --set video.msaa=0";
+  for (int i = 0; i < 24; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::copy(good, d, fs::copy_options::recursive);
+    std::string text = trace;
+    const size_t k = f.below(rows);
+    switch (f.below(6)) {
+      case 0:  // cut short
+        text = text.substr(0, f.below(text.size()));
+        break;
+      case 1:  // a row dropped
+        text = text.substr(0, rowStart(text, k)) + text.substr(rowStart(text, k + 1));
+        break;
+      case 2:  // a row doubled
+        text.insert(rowStart(text, k), text.substr(rowStart(text, k), rowStart(text, k + 1) - rowStart(text, k)));
+        break;
+      case 3: {  // a digit changed
+        size_t p = rowStart(text, k);
+        while (p < text.size() && !std::isdigit(static_cast<unsigned char>(text[p]))) ++p;
+        if (p < text.size()) text[p] = text[p] == '9' ? '0' : static_cast<char>(text[p] + 1);
+        break;
+      }
+      case 4:  // another run's
+        text = f.pick(others);
+        break;
+      default:  // a row appended
+        text += text.substr(rowStart(text, rows - 1));
+    }
+    if (text == trace) continue;
+    std::ofstream(d / "run-000" / "trace.csv", std::ios::binary) << text;
+    const std::string what = "record case " + std::to_string(i);
+    const Outcome r = check(d, "render run-000 --out v.mp4" + video, what + ": render", {2});
+    EXPECT_THAT(r.output, ::testing::HasSubstr("holds no complete run: its trace.csv has another")) << what;
+    EXPECT_FALSE(fs::exists(d / "v.mp4")) << what;
+    const Outcome m = check(d, "merge .", what + ": merge", {3});
+    EXPECT_THAT(m.output, ::testing::HasSubstr("run-000 (seed 0): its trace.csv has another")) << what;
+    const Outcome b = check(d, batch + ".", what + ": resume", {0});
+    EXPECT_EQ(readFile(d / "summary.csv"), readFile(good / "summary.csv")) << what;
+    EXPECT_TRUE(readFile(d / "run-000" / "trace.csv") == trace) << what;
+  }
+}
+
+// gso render with --out paths of every kind (other extensions, directories, a parent that is a file or absent, the
+// run's own files, control characters): exit 0 with the MP4 in place, or refused (2) or failed (4) with no file at
+// the target, no *.tmp left anywhere, and the run untouched.
+TEST(Fuzz, RenderTargets) {
+  Fuzzer f(717);
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "render_targets");
+  const fs::path good = root / "good";
+  ASSERT_EQ(gso::testing_support::runCommand(std::string(GSO_EXE) + " run " + quote(kScenes + "sphere_sine.yaml") +
+                                             " --duration 1s --out " + quote((good / "run").string()) + " 2>&1")
+                .status,
+            0);
+  const std::vector<std::string> dirs{"", "./", "sub/", "missing/", "file/", "run/", "v.mp4/", "sub/../"};
+  const std::vector<std::string> names{"v",    "v.mp4.tmp", "trace.csv", "meta.json", "v.MP4", ".mp4",
+                                       "a\nb", "v.txt",     "v.png",     "v.csv",     "-v",    "v.mp4 ",
+                                       "\xff", "v",         "é",         "v.partial"};
+  const std::vector<std::string> extensions{".mp4", ".mp4", ".mp4", "", ".txt", "/"};
+  const std::string video = " --set video.width=64 --set video.height=48 --set video.fps=5 --set video.msaa=0";
+  for (int i = 0; i < 30; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::copy(good, d, fs::copy_options::recursive);
+    fs::create_directories(d / "sub");
+    fs::create_directories(d / "v.mp4");
+    std::ofstream(d / "file") << "a file\n";
+    const std::string out = f.pick(dirs) + f.pick(names) + f.pick(extensions);
+    const std::set<std::string> before = listing(d);
+    const std::string what = "render-target case " + std::to_string(i) + " (--out " + quoteForMessage(out) + ")";
+    const Outcome o = check(d, "render run --out " + quote(out) + video, what, {0, 2, 4});
+    const fs::path target = d / out;
+    if (o.status == 0) {
+      EXPECT_TRUE(fs::is_regular_file(target)) << what;
+      EXPECT_EQ(target.extension(), ".mp4") << what;
+    }
+    for (const std::string& p : listing(d)) {
+      EXPECT_FALSE(p.size() > 4 && p.substr(p.size() - 4) == ".tmp" && !before.count(p)) << what << ": left " << p;
+      if (o.status != 0) EXPECT_TRUE(before.count(p)) << what << ": refused but wrote " << p;
+    }
+    EXPECT_TRUE(readFile(d / "run" / "trace.csv") == readFile(good / "run" / "trace.csv")) << what;
+    EXPECT_TRUE(readFile(d / "run" / "meta.json") == readFile(good / "run" / "meta.json")) << what;
   }
 }
 
