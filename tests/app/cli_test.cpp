@@ -28,6 +28,7 @@ Result shell(const std::string& command) { return gso::testing_support::runComma
 
 Result gso(const std::string& args) { return shell(std::string(GSO_EXE) + " " + args); }
 
+using gso::testing_support::fnv1a64;
 using gso::testing_support::readFile;
 using gso::testing_support::writeScene;
 
@@ -37,18 +38,6 @@ const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
 
 // A double as gso writes it (shortest form that reads back the same), via the JSON library's writer.
 std::string fmt(double v) { return nlohmann::json(v).dump(); }
-
-// The 64-bit FNV-1a hash of text as 16 lower-case hex digits, computed here as the record's check should.
-std::string fnv1a64(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
-}
 
 // meta.json of run_dir rewritten to record `trace` as its trace.csv, as if the run had written it.
 void vouchFor(const fs::path& run_dir, const std::string& trace) {

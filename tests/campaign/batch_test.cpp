@@ -469,7 +469,7 @@ TEST(Batch, ARunWhoseTraceWasDamagedLaterIsRunAgain) {
   EXPECT_TRUE(readFile(d / "out" / "run-001" / "trace.csv") == good);
   const nlohmann::json meta = readJson(d / "out" / "run-001" / "meta.json");
   EXPECT_EQ(meta["trace"]["bytes"], good.size());
-  EXPECT_EQ(meta["trace"]["fnv1a64"].get<std::string>().size(), 16u);
+  EXPECT_EQ(meta["trace"]["fnv1a64"], testing_support::fnv1a64(good)) << "the digest of the bytes, as FNV-1a 64";
 }
 
 // A run whose meta.json's summary was changed later (a digit lost, as the fuzz test once did it) is run again,

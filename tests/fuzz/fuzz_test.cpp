@@ -30,6 +30,7 @@
 namespace {
 
 namespace fs = std::filesystem;
+using gso::testing_support::fnv1a64;
 using gso::testing_support::readFile;
 
 const std::string kScenes = std::string(GSO_SOURCE_DIR) + "/scenes/";
@@ -478,18 +479,6 @@ TEST(Fuzz, RunDirectories) {
       EXPECT_EQ(readFile(d / "summary.csv"), readFile(good / "summary.csv")) << what;
     }
   }
-}
-
-// The 64-bit FNV-1a hash of text (16 lower-case hex digits), computed here as meta.json records it.
-std::string fnv1a64(const std::string& text) {
-  std::uint64_t h = 14695981039346656037ULL;
-  for (const char c : text) {
-    h ^= static_cast<unsigned char>(c);
-    h *= 1099511628211ULL;
-  }
-  char hex[17];
-  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
-  return hex;
 }
 
 // Every meta.json under dir vouches for the trace.csv beside it (its size and hash): no run directory ever holds

@@ -6,6 +6,7 @@
 #include <sys/wait.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -30,6 +31,19 @@ inline std::filesystem::path freshDir(const std::string& prefix, std::string nam
   std::filesystem::remove_all(d);
   std::filesystem::create_directories(d);
   return d;
+}
+
+// The 64-bit FNV-1a hash of text as 16 lower-case hex digits: what meta.json records of a trace, computed here on
+// its own so that a test checks gso's digest against an independent one.
+inline std::string fnv1a64(const std::string& text) {
+  std::uint64_t h = 14695981039346656037ULL;
+  for (const char c : text) {
+    h ^= static_cast<unsigned char>(c);
+    h *= 1099511628211ULL;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+  return hex;
 }
 
 inline std::string readFile(const std::filesystem::path& p) {
