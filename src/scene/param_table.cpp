@@ -692,6 +692,48 @@ void ParamTable::applyValue(const std::string& path, const std::string& value_te
   loader.commit();
 }
 
+namespace {
+
+// Whether applyValue reads `text` as the one scalar `text`, so that it needs no quotes.
+bool readsAsItself(const std::string& text) {
+  try {
+    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    return docs.size() == 1 && docs[0].IsScalar() && docs[0].Scalar() == text;
+  } catch (const YAML::Exception&) {
+    return false;
+  }
+}
+
+void requireScalarOrList(const nlohmann::json& v, bool in_list) {
+  const bool ok = v.is_boolean() || v.is_number_integer() || v.is_string() ||
+                  (v.is_number_float() && std::isfinite(v.get<double>())) || (v.is_array() && !in_list);
+  if (!ok) throw std::invalid_argument("ParamTable::valueText: not a boolean, finite number, string or list of them");
+  if (v.is_array()) {
+    for (const nlohmann::json& e : v) requireScalarOrList(e, true);
+  }
+}
+
+}  // namespace
+
+std::string ParamTable::valueText(const std::string& path, const nlohmann::json& value,
+                                  const std::string& source_name) const {
+  requireScalarOrList(value, false);
+  if (value.is_string() && readsAsItself(value.get_ref<const std::string&>())) return value.get<std::string>();
+  std::string text;
+  try {
+    text = value.dump();
+  } catch (const nlohmann::json::type_error&) {
+    Loader(*this, source_name, false).fail(0, fmt::format("key '{}' is not valid UTF-8 text", path));
+  }
+  // applyValue takes any text that is no scalar as a string key's free text, a list's too: the scene reader's own
+  // check of the list refuses it instead.
+  const auto it = index_.find(path);
+  if (value.is_array() && it != index_.end() && params_[it->second].kind == Kind::String) {
+    Loader(*this, source_name, false).walk(path, YAML::Load(text), 0);
+  }
+  return text;
+}
+
 // ---- queries
 // -----------------------------------------------------------------------------------------------
 

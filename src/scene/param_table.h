@@ -85,6 +85,15 @@ class ParamTable {
   // String params fall back to the verbatim text when it is not a single YAML scalar ("a: b", "#1"), since
   // shell users should not need YAML quoting for free text. A section key takes a map: "physics={dt: 0.01}".
   void applyValue(const std::string& path, const std::string& value_text, const std::string& source_name);
+  // The text of a typed value (a JSON boolean, number or string, or an array of them: what a caller holding typed
+  // values, the Python module, gives) that applyValue reads back for `path` as exactly that value, so that typed
+  // values go through --set's one validation: a string as it is when YAML reads it back as that one scalar ("2s",
+  // "a,b", "x y"), else JSON-quoted (JSON is YAML flow: '"a: b"', '"#1"', '"[x"' are strings); numbers as nlohmann
+  // writes them, which read back as the same double; an array as JSON, every string in it quoted. A list for a
+  // string key is refused here (ParamError naming source_name), by the scene reader's check, because applyValue
+  // would take its text as the string. Throws std::invalid_argument for null, an object or a non-finite number,
+  // which the caller refuses first in its own terms.
+  std::string valueText(const std::string& path, const nlohmann::json& value, const std::string& source_name) const;
 
   bool has(const std::string& path) const;
   // Where the value in force came from: "FILE:LINE" for a scene file, "--set" (or the flag), "" for the default.

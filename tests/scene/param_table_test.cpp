@@ -391,6 +391,42 @@ TEST_F(ParamTableTest, ApplyValueUsesSourceName) {
             "got '2d'");
 }
 
+TEST_F(ParamTableTest, ATypedValuesTextReadsBackAsThatValue) {
+  // Strings as they are, free text included: commas, colons, '#', a leading '[' or quote, YAML's words for null.
+  for (const std::string name :
+       {"run", "a,b", "a, b: #c [d", "#1", "[x", "\"q\"", "'q'", "null", "~", "-", "", " pad ", "x\ny", "é"}) {
+    const std::string text = t.valueText("run.name", name, "--set");
+    t.applyOverride("run.name=" + text);
+    EXPECT_EQ(c.name, name) << text;
+  }
+  EXPECT_EQ(t.valueText("run.name", "a,b", "--set"), "a,b");  // as the command line writes it
+  EXPECT_EQ(t.valueText("run.name", "a: b", "--set"), "\"a: b\"");
+  // A string in a list is one entry, whatever it holds.
+  EXPECT_EQ(setError("controller.amplitude=" +
+                     t.valueText("controller.amplitude", nlohmann::json::array({"0.1, 0.2", 0.3}), "--set")),
+            "--set: key 'controller.amplitude' entry 1 expects a real number [rad], got '0.1, 0.2'");
+  // Doubles read back as the same double, booleans as booleans; an integer reaches the range check whole.
+  const std::vector<double> list{1.0 / 3, 0.1 + 0.2, 5e-324};
+  t.applyValue("controller.amplitude", t.valueText("controller.amplitude", list, "--set"), "--set");
+  EXPECT_EQ(c.amplitude, list);
+  t.applyValue("physics.dt", t.valueText("physics.dt", 0.1 / 7, "--set"), "--set");
+  EXPECT_EQ(c.dt, 0.1 / 7);
+  t.applyValue("run.gui", t.valueText("run.gui", true, "--set"), "--set");
+  EXPECT_TRUE(c.gui);
+  EXPECT_EQ(
+      errorOf([&] { t.applyValue("run.seed", t.valueText("run.seed", 18446744073709551615ULL, "--seed"), "--seed"); }),
+      "--seed: key 'run.seed' = '18446744073709551615' is out of range [0, 1000000]");
+  // A list for a string key is refused as the scene reader refuses it (applyValue would take its text as the string).
+  EXPECT_EQ(errorOf([&] { t.valueText("run.name", nlohmann::json::array({"a"}), "--set"); }),
+            "--set: key 'run.name' expects a string, got a list");
+  EXPECT_THAT(yamlError("run: {name: [a]}"), HasSubstr("key 'run.name' expects a string, got a list"));
+  // What has no text is the caller's to refuse first.
+  for (const nlohmann::json& v : {nlohmann::json(nullptr), nlohmann::json::object(), nlohmann::json(std::nan("")),
+                                  nlohmann::json::array({nlohmann::json::array()})}) {
+    EXPECT_THROW(t.valueText("physics.dt", v, "--set"), std::invalid_argument) << v.dump();
+  }
+}
+
 TEST_F(ParamTableTest, DurationParsing) {
   const std::vector<std::pair<std::string, double>> cases = {
       {"90s", 90},     {"60m", 3600}, {"1h", 3600}, {"250ms", 0.25}, {"1.5m", 90},
