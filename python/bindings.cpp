@@ -9,9 +9,13 @@
 
 #include <dlfcn.h>
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -19,6 +23,7 @@
 #include "campaign/batch.h"
 #include "campaign/sweep.h"
 #include "core/error.h"
+#include "core/quote.h"
 #include "core/rng.h"
 #include "core/version.h"
 #include "physics/robot.h"
@@ -86,6 +91,285 @@ const gso::run::ShippedScenes& shippedScenes() {
   return scenes;
 }
 
+// ---- Python values as the command line's values
+//
+// Every value the Python surface takes reaches the scene as `--set`, `--seed`, `--duration` and the campaign flags
+// would give it, and is refused where they refuse it. A value is converted by its Python type, never through str(),
+// which would run "<object object at 0x...>" as a name, let a list's strings and commas become more entries, and
+// give the C++ side a text that a NUL cuts short. Every refusal is a gso.Error naming the argument or key: the
+// module's functions take py::object and convert it here, so that neither a pybind TypeError nor a truncation by
+// int() reaches the user.
+
+std::string typeName(py::handle v) { return Py_TYPE(v.ptr())->tp_name; }
+
+// A str as UTF-8; nullopt when it holds a lone surrogate, which no UTF-8 text can hold.
+std::optional<std::string> utf8(py::handle s) {
+  Py_ssize_t size = 0;
+  const char* data = PyUnicode_AsUTF8AndSize(s.ptr(), &size);
+  if (data == nullptr) {
+    PyErr_Clear();
+    return std::nullopt;
+  }
+  return std::string(data, static_cast<size_t>(size));
+}
+
+// How a Python value is quoted back in a message: a str as its text, anything else as its repr, through
+// quoteValue, which escapes a NUL and shortens a long value.
+std::string shown(py::handle v) {
+  if (PyUnicode_Check(v.ptr())) {
+    if (const auto s = utf8(v)) return gso::quoteValue(*s);
+    // A lone surrogate, written as Python escapes it ('\ud800').
+    PyObject* escaped = PyUnicode_AsEncodedString(v.ptr(), "utf-8", "backslashreplace");
+    if (escaped == nullptr) throw py::error_already_set();
+    return gso::quoteValue(py::reinterpret_steal<py::bytes>(escaped).cast<std::string>());
+  }
+  try {
+    return gso::quoteValue(py::repr(v).cast<std::string>());
+  } catch (const py::error_already_set&) {  // an int of more digits than Python writes, a repr that raises
+  } catch (const py::cast_error&) {
+  }
+  if (PyLong_Check(v.ptr())) return fmt::format("an integer of {} bits", v.attr("bit_length")().cast<long long>());
+  return "a value of type " + typeName(v);
+}
+
+bool isNumpy(py::handle v, const char* type) { return py::isinstance(v, py::module_::import("numpy").attr(type)); }
+
+// An int or a numpy integer; a bool is not one (Python's bool is an int, but True is no count of runs).
+bool isInteger(py::handle v) { return (PyLong_Check(v.ptr()) && !PyBool_Check(v.ptr())) || isNumpy(v, "integer"); }
+
+// The exact value of an integer (isInteger) as a Python int.
+py::int_ exactInt(py::handle v) {
+  PyObject* i = PyNumber_Index(v.ptr());
+  if (i == nullptr) throw py::error_already_set();
+  return py::reinterpret_steal<py::int_>(i);
+}
+
+// An integer argument that is no parameter (runs, seed0, jobs, an index), refused as the command line refuses
+// `--runs 2.7`: a float is refused even when whole, so that no value is truncated.
+long long integerArgument(py::handle v, const std::string& name, long long lo, long long hi) {
+  const std::string refused = fmt::format(" is not an integer from {} to {}", lo, hi);
+  if (!isInteger(v)) throw gso::UserError(name + " " + shown(v) + " (" + typeName(v) + ")" + refused);
+  const py::int_ i = exactInt(v);
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow != 0 || x < lo || x > hi) throw gso::UserError(name + " " + shown(i) + refused);
+  return x;
+}
+
+// A generator's seed: any 64-bit unsigned integer.
+std::uint64_t rngSeed(py::handle v) {
+  const std::string refused = fmt::format(" is not an integer from 0 to {}", std::numeric_limits<std::uint64_t>::max());
+  if (!isInteger(v)) throw gso::UserError("seed " + shown(v) + " (" + typeName(v) + ")" + refused);
+  const py::int_ i = exactInt(v);
+  const unsigned long long x = PyLong_AsUnsignedLongLong(i.ptr());
+  if (x == static_cast<unsigned long long>(-1) && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw gso::UserError("seed " + shown(i) + refused);
+  }
+  return x;
+}
+
+double realArgument(py::handle v, const std::string& name) {
+  const bool number = (PyFloat_Check(v.ptr()) || isInteger(v) || isNumpy(v, "floating")) && !PyBool_Check(v.ptr());
+  if (!number) throw gso::UserError(name + " " + shown(v) + " (" + typeName(v) + ") is not a number");
+  const double x = PyFloat_AsDouble(v.ptr());
+  if (x == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw gso::UserError(name + " " + shown(v) + " is out of range for a double");
+  }
+  return x;
+}
+
+// An integer as a parameter value: a JSON integer when it has 64 bits, else its exact decimal text, which the
+// scene reader reads as it reads any number given as text (and refuses as out of range where a number of that
+// size is).
+nlohmann::json integerJson(const py::int_& i, const std::string& who) {
+  int overflow = 0;
+  const long long x = PyLong_AsLongLongAndOverflow(i.ptr(), &overflow);
+  if (overflow == 0) return x;
+  if (overflow > 0) {
+    const unsigned long long u = PyLong_AsUnsignedLongLong(i.ptr());
+    if (!(u == static_cast<unsigned long long>(-1) && PyErr_Occurred())) return u;
+    PyErr_Clear();
+  }
+  try {
+    return py::str(static_cast<py::handle>(i)).cast<std::string>();
+  } catch (const py::error_already_set&) {  // more digits than Python writes (sys.get_int_max_str_digits)
+    throw gso::UserError(
+        fmt::format("{} = an integer of {} bits is out of range", who, i.attr("bit_length")().cast<long long>()));
+  }
+}
+
+constexpr const char* kScalarTypes = "a bool, an int, a float or a str";
+constexpr const char* kValueTypes = "a bool, an int, a float, a str or a list of them";
+
+// One Python value as the parameter value it stands for: a bool or numpy bool a boolean, an int or numpy integer
+// an integer, a float or numpy floating a double (finite, as the scene reader wants it), a str a string without
+// NUL, a list, tuple or 1-D numpy array a list of those. `who` names it in messages ("set: key 'physics.dt'").
+nlohmann::json parameterValue(py::handle v, const std::string& who, bool in_list = false) {
+  PyObject* p = v.ptr();
+  if (PyBool_Check(p) || isNumpy(v, "bool_")) return PyObject_IsTrue(p) == 1;
+  if (isInteger(v)) return integerJson(exactInt(v), who);
+  if (PyFloat_Check(p) || isNumpy(v, "floating")) {
+    const double x = PyFloat_AsDouble(p);
+    if (x == -1.0 && PyErr_Occurred()) throw py::error_already_set();
+    if (!std::isfinite(x)) {
+      throw gso::UserError(who + " expects a finite number, got " + (std::isnan(x) ? "nan" : x > 0 ? "inf" : "-inf"));
+    }
+    return x;
+  }
+  if (PyUnicode_Check(p)) {
+    const std::optional<std::string> s = utf8(v);
+    if (!s) throw gso::UserError(who + " = " + shown(v) + " is not UTF-8 text (it holds a lone surrogate)");
+    if (s->find('\0') != std::string::npos) throw gso::UserError(who + " = " + gso::quoteValue(*s) + " holds a NUL");
+    return *s;
+  }
+  if (!in_list && (PyList_Check(p) || PyTuple_Check(p))) {
+    nlohmann::json list = nlohmann::json::array();
+    const py::sequence entries = py::reinterpret_borrow<py::sequence>(v);
+    for (size_t i = 0; i < entries.size(); ++i) {
+      list.push_back(parameterValue(entries[i], who + " entry " + std::to_string(i + 1), true));
+    }
+    return list;
+  }
+  if (!in_list && py::isinstance<py::array>(v)) {
+    const auto a = py::reinterpret_borrow<py::array>(v);
+    if (a.ndim() == 1) return parameterValue(a.attr("tolist")(), who);
+    throw gso::UserError(who + " expects " + kValueTypes + ", got a numpy array of shape " +
+                         py::repr(a.attr("shape")).cast<std::string>());
+  }
+  throw gso::UserError(who + " expects " + (in_list ? kScalarTypes : kValueTypes) + ", got " + typeName(v));
+}
+
+bool isMapping(py::handle v) { return py::isinstance(v, py::module_::import("collections.abc").attr("Mapping")); }
+
+// A key of set= or grid=: a str, without NUL, and without '=', which --set takes as the end of the key.
+std::string mappingKey(py::handle k, const std::string& arg) {
+  if (!PyUnicode_Check(k.ptr()))
+    throw gso::UserError(arg + ": key " + shown(k) + " (" + typeName(k) + ") is not a str");
+  const std::optional<std::string> key = utf8(k);
+  if (!key) throw gso::UserError(arg + ": key " + shown(k) + " is not UTF-8 text (it holds a lone surrogate)");
+  if (key->find('\0') != std::string::npos)
+    throw gso::UserError(arg + ": key " + gso::quoteValue(*key) + " holds a NUL");
+  if (key->find('=') != std::string::npos) {
+    throw gso::UserError(arg + ": key " + gso::quoteValue(*key) + " holds '=', which ends a key in key=value");
+  }
+  return *key;
+}
+
+std::vector<std::pair<py::object, py::object>> mappingItems(py::handle m) {
+  std::vector<std::pair<py::object, py::object>> items;
+  for (const py::handle item : m.attr("items")()) {
+    const auto kv = py::reinterpret_borrow<py::sequence>(item);
+    items.emplace_back(kv[0], kv[1]);
+  }
+  return items;
+}
+
+// set= as the --set texts that give its values, in its order.
+std::vector<std::string> overridesOf(py::handle set, const gso::ParamTable& table) {
+  std::vector<std::string> out;
+  if (set.is_none()) return out;
+  if (!isMapping(set)) {
+    throw gso::UserError("set: expects a mapping of keys to values ({'physics.dt': 0.005}), got " + typeName(set));
+  }
+  for (const auto& [k, v] : mappingItems(set)) {
+    const std::string key = mappingKey(k, "set");
+    out.push_back(key + "=" + table.valueText(key, parameterValue(v, "set: key " + gso::quoteValue(key)), "--set"));
+  }
+  return out;
+}
+
+// grid= as the sweep's axes: each value converted as a set= value is, then as the text --grid would give: a string
+// as it is, so that the sweep's rule for grid values (a plain number or word) refuses 'a,b' as it does on the
+// command line; never joined with commas.
+std::vector<gso::campaign::GridAxis> gridOf(py::handle grid, const gso::ParamTable& table) {
+  if (!isMapping(grid)) {
+    throw gso::UserError("grid: expects a mapping of keys to lists of values ({'reward.scale': [1.5, 3]}), got " +
+                         typeName(grid));
+  }
+  std::vector<gso::campaign::GridAxis> axes;
+  for (const auto& [k, values] : mappingItems(grid)) {
+    gso::campaign::GridAxis axis;
+    axis.key = mappingKey(k, "grid");
+    const std::string who = "grid: key " + gso::quoteValue(axis.key);
+    const bool list = PyList_Check(values.ptr()) || PyTuple_Check(values.ptr()) ||
+                      (py::isinstance<py::array>(values) && py::reinterpret_borrow<py::array>(values).ndim() == 1);
+    if (!list) throw gso::UserError(who + " expects a list of values, got " + typeName(values));
+    const py::sequence entries =
+        py::reinterpret_borrow<py::sequence>(py::isinstance<py::array>(values) ? values.attr("tolist")() : values);
+    if (entries.size() == 0) throw gso::UserError(who + " has no values");
+    for (const py::handle e : entries) {
+      const nlohmann::json j = parameterValue(e, who, true);
+      axis.values.push_back(j.is_string() ? j.get<std::string>() : table.valueText(axis.key, j, "--grid"));
+    }
+    axes.push_back(std::move(axis));
+  }
+  return axes;
+}
+
+// seed= as --seed's text: an int or numpy integer, whose range the scene reader checks as it checks --seed's.
+std::optional<std::string> seedText(py::handle seed, const gso::ParamTable& table) {
+  if (seed.is_none()) return std::nullopt;
+  if (!isInteger(seed)) {
+    throw gso::UserError("seed " + shown(seed) + " (" + typeName(seed) +
+                         ") is not an integer (an int or a numpy integer)");
+  }
+  return table.valueText("seed", integerJson(exactInt(seed), "seed"), "--seed");
+}
+
+// duration= as --duration's text: "90s", 90 or 1.5 (seconds), as the scene reader reads a duration.
+std::optional<std::string> durationText(py::handle duration, const gso::ParamTable& table) {
+  if (duration.is_none()) return std::nullopt;
+  return table.valueText("duration", parameterValue(duration, "duration"), "--duration");
+}
+
+// A path argument (str, bytes or os.PathLike) as the file name's bytes, refused when it holds a NUL, which would
+// cut it short where it reaches the system.
+std::string pathArgument(py::handle v, const std::string& name) {
+  py::object encoded;
+  try {
+    encoded = py::module_::import("os").attr("fsencode")(v);
+  } catch (const py::error_already_set& e) {
+    if (e.matches(PyExc_TypeError)) {
+      throw gso::UserError(name + ": expects a path (str, bytes or os.PathLike), got " + typeName(v));
+    }
+    if (e.matches(PyExc_UnicodeError)) {
+      throw gso::UserError(name + " " + shown(v) + " is not a file name this system can encode");
+    }
+    throw;
+  }
+  const std::string path = encoded.cast<std::string>();
+  if (path.find('\0') != std::string::npos) throw gso::UserError(name + " " + gso::quoteValue(path) + " holds a NUL");
+  return path;
+}
+
+// out=: a path, or None for the command line's default (outputs/NAME).
+std::string outArgument(py::handle out) { return out.is_none() ? "" : pathArgument(out, "out"); }
+
+// The CLI's bounds of --jobs (src/app/main.cpp) and --seed0.
+constexpr long long kMaxJobs = 1000000;
+constexpr long long kMaxSeed = std::numeric_limits<long long>::max();
+
+// The arguments of gso.run and gso.Simulation, converted before anything is opened or written.
+struct RunArguments {
+  std::string scene;
+  std::vector<std::string> sets;
+  std::optional<std::string> seed, duration;
+  std::string out;
+};
+
+RunArguments runArguments(py::handle scene, py::handle set, py::handle seed, py::handle duration, py::handle out) {
+  const auto registry = gso::run::newScene();  // the keys and their kinds, for the values' texts
+  RunArguments a;
+  a.scene = shippedScenes().resolve(pathArgument(scene, "scene"));
+  a.sets = overridesOf(set, registry->table);
+  a.seed = seedText(seed, registry->table);
+  a.duration = durationText(duration, registry->table);
+  a.out = outArgument(out);
+  return a;
+}
+
 // The scene a run's meta.json records, as `gso render` rebuilds it.
 std::unique_ptr<gso::Scene> sceneOfRun(const fs::path& meta_file) {
   const nlohmann::json params = gso::store::completeRunParams(meta_file);
@@ -149,12 +433,12 @@ std::string runRecordJson(const std::string& run_dir) {
 }
 
 // What the command line's `gso run` does with --set, --seed and --duration, then the run itself.
-std::string runScene(const std::string& scene_file, const std::vector<std::string>& sets,
-                     const std::optional<std::string>& seed, const std::optional<std::string>& duration,
-                     const std::string& out) {
-  const auto scene = gso::run::openSceneWithFlags(scene_file, sets, seed, duration);
+std::string runScene(const py::object& scene_arg, const py::object& set, const py::object& seed,
+                     const py::object& duration, const py::object& out) {
+  const RunArguments a = runArguments(scene_arg, set, seed, duration, out);
+  const auto scene = gso::run::openSceneWithFlags(a.scene, a.sets, a.seed, a.duration);
   gso::run::RunOptions options;
-  options.out_dir = out.empty() ? "outputs/" + scene->params.name : out;
+  options.out_dir = a.out.empty() ? "outputs/" + scene->params.name : a.out;
   options.background_trace = true;
   gso::run::RunResult r;
   {
@@ -170,11 +454,11 @@ std::string runScene(const std::string& scene_file, const std::vector<std::strin
 // gso.Simulation's native part: a scene and the run session stepping it, its motors set from Python.
 class Simulation {
  public:
-  Simulation(const std::string& scene_file, const std::vector<std::string>& sets,
-             const std::optional<std::string>& seed, const std::optional<std::string>& duration,
-             const std::string& out) {
-    scene_ = gso::run::openSceneWithFlags(scene_file, sets, seed, duration);
-    options_.out_dir = out.empty() ? "outputs/" + scene_->params.name : out;
+  Simulation(const py::object& scene, const py::object& set, const py::object& seed, const py::object& duration,
+             const py::object& out) {
+    const RunArguments a = runArguments(scene, set, seed, duration, out);
+    scene_ = gso::run::openSceneWithFlags(a.scene, a.sets, a.seed, a.duration);
+    options_.out_dir = a.out.empty() ? "outputs/" + scene_->params.name : a.out;
     session_ = std::make_unique<gso::run::Session>(*scene_, options_, gso::run::Driver::External);
   }
 
@@ -296,17 +580,18 @@ class Simulation {
   gso::render::Image image_;
 };
 
-// The options a batch and a sweep share (campaign::BatchOptions, SweepOptions), as their flags set them.
+// The options a batch and a sweep share (campaign::BatchOptions, SweepOptions), as their flags set them, each
+// argument refused as its flag refuses it.
 template <typename Options>
-Options campaignOptions(const std::string& scene, const std::vector<std::string>& sets, long long runs, long long seed0,
-                        int jobs, const std::string& out) {
+Options campaignOptions(const py::object& scene, const py::object& set, const py::object& runs, const py::object& seed0,
+                        const py::object& jobs, const py::object& out, const gso::ParamTable& table) {
   Options o;
-  o.scene_file = scene;
-  o.overrides = sets;
-  o.runs = runs;
-  o.seed0 = seed0;
-  o.jobs = jobs;
-  o.out_dir = out;
+  o.scene_file = shippedScenes().resolve(pathArgument(scene, "scene"));
+  o.overrides = overridesOf(set, table);
+  o.runs = integerArgument(runs, "runs", 1, gso::store::kMaxRuns);
+  o.seed0 = integerArgument(seed0, "seed0", 0, kMaxSeed);
+  o.jobs = static_cast<int>(integerArgument(jobs, "jobs", 0, kMaxJobs));
+  o.out_dir = pathArgument(out, "out");
   return o;
 }
 
@@ -348,7 +633,8 @@ PYBIND11_MODULE(_gso, m) {
   });
   m.def("video_module_places", &videoModulePlaces);
   m.def(
-      "resolve_scene", [](const std::string& arg) { return shippedScenes().resolve(arg); }, py::arg("scene"));
+      "resolve_scene", [](const py::object& arg) { return shippedScenes().resolve(pathArgument(arg, "scene")); },
+      py::arg("scene"));
   m.def("scenes_dir", [] {
     const std::string& d = shippedScenes().dir();
     return d.empty() ? std::optional<std::string>() : std::optional<std::string>(d);
@@ -357,9 +643,8 @@ PYBIND11_MODULE(_gso, m) {
   m.def("load_video_module", [] { gso::render::loadVideoModule(videoModulePlaces()); });
 
   py::class_<Simulation>(m, "Simulation")
-      .def(py::init<const std::string&, const std::vector<std::string>&, const std::optional<std::string>&,
-                    const std::optional<std::string>&, const std::string&>(),
-           py::arg("scene"), py::arg("sets"), py::arg("seed"), py::arg("duration"), py::arg("out"))
+      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, const py::object&>(),
+           py::arg("scene"), py::arg("set"), py::arg("seed"), py::arg("duration"), py::arg("out"))
       .def_property_readonly("seed", &Simulation::seed)
       .def_property_readonly("num_sensors", &Simulation::numSensors)
       .def_property_readonly("num_motors", &Simulation::numMotors)
@@ -374,19 +659,44 @@ PYBIND11_MODULE(_gso, m) {
   // gso's random number generator (core/rng.h), so that a Python controller can draw what a C++ one would: a run's
   // streams are Rng(seed).split() for the robot, then the controller, then the sensor noise (run/loop.cpp).
   py::class_<gso::Rng>(m, "Rng")
-      .def(py::init<std::uint64_t>(), py::arg("seed"))
-      .def("uniform", &gso::Rng::uniform, py::arg("lo"), py::arg("hi"))
+      .def(py::init([](const py::object& seed) { return gso::Rng(rngSeed(seed)); }), py::arg("seed"))
+      .def(
+          "uniform",
+          [](gso::Rng& rng, const py::object& lo, const py::object& hi) {
+            return rng.uniform(realArgument(lo, "lo"), realArgument(hi, "hi"));
+          },
+          py::arg("lo"), py::arg("hi"))
       .def("uniform01", &gso::Rng::uniform01)
       .def("split", &gso::Rng::split);
 
-  m.def("read_trace", &readTraceArray, py::arg("file"));
-  m.def("read_table", &readTable, py::arg("file"));
-  m.def("trace_columns", &traceColumns, py::arg("run_dir"));
-  m.def("run_record", &runRecordJson, py::arg("run_dir"));
-  m.def("run_dir_name", &gso::store::runDirName, py::arg("index"), py::arg("runs"));
-  m.def("batch_record", [](const std::string& dir) { return gso::store::BatchRecord::read(dir).toJson().dump(); });
-  m.def("batch_summary", [](const std::string& dir) { return gso::store::BatchSummary::read(dir).toJson().dump(); });
-  m.def("sweep_record", [](const std::string& dir) { return gso::store::SweepRecord::read(dir).toJson().dump(); });
+  m.def(
+      "read_trace", [](const py::object& file) { return readTraceArray(pathArgument(file, "file")); }, py::arg("file"));
+  m.def(
+      "read_table", [](const py::object& file) { return readTable(pathArgument(file, "file")); }, py::arg("file"));
+  m.def(
+      "trace_columns", [](const py::object& dir) { return traceColumns(pathArgument(dir, "dir")); },
+      py::arg("run_dir"));
+  m.def(
+      "run_record", [](const py::object& dir) { return runRecordJson(pathArgument(dir, "dir")); }, py::arg("run_dir"));
+  // The directory of a batch's run `index`, which must be one of its runs (a negative index named "run--01").
+  m.def(
+      "run_dir_name",
+      [](const py::object& index, long long runs) {
+        return gso::store::runDirName(integerArgument(index, "Batch.run: index", 0, runs - 1), runs);
+      },
+      py::arg("index"), py::arg("runs"));
+  m.def(
+      "batch_record",
+      [](const py::object& dir) { return gso::store::BatchRecord::read(pathArgument(dir, "dir")).toJson().dump(); },
+      py::arg("dir"));
+  m.def(
+      "batch_summary",
+      [](const py::object& dir) { return gso::store::BatchSummary::read(pathArgument(dir, "dir")).toJson().dump(); },
+      py::arg("dir"));
+  m.def(
+      "sweep_record",
+      [](const py::object& dir) { return gso::store::SweepRecord::read(pathArgument(dir, "dir")).toJson().dump(); },
+      py::arg("dir"));
   m.def("metrics", [] {
     std::vector<std::tuple<std::string, std::string, std::string>> out;
     for (int i = 0; i <= static_cast<int>(gso::store::Metric::ReversalIntervalCv); ++i) {
@@ -395,12 +705,13 @@ PYBIND11_MODULE(_gso, m) {
     }
     return out;
   });
-  m.def("run", &runScene, py::arg("scene"), py::arg("sets"), py::arg("seed"), py::arg("duration"), py::arg("out"));
+  m.def("run", &runScene, py::arg("scene"), py::arg("set"), py::arg("seed"), py::arg("duration"), py::arg("out"));
   m.def(
       "batch",
-      [](const std::string& scene, long long runs, long long seed0, int jobs, const std::vector<std::string>& sets,
-         const std::string& out) {
-        const auto o = campaignOptions<gso::campaign::BatchOptions>(scene, sets, runs, seed0, jobs, out);
+      [](const py::object& scene, const py::object& runs, const py::object& seed0, const py::object& jobs,
+         const py::object& set, const py::object& out) {
+        const auto o = campaignOptions<gso::campaign::BatchOptions>(scene, set, runs, seed0, jobs, out,
+                                                                    gso::run::newScene()->table);
         gso::campaign::BatchResult r;
         {
           py::gil_scoped_release release;
@@ -408,13 +719,14 @@ PYBIND11_MODULE(_gso, m) {
         }
         return batchResult(r);
       },
-      py::arg("scene"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("sets"), py::arg("out"));
+      py::arg("scene"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("set"), py::arg("out"));
   m.def(
       "sweep",
-      [](const std::string& scene, const std::vector<std::string>& grid, long long runs, long long seed0, int jobs,
-         const std::vector<std::string>& sets, const std::string& out) {
-        auto o = campaignOptions<gso::campaign::SweepOptions>(scene, sets, runs, seed0, jobs, out);
-        for (const std::string& g : grid) o.grid.push_back(gso::campaign::parseGridAxis(g));
+      [](const py::object& scene, const py::object& grid, const py::object& runs, const py::object& seed0,
+         const py::object& jobs, const py::object& set, const py::object& out) {
+        const auto registry = gso::run::newScene();
+        auto o = campaignOptions<gso::campaign::SweepOptions>(scene, set, runs, seed0, jobs, out, registry->table);
+        o.grid = gridOf(grid, registry->table);
         gso::campaign::SweepResult r;
         {
           py::gil_scoped_release release;
@@ -428,6 +740,6 @@ PYBIND11_MODULE(_gso, m) {
         d["summarised"] = r.summarised;
         return d;
       },
-      py::arg("scene"), py::arg("grid"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("sets"),
+      py::arg("scene"), py::arg("grid"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("set"),
       py::arg("out"));
 }

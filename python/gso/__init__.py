@@ -11,6 +11,20 @@ writes the same files.
     'm/s'
     >>> sweep = gso.open_sweep("outputs/sweep")
     >>> sweep.cells.pivot_table(index="reward.scale", columns="metric", values="mean")
+
+The functions take their arguments by Python type (converted in the native module, never through str(), so that
+nothing is truncated, joined or cut short) and refuse what the command line refuses, always with gso.Error:
+
+    scene, out         a path (str, bytes or os.PathLike) without NUL; scene may be a shipped scene's name
+    set                a mapping of parameter keys to values: a bool or numpy bool, an int or numpy integer, a float
+                       or numpy floating (finite), a str (without NUL, taken as it is: commas, colons and '#' stay in
+                       it), or a list, tuple or 1-D numpy array of those; each is validated as --set KEY=VALUE is
+    seed               an int or numpy integer from 0 to 2**63-1; a float is refused, even 2.0
+    duration           as the scene file takes it: "90s", "1.5m", or a number of seconds
+    runs, seed0, jobs  ints or numpy integers in the ranges of --runs, --seed0 and --jobs; a float is refused even
+                       when whole, as `--runs 2.7` is
+    grid               a mapping of keys to lists of values, each value as in set= and then a plain number or word,
+                       as --grid takes it ('a,b' is refused, not split)
 """
 
 from __future__ import annotations
@@ -55,11 +69,6 @@ version = _gso.version
 Rng = _gso.Rng  # gso's generator: Rng(seed).split() gives a run's robot, controller and noise streams in turn
 
 
-def _scene(scene) -> str:
-    """A scene argument as gso's command line takes it: a file, or a shipped scene's bare name ("fig3_speed")."""
-    return _gso.resolve_scene(os.fspath(scene))
-
-
 def scenes_dir() -> Optional[str]:
     """The directory of the shipped scenes (scenes/ of the source tree, or PREFIX/share/gso/scenes), or None."""
     return _gso.scenes_dir()
@@ -94,6 +103,15 @@ def _frame(header: Sequence[str], rows: Sequence[Sequence[str]]) -> pd.DataFrame
     return df
 
 
+def _path(p):
+    """A path argument as a str (bytes and os.PathLike too); anything else as given, for the native reader to refuse
+    with gso.Error."""
+    try:
+        return os.fsdecode(p)
+    except TypeError:
+        return p
+
+
 def _table(file: str) -> pd.DataFrame:
     header, rows = _gso.read_table(file)
     return _frame(header, rows)
@@ -123,6 +141,7 @@ class Run:
 
 def open_run(dir: str) -> Run:
     """The run in ``dir`` (written by ``gso run``, ``gso.run`` or a batch)."""
+    dir = _path(dir)
     record = json.loads(_gso.run_record(dir))
     header, values = _gso.read_trace(os.path.join(dir, "trace.csv"))
     trace = pd.DataFrame(values, columns=header)
@@ -142,11 +161,13 @@ class Batch:
     record: dict
 
     def run(self, index: int) -> Run:
+        """The run of this index, 0 .. runs-1 (an int or numpy integer)."""
         return open_run(os.path.join(self.dir, _gso.run_dir_name(index, self.record["runs"])))
 
 
 def open_batch(dir: str) -> Batch:
     """The finished batch in ``dir`` (``gso merge`` writes the summaries of a sharded one)."""
+    dir = _path(dir)
     record = json.loads(_gso.batch_record(dir))
     summary = json.loads(_gso.batch_summary(dir))
     return Batch(dir, _table(os.path.join(dir, "summary.csv")), summary, record)
@@ -168,6 +189,7 @@ class Sweep:
 
 def open_sweep(dir: str) -> Sweep:
     """The finished sweep in ``dir``; its grid keys are typed columns of both tables."""
+    dir = _path(dir)
     record = json.loads(_gso.sweep_record(dir))
     return Sweep(dir, _table(os.path.join(dir, "runs.csv")), _table(os.path.join(dir, "cells.csv")), record)
 
@@ -195,13 +217,7 @@ class Simulation:
         set: Optional[Mapping[str, object]] = None,
         out: Optional[str] = None,
     ) -> None:
-        self._sim = _gso.Simulation(
-            _scene(scene),
-            _sets(set),
-            None if seed is None else str(seed),
-            None if duration is None else str(duration),
-            "" if out is None else os.fspath(out),
-        )
+        self._sim = _gso.Simulation(scene, set, seed, duration, out)
         self.run: Optional[Run] = None
 
     @property
@@ -235,7 +251,11 @@ class Simulation:
     def step(self, motors) -> None:
         """Sets the motors (num_motors values in [-1, 1]) for this control step, records it, and simulates to the
         next one."""
-        self._sim.step(np.asarray(motors, dtype=float))
+        try:
+            values = np.asarray(motors, dtype=float)
+        except (TypeError, ValueError) as e:  # refused input, as every refusal here: a gso.Error
+            raise Error(f"gso.Simulation.step: motors {motors!r:.80} are not numbers ({e})") from None
+        self._sim.step(values)
 
     def render(self) -> np.ndarray:
         """The pending control step drawn by gso's off-screen renderer with the scene's video.* settings (camera,
@@ -263,22 +283,6 @@ class Simulation:
             self.abort()
 
 
-def _sets(set: Optional[Mapping[str, object]]) -> list:
-    """{"physics.dt": 0.005} as ["physics.dt=0.005"]: each value as --set would take it (YAML)."""
-    out = []
-    for key, value in (set or {}).items():
-        if isinstance(value, bool):
-            text = "true" if value else "false"
-        elif isinstance(value, (list, tuple)):
-            text = "[" + ", ".join(repr(float(v)) if isinstance(v, float) else str(v) for v in value) + "]"
-        elif isinstance(value, float):
-            text = repr(value)
-        else:
-            text = str(value)
-        out.append(f"{key}={text}")
-    return out
-
-
 def run(
     scene: str,
     *,
@@ -291,14 +295,7 @@ def run(
     ``gso run SCENE [--seed S] [--duration D] [--set K=V ...] --out OUT`` does, writing the
     same trace.csv and meta.json, and returns the run. Raises gso.Error for refused input, gso.DivergedError when
     the run diverges (its error.json is written)."""
-    dir = _gso.run(
-        _scene(scene),
-        _sets(set),
-        None if seed is None else str(seed),
-        None if duration is None else str(duration),
-        "" if out is None else os.fspath(out),
-    )
-    return open_run(dir)
+    return open_run(_gso.run(scene, set, seed, duration, out))
 
 
 def batch(
@@ -310,8 +307,9 @@ def batch(
     jobs: int = 0,
     set: Optional[Mapping[str, object]] = None,
 ) -> Batch:
-    """Runs ``gso batch SCENE --runs N --seed0 S --jobs J --out OUT``; resumes as it does."""
-    _gso.batch(_scene(scene), int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    """Runs ``gso batch SCENE --runs N --seed0 S --jobs J --out OUT``; resumes as it does. runs, seed0 and jobs are
+    ints (or numpy integers): a float is refused, even 2.0."""
+    _gso.batch(scene, runs, seed0, jobs, set, out)
     return open_batch(out)
 
 
@@ -325,7 +323,8 @@ def sweep(
     jobs: int = 0,
     set: Optional[Mapping[str, object]] = None,
 ) -> Sweep:
-    """Runs ``gso sweep SCENE --grid K=V1,V2 ... --runs N --out OUT``; the cells are the grid's product."""
-    axes = [f"{key}=" + ",".join(str(v) for v in values) for key, values in grid.items()]
-    _gso.sweep(_scene(scene), axes, int(runs), int(seed0), int(jobs), _sets(set), os.fspath(out))
+    """Runs ``gso sweep SCENE --grid K=V1,V2 ... --runs N --out OUT``; the cells are the grid's product. Each grid
+    value is one value (as set= takes it, then a plain number or word as --grid wants it): 'a,b' is refused, not
+    split."""
+    _gso.sweep(scene, grid, runs, seed0, jobs, set, out)
     return open_sweep(out)

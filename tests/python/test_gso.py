@@ -359,3 +359,171 @@ def test_gymnasiums_own_checker_passes_where_gymnasium_is_installed():
 
     for env_id in ("gso/Sphere-v0", "gso/Barrel-v0"):
         check_env(gymnasium.make(env_id, duration="1s").unwrapped)
+
+
+# ---- Python values as the command line takes them (issue 32, items 7 to 10)
+
+
+def nothing_under(path):
+    """No file or directory at `path` (a refusal writes nothing)."""
+    return not Path(path).exists()
+
+
+def test_a_nul_in_a_string_is_refused_not_cut(tmp_path):
+    scene = tmp_path / "a.yaml"
+    scene.write_text("duration: 0.2s\n")
+    with pytest.raises(gso.Error, match=r"scene '.*a\.yaml\\x00junk'.* holds a NUL"):
+        gso.run(str(scene) + "\0junk", out=str(tmp_path / "o1"))
+    assert nothing_under(tmp_path / "o1")
+    with pytest.raises(gso.Error, match=r"set: key 'name' = 'a\\x00b' holds a NUL"):
+        gso.run(SINE, duration="0.2s", set={"name": "a\0b"}, out=str(tmp_path / "o2"))
+    with pytest.raises(gso.Error, match=r"set: key 'name\\x00x' holds a NUL"):
+        gso.run(SINE, duration="0.2s", set={"name\0x": "a"}, out=str(tmp_path / "o2"))
+    assert nothing_under(tmp_path / "o2")
+    with pytest.raises(gso.Error, match=r"out '.*n3\\x00x'.* holds a NUL"):
+        gso.run(SINE, duration="0.2s", out=str(tmp_path / "n3") + "\0x")
+    assert nothing_under(tmp_path / "n3")
+    with pytest.raises(gso.Error, match=r"seed '3\\x00' \(str\) is not an integer"):
+        gso.run(SINE, seed="3\0", duration="0.2s", out=str(tmp_path / "o4"))
+    with pytest.raises(gso.Error, match=r"duration = '1s\\x00x' holds a NUL"):
+        gso.run(SINE, duration="1s\0x", out=str(tmp_path / "o4"))
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.Simulation(SINE, duration="0.2s", out=str(tmp_path / "n5") + "\0")
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.batch(SINE, runs=1, set={"duration": "0.2s"}, out=str(tmp_path / "n6") + "\0")
+    with pytest.raises(gso.Error, match=r"grid: key 'name' = 'a\\x00' holds a NUL"):
+        gso.sweep(SINE, grid={"name": ["a\0"]}, runs=1, set={"duration": "0.2s"}, out=str(tmp_path / "n7"))
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.open_run(str(tmp_path / "o4") + "\0")
+    for n in ("o4", "n5", "n6", "n7"):
+        assert nothing_under(tmp_path / n)
+
+
+def test_list_and_grid_values_keep_their_commas(tmp_path):
+    # A string in a list is one entry, however many commas it holds: never joined into more entries.
+    with pytest.raises(gso.Error, match=r"key 'controller.amplitude' entry 1 expects a real number, got '0.1, 0.2'"):
+        gso.run(SINE, duration="0.2s", set={"controller.amplitude": ["0.1, 0.2", 0.3]}, out=str(tmp_path / "a"))
+    assert nothing_under(tmp_path / "a")
+    # A string reaches its parameter as it is: commas, colons, '#', a leading '[' or quote.
+    for i, name in enumerate(["a, b: #c [d", "[x", "#1", "- y", '"q"', "null", "1,2", " pad "]):
+        r = gso.run(SINE, duration="0.1s", set={"name": name}, out=str(tmp_path / f"n{i}"))
+        assert r.params["name"] == name
+    # Numbers arrive exactly: a double as nlohmann writes it is the double.
+    r = gso.run(SINE, duration="0.1s", set={"physics.dt": 0.1 / 7, "controller.amplitude": [1 / 3, 0.1 + 0.2, 1e-7]},
+                out=str(tmp_path / "x"))
+    assert r.params["physics"]["dt"] == 0.1 / 7
+    assert r.params["controller"]["amplitude"] == [1 / 3, 0.1 + 0.2, 1e-7]
+    # batch.json records the overrides as --set texts that read back as the same values.
+    b = gso.batch(SINE, runs=1, set={"duration": "0.1s", "name": "x: y, z"}, out=str(tmp_path / "b"))
+    assert b.record["overrides"] == ["duration=0.1s", 'name="x: y, z"']
+    c = cli("batch", SINE, "--runs", "1", *[a for o in b.record["overrides"] for a in ("--set", o)], "--out",
+            str(tmp_path / "b"))
+    assert c.returncode == 0, c.stderr  # the same batch: kept, not refused as a different one
+    assert b.run(0).params["name"] == "x: y, z"
+    # A grid value is one value: 'a,b' is refused by the rule for grid values (a plain number or word), as on the
+    # command line, and not split into the cells a and b.
+    with pytest.raises(gso.Error, match=r"--grid name: value 'a,b' is not a plain number or word"):
+        gso.sweep(SINE, grid={"name": ["a,b"]}, runs=1, set={"duration": "0.1s"}, out=str(tmp_path / "s"))
+    assert nothing_under(tmp_path / "s")
+
+
+def test_integers_are_never_truncated(tmp_path):
+    # A float where an integer goes is refused, even a whole one, as `--runs 2.7` and `--runs 2.0` are.
+    for runs in (2.7, 2.0, np.float64(2.0), True, "2", None, [2]):
+        with pytest.raises(gso.Error, match=r"runs .* is not an integer from 1 to 1000000"):
+            gso.batch(SINE, runs=runs, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+        with pytest.raises(gso.Error, match=r"runs .* is not an integer from 1 to 1000000"):
+            gso.sweep(SINE, grid={"name": ["a"]}, runs=runs, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+    for kwargs, message in (({"seed0": 1.5}, r"seed0 '1.5' \(float\) is not an integer from 0 to"),
+                            ({"seed0": -1}, r"seed0 '-1' is not an integer from 0 to"),
+                            ({"jobs": 1.5}, r"jobs '1.5' \(float\) is not an integer from 0 to 1000000"),
+                            ({"jobs": -1}, r"jobs '-1' is not an integer from 0 to 1000000"),
+                            ({"runs": 2**70}, r"runs '1180591620717411303424' is not an integer from 1 to 1000000")):
+        with pytest.raises(gso.Error, match=message):
+            gso.batch(SINE, **{"runs": 1, **kwargs}, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+    assert nothing_under(tmp_path / "b")
+    # The seed: refused alike by gso.run and gso.Simulation (and an environment's reset, tested with it).
+    for seed in (1.5, 2.0, True, np.float64(3.0)):
+        with pytest.raises(gso.Error, match=r"seed .* is not an integer"):
+            gso.run(SINE, seed=seed, duration="0.1s", out=str(tmp_path / "r"))
+        with pytest.raises(gso.Error, match=r"seed .* is not an integer"):
+            gso.Simulation(SINE, seed=seed, duration="0.1s", out=str(tmp_path / "r"))
+    assert nothing_under(tmp_path / "r")
+    # numpy integers are integers; a seed past 64 bits is out of range as `--seed` says it.
+    r = gso.run(SINE, seed=np.int64(7), duration="0.1s", out=str(tmp_path / "np"))
+    assert r.provenance["seed"] == 7
+    with pytest.raises(gso.Error, match=r"--seed: key 'seed' = '18446744073709551615' is out of range"):
+        gso.run(SINE, seed=2**64 - 1, duration="0.1s", out=str(tmp_path / "r"))
+    with pytest.raises(gso.Error, match=r"--seed: key 'seed' = '18446744073709551616' is out of range"):
+        gso.run(SINE, seed=2**64, duration="0.1s", out=str(tmp_path / "r"))
+    b = gso.batch(SINE, runs=np.int32(2), seed0=np.uint8(3), jobs=np.int64(1), set={"duration": "0.1s"},
+                  out=str(tmp_path / "b2"))
+    assert list(b.runs["seed"]) == [3, 4]
+    with pytest.raises(gso.Error, match=r"Batch.run: index '-1' is not an integer from 0 to 1"):
+        b.run(-1)
+    with pytest.raises(gso.Error, match=r"Batch.run: index '2' is not an integer from 0 to 1"):
+        b.run(2)
+    with pytest.raises(gso.Error, match=r"Batch.run: index '1.0' \(float\) is not an integer"):
+        b.run(1.0)
+    assert b.run(np.int64(1)).provenance["seed"] == 4
+
+
+def test_numpy_values_are_parameters_as_their_python_kin(tmp_path):
+    r = gso.run(SINE, duration="0.2s", out=str(tmp_path / "np"),
+                set={"robot.servo.enabled": np.bool_(False), "physics.dt": np.float64(0.005),
+                     "physics.contact.friction": np.float32(0.5), "output.trace_every": np.int64(2),
+                     "controller.amplitude": np.array([0.1, 0.2, 0.3]), "controller.phase": (np.int8(1), 2.5, 0)})
+    assert r.params["robot"]["servo"]["enabled"] is False
+    assert r.params["physics"]["dt"] == 0.005
+    assert r.params["physics"]["contact"]["friction"] == float(np.float32(0.5))
+    assert r.params["output"]["trace_every"] == 2
+    assert r.params["controller"]["amplitude"] == [0.1, 0.2, 0.3]
+    assert r.params["controller"]["phase"] == [1.0, 2.5, 0.0]
+    with pytest.raises(gso.Error, match=r"set: key 'controller.amplitude' expects .* got a numpy array of shape \(1, 3\)"):
+        gso.run(SINE, duration="0.1s", set={"controller.amplitude": np.zeros((1, 3))}, out=str(tmp_path / "x"))
+    with pytest.raises(gso.Error, match=r"set: key 'physics.dt' expects a finite number, got nan"):
+        gso.run(SINE, duration="0.1s", set={"physics.dt": np.float64("nan")}, out=str(tmp_path / "x"))
+    with pytest.raises(gso.Error, match=r"set: key 'controller.amplitude' entry 2 expects a finite number, got inf"):
+        gso.run(SINE, duration="0.1s", set={"controller.amplitude": [0.1, float("inf")]}, out=str(tmp_path / "x"))
+    assert nothing_under(tmp_path / "x")
+
+
+def test_no_type_error_reaches_the_user(tmp_path):
+    """What pybind's argument conversion, int() or str() used to make of a wrong value (a TypeError, an
+    AttributeError, a value run as its repr) is a gso.Error naming the argument and the Python type."""
+    out = str(tmp_path / "x")
+    cases = [
+        (lambda: gso.run(SINE, set={"name": object()}, out=out), r"set: key 'name' expects a bool, an int, a float"
+                                                                   r", a str or a list of them, got object"),
+        (lambda: gso.run(SINE, set={"name": b"a"}, out=out), r"set: key 'name' .* got bytes"),
+        (lambda: gso.run(SINE, set={"name": None}, out=out), r"set: key 'name' .* got NoneType"),
+        (lambda: gso.run(SINE, set={"physics": {"dt": 0.01}}, out=out), r"set: key 'physics' .* got dict"),
+        (lambda: gso.run(SINE, set={"controller.amplitude": [[0.1]]}, out=out),
+         r"set: key 'controller.amplitude' entry 1 expects a bool, an int, a float or a str, got list"),
+        (lambda: gso.run(SINE, set={3: 1}, out=out), r"set: key '3' \(int\) is not a str"),
+        (lambda: gso.run(SINE, set={"name=x": "y"}, out=out), r"set: key 'name=x' holds '='"),
+        (lambda: gso.run(SINE, set=3, out=out), r"set: expects a mapping of keys to values .*, got int"),
+        (lambda: gso.run(SINE, set=[("name", "a")], out=out), r"set: expects a mapping .* got list"),
+        (lambda: gso.run(SINE, duration=object(), out=out), r"duration expects a bool, an int, .* got object"),
+        (lambda: gso.run(3, out=out), r"scene: expects a path \(str, bytes or os.PathLike\), got int"),
+        (lambda: gso.run(SINE, duration="0.1s", out=3), r"out: expects a path .* got int"),
+        (lambda: gso.batch(SINE, runs="x", out=out), r"runs 'x' \(str\) is not an integer from 1 to 1000000"),
+        (lambda: gso.batch(SINE, runs=None, out=out), r"runs 'None' \(NoneType\) is not an integer"),
+        (lambda: gso.sweep(SINE, grid=3, runs=1, out=out), r"grid: expects a mapping of keys to lists of values"),
+        (lambda: gso.sweep(SINE, grid={"name": "ab"}, runs=1, out=out),
+         r"grid: key 'name' expects a list of values, got str"),
+        (lambda: gso.sweep(SINE, grid={"name": [None]}, runs=1, out=out), r"grid: key 'name' .* got NoneType"),
+        (lambda: gso.open_run(3), r"dir: expects a path"),
+        (lambda: gso.Rng(-1), r"seed '-1' is not an integer from 0 to 18446744073709551615"),
+        (lambda: gso.Rng(1.5), r"seed '1.5' \(float\) is not an integer"),
+        (lambda: gso.Rng(1).uniform("a", 1), r"lo 'a' \(str\) is not a number"),
+    ]
+    for call, message in cases:
+        with pytest.raises(gso.Error, match=message):
+            call()
+        assert nothing_under(out), message
+    with gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "sim")) as sim:
+        with pytest.raises(gso.Error, match=r"motors \['a', 'b', 'c'\] are not numbers"):
+            sim.step(["a", "b", "c"])
+        sim.step(np.zeros(3))
+    assert gso.Rng(2**64 - 1).uniform01() == gso.Rng(np.uint64(2**64 - 1)).uniform01()
