@@ -635,6 +635,21 @@ PYBIND11_MODULE(_gso, m) {
   m.def(
       "resolve_scene", [](const py::object& arg) { return shippedScenes().resolve(pathArgument(arg, "scene")); },
       py::arg("scene"));
+  // A path as gso.run(out=) takes it, as the file name's bytes: for a caller that makes the directory itself.
+  m.def(
+      "path_argument",
+      [](const py::object& path, const std::string& name) { return py::bytes(pathArgument(path, name)); },
+      py::arg("path"), py::arg("name"));
+  // A seed as gso.run(seed=) takes it, checked in full (an environment's reset refuses it before it changes).
+  m.def(
+      "seed_value",
+      [](const py::object& seed) {
+        const auto scene = gso::run::newScene();
+        const std::optional<std::string> text = seedText(seed, scene->table);
+        if (text) scene->table.applyValue("seed", *text, "--seed");
+        return scene->params.seed;
+      },
+      py::arg("seed"));
   m.def("scenes_dir", [] {
     const std::string& d = shippedScenes().dir();
     return d.empty() ? std::optional<std::string>() : std::optional<std::string>(d);

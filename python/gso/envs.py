@@ -15,12 +15,13 @@ gymnasium.Env subclasses with Box spaces and are registered under those ids; wit
 from __future__ import annotations
 
 import os
+import shutil
 import tempfile
 from typing import Optional
 
 import numpy as np
 
-from . import DivergedError, Simulation, _gso
+from . import DivergedError, Error, Simulation, _gso
 
 try:  # gymnasium is optional: not a Debian 12 package
     import gymnasium
@@ -33,8 +34,6 @@ except ImportError:  # pragma: no cover - depends on the machine
     _Base = object
 
 
-
-
 _OBSERVABLES = ("position", "quaternion", "velocity", "omega", "sliders")
 
 
@@ -44,24 +43,33 @@ class RobotEnv(_Base):
     def __init__(self, scene: str, *, duration="60s", observables: bool = False, render_mode: Optional[str] = None,
                  set: Optional[dict] = None, out: Optional[str] = None) -> None:
         if render_mode not in (None, "rgb_array"):
-            raise ValueError(f"render_mode {render_mode!r}: gso draws only 'rgb_array'")
+            raise Error(f"render_mode {render_mode!r}: gso draws only 'rgb_array'")
         if render_mode == "rgb_array":
             _gso.load_video_module()  # gso.VideoError now, not at an episode's end, when it cannot be loaded
-        self.scene, self.duration, self.observables = scene, duration, observables
-        self.render_mode, self.settings = render_mode, dict(set or {})
-        self._own_out = out is None  # a temporary directory of ours goes with close()
-        self.out = tempfile.mkdtemp(prefix="gso-env-") if out is None else out
-        os.makedirs(self.out, exist_ok=True)
         self.episode = -1
         self._sim: Optional[Simulation] = None
         self._ended: Optional[str] = None  # why the episode ended, for a step after it
-        # The robot's sizes and the scene's seed, from a probe that records nothing (aborted).
-        probe_dir = tempfile.mkdtemp(prefix="probe-", dir=self.out)
-        probe = Simulation(scene, duration="1s", set=self.settings, out=probe_dir)
-        self.num_sensors, self.num_motors, self._seed = probe.num_sensors, probe.num_motors, probe.seed
-        self._sliders = len(probe.observe()["sliders"])
-        probe.abort()
-        os.rmdir(probe_dir)
+        self._closed = False
+        self._made_out: Optional[str] = None  # our own temporary out, which goes with close()
+        given_out = None if out is None else os.fsdecode(_gso.path_argument(out, "out"))
+        # The robot's sizes and the scene's seed, from a probe that records nothing (aborted), in a temporary
+        # directory of its own that goes with it. It opens the scene with every argument, so a refused one raises
+        # here, before `out` is made, and leaves nothing behind.
+        probe_dir = tempfile.mkdtemp(prefix="gso-env-probe-")
+        try:
+            probe = Simulation(scene, duration=duration, set=set, out=os.path.join(probe_dir, "probe"))
+            self.num_sensors, self.num_motors, self._seed = probe.num_sensors, probe.num_motors, probe.seed
+            self._sliders = len(probe.observe()["sliders"])
+            probe.abort()
+        finally:
+            shutil.rmtree(probe_dir, ignore_errors=True)
+        self.scene, self.duration, self.observables = scene, duration, observables
+        self.render_mode, self.settings = render_mode, None if set is None else dict(set)
+        if given_out is None:
+            self._made_out = self.out = tempfile.mkdtemp(prefix="gso-env-")
+        else:
+            self.out = given_out
+            os.makedirs(self.out, exist_ok=True)
         size = self.num_sensors + (3 + 4 + 3 + 3 + self._sliders if observables else 0)
         self.observation_shape, self.action_shape = (size,), (self.num_motors,)
         if spaces is not None:
@@ -73,25 +81,41 @@ class RobotEnv(_Base):
         return np.concatenate(parts).astype(np.float64)
 
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
-        """A new episode, seeded by `seed` (else the scene's seed for the first, then one more for each)."""
-        if gymnasium is not None:
-            super().reset(seed=seed)
+        """A new episode, seeded by `seed` (an int or numpy integer; else the scene's seed for the first, then one
+        more for each). A refused seed raises gso.Error and changes nothing: the episode in progress runs on, and
+        the next reset() continues the sequence as before."""
+        self._require_open("reset()")
         if seed is not None:
-            self._seed = int(seed)
-        elif self.episode >= 0:
-            self._seed += 1  # each episode its own seed, in order, so a sequence of episodes is reproducible
+            seed_now = _gso.seed_value(seed)
+        else:
+            # each episode its own seed, in order, so a sequence of episodes is reproducible
+            seed_now = _gso.seed_value(self._seed + 1 if self.episode >= 0 else self._seed)
+        if gymnasium is not None:
+            super().reset(seed=None if seed is None else seed_now)
         self._close()
+        episode_dir = tempfile.mkdtemp(prefix=f"episode-{self.episode + 1:04d}-", dir=self.out)
+        try:
+            sim = Simulation(self.scene, seed=seed_now, duration=self.duration, set=self.settings, out=episode_dir)
+        except BaseException:
+            shutil.rmtree(episode_dir, ignore_errors=True)
+            raise
+        self._sim, self._seed, self._ended = sim, seed_now, None
         self.episode += 1
-        self._ended = None
-        self._sim = Simulation(self.scene, seed=self._seed, duration=self.duration, set=self.settings,
-                               out=tempfile.mkdtemp(prefix=f"episode-{self.episode:04d}-", dir=self.out))
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 
+    def _require_open(self, call: str) -> None:
+        if self._closed:
+            raise RuntimeError(f"gso env: {call} after close(): the environment is closed; make a new one")
+
     def step(self, action):
+        self._require_open("step()")
         if self._sim is None:
             raise RuntimeError(f"gso env: step() {self._ended or 'before reset()'}; reset() starts an episode")
-        a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.action_shape), -1.0, 1.0)
+        try:
+            a = np.clip(np.asarray(action, dtype=np.float64).reshape(self.action_shape), -1.0, 1.0)
+        except (TypeError, ValueError) as e:
+            raise Error(f"gso env: step() expects {self.num_motors} motor values, got {action!r:.80} ({e})") from None
         try:
             self._sim.step(a)
         except DivergedError as e:
@@ -121,11 +145,16 @@ class RobotEnv(_Base):
         self._sim = None
 
     def close(self) -> None:
-        self._close()
-        if self._own_out:
-            import shutil
-
-            shutil.rmtree(self.out, ignore_errors=True)
+        """Records the episode in progress and ends the environment; its own temporary out goes. Twice is harmless;
+        reset() and step() after it raise RuntimeError."""
+        if self._closed:
+            return
+        self._closed = True
+        try:
+            self._close()
+        finally:
+            if self._made_out is not None:
+                shutil.rmtree(self._made_out, ignore_errors=True)
 
 
 class SphereEnv(RobotEnv):

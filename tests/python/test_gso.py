@@ -527,3 +527,61 @@ def test_no_type_error_reaches_the_user(tmp_path):
             sim.step(["a", "b", "c"])
         sim.step(np.zeros(3))
     assert gso.Rng(2**64 - 1).uniform01() == gso.Rng(np.uint64(2**64 - 1)).uniform01()
+
+
+def test_an_environment_refuses_without_changing_and_says_when_it_is_closed(tmp_path, monkeypatch):
+    import tempfile
+
+    from gso.envs import SphereEnv
+
+    scene_seed = gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "probe")).seed
+    env = SphereEnv(duration="0.1s", out=str(tmp_path / "env"))
+    for bad, message in ((2**64, r"--seed: key 'seed' = '18446744073709551616' is out of range"),
+                         (-1, r"--seed: key 'seed' = -1 is out of range"),
+                         (1.9, r"seed '1.9' \(float\) is not an integer"),  # as gso.run(seed=1.9): not run as 1
+                         ("3", r"seed '3' \(str\) is not an integer"), (True, r"seed 'True' \(bool\) is not")):
+        with pytest.raises(gso.Error, match=message):
+            env.reset(seed=bad)
+    assert env.reset()[1]["seed"] == scene_seed, "the first episode takes the scene's seed"
+    with pytest.raises(gso.Error, match="seed"):
+        env.reset(seed=2**64)
+    obs, info = env.reset()
+    assert info["seed"] == scene_seed + 1, "a refused reset leaves the sequence as it was"
+    env.step([0.0, 0.0, 0.0])
+    with pytest.raises(gso.Error, match="seed"):
+        env.reset(seed=-1)
+    env.step([0.0, 0.0, 0.0])  # the episode runs on
+    episodes = sorted(p.name for p in (tmp_path / "env").iterdir() if p.name.startswith("episode-"))
+    assert len(episodes) == 2, episodes
+    assert env.reset(seed=np.int64(40))[1]["seed"] == 40
+    assert env.reset()[1]["seed"] == 41
+    env.close()
+    env.close()  # twice is harmless
+    for call in (env.reset, lambda: env.step([0.0, 0.0, 0.0])):
+        with pytest.raises(RuntimeError, match="the environment is closed"):
+            call()
+
+    # A refused constructor leaves nothing: neither its probe nor its own temporary directory, nor an out it made.
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp))
+    with pytest.raises(gso.Error, match=r"out '.*made\\x00' holds a NUL"):
+        SphereEnv(out=str(tmp_path / "made") + "\0")
+    assert list(tmp.iterdir()) == [] and nothing_under(tmp_path / "made")
+    for kwargs in ({"set": {"physics.dt": -1}}, {"duration": "1 fortnight"}, {"set": {"name": "a\0"}}):
+        with pytest.raises(gso.Error):
+            SphereEnv(**kwargs)
+        assert list(tmp.iterdir()) == [], kwargs
+        with pytest.raises(gso.Error):
+            SphereEnv(out=str(tmp_path / "made"), **kwargs)
+        assert nothing_under(tmp_path / "made"), kwargs
+        given = tmp_path / "given"
+        given.mkdir(exist_ok=True)
+        with pytest.raises(gso.Error):
+            SphereEnv(out=str(given), **kwargs)
+        assert list(given.iterdir()) == [], kwargs
+    own = SphereEnv(duration="0.1s")
+    own.close()
+    with pytest.raises(RuntimeError, match="the environment is closed"):
+        own.reset()
+    assert list(tmp.iterdir()) == []
