@@ -6,6 +6,7 @@ Each test holds gso's Python face to its command line: the same files from gso.r
 
 import json
 import os
+import random
 import subprocess
 from pathlib import Path
 
@@ -585,3 +586,169 @@ def test_an_environment_refuses_without_changing_and_says_when_it_is_closed(tmp_
     with pytest.raises(RuntimeError, match="the environment is closed"):
         own.reset()
     assert list(tmp.iterdir()) == []
+
+
+class TestFuzzPythonValues:
+    """Seeded fuzzing of what the Python surface takes: random Python values (NUL strings, commas, numpy scalars and
+    arrays, floats where integers go, huge ints, nested lists, bytes, None, dicts, nan and inf) in random keys and
+    arguments of gso.run, gso.batch, gso.sweep, gso.Simulation and an environment's reset and close. The contract:
+    each call succeeds or raises gso.Error (gso.DivergedError among them), never another exception, and a refused
+    call writes nothing. GSO_FUZZ_SALT=N draws another sequence; a failure names the salt and the case. Every value
+    that is accepted keeps a run short (at most 3 s simulated, 2 runs), so the class takes well under a minute."""
+
+    SEED = 3201
+    SALT = int(os.environ.get("GSO_FUZZ_SALT", "0"))
+    KEYS = ["physics.dt", "duration", "seed", "name", "controller.amplitude", "controller.phase", "robot.servo.enabled",
+            "output.trace_every", "robot.type", "physics.contact.friction", "physics", "nope", "", "a\0b", "name=x",
+            " name", 3, None, b"name", "\ud800"]
+    # What each key takes, drawn as often as a hostile value, so that calls run as well as being refused.
+    VALID = {"physics.dt": [0.005, 0.01, np.float64(0.01)], "duration": ["0.2s", 0.1, np.float32(0.25), 0],
+             "seed": [0, 5, np.int64(9)], "name": ["x", "a, b: #c [d", "é", '"q"'],
+             "controller.amplitude": [[0.1, 0.2, 0.3], np.array([0.5, 0.5, 0.5]), (1, 0, 0.5), [np.float32(0.5)]],
+             "controller.phase": [[0, 1, 2], ("0.5", 1.5, np.int8(2))],
+             "robot.servo.enabled": [True, np.bool_(False), "false"], "output.trace_every": [1, 2, np.int8(3), "2"],
+             "robot.type": ["sphere"], "physics.contact.friction": [0.8, 1, "1.2"]}
+
+    @staticmethod
+    def scalar(rng):
+        import decimal
+        return rng.choice([
+            0, 0.005, 0.01, 0.5, 0.8, 1.0, 2, 3, -1, 1.5, 2.0, -0.0, 1e300, 5e-324, 7, 2**31, 2**63 - 1, 2**63,
+            2**64 - 1, 2**64, -2**63 - 1, 10**30, 10**5000, float("nan"), float("inf"), -float("inf"), True, False,
+            np.bool_(True), np.float64(0.01), np.float32(0.5), np.float16(0.5), np.longdouble(0.1), np.int64(3),
+            np.int8(-1), np.uint64(2**64 - 1), np.float64("nan"), "2s", "0.1s", "sphere", "barrel", "a\0b", "\0",
+            "0.1,0.2", "a, b", "[0.1, 0.2", "#x", "a: b", "\ud800", "", " ", "é", "x" * 300, "true", "null", "-",
+            "1e400", "0.01", "3", "2.0", b"0.1", bytearray(b"x"), None, {"dt": 0.01}, {}, object(), {1}, 1 + 2j,
+            decimal.Decimal("0.1"),
+        ])
+
+    def value(self, rng, key=None):
+        if key in self.VALID and rng.random() < 0.5:
+            return rng.choice(self.VALID[key])
+        kind = rng.random()
+        if kind < 0.6:
+            return self.scalar(rng)
+        if kind < 0.8:
+            entries = [self.scalar(rng) if rng.random() < 0.8 else [self.scalar(rng)] for _ in range(rng.randint(0, 4))]
+            return entries if rng.random() < 0.7 else tuple(entries)
+        return rng.choice([np.array([0.1, 0.2, 0.3]), np.array([0.5]), np.zeros((1, 3)), np.array(0.5),
+                           np.array([], dtype=float), np.array(["a", "b"]), np.array([True, False, True]),
+                           np.array([1, 2, 3], dtype=np.int16), np.array([0.1, None], dtype=object)])
+
+    def integer(self, rng, valid):
+        if rng.random() < 0.6:
+            return rng.choice(valid)
+        return rng.choice([-1, 2.0, 2.7, np.float64(1.0), True, "2", None, 2**64, 10**6 + 1, [1], b"1"])
+
+    def out(self, rng, case):
+        return rng.choice([str(case / "out")] * 12 + [case / "out", os.fsencode(str(case / "out")), str(case) + "/o\0x",
+                                                      3, None])
+
+    def settings(self, rng):
+        s = {}
+        for _ in range(rng.randint(0, 2)):
+            key = rng.choice(self.KEYS[:10] * 3 + self.KEYS)
+            s[key] = self.value(rng, key)
+        return s if rng.random() < 0.95 else rng.choice([3, "physics.dt=0.01", [("name", "a")], None])
+
+    def check(self, case, i, target, kwargs, call):
+        """Calls `call`; says how it ended: "ran", "diverged" or "refused"."""
+        try:
+            where = f"salt {self.SALT} case {i}: {target}({kwargs!r:.300})"
+        except ValueError:  # an int of more digits than Python writes
+            where = f"salt {self.SALT} case {i}: {target}"
+        try:
+            call()
+        except gso.DivergedError:
+            return "diverged"
+        except gso.Error:
+            assert list(case.iterdir()) == [], f"{where}: refused, yet wrote {list(case.iterdir())}"
+            return "refused"
+        except Exception as e:  # the contract: nothing but gso.Error
+            pytest.fail(f"{where} raised {type(e).__name__}: {e}")
+        return "ran"
+
+    def test_values_are_run_or_refused_with_gso_error(self, tmp_path, monkeypatch):
+        rng = random.Random(self.SEED + self.SALT)
+        ended = []
+        for i in range(60):
+            case = tmp_path / f"case{i}"
+            case.mkdir()
+            monkeypatch.chdir(case)  # out=None runs into ./outputs/NAME: this case's directory too
+            target = rng.choice(["run", "simulation", "batch", "sweep"])
+            settings = self.settings(rng)
+            if isinstance(settings, dict) and target in ("batch", "sweep") and "duration" not in settings:
+                settings["duration"] = "0.2s"  # the seed and duration arguments are gso.run's and Simulation's
+            kwargs = {"set": settings, "out": self.out(rng, case)}
+            scene = rng.choice([SINE] * 16 + ["sphere_sine", Path(SINE), SINE + "\0x", 3])
+            if target in ("run", "simulation"):
+                kwargs["duration"] = self.value(rng, "duration") if rng.random() < 0.3 else "0.2s"
+                if rng.random() < 0.5:
+                    kwargs["seed"] = self.value(rng) if rng.random() < 0.3 else self.integer(rng, [0, 5, np.int64(2)])
+            else:
+                kwargs["runs"] = self.integer(rng, [1, 2, np.int32(2)])
+                if rng.random() < 0.5:
+                    kwargs["seed0"] = self.integer(rng, [0, 5, np.uint64(3), 2**63 - 1])
+                if rng.random() < 0.5:
+                    kwargs["jobs"] = self.integer(rng, [0, 1, 2, np.int8(1)])
+            if target == "sweep":
+                key = rng.choice(self.KEYS[:10])
+                values = [self.value(rng, key) if rng.random() < 0.5 else self.scalar(rng) for _ in range(rng.randint(0, 2))]
+                kwargs["grid"] = rng.choice([{key: values}] * 4 + [{key: self.value(rng)}, self.value(rng)])
+
+            def simulate():
+                with gso.Simulation(scene, **kwargs) as sim:
+                    for _ in range(3):
+                        if not sim.done:
+                            sim.step(np.zeros(sim.num_motors))
+
+            call = {"run": lambda: gso.run(scene, **kwargs), "batch": lambda: gso.batch(scene, **kwargs),
+                    "sweep": lambda: gso.sweep(scene, **kwargs), "simulation": simulate}[target]
+            ended.append(self.check(case, i, target, kwargs, call))
+        assert "ran" in ended and "refused" in ended, f"salt {self.SALT}: every call {ended[0]}"
+
+    def test_an_environments_reset_and_close_keep_their_contract(self, tmp_path):
+        from gso.envs import SphereEnv
+
+        rng = random.Random(self.SEED + 1 + self.SALT)
+        scene_seed = gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "probe")).seed
+        env = SphereEnv(duration="0.2s", out=str(tmp_path / "env"))
+        next_seed, episodes, closed = scene_seed, 0, False
+        for i in range(60):
+            op = rng.random()
+            where = f"salt {self.SALT} op {i}"
+            if op < 0.05:
+                env.close()
+                closed = True
+            elif op < 0.3:
+                try:
+                    env.step(np.zeros(3))
+                except RuntimeError as e:  # before the first reset, after an episode's end, or closed
+                    assert ("the environment is closed" in str(e)) == closed, f"{where}: {e}"
+            else:
+                seed = (self.value(rng) if rng.random() < 0.6 else self.integer(rng, [0, 9, np.int64(4), 2**63 - 1]))
+                given = seed is not None and rng.random() < 0.75
+                try:
+                    _, info = env.reset(seed=seed) if given else env.reset()
+                except gso.Error:
+                    assert not closed, where
+                    assert given or next_seed > 2**63 - 1, f"{where}: reset() without a seed refused"
+                    continue
+                except RuntimeError as e:
+                    assert closed and "the environment is closed" in str(e), f"{where}: {e}"
+                    continue
+                except Exception as e:
+                    pytest.fail(f"{where}: reset(seed of type {type(seed).__name__}) raised {type(e).__name__}: {e}")
+                assert not closed, where
+                want = next_seed if not given else info["seed"]
+                assert info["seed"] == want, f"{where}: seed {info['seed']}, the sequence says {want}"
+                if given:
+                    assert isinstance(seed, (int, np.integer)) and not isinstance(seed, bool), f"{where}: took {seed!r}"
+                    assert info["seed"] == int(seed), where
+                next_seed, episodes = info["seed"] + 1, episodes + 1
+        if not closed:
+            made = sorted(p.name for p in (tmp_path / "env").iterdir() if p.name.startswith("episode-"))
+            assert len(made) == episodes, f"salt {self.SALT}: {episodes} episodes in {made}"
+        env.close()
+        with pytest.raises(RuntimeError, match="the environment is closed"):
+            env.reset()
