@@ -6,6 +6,7 @@ Each test holds gso's Python face to its command line: the same files from gso.r
 
 import json
 import os
+import random
 import subprocess
 from pathlib import Path
 
@@ -359,3 +360,395 @@ def test_gymnasiums_own_checker_passes_where_gymnasium_is_installed():
 
     for env_id in ("gso/Sphere-v0", "gso/Barrel-v0"):
         check_env(gymnasium.make(env_id, duration="1s").unwrapped)
+
+
+# ---- Python values as the command line takes them (issue 32, items 7 to 10)
+
+
+def nothing_under(path):
+    """No file or directory at `path` (a refusal writes nothing)."""
+    return not Path(path).exists()
+
+
+def test_a_nul_in_a_string_is_refused_not_cut(tmp_path):
+    scene = tmp_path / "a.yaml"
+    scene.write_text("duration: 0.2s\n")
+    with pytest.raises(gso.Error, match=r"scene '.*a\.yaml\\x00junk'.* holds a NUL"):
+        gso.run(str(scene) + "\0junk", out=str(tmp_path / "o1"))
+    assert nothing_under(tmp_path / "o1")
+    with pytest.raises(gso.Error, match=r"set: key 'name' = 'a\\x00b' holds a NUL"):
+        gso.run(SINE, duration="0.2s", set={"name": "a\0b"}, out=str(tmp_path / "o2"))
+    with pytest.raises(gso.Error, match=r"set: key 'name\\x00x' holds a NUL"):
+        gso.run(SINE, duration="0.2s", set={"name\0x": "a"}, out=str(tmp_path / "o2"))
+    assert nothing_under(tmp_path / "o2")
+    with pytest.raises(gso.Error, match=r"out '.*n3\\x00x'.* holds a NUL"):
+        gso.run(SINE, duration="0.2s", out=str(tmp_path / "n3") + "\0x")
+    assert nothing_under(tmp_path / "n3")
+    with pytest.raises(gso.Error, match=r"seed '3\\x00' \(str\) is not an integer"):
+        gso.run(SINE, seed="3\0", duration="0.2s", out=str(tmp_path / "o4"))
+    with pytest.raises(gso.Error, match=r"duration = '1s\\x00x' holds a NUL"):
+        gso.run(SINE, duration="1s\0x", out=str(tmp_path / "o4"))
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.Simulation(SINE, duration="0.2s", out=str(tmp_path / "n5") + "\0")
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.batch(SINE, runs=1, set={"duration": "0.2s"}, out=str(tmp_path / "n6") + "\0")
+    with pytest.raises(gso.Error, match=r"grid: key 'name' = 'a\\x00' holds a NUL"):
+        gso.sweep(SINE, grid={"name": ["a\0"]}, runs=1, set={"duration": "0.2s"}, out=str(tmp_path / "n7"))
+    with pytest.raises(gso.Error, match="holds a NUL"):
+        gso.open_run(str(tmp_path / "o4") + "\0")
+    for n in ("o4", "n5", "n6", "n7"):
+        assert nothing_under(tmp_path / n)
+
+
+def test_list_and_grid_values_keep_their_commas(tmp_path):
+    # A string in a list is one entry, however many commas it holds: never joined into more entries.
+    with pytest.raises(gso.Error, match=r"key 'controller.amplitude' entry 1 expects a real number, got '0.1, 0.2'"):
+        gso.run(SINE, duration="0.2s", set={"controller.amplitude": ["0.1, 0.2", 0.3]}, out=str(tmp_path / "a"))
+    assert nothing_under(tmp_path / "a")
+    # A string reaches its parameter as it is: commas, colons, '#', a leading '[' or quote.
+    for i, name in enumerate(["a, b: #c [d", "[x", "#1", "- y", '"q"', "null", "1,2", " pad "]):
+        r = gso.run(SINE, duration="0.1s", set={"name": name}, out=str(tmp_path / f"n{i}"))
+        assert r.params["name"] == name
+    # Numbers arrive exactly: a double as nlohmann writes it is the double.
+    r = gso.run(SINE, duration="0.1s", set={"physics.dt": 0.1 / 7, "controller.amplitude": [1 / 3, 0.1 + 0.2, 1e-7]},
+                out=str(tmp_path / "x"))
+    assert r.params["physics"]["dt"] == 0.1 / 7
+    assert r.params["controller"]["amplitude"] == [1 / 3, 0.1 + 0.2, 1e-7]
+    # batch.json records the overrides as --set texts that read back as the same values.
+    b = gso.batch(SINE, runs=1, set={"duration": "0.1s", "name": "x: y, z"}, out=str(tmp_path / "b"))
+    assert b.record["overrides"] == ["duration=0.1s", 'name="x: y, z"']
+    c = cli("batch", SINE, "--runs", "1", *[a for o in b.record["overrides"] for a in ("--set", o)], "--out",
+            str(tmp_path / "b"))
+    assert c.returncode == 0, c.stderr  # the same batch: kept, not refused as a different one
+    assert b.run(0).params["name"] == "x: y, z"
+    # A grid value is one value: 'a,b' is refused by the rule for grid values (a plain number or word), as on the
+    # command line, and not split into the cells a and b.
+    with pytest.raises(gso.Error, match=r"--grid name: value 'a,b' is not a plain number or word"):
+        gso.sweep(SINE, grid={"name": ["a,b"]}, runs=1, set={"duration": "0.1s"}, out=str(tmp_path / "s"))
+    assert nothing_under(tmp_path / "s")
+
+
+def test_integers_are_never_truncated(tmp_path):
+    # A float where an integer goes is refused, even a whole one, as `--runs 2.7` and `--runs 2.0` are.
+    for runs in (2.7, 2.0, np.float64(2.0), True, "2", None, [2]):
+        with pytest.raises(gso.Error, match=r"runs .* is not an integer from 1 to 1000000"):
+            gso.batch(SINE, runs=runs, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+        with pytest.raises(gso.Error, match=r"runs .* is not an integer from 1 to 1000000"):
+            gso.sweep(SINE, grid={"name": ["a"]}, runs=runs, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+    for kwargs, message in (({"seed0": 1.5}, r"seed0 '1.5' \(float\) is not an integer from 0 to"),
+                            ({"seed0": -1}, r"seed0 '-1' is not an integer from 0 to"),
+                            ({"jobs": 1.5}, r"jobs '1.5' \(float\) is not an integer from 0 to 1000000"),
+                            ({"jobs": -1}, r"jobs '-1' is not an integer from 0 to 1000000"),
+                            ({"runs": 2**70}, r"runs '1180591620717411303424' is not an integer from 1 to 1000000")):
+        with pytest.raises(gso.Error, match=message):
+            gso.batch(SINE, **{"runs": 1, **kwargs}, set={"duration": "0.1s"}, out=str(tmp_path / "b"))
+    assert nothing_under(tmp_path / "b")
+    # The seed: refused alike by gso.run and gso.Simulation (and an environment's reset, tested with it).
+    for seed in (1.5, 2.0, True, np.float64(3.0)):
+        with pytest.raises(gso.Error, match=r"seed .* is not an integer"):
+            gso.run(SINE, seed=seed, duration="0.1s", out=str(tmp_path / "r"))
+        with pytest.raises(gso.Error, match=r"seed .* is not an integer"):
+            gso.Simulation(SINE, seed=seed, duration="0.1s", out=str(tmp_path / "r"))
+    assert nothing_under(tmp_path / "r")
+    # numpy integers are integers; a seed past 64 bits is out of range as `--seed` says it.
+    r = gso.run(SINE, seed=np.int64(7), duration="0.1s", out=str(tmp_path / "np"))
+    assert r.provenance["seed"] == 7
+    with pytest.raises(gso.Error, match=r"--seed: key 'seed' = '18446744073709551615' is out of range"):
+        gso.run(SINE, seed=2**64 - 1, duration="0.1s", out=str(tmp_path / "r"))
+    with pytest.raises(gso.Error, match=r"--seed: key 'seed' = '18446744073709551616' is out of range"):
+        gso.run(SINE, seed=2**64, duration="0.1s", out=str(tmp_path / "r"))
+    b = gso.batch(SINE, runs=np.int32(2), seed0=np.uint8(3), jobs=np.int64(1), set={"duration": "0.1s"},
+                  out=str(tmp_path / "b2"))
+    assert list(b.runs["seed"]) == [3, 4]
+    with pytest.raises(gso.Error, match=r"Batch.run: index '-1' is not an integer from 0 to 1"):
+        b.run(-1)
+    with pytest.raises(gso.Error, match=r"Batch.run: index '2' is not an integer from 0 to 1"):
+        b.run(2)
+    with pytest.raises(gso.Error, match=r"Batch.run: index '1.0' \(float\) is not an integer"):
+        b.run(1.0)
+    assert b.run(np.int64(1)).provenance["seed"] == 4
+
+
+def test_numpy_values_are_parameters_as_their_python_kin(tmp_path):
+    r = gso.run(SINE, duration="0.2s", out=str(tmp_path / "np"),
+                set={"robot.servo.enabled": np.bool_(False), "physics.dt": np.float64(0.005),
+                     "physics.contact.friction": np.float32(0.5), "output.trace_every": np.int64(2),
+                     "controller.amplitude": np.array([0.1, 0.2, 0.3]), "controller.phase": (np.int8(1), 2.5, 0)})
+    assert r.params["robot"]["servo"]["enabled"] is False
+    assert r.params["physics"]["dt"] == 0.005
+    assert r.params["physics"]["contact"]["friction"] == float(np.float32(0.5))
+    assert r.params["output"]["trace_every"] == 2
+    assert r.params["controller"]["amplitude"] == [0.1, 0.2, 0.3]
+    assert r.params["controller"]["phase"] == [1.0, 2.5, 0.0]
+    with pytest.raises(gso.Error, match=r"set: key 'controller.amplitude' expects .* got a numpy array of shape \(1, 3\)"):
+        gso.run(SINE, duration="0.1s", set={"controller.amplitude": np.zeros((1, 3))}, out=str(tmp_path / "x"))
+    with pytest.raises(gso.Error, match=r"set: key 'physics.dt' expects a finite number, got nan"):
+        gso.run(SINE, duration="0.1s", set={"physics.dt": np.float64("nan")}, out=str(tmp_path / "x"))
+    with pytest.raises(gso.Error, match=r"set: key 'controller.amplitude' entry 2 expects a finite number, got inf"):
+        gso.run(SINE, duration="0.1s", set={"controller.amplitude": [0.1, float("inf")]}, out=str(tmp_path / "x"))
+    assert nothing_under(tmp_path / "x")
+
+
+def test_no_type_error_reaches_the_user(tmp_path):
+    """What pybind's argument conversion, int() or str() used to make of a wrong value (a TypeError, an
+    AttributeError, a value run as its repr) is a gso.Error naming the argument and the Python type."""
+    out = str(tmp_path / "x")
+    cases = [
+        (lambda: gso.run(SINE, set={"name": object()}, out=out), r"set: key 'name' expects a bool, an int, a float"
+                                                                   r", a str or a list of them, got object"),
+        (lambda: gso.run(SINE, set={"name": b"a"}, out=out), r"set: key 'name' .* got bytes"),
+        (lambda: gso.run(SINE, set={"name": None}, out=out), r"set: key 'name' .* got NoneType"),
+        (lambda: gso.run(SINE, set={"physics": {"dt": 0.01}}, out=out), r"set: key 'physics' .* got dict"),
+        (lambda: gso.run(SINE, set={"controller.amplitude": [[0.1]]}, out=out),
+         r"set: key 'controller.amplitude' entry 1 expects a bool, an int, a float or a str, got list"),
+        (lambda: gso.run(SINE, set={3: 1}, out=out), r"set: key '3' \(int\) is not a str"),
+        (lambda: gso.run(SINE, set={"name=x": "y"}, out=out), r"set: key 'name=x' holds '='"),
+        (lambda: gso.run(SINE, set=3, out=out), r"set: expects a mapping of keys to values .*, got int"),
+        (lambda: gso.run(SINE, set=[("name", "a")], out=out), r"set: expects a mapping .* got list"),
+        (lambda: gso.run(SINE, duration=object(), out=out), r"duration expects a bool, an int, .* got object"),
+        (lambda: gso.run(3, out=out), r"scene: expects a path \(str, bytes or os.PathLike\), got int"),
+        (lambda: gso.run(SINE, duration="0.1s", out=3), r"out: expects a path .* got int"),
+        (lambda: gso.batch(SINE, runs="x", out=out), r"runs 'x' \(str\) is not an integer from 1 to 1000000"),
+        (lambda: gso.batch(SINE, runs=None, out=out), r"runs 'None' \(NoneType\) is not an integer"),
+        (lambda: gso.sweep(SINE, grid=3, runs=1, out=out), r"grid: expects a mapping of keys to lists of values"),
+        (lambda: gso.sweep(SINE, grid={"name": "ab"}, runs=1, out=out),
+         r"grid: key 'name' expects a list of values, got str"),
+        (lambda: gso.sweep(SINE, grid={"name": [None]}, runs=1, out=out), r"grid: key 'name' .* got NoneType"),
+        (lambda: gso.open_run(3), r"dir: expects a path"),
+        (lambda: gso.Rng(-1), r"seed '-1' is not an integer from 0 to 18446744073709551615"),
+        (lambda: gso.Rng(1.5), r"seed '1.5' \(float\) is not an integer"),
+        (lambda: gso.Rng(1).uniform("a", 1), r"lo 'a' \(str\) is not a number"),
+    ]
+    for call, message in cases:
+        with pytest.raises(gso.Error, match=message):
+            call()
+        assert nothing_under(out), message
+    with gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "sim")) as sim:
+        with pytest.raises(gso.Error, match=r"motors \['a', 'b', 'c'\] are not numbers"):
+            sim.step(["a", "b", "c"])
+        sim.step(np.zeros(3))
+    assert gso.Rng(2**64 - 1).uniform01() == gso.Rng(np.uint64(2**64 - 1)).uniform01()
+
+
+def test_an_environment_refuses_without_changing_and_says_when_it_is_closed(tmp_path, monkeypatch):
+    import tempfile
+
+    from gso.envs import SphereEnv
+
+    scene_seed = gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "probe")).seed
+    env = SphereEnv(duration="0.1s", out=str(tmp_path / "env"))
+    for bad, message in ((2**64, r"--seed: key 'seed' = '18446744073709551616' is out of range"),
+                         (-1, r"--seed: key 'seed' = -1 is out of range"),
+                         (1.9, r"seed '1.9' \(float\) is not an integer"),  # as gso.run(seed=1.9): not run as 1
+                         ("3", r"seed '3' \(str\) is not an integer"), (True, r"seed 'True' \(bool\) is not")):
+        with pytest.raises(gso.Error, match=message):
+            env.reset(seed=bad)
+    assert env.reset()[1]["seed"] == scene_seed, "the first episode takes the scene's seed"
+    with pytest.raises(gso.Error, match="seed"):
+        env.reset(seed=2**64)
+    obs, info = env.reset()
+    assert info["seed"] == scene_seed + 1, "a refused reset leaves the sequence as it was"
+    env.step([0.0, 0.0, 0.0])
+    with pytest.raises(gso.Error, match="seed"):
+        env.reset(seed=-1)
+    env.step([0.0, 0.0, 0.0])  # the episode runs on
+    episodes = sorted(p.name for p in (tmp_path / "env").iterdir() if p.name.startswith("episode-"))
+    assert len(episodes) == 2, episodes
+    assert env.reset(seed=np.int64(40))[1]["seed"] == 40
+    assert env.reset()[1]["seed"] == 41
+    env.close()
+    env.close()  # twice is harmless
+    for call in (env.reset, lambda: env.step([0.0, 0.0, 0.0])):
+        with pytest.raises(RuntimeError, match="the environment is closed"):
+            call()
+
+    # A refused constructor leaves nothing: neither its probe nor its own temporary directory, nor an out it made.
+    tmp = tmp_path / "tmp"
+    tmp.mkdir()
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp))
+    with pytest.raises(gso.Error, match=r"out '.*made\\x00' holds a NUL"):
+        SphereEnv(out=str(tmp_path / "made") + "\0")
+    assert list(tmp.iterdir()) == [] and nothing_under(tmp_path / "made")
+    for kwargs in ({"set": {"physics.dt": -1}}, {"duration": "1 fortnight"}, {"set": {"name": "a\0"}}):
+        with pytest.raises(gso.Error):
+            SphereEnv(**kwargs)
+        assert list(tmp.iterdir()) == [], kwargs
+        with pytest.raises(gso.Error):
+            SphereEnv(out=str(tmp_path / "made"), **kwargs)
+        assert nothing_under(tmp_path / "made"), kwargs
+        given = tmp_path / "given"
+        given.mkdir(exist_ok=True)
+        with pytest.raises(gso.Error):
+            SphereEnv(out=str(given), **kwargs)
+        assert list(given.iterdir()) == [], kwargs
+    own = SphereEnv(duration="0.1s")
+    own.close()
+    with pytest.raises(RuntimeError, match="the environment is closed"):
+        own.reset()
+    assert list(tmp.iterdir()) == []
+
+
+class TestFuzzPythonValues:
+    """Seeded fuzzing of what the Python surface takes: random Python values (NUL strings, commas, numpy scalars and
+    arrays, floats where integers go, huge ints, nested lists, bytes, None, dicts, nan and inf) in random keys and
+    arguments of gso.run, gso.batch, gso.sweep, gso.Simulation and an environment's reset and close. The contract:
+    each call succeeds or raises gso.Error (gso.DivergedError among them), never another exception, and a refused
+    call writes nothing. GSO_FUZZ_SALT=N draws another sequence; a failure names the salt and the case. Every value
+    that is accepted keeps a run short (at most 3 s simulated, 2 runs), so the class takes well under a minute."""
+
+    SEED = 3201
+    SALT = int(os.environ.get("GSO_FUZZ_SALT", "0"))
+    KEYS = ["physics.dt", "duration", "seed", "name", "controller.amplitude", "controller.phase", "robot.servo.enabled",
+            "output.trace_every", "robot.type", "physics.contact.friction", "physics", "nope", "", "a\0b", "name=x",
+            " name", 3, None, b"name", "\ud800"]
+    # What each key takes, drawn as often as a hostile value, so that calls run as well as being refused.
+    VALID = {"physics.dt": [0.005, 0.01, np.float64(0.01)], "duration": ["0.2s", 0.1, np.float32(0.25), 0],
+             "seed": [0, 5, np.int64(9)], "name": ["x", "a, b: #c [d", "é", '"q"'],
+             "controller.amplitude": [[0.1, 0.2, 0.3], np.array([0.5, 0.5, 0.5]), (1, 0, 0.5), [np.float32(0.5)]],
+             "controller.phase": [[0, 1, 2], ("0.5", 1.5, np.int8(2))],
+             "robot.servo.enabled": [True, np.bool_(False), "false"], "output.trace_every": [1, 2, np.int8(3), "2"],
+             "robot.type": ["sphere"], "physics.contact.friction": [0.8, 1, "1.2"]}
+
+    @staticmethod
+    def scalar(rng):
+        import decimal
+        return rng.choice([
+            0, 0.005, 0.01, 0.5, 0.8, 1.0, 2, 3, -1, 1.5, 2.0, -0.0, 1e300, 5e-324, 7, 2**31, 2**63 - 1, 2**63,
+            2**64 - 1, 2**64, -2**63 - 1, 10**30, 10**5000, float("nan"), float("inf"), -float("inf"), True, False,
+            np.bool_(True), np.float64(0.01), np.float32(0.5), np.float16(0.5), np.longdouble(0.1), np.int64(3),
+            np.int8(-1), np.uint64(2**64 - 1), np.float64("nan"), "2s", "0.1s", "sphere", "barrel", "a\0b", "\0",
+            "0.1,0.2", "a, b", "[0.1, 0.2", "#x", "a: b", "\ud800", "", " ", "é", "x" * 300, "true", "null", "-",
+            "1e400", "0.01", "3", "2.0", b"0.1", bytearray(b"x"), None, {"dt": 0.01}, {}, object(), {1}, 1 + 2j,
+            decimal.Decimal("0.1"),
+        ])
+
+    def value(self, rng, key=None):
+        if key in self.VALID and rng.random() < 0.5:
+            return rng.choice(self.VALID[key])
+        kind = rng.random()
+        if kind < 0.6:
+            return self.scalar(rng)
+        if kind < 0.8:
+            entries = [self.scalar(rng) if rng.random() < 0.8 else [self.scalar(rng)] for _ in range(rng.randint(0, 4))]
+            return entries if rng.random() < 0.7 else tuple(entries)
+        return rng.choice([np.array([0.1, 0.2, 0.3]), np.array([0.5]), np.zeros((1, 3)), np.array(0.5),
+                           np.array([], dtype=float), np.array(["a", "b"]), np.array([True, False, True]),
+                           np.array([1, 2, 3], dtype=np.int16), np.array([0.1, None], dtype=object)])
+
+    def integer(self, rng, valid):
+        if rng.random() < 0.6:
+            return rng.choice(valid)
+        return rng.choice([-1, 2.0, 2.7, np.float64(1.0), True, "2", None, 2**64, 10**6 + 1, [1], b"1"])
+
+    def out(self, rng, case):
+        return rng.choice([str(case / "out")] * 12 + [case / "out", os.fsencode(str(case / "out")), str(case) + "/o\0x",
+                                                      3, None])
+
+    def settings(self, rng):
+        s = {}
+        for _ in range(rng.randint(0, 2)):
+            key = rng.choice(self.KEYS[:10] * 3 + self.KEYS)
+            s[key] = self.value(rng, key)
+        return s if rng.random() < 0.95 else rng.choice([3, "physics.dt=0.01", [("name", "a")], None])
+
+    def check(self, case, i, target, kwargs, call):
+        """Calls `call`; says how it ended: "ran", "diverged" or "refused"."""
+        try:
+            where = f"salt {self.SALT} case {i}: {target}({kwargs!r:.300})"
+        except ValueError:  # an int of more digits than Python writes
+            where = f"salt {self.SALT} case {i}: {target}"
+        try:
+            call()
+        except gso.DivergedError:
+            return "diverged"
+        except gso.Error:
+            assert list(case.iterdir()) == [], f"{where}: refused, yet wrote {list(case.iterdir())}"
+            return "refused"
+        except Exception as e:  # the contract: nothing but gso.Error
+            pytest.fail(f"{where} raised {type(e).__name__}: {e}")
+        return "ran"
+
+    def test_values_are_run_or_refused_with_gso_error(self, tmp_path, monkeypatch):
+        rng = random.Random(self.SEED + self.SALT)
+        ended = []
+        for i in range(60):
+            case = tmp_path / f"case{i}"
+            case.mkdir()
+            monkeypatch.chdir(case)  # out=None runs into ./outputs/NAME: this case's directory too
+            target = rng.choice(["run", "simulation", "batch", "sweep"])
+            settings = self.settings(rng)
+            if isinstance(settings, dict) and target in ("batch", "sweep") and "duration" not in settings:
+                settings["duration"] = "0.2s"  # the seed and duration arguments are gso.run's and Simulation's
+            kwargs = {"set": settings, "out": self.out(rng, case)}
+            scene = rng.choice([SINE] * 16 + ["sphere_sine", Path(SINE), SINE + "\0x", 3])
+            if target in ("run", "simulation"):
+                kwargs["duration"] = self.value(rng, "duration") if rng.random() < 0.3 else "0.2s"
+                if rng.random() < 0.5:
+                    kwargs["seed"] = self.value(rng) if rng.random() < 0.3 else self.integer(rng, [0, 5, np.int64(2)])
+            else:
+                kwargs["runs"] = self.integer(rng, [1, 2, np.int32(2)])
+                if rng.random() < 0.5:
+                    kwargs["seed0"] = self.integer(rng, [0, 5, np.uint64(3), 2**63 - 1])
+                if rng.random() < 0.5:
+                    kwargs["jobs"] = self.integer(rng, [0, 1, 2, np.int8(1)])
+            if target == "sweep":
+                key = rng.choice(self.KEYS[:10])
+                values = [self.value(rng, key) if rng.random() < 0.5 else self.scalar(rng) for _ in range(rng.randint(0, 2))]
+                kwargs["grid"] = rng.choice([{key: values}] * 4 + [{key: self.value(rng)}, self.value(rng)])
+
+            def simulate():
+                with gso.Simulation(scene, **kwargs) as sim:
+                    for _ in range(3):
+                        if not sim.done:
+                            sim.step(np.zeros(sim.num_motors))
+
+            call = {"run": lambda: gso.run(scene, **kwargs), "batch": lambda: gso.batch(scene, **kwargs),
+                    "sweep": lambda: gso.sweep(scene, **kwargs), "simulation": simulate}[target]
+            ended.append(self.check(case, i, target, kwargs, call))
+        assert "ran" in ended and "refused" in ended, f"salt {self.SALT}: every call {ended[0]}"
+
+    def test_an_environments_reset_and_close_keep_their_contract(self, tmp_path):
+        from gso.envs import SphereEnv
+
+        rng = random.Random(self.SEED + 1 + self.SALT)
+        scene_seed = gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "probe")).seed
+        env = SphereEnv(duration="0.2s", out=str(tmp_path / "env"))
+        next_seed, episodes, closed = scene_seed, 0, False
+        for i in range(60):
+            op = rng.random()
+            where = f"salt {self.SALT} op {i}"
+            if op < 0.05:
+                env.close()
+                closed = True
+            elif op < 0.3:
+                try:
+                    env.step(np.zeros(3))
+                except RuntimeError as e:  # before the first reset, after an episode's end, or closed
+                    assert ("the environment is closed" in str(e)) == closed, f"{where}: {e}"
+            else:
+                seed = (self.value(rng) if rng.random() < 0.6 else self.integer(rng, [0, 9, np.int64(4), 2**63 - 1]))
+                given = seed is not None and rng.random() < 0.75
+                try:
+                    _, info = env.reset(seed=seed) if given else env.reset()
+                except gso.Error:
+                    assert not closed, where
+                    assert given or next_seed > 2**63 - 1, f"{where}: reset() without a seed refused"
+                    continue
+                except RuntimeError as e:
+                    assert closed and "the environment is closed" in str(e), f"{where}: {e}"
+                    continue
+                except Exception as e:
+                    pytest.fail(f"{where}: reset(seed of type {type(seed).__name__}) raised {type(e).__name__}: {e}")
+                assert not closed, where
+                want = next_seed if not given else info["seed"]
+                assert info["seed"] == want, f"{where}: seed {info['seed']}, the sequence says {want}"
+                if given:
+                    assert isinstance(seed, (int, np.integer)) and not isinstance(seed, bool), f"{where}: took {seed!r}"
+                    assert info["seed"] == int(seed), where
+                next_seed, episodes = info["seed"] + 1, episodes + 1
+        if not closed:
+            made = sorted(p.name for p in (tmp_path / "env").iterdir() if p.name.startswith("episode-"))
+            assert len(made) == episodes, f"salt {self.SALT}: {episodes} episodes in {made}"
+        env.close()
+        with pytest.raises(RuntimeError, match="the environment is closed"):
+            env.reset()
