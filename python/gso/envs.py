@@ -69,7 +69,10 @@ class RobotEnv(_Base):
             self._made_out = self.out = tempfile.mkdtemp(prefix="gso-env-")
         else:
             self.out = given_out
-            os.makedirs(self.out, exist_ok=True)
+            try:
+                os.makedirs(self.out, exist_ok=True)
+            except OSError as e:  # a file in its place, no permission: refused input, as gso run refuses it
+                raise Error(f"out '{given_out}': cannot be made a directory ({e.strerror})") from None
         size = self.num_sensors + (3 + 4 + 3 + 3 + self._sliders if observables else 0)
         self.observation_shape, self.action_shape = (size,), (self.num_motors,)
         if spaces is not None:

@@ -4,6 +4,7 @@
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
+#include <yaml-cpp/eventhandler.h>
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
@@ -14,6 +15,8 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <optional>
+#include <sstream>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
@@ -22,6 +25,55 @@
 #include "core/quote.h"
 
 namespace gso {
+
+namespace {
+
+// Counts a stream's documents for loadDocuments, noting where each begins.
+class DocumentStarts : public YAML::EventHandler {
+ public:
+  YAML::Mark start;  // of the first node of the document being read
+  bool seen = false;
+  void OnDocumentStart(const YAML::Mark&) override { seen = false; }
+  void OnDocumentEnd() override {}
+  void OnNull(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnAlias(const YAML::Mark& m, YAML::anchor_t) override { note(m); }
+  void OnScalar(const YAML::Mark& m, const std::string&, YAML::anchor_t, const std::string&) override { note(m); }
+  void OnSequenceStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnSequenceEnd() override {}
+  void OnMapStart(const YAML::Mark& m, const std::string&, YAML::anchor_t, YAML::EmitterStyle::value) override {
+    note(m);
+  }
+  void OnMapEnd() override {}
+
+ private:
+  void note(const YAML::Mark& m) {
+    if (!seen) start = m;
+    seen = true;
+  }
+};
+
+// The YAML documents of `text`, as YAML::LoadAll gives them, without its endless loop: yaml-cpp 0.7 (Debian 12's)
+// returns a document it cannot begin (a ',' at the top level) as a null document without consuming the token, and
+// LoadAll asks for the next one for ever, allocating as it goes (jbeder/yaml-cpp#1040; fixed in 0.8 by #1319). A
+// first pass of a parser of its own refuses a document that begins where the one before it began, as YAML's syntax
+// error; after it LoadAll ends. Throws YAML::Exception, as LoadAll does.
+std::vector<YAML::Node> loadDocuments(const std::string& text) {
+  std::istringstream in(text);
+  YAML::Parser parser(in);
+  DocumentStarts starts;
+  std::optional<YAML::Mark> previous;
+  while (parser.HandleNextDocument(starts)) {
+    if (starts.seen && previous && starts.start.pos <= previous->pos) {
+      throw YAML::ParserException(starts.start, "a ',' or another token that begins no node");
+    }
+    if (starts.seen) previous = starts.start;
+  }
+  return YAML::LoadAll(text);
+}
+
+}  // namespace
 
 namespace {
 
@@ -637,7 +689,7 @@ void ParamTable::loadYamlString(const std::string& text, const std::string& sour
   }
   std::vector<YAML::Node> docs;
   try {
-    docs = YAML::LoadAll(normalised);
+    docs = loadDocuments(normalised);
   } catch (const YAML::Exception& e) {
     // yaml-cpp says only "bad file" when it gives up on nesting (it caps recursion): say what it means.
     const std::string msg =
@@ -673,7 +725,7 @@ void ParamTable::applyValue(const std::string& path, const std::string& value_te
   YAML::Node node;
   std::string parse_error;
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(value_text);
+    const std::vector<YAML::Node> docs = loadDocuments(value_text);
     if (docs.size() > 1) {
       loader.fail(0, fmt::format("key '{}': value {} holds {} YAML documents, expects one", path,
                                  quoteValue(value_text), docs.size()));
@@ -697,7 +749,7 @@ namespace {
 // Whether applyValue reads `text` as the one scalar `text`, so that it needs no quotes.
 bool readsAsItself(const std::string& text) {
   try {
-    const std::vector<YAML::Node> docs = YAML::LoadAll(text);
+    const std::vector<YAML::Node> docs = loadDocuments(text);
     return docs.size() == 1 && docs[0].IsScalar() && docs[0].Scalar() == text;
   } catch (const YAML::Exception&) {
     return false;

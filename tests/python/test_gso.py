@@ -119,6 +119,23 @@ def test_a_damaged_record_raises_what_the_readers_say(tmp_path):
         gso._gso.read_trace(str(trace))
 
 
+def test_open_run_refuses_a_trace_its_record_does_not_vouch_for(tmp_path):
+    """Issue 32, item 4: a trace cut short, with a row dropped or another run's was read as the run."""
+    gso.run(SINE, duration="1s", out=str(tmp_path / "run"))
+    gso.run("sphere_homeokinetic", duration="1s", out=str(tmp_path / "other"))
+    trace = tmp_path / "run" / "trace.csv"
+    good = trace.read_bytes()
+    lines = good.splitlines(keepends=True)
+    for damaged, why in ((good[: len(good) // 2], "size"), (b"".join(lines[:5] + lines[6:]), "size"),
+                         ((tmp_path / "other" / "trace.csv").read_bytes(), "size"),
+                         (good.replace(b"0.02,", b"0.03,", 1), "hash")):
+        trace.write_bytes(damaged)
+        with pytest.raises(gso.Error, match=f"holds no complete run: its trace.csv has another {why} than its meta.json"):
+            gso.open_run(str(tmp_path / "run"))
+    trace.write_bytes(good)
+    assert len(gso.open_run(str(tmp_path / "run")).trace) == len(lines) - 1
+
+
 def test_batch_writes_what_the_command_line_writes(tmp_path):
     b = gso.batch(SINE, runs=3, seed0=2, jobs=2, set={"duration": "2s"}, out=str(tmp_path / "py"))
     c = cli("batch", SINE, "--runs", "3", "--seed0", "2", "--jobs", "1", "--set", "duration=2s", "--out",
@@ -536,6 +553,10 @@ def test_an_environment_refuses_without_changing_and_says_when_it_is_closed(tmp_
     from gso.envs import SphereEnv
 
     scene_seed = gso.Simulation(SINE, duration="0.1s", out=str(tmp_path / "probe")).seed
+    (tmp_path / "a-file").write_text("notes\n")
+    with pytest.raises(gso.Error, match=r"out '.*a-file': cannot be made a directory"):
+        SphereEnv(duration="0.1s", out=str(tmp_path / "a-file"))
+    assert (tmp_path / "a-file").read_text() == "notes\n"
     env = SphereEnv(duration="0.1s", out=str(tmp_path / "env"))
     for bad, message in ((2**64, r"--seed: key 'seed' = '18446744073709551616' is out of range"),
                          (-1, r"--seed: key 'seed' = -1 is out of range"),

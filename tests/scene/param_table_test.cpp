@@ -148,6 +148,21 @@ TEST_F(ParamTableTest, DottedKeysAndEmptySectionsAreAccepted) {
   EXPECT_EQ(c.type, "sphere");
 }
 
+// A ',' where a document should begin made yaml-cpp 0.7's LoadAll loop for ever, allocating (jbeder/yaml-cpp#1040): a
+// scene file "," and --set physics.dt=, hung gso until it was killed (found by the fuzz test at GSO_FUZZ_SALT=1).
+// Now a syntax error; a string key still takes the text as it is.
+TEST_F(ParamTableTest, AStrayCommaIsASyntaxErrorNotAnEndlessLoop) {
+  EXPECT_THAT(yamlError(","),
+              HasSubstr("scenes/x.yaml:1: YAML syntax error: a ',' or another token that begins no node"));
+  EXPECT_THAT(yamlError("\n\n,\n"), HasSubstr("scenes/x.yaml:3: YAML syntax error"));
+  EXPECT_THAT(setError("physics.dt=,"), HasSubstr("cannot parse value ','"));
+  EXPECT_THAT(setError("physics.dt=,0.1"), HasSubstr("cannot parse value ',0.1'"));
+  t.applyOverride("run.name=,");
+  EXPECT_EQ(c.name, ",");
+  t.loadYamlString("run:\n  name: a\n", "scenes/x.yaml");
+  EXPECT_EQ(c.name, "a") << "a document after it still loads";
+}
+
 TEST_F(ParamTableTest, EmptyDocumentChangesNothing) {
   t.loadYamlString("", "empty.yaml");
   t.loadYamlString("# only a comment\n", "comment.yaml");
