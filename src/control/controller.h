@@ -4,9 +4,11 @@
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/columns.h"
+#include "core/error.h"
 
 namespace gso::control {
 
@@ -25,6 +27,14 @@ class Controller {
   virtual std::vector<ColumnGroup> internalColumns() const { return {}; }
   virtual void internals(double* out) const { (void)out; }
   std::vector<std::string> internalNames() const { return columnNames(internalColumns()); }
+
+  // What the controller remembers between steps, in core/state_io.h's form (empty for one that remembers nothing:
+  // its motors a function of t and x), and its restoration: the steps after restore() are those after state() was
+  // taken, to the bit. restore() throws UserError naming `what` for a state of another controller or shape.
+  virtual std::string state() const { return {}; }
+  virtual void restore(std::string_view bytes, const std::string& what) {
+    if (!bytes.empty()) throw UserError(what + ": a controller state, but this controller keeps none");
+  }
 };
 
 }  // namespace gso::control

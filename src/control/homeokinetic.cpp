@@ -2,10 +2,14 @@
 
 #include <algorithm>
 #include <cmath>
+#include <initializer_list>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "control/limits.h"
 #include "core/error.h"
+#include "core/state_io.h"
 
 namespace gso::control {
 
@@ -344,6 +348,92 @@ std::vector<ColumnGroup> Homeokinetic::internalColumns() const {
     groups.push_back(G::scalar("phi_det", "", "sign of det C (+1 rotation, -1 reflection)"));
   }
   return groups;
+}
+
+namespace {
+
+constexpr const char* kStateFormat = "gso-homeokinetic-state-1";
+
+void writeMatrix(StateWriter& w, const char* name, const Eigen::MatrixXd& M) {
+  w.tag(name);
+  w.i64(M.rows());
+  w.i64(M.cols());
+  w.f64s(std::vector<double>(M.data(), M.data() + M.size()));
+}
+
+// Into M, which has the shape this controller's parameters give it: a state of another shape is refused.
+void readMatrix(StateReader& r, const char* name, Eigen::MatrixXd& M) {
+  r.tag(name);
+  const long long rows = r.i64(), cols = r.i64();
+  const std::vector<double> v = r.f64s();
+  if (rows != M.rows() || cols != M.cols() || static_cast<long long>(v.size()) != rows * cols) {
+    r.fail(std::string(name) + " is " + std::to_string(rows) + " x " + std::to_string(cols) + ", this controller's " +
+           std::to_string(M.rows()) + " x " + std::to_string(M.cols()));
+  }
+  std::copy(v.begin(), v.end(), M.data());
+}
+
+}  // namespace
+
+std::string Homeokinetic::state() const {
+  StateWriter w;
+  w.tag(kStateFormat);
+  for (const auto& [name, M] : std::initializer_list<std::pair<const char*, const Eigen::MatrixXd*>>{
+           {"C", &C_}, {"A", &A_}, {"S", &S_}, {"x_hist", &x_hist_}, {"y_hist", &y_hist_}, {"eta_hist", &eta_hist_}}) {
+    writeMatrix(w, name, *M);
+  }
+  for (const auto& [name, v] : std::initializer_list<std::pair<const char*, const Eigen::VectorXd*>>{
+           {"h", &h_}, {"b", &b_}, {"xi", &xi_}, {"eta", &eta_}}) {
+    writeMatrix(w, name, *v);
+  }
+  w.tag("counts");
+  w.i64(t_);
+  w.i64(model_skips_);
+  w.tag("scalars");
+  for (const double x : {xi2_avg_, E_, r_, factor_, phi_fit_.phi, phi_fit_.u, phi_fit_.residual}) w.f64(x);
+  w.i64(phi_fit_.det_sign);
+  w.tag("phi");
+  w.boolean(phi_unwrap_.started());
+  w.f64(phi_unwrap_.value());
+  rng_.save(w);
+  return w.data();
+}
+
+void Homeokinetic::restore(std::string_view bytes, const std::string& what) {
+  StateReader r(bytes, what);
+  r.tag(kStateFormat);
+  // Read into a copy, so a refused state leaves this controller as it was.
+  Homeokinetic next = *this;
+  for (const auto& [name, M] :
+       std::initializer_list<std::pair<const char*, Eigen::MatrixXd*>>{{"C", &next.C_},
+                                                                       {"A", &next.A_},
+                                                                       {"S", &next.S_},
+                                                                       {"x_hist", &next.x_hist_},
+                                                                       {"y_hist", &next.y_hist_},
+                                                                       {"eta_hist", &next.eta_hist_}}) {
+    readMatrix(r, name, *M);
+  }
+  for (const auto& [name, v] : std::initializer_list<std::pair<const char*, Eigen::VectorXd*>>{
+           {"h", &next.h_}, {"b", &next.b_}, {"xi", &next.xi_}, {"eta", &next.eta_}}) {
+    Eigen::MatrixXd column = *v;
+    readMatrix(r, name, column);
+    *v = column;
+  }
+  r.tag("counts");
+  next.t_ = static_cast<long>(r.i64());
+  next.model_skips_ = static_cast<long>(r.i64());
+  r.tag("scalars");
+  for (double* x : {&next.xi2_avg_, &next.E_, &next.r_, &next.factor_, &next.phi_fit_.phi, &next.phi_fit_.u,
+                    &next.phi_fit_.residual})
+    *x = r.f64();
+  next.phi_fit_.det_sign = static_cast<int>(r.i64());
+  r.tag("phi");
+  const bool started = r.boolean();
+  next.phi_unwrap_.restore(started, r.f64());
+  next.rng_.load(r);
+  r.end();
+  if (next.t_ < 0) r.fail("a negative step count");
+  *this = std::move(next);
 }
 
 void Homeokinetic::internals(double* out) const {

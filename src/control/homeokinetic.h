@@ -48,6 +48,10 @@ class Homeokinetic final : public Controller {
   std::vector<ColumnGroup> internalColumns() const override;
   void internals(double* out) const override;
   int numInternals() const;
+  // C, h, A, b, S, the histories of x, y and eta, the step count, the averages, phi's tracking and the noise's
+  // generator: all step() reads from the steps before.
+  std::string state() const override;
+  void restore(std::string_view bytes, const std::string& what) override;
 
   // Eqs. 5-6 on one transition, as step() does after its controller update: xi = x_t - (A y_prev + b + S
   // term), then the delta rule unless xi is an outlier. x_prev, x_prev2, x_prev3 are x_{t-1}, x_{t-2},

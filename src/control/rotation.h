@@ -42,6 +42,11 @@ class PhiUnwrapper {
     started_ = false;
     unwrapped_ = 0.0;
   }
+  bool started() const { return started_; }
+  void restore(bool started, double unwrapped) {
+    started_ = started;
+    unwrapped_ = unwrapped;
+  }
 
  private:
   bool started_ = false;

@@ -7,6 +7,7 @@ add_custom_target(gso_version
   COMMENT "git description for version.h"
   VERBATIM)
 add_library(gso_core STATIC atomic_file.cpp file_digest.cpp file_lock.cpp interrupt.cpp names.cpp process.cpp progress.cpp
+  state_io.cpp
   quote.cpp
   workers.cpp)
 gso_module_headers(gso_core core ${CMAKE_CURRENT_SOURCE_DIR})

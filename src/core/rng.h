@@ -6,6 +6,10 @@
 
 #include <cstdint>
 #include <random>
+#include <sstream>
+#include <string>
+
+#include "core/state_io.h"
 
 namespace gso {
 
@@ -19,6 +23,22 @@ class Rng {
   double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
   // An independent stream derived from this one (e.g. one per noise channel).
   Rng split() { return Rng(engine_()); }
+
+  // The generator's whole state (std::mt19937_64's own text form), so a restored run draws the same numbers.
+  void save(StateWriter& w) const {
+    std::ostringstream text;
+    text << engine_;
+    w.tag("rng");
+    w.text(text.str());
+  }
+  void load(StateReader& r) {
+    r.tag("rng");
+    std::istringstream text(r.text());
+    std::mt19937_64 e;
+    if (!(text >> e)) r.fail("a random generator's state that does not read");
+    engine_ = e;
+  }
+  bool operator==(const Rng& o) const { return engine_ == o.engine_; }
 
  private:
   std::mt19937_64 engine_;

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "core/error.h"
+#include "core/state_io.h"
 #include "physics/impulse_solver.h"
 #include "physics/servo.h"
 
@@ -857,6 +858,147 @@ Observation Robot::observe() const {
   o.kinetic_energy = m.system.calcKineticEnergy(m.state);
   o.potential_energy = m.potentialEnergy();
   return o;
+}
+
+// --- the state as a value
+
+bool ContactObservation::operator==(const ContactObservation& o) const {
+  return points == o.points && normal_force == o.normal_force && friction_force == o.friction_force &&
+         slip_speed == o.slip_speed && slip_power == o.slip_power && sliding == o.sliding && max_depth == o.max_depth;
+}
+
+bool RobotState::operator==(const RobotState& o) const {
+  return robot == o.robot && q == o.q && u == o.u && servos == o.servos && targets == o.targets &&
+         servo_force == o.servo_force && momentum == o.momentum && momentum_valid == o.momentum_valid &&
+         contact == o.contact && step_count == o.step_count;
+}
+
+std::string RobotState::toBytes() const {
+  StateWriter w;
+  w.tag(kFormat);
+  w.text(robot);
+  w.tag("q");
+  w.f64s(q);
+  w.tag("u");
+  w.f64s(u);
+  w.tag("servos");
+  w.i64(static_cast<long long>(servos.size()));
+  for (const ServoState& v : servos) {
+    for (const double x : {v.integral, v.last_error, v.last_target, v.derivative_target, v.ramp_rate, v.ramp_left})
+      w.f64(x);
+    w.boolean(v.first);
+  }
+  w.tag("targets");
+  for (int i = 0; i < kMaxSliders; ++i) {
+    w.f64(targets[i]);
+    w.f64(servo_force[i]);
+  }
+  w.tag("momentum");
+  w.boolean(momentum_valid);
+  w.f64s(momentum);
+  w.tag("contact");
+  w.i64(contact.points);
+  for (const double x : {contact.normal_force, contact.friction_force[0], contact.friction_force[1], contact.slip_speed,
+                         contact.slip_power, contact.max_depth})
+    w.f64(x);
+  w.boolean(contact.sliding);
+  w.tag("steps");
+  w.i64(step_count);
+  return w.data();
+}
+
+RobotState RobotState::fromBytes(std::string_view bytes, const std::string& what) {
+  StateReader r(bytes, what);
+  RobotState s;
+  r.tag(kFormat);
+  s.robot = r.text();
+  r.tag("q");
+  s.q = r.f64s();
+  r.tag("u");
+  s.u = r.f64s();
+  r.tag("servos");
+  const long long n = r.i64();
+  if (n < 0 || n > kMaxSliders) r.fail("a robot with " + std::to_string(n) + " servos");
+  s.servos.resize(static_cast<size_t>(n));
+  for (ServoState& v : s.servos) {
+    for (double* x : {&v.integral, &v.last_error, &v.last_target, &v.derivative_target, &v.ramp_rate, &v.ramp_left})
+      *x = r.f64();
+    v.first = r.boolean();
+  }
+  r.tag("targets");
+  for (int i = 0; i < kMaxSliders; ++i) {
+    s.targets[i] = r.f64();
+    s.servo_force[i] = r.f64();
+  }
+  r.tag("momentum");
+  s.momentum_valid = r.boolean();
+  s.momentum = r.f64s();
+  r.tag("contact");
+  s.contact.points = static_cast<int>(r.i64());
+  for (double* x : {&s.contact.normal_force, &s.contact.friction_force[0], &s.contact.friction_force[1],
+                    &s.contact.slip_speed, &s.contact.slip_power, &s.contact.max_depth})
+    *x = r.f64();
+  s.contact.sliding = r.boolean();
+  r.tag("steps");
+  s.step_count = r.i64();
+  r.end();
+  return s;
+}
+
+RobotState Robot::state() const {
+  const Impl& m = *impl_;
+  RobotState s;
+  s.robot = m.def.type;
+  const Vector& q = m.state.getQ();
+  const Vector& u = m.state.getU();
+  s.q.assign(q.size(), 0.0);
+  for (int k = 0; k < q.size(); ++k) s.q[k] = q[k];
+  s.u.assign(u.size(), 0.0);
+  for (int k = 0; k < u.size(); ++k) s.u[k] = u[k];
+  for (const Servo& servo : m.servos) s.servos.push_back(servo.state());
+  s.targets = m.targets;
+  s.servo_force = m.servo_force;
+  s.momentum_valid = m.momentum_valid;
+  if (m.momentum_valid) {
+    s.momentum.assign(m.momentum.size(), 0.0);
+    for (int k = 0; k < m.momentum.size(); ++k) s.momentum[k] = m.momentum[k];
+  }
+  s.contact = m.contact_state;
+  s.step_count = m.step_count;
+  return s;
+}
+
+void Robot::restore(const RobotState& s) {
+  Impl& m = *impl_;
+  const int nq = m.state.getNQ(), nu = m.state.getNU();
+  const auto refuse = [&](const std::string& why) {
+    throw UserError("a robot state of " + why + " cannot be restored into this " + m.def.type);
+  };
+  if (s.robot != m.def.type) refuse("a " + (s.robot.empty() ? std::string("nameless robot") : s.robot));
+  if (static_cast<int>(s.q.size()) != nq || static_cast<int>(s.u.size()) != nu ||
+      static_cast<int>(s.servos.size()) != m.num_sliders ||
+      (s.momentum_valid && static_cast<int>(s.momentum.size()) != nu)) {
+    refuse("another shape (" + std::to_string(s.q.size()) + " coordinates, " + std::to_string(s.u.size()) +
+           " speeds, " + std::to_string(s.servos.size()) + " servos; this one has " + std::to_string(nq) + ", " +
+           std::to_string(nu) + ", " + std::to_string(m.num_sliders) + ")");
+  }
+  if (s.step_count < 0) refuse("a negative step count");
+  Vector& q = m.state.updQ();
+  for (int k = 0; k < nq; ++k) q[k] = s.q[k];
+  Vector& u = m.state.updU();
+  for (int k = 0; k < nu; ++k) u[k] = s.u[k];
+  for (int i = 0; i < m.num_sliders; ++i) m.servos[i].restore(s.servos[i]);
+  m.targets = s.targets;
+  m.servo_force = s.servo_force;
+  m.momentum_valid = s.momentum_valid;
+  if (s.momentum_valid) {
+    for (int k = 0; k < nu; ++k) m.momentum[k] = s.momentum[k];
+  }
+  m.contact_state = s.contact;
+  m.step_count = s.step_count;
+  m.time = static_cast<double>(m.step_count) * m.pp.dt;
+  m.shell_abi_valid = false;
+  m.system.realize(m.state, Stage::Velocity);
 }
 
 double RobotProbe::stopPosition() const { return robot_.impl_->stop; }

@@ -18,11 +18,14 @@
 
 #include <array>
 #include <memory>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include "core/rng.h"
 #include "physics/params.h"
 #include "physics/robot_definition.h"
+#include "physics/servo.h"
 
 namespace gso::physics {
 
@@ -35,6 +38,7 @@ struct ContactObservation {
   double slip_power = 0.0;                 // [W] taken out by friction: -F_t . v_t summed over the points
   bool sliding = false;                    // a point's friction is at its Coulomb bound
   double max_depth = 0.0;                  // [m] the deepest touching point's compression at the step's start
+  bool operator==(const ContactObservation& o) const;
 };
 
 // What the rest of the program may know about the robot after a step: world frame, SI units.
@@ -51,6 +55,30 @@ struct Observation {
   double potential_energy = 0.0;  // [J] gravity (relative to z = 0) and contact springs
   ContactObservation contact;     // of the last physics step
   double energy() const { return kinetic_energy + potential_energy; }
+};
+
+// Everything a robot's next step depends on besides its model (definition and parameters) and the motors given:
+// a value, copied, compared and written whole. Robot::state() takes it and Robot::restore() puts it back, so a run
+// can be checkpointed and branched; the steps after a restore are those after the state was taken, to the bit.
+struct RobotState {
+  static constexpr const char* kFormat = "gso-robot-state-1";
+  std::string robot;               // the definition's type, checked by restore()
+  std::vector<double> q, u;        // Simbody's generalized coordinates and speeds (the shell, then the sliders)
+  std::vector<ServoState> servos;  // one per slider
+  std::array<double, kMaxSliders> targets{};      // [m] the servo targets the motors set
+  std::array<double, kMaxSliders> servo_force{};  // [N] held over the step
+  // The momentum scheme's generalized momentum p = M u the last step left (to the bit: M u of the speeds differs
+  // by round-off), when `momentum_valid`.
+  std::vector<double> momentum;
+  bool momentum_valid = false;
+  ContactObservation contact;  // the last step's contact (its `sliding` shapes the next step's predictor)
+  long long step_count = 0;    // time = step_count x physics.dt
+
+  bool operator==(const RobotState& o) const;
+  bool operator!=(const RobotState& o) const { return !(*this == o); }
+  std::string toBytes() const;  // core/state_io.h's form
+  // Throws UserError naming `what` for bytes that are not a robot state of this format.
+  static RobotState fromBytes(std::string_view bytes, const std::string& what);
 };
 
 class Robot {
@@ -79,6 +107,11 @@ class Robot {
   Observation observe() const;
   // What the last physics step's contact did (observe().contact, without the rest of the observation).
   const ContactObservation& contact() const;
+
+  RobotState state() const;
+  // Puts the robot into `s` (taken from this robot or one of the same model). Throws UserError for a state of
+  // another robot type or shape; the robot is unchanged then.
+  void restore(const RobotState& s);
 
  private:
   friend class RobotProbe;  // robot_probe.h

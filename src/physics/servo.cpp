@@ -19,33 +19,38 @@ Servo::Servo(const ServoParams& p, double dt)
       kick_time_(p.kick_time) {}
 
 void Servo::reset() {
-  integral_ = 0.0;
-  last_error_ = 0.0;
-  first_ = true;
-  ramp_left_ = 0.0;
+  s_.integral = 0.0;
+  s_.last_error = 0.0;
+  s_.first = true;
+  s_.ramp_left = 0.0;
+}
+
+bool ServoState::operator==(const ServoState& o) const {
+  return integral == o.integral && last_error == o.last_error && first == o.first && last_target == o.last_target &&
+         derivative_target == o.derivative_target && ramp_rate == o.ramp_rate && ramp_left == o.ramp_left;
 }
 
 // Moves the derivative's view of the target toward `target`: a new target starts a ramp of kick_time from
 // where the view is; a ramp that ends within this step lands on the target exactly (so that with kick_time
 // <= dt the view is the target itself, the per-step law).
 double Servo::derivativeTarget(double target) {
-  if (first_) {
-    derivative_target_ = last_target_ = target;
+  if (s_.first) {
+    s_.derivative_target = s_.last_target = target;
     return target;
   }
-  if (target != last_target_) {
-    last_target_ = target;
-    ramp_left_ = kick_time_;
-    ramp_rate_ = kick_time_ > 0 ? (target - derivative_target_) / kick_time_ : 0.0;
+  if (target != s_.last_target) {
+    s_.last_target = target;
+    s_.ramp_left = kick_time_;
+    s_.ramp_rate = kick_time_ > 0 ? (target - s_.derivative_target) / kick_time_ : 0.0;
   }
-  if (ramp_left_ <= dt_ * (1 + 1e-9)) {  // the tolerance: kick_time need not be a whole number of steps in binary
-    derivative_target_ = target;
-    ramp_left_ = 0.0;
+  if (s_.ramp_left <= dt_ * (1 + 1e-9)) {  // the tolerance: kick_time need not be a whole number of steps in binary
+    s_.derivative_target = target;
+    s_.ramp_left = 0.0;
   } else {
-    derivative_target_ += ramp_rate_ * dt_;
-    ramp_left_ -= dt_;
+    s_.derivative_target += s_.ramp_rate * dt_;
+    s_.ramp_left -= dt_;
   }
-  return derivative_target_;
+  return s_.derivative_target;
 }
 
 double Servo::step(double target, double position, double velocity) {
@@ -54,22 +59,22 @@ double Servo::step(double target, double position, double velocity) {
   const double e_d = derivativeTarget(target) - position;
   // The derivative of the first step has no previous error; the original starts from e_{-1} = 0,
   // which kicks the mass at t = 0. Starting from e_{-1} = e_0 avoids that kick.
-  const double de_dt = first_ ? 0.0 : (e_d - last_error_) / dt_;
-  first_ = false;
-  last_error_ = e_d;
+  const double de_dt = s_.first ? 0.0 : (e_d - s_.last_error) / dt_;
+  s_.first = false;
+  s_.last_error = e_d;
   switch (variant_) {
     case ServoVariant::Pid2006: {
-      integral_ += leak_ * (ki_ * e - integral_);
-      return kp_ * (e + integral_ - kd_ * velocity);
+      s_.integral += leak_ * (ki_ * e - s_.integral);
+      return kp_ * (e + s_.integral - kd_ * velocity);
     }
     case ServoVariant::Pid2007April: {
-      integral_ += leak_ * (ki_ * e - integral_);
-      return std::clamp(kp_ * (e + integral_ + kd_ * de_dt), -max_force_, max_force_);
+      s_.integral += leak_ * (ki_ * e - s_.integral);
+      return std::clamp(kp_ * (e + s_.integral + kd_ * de_dt), -max_force_, max_force_);
     }
     case ServoVariant::Pid2007July: {
-      integral_ = std::clamp(integral_ + dt_ * ki_ * e, -0.5, 0.5);
+      s_.integral = std::clamp(s_.integral + dt_ * ki_ * e, -0.5, 0.5);
       const double d = std::clamp(kd_ * de_dt, -0.9, 0.9);
-      return std::clamp(kp_ * (e + integral_ + d), -max_force_, max_force_);
+      return std::clamp(kp_ * (e + s_.integral + d), -max_force_, max_force_);
     }
   }
   GSO_CHECK(false, "unhandled servo variant");

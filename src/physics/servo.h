@@ -9,12 +9,27 @@
 
 namespace gso::physics {
 
+// What a servo remembers from one step to the next: everything its next force depends on besides its parameters
+// and the slider (part of RobotState).
+struct ServoState {
+  double integral = 0.0;
+  double last_error = 0.0;
+  bool first = true;
+  double last_target = 0.0;
+  double derivative_target = 0.0;
+  double ramp_rate = 0.0;  // [m/s]
+  double ramp_left = 0.0;  // [s]
+  bool operator==(const ServoState& o) const;
+};
+
 class Servo {
  public:
   Servo(const ServoParams& params, double dt);
   // Force [N] along the slider for target and current position [m] and velocity [m/s].
   double step(double target, double position, double velocity);
   void reset();
+  const ServoState& state() const { return s_; }
+  void restore(const ServoState& s) { s_ = s; }
 
  private:
   double derivativeTarget(double target);
@@ -24,14 +39,9 @@ class Servo {
   double leak_;  // 1 - exp(-dt / integral_time): the leaky integral's step toward ki e
   bool enabled_;
   double kick_time_;
-  double integral_ = 0.0;
-  double last_error_ = 0.0;  // of the error as the derivative sees it
-  bool first_ = true;
-  // The target as the derivative sees it: it follows each new target in a ramp of kick_time.
-  double last_target_ = 0.0;
-  double derivative_target_ = 0.0;
-  double ramp_rate_ = 0.0;  // [m/s]
-  double ramp_left_ = 0.0;  // [s]
+  // last_error: of the error as the derivative sees it. derivative_target: the target as the derivative sees it,
+  // following each new target in a ramp of kick_time.
+  ServoState s_;
 };
 
 }  // namespace gso::physics

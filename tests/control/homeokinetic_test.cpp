@@ -389,6 +389,61 @@ TEST(HomeokineticDeterminism, SameSeedSameInputsBitIdentical) {
   EXPECT_NE(a.b(), c.b());
 }
 
+// The controller's state as bytes (issue 33, item 0): restored into a controller of the same parameters built with
+// another seed, the steps after it are those after the state was taken, motors and every internal to the bit; the
+// b noise's generator is part of it. A state of another shape or kind is refused by name, the controller unchanged.
+TEST(HomeokineticState, ARestoredControllerStepsAsTheOneNeverStopped) {
+  const int n = 3, m = 3;
+  HomeokineticParams p;
+  p.noiseB = 0.001;  // the generator matters
+  Homeokinetic a(n, m, p, Rng(77)), b(n, m, p, Rng(12345));
+  ToyRobot robot(n, m, 0.3, Rng(5));
+  VectorXd y(m);
+  for (int t = 0; t < 700; ++t) {
+    a.step(0, robot.x.data(), 0.1 * std::sin(0.01 * t), y.data());
+    robot.respond(y);
+  }
+  const std::string state = a.state();
+  b.restore(state, "the test's state");
+  EXPECT_EQ(b.state(), state);
+  const ToyRobot at_snapshot = robot;
+  std::vector<std::vector<double>> unbroken;
+  for (Homeokinetic* c : {&a, &b}) {
+    robot = at_snapshot;
+    std::vector<double> internals(static_cast<size_t>(c->numInternals()));
+    for (int t = 700; t < 1000; ++t) {
+      c->step(0, robot.x.data(), 0.1 * std::sin(0.01 * t), y.data());
+      c->internals(internals.data());
+      std::vector<double> seen(y.data(), y.data() + m);
+      seen.insert(seen.end(), internals.begin(), internals.end());
+      if (c == &a) {
+        unbroken.push_back(seen);
+      } else {
+        ASSERT_EQ(std::memcmp(seen.data(), unbroken[static_cast<size_t>(t - 700)].data(), sizeof(double) * seen.size()),
+                  0)
+            << "step " << t;
+      }
+      robot.respond(y);
+    }
+  }
+  Homeokinetic two(2, 2, p, Rng(1));
+  const std::string before = two.state();
+  try {
+    two.restore(state, "'x.state'");
+    ADD_FAILURE() << "a 3 x 3 controller's state restored into a 2 x 2 one";
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("'x.state': C is 3 x 3, this controller's 2 x 2"), std::string::npos)
+        << e.what();
+  }
+  EXPECT_EQ(two.state(), before) << "a refused state changes nothing";
+  try {
+    two.restore("not a state", "'y.state'");
+    ADD_FAILURE();
+  } catch (const UserError& e) {
+    EXPECT_NE(std::string(e.what()).find("'y.state': "), std::string::npos) << e.what();
+  }
+}
+
 TEST(HomeokineticShape, InternalNamesFixedOrderAndCount) {
   Homeokinetic ctl(3, 3, HomeokineticParams{}, Rng(1));
   const auto names = ctl.internalNames();
