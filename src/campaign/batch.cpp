@@ -260,12 +260,30 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   }
   if (check.had_complete_record) report.note = check.reason + "; running it again";
   before_running();
-  // Whatever is left (a partial trace, *.tmp, an old error.json) belongs to an unfinished or stale run.
-  fs::remove_all(dir);
   run::RunOptions ro;
   ro.out_dir = dir.string();
   ro.lock = false;  // held above
-  const run::RunResult r = run::runScene(*scene, ro);
+  // A run killed after a checkpoint (output.checkpoint_every) continues from it; one whose checkpoint is not this
+  // run's, or whose trace is not the one it recorded, is run again from the start, and the batch says why.
+  std::error_code ec;
+  run::RunResult r;
+  bool resumed = false;
+  if (!check.had_complete_record && fs::is_regular_file(dir / run::kCheckpointFile, ec)) {
+    ro.resume = true;
+    try {
+      r = run::runScene(*scene, ro);
+      resumed = true;
+      report.note = "continued from its checkpoint";
+    } catch (const UserError& e) {
+      report.note = std::string(e.what()) + "; running it again from the start";
+    }
+    ro.resume = false;
+  }
+  if (!resumed) {
+    // Whatever is left (a partial trace, *.tmp, an old error.json) belongs to an unfinished or stale run.
+    fs::remove_all(dir);
+    r = run::runScene(*scene, ro);
+  }
   report.outcome = r.ok ? Outcome::Complete : Outcome::Failed;
   report.error = r.error;
   report.wall_time = r.wall_time;

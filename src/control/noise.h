@@ -8,6 +8,8 @@
 // Sphere (s = 0.05, tau = 0.25): std 0.0218. Dec-2006 barrel (s = 0.03, tau = 0.05): std 0.0124.
 #pragma once
 
+#include <string>
+#include <utility>
 #include <vector>
 
 #include "core/rng.h"
@@ -29,6 +31,20 @@ class ColoredUniformNoise {
   const std::vector<double>& state() const { return state_; }
   // The stationary standard deviation s / sqrt(3 (2 - tau)) of each channel.
   double stationaryStd() const;
+  // The channels' values and the generator, for a run's checkpoint (core/state_io.h).
+  void save(StateWriter& w) const {
+    w.tag("noise");
+    w.f64s(state_);
+    rng_.save(w);
+  }
+  void load(StateReader& r) {
+    r.tag("noise");
+    std::vector<double> v = r.f64s();
+    if (v.size() != state_.size())
+      r.fail("noise of " + std::to_string(v.size()) + " channels, this run's " + std::to_string(state_.size()));
+    rng_.load(r);
+    state_ = std::move(v);
+  }
 
  private:
   double strength_;

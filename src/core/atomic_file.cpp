@@ -3,11 +3,14 @@
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <vector>
 
 #include "core/error.h"
 
@@ -21,6 +24,32 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + 
   }
   fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   if (fd_ < 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
+}
+
+AtomicFile::AtomicFile(std::string path, const FileDigest& prefix) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+  fd_ = ::open(tmp_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
+  if (fd_ < 0) throw UserError("cannot continue '" + tmp_ + "': " + std::strerror(errno));
+  std::vector<char> block(1 << 16);
+  std::uint64_t done = 0;
+  while (done < prefix.bytes) {
+    const ssize_t n =
+        ::read(fd_, block.data(), static_cast<size_t>(std::min<std::uint64_t>(block.size(), prefix.bytes - done)));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
+    digester_.add(block.data(), static_cast<size_t>(n));
+    done += static_cast<std::uint64_t>(n);
+  }
+  if (done != prefix.bytes || digester_.digest().fnv1a64 != prefix.fnv1a64) {
+    ::close(fd_);  // (a constructor that throws runs no destructor: the file stays as it was)
+    throw UserError("cannot continue '" + tmp_ + "': its first " + std::to_string(prefix.bytes) +
+                    " bytes are not the ones its checkpoint recorded");
+  }
+  if (::ftruncate(fd_, static_cast<off_t>(prefix.bytes)) != 0 ||
+      ::lseek(fd_, static_cast<off_t>(prefix.bytes), SEEK_SET) < 0) {
+    const std::string why = std::strerror(errno);
+    ::close(fd_);
+    throw UserError("cannot continue '" + tmp_ + "': " + why);
+  }
 }
 
 AtomicFile::~AtomicFile() {

@@ -13,6 +13,10 @@ class AtomicFile {
  public:
   // Opens `path`.tmp for writing; throws UserError naming the path if that fails.
   explicit AtomicFile(std::string path);
+  // Continues `path`.tmp as a killed writer left it, from its first prefix.bytes bytes, which must have the hash
+  // prefix.fnv1a64 (what the writer recorded then); what follows them goes. Throws UserError naming the file when
+  // it is missing, shorter, or its prefix has another hash.
+  AtomicFile(std::string path, const FileDigest& prefix);
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   // Removes the temporary file unless commit() was called.

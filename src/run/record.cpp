@@ -129,6 +129,28 @@ CsvSink::CsvSink(const std::string& path, const RecordSchema& schema, Formatting
 // Without commit() the file is discarded, so the rows still queued are not formatted.
 CsvSink::~CsvSink() { stopThread(/*discard=*/true); }
 
+CsvSink::CsvSink(const std::string& path, const RecordSchema& schema, Formatting formatting, const FileDigest& prefix)
+    : file_(path, prefix), columns_(schema.size()), background_(formatting == Formatting::Background) {
+  if (background_) {
+    chunk_.resize(kChunkRows * columns_);
+    thread_ = std::thread([this] { formatInBackground(); });
+  }
+}
+
+FileDigest CsvSink::sync() {
+  if (background_) {
+    if (chunk_rows_ > 0) handOver();
+    stopThread(/*discard=*/false);  // formats everything queued
+    if (error_) std::rethrow_exception(error_);
+  }
+  flush();
+  if (background_) {
+    closing_ = false;
+    thread_ = std::thread([this] { formatInBackground(); });
+  }
+  return file_.digest();
+}
+
 void CsvSink::stopThread(bool discard) {
   if (!thread_.joinable()) return;
   {

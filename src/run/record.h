@@ -99,6 +99,9 @@ enum class Formatting { Inline, Background };
 class CsvSink final : public RecordSink {
  public:
   CsvSink(const std::string& path, const RecordSchema& schema, Formatting formatting = Formatting::Inline);
+  // Continues the trace a killed run left at a checkpoint: `path`.tmp's first `prefix` bytes (AtomicFile's check),
+  // the header among them.
+  CsvSink(const std::string& path, const RecordSchema& schema, Formatting formatting, const FileDigest& prefix);
   ~CsvSink() override;
   CsvSink(const CsvSink&) = delete;
   CsvSink& operator=(const CsvSink&) = delete;
@@ -106,6 +109,8 @@ class CsvSink final : public RecordSink {
   void commit() override;
   // The size and hash of the file, once committed (what meta.json records).
   FileDigest digest() const { return file_.digest(); }
+  // Writes every row given so far to the temporary file and returns its size and hash (what a checkpoint records).
+  FileDigest sync();
 
  private:
   void format(const double* rows, size_t count);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <ctime>
 #include <filesystem>
+#include <fstream>
 #include <iterator>
 #include <memory>
 
@@ -21,6 +22,7 @@
 #include "core/progress.h"
 #include "core/quote.h"
 #include "core/rng.h"
+#include "core/state_io.h"
 #include "physics/robot.h"
 #include "render/video_writer.h"
 #include "run/loop.h"
@@ -54,7 +56,19 @@ struct Moments {
     m2 += d * (x - mean);
   }
   double stddev() const { return n > 1 ? std::sqrt(m2 / static_cast<double>(n - 1)) : 0.0; }
+  void save(StateWriter& w) const {
+    w.i64(n);
+    w.f64(mean);
+    w.f64(m2);
+  }
+  void load(StateReader& r) {
+    n = r.i64();
+    mean = r.f64();
+    m2 = r.f64();
+  }
 };
+
+constexpr const char* kCheckpointFormat = "gso-run-checkpoint-1";
 
 // The lock a run directory DIR/NAME is written under, DIR/.locks/NAME (the path a batch DIR locks its run NAME by),
 // taken without waiting; where DIR is not writable (a run directory at the top of a read-only tree, where no batch
@@ -128,6 +142,8 @@ struct Session::Impl {
   std::string started_utc;
   std::chrono::steady_clock::time_point t0;
   bool diverged = false, finished = false;
+  long long checkpoint_steps = 0;  // control steps between checkpoints; 0: none
+  double resumed_at = -1.0;        // [s] the checkpoint's time when continued from one
 
   Impl(const Scene& sc, const RunOptions& options, Driver d)
       : scene(sc),
@@ -158,25 +174,116 @@ struct Session::Impl {
     control::validate(p.reward);
     ensureWritableDirectory(options.out_dir);
     if (options.lock) lock = lockRunDirectory(options.out_dir);
+    checkpoint_steps =
+        p.output.checkpoint_every > 0
+            ? std::max(1LL, std::llround(p.output.checkpoint_every / (dt * static_cast<double>(interval))))
+            : 0;
+    const Formatting formatting = options.background_trace ? Formatting::Background : Formatting::Inline;
+    t0 = std::chrono::steady_clock::now();
+    if (options.resume) {
+      resume(formatting);
+      return;
+    }
     // A run directory never mixes two runs: whatever an earlier run left goes first, and the caller says so.
     // (A killed gso render leaves video.mp4.tmp.)
     for (const std::string& stale :
          {std::string(store::RunRecord::kCompleteFile), std::string(store::RunRecord::kDivergedFile),
-          std::string("trace.csv"), std::string("trace.csv.tmp"), std::string("video.mp4"),
-          render::partialVideoPath("video.mp4")}) {
+          std::string("trace.csv"), std::string("trace.csv.tmp"), std::string(kCheckpointFile),
+          std::string("video.mp4"), render::partialVideoPath("video.mp4")}) {
       std::error_code ec;
       if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
       removeOldFile((dir / stale).string());
       result.removed.push_back(stale);
     }
-    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema,
-                                      options.background_trace ? Formatting::Background : Formatting::Inline);
+    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);
     start = robot.observe();
     last_xy[0] = start.position[0];
     last_xy[1] = start.position[1];
     started_utc = utcNow();
-    t0 = std::chrono::steady_clock::now();
     if (steps > 0) sense();
+  }
+
+  // What identifies the run a checkpoint belongs to: every parameter, and the program (another gso may step
+  // otherwise).
+  std::string identity() const {
+    return scene.table.toJson().dump() + "\n" + store::Program::current().toJson().dump();
+  }
+
+  // Writes the run's state at the pending control step (after its sense()) to checkpoint.bin, atomically, with the
+  // trace as far as it goes: what resume() continues from.
+  void writeCheckpoint() {
+    const FileDigest written = trace->sync();
+    StateWriter w;
+    w.tag(kCheckpointFormat);
+    w.text(identity());
+    w.tag("loop");
+    for (const long long v : {k, rows, s.control_steps, s.physics_steps, airborne, slipping, contact_samples, spinning})
+      w.i64(v);
+    for (const double v :
+         {s.distance, max_depth, slip_energy, last_xy[0], last_xy[1], start.position[0], start.position[1], r})
+      w.f64(v);
+    w.f64s(xn);
+    speed.save(w);
+    omega_z.save(w);
+    first_rolling.save(w);
+    w.text(started_utc);
+    w.tag("trace");
+    w.i64(static_cast<long long>(written.bytes));
+    w.text(written.fnv1a64);
+    w.bytes(robot.state().toBytes());
+    w.bytes(controller ? controller->state() : std::string());
+    noise.save(w);
+    writeFileAtomically((dir / kCheckpointFile).string(), w.data());
+  }
+
+  void resume(Formatting formatting) {
+    const std::string file = (dir / kCheckpointFile).string();
+    const std::string what = fmt::format("the checkpoint {}", quoteValue(file));
+    std::string bytes;
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!in) throw UserError(what + ": there is none to continue from");
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    StateReader rd(bytes, what);
+    rd.tag(kCheckpointFormat);
+    if (rd.text() != identity()) {
+      throw UserError(what + " is of another run (other parameters, or another gso): it cannot be continued");
+    }
+    rd.tag("loop");
+    for (long long* v :
+         {&k, &rows, &s.control_steps, &s.physics_steps, &airborne, &slipping, &contact_samples, &spinning})
+      *v = rd.i64();
+    for (double* v :
+         {&s.distance, &max_depth, &slip_energy, &last_xy[0], &last_xy[1], &start.position[0], &start.position[1], &r})
+      *v = rd.f64();
+    std::vector<double> seen = rd.f64s();
+    if (seen.size() != xn.size()) rd.fail("another number of sensors");
+    xn = std::move(seen);
+    speed.load(rd);
+    omega_z.load(rd);
+    first_rolling.load(rd);
+    started_utc = rd.text();
+    rd.tag("trace");
+    FileDigest written;
+    written.bytes = static_cast<std::uint64_t>(rd.i64());
+    written.fnv1a64 = rd.text();
+    robot.restore(physics::RobotState::fromBytes(rd.bytes(), what));
+    const std::string controller_state = rd.bytes();
+    if (controller) {
+      controller->restore(controller_state, what);
+    } else if (!controller_state.empty()) {
+      rd.fail("a controller's state, for a run driven from outside");
+    }
+    noise.load(rd);
+    rd.end();
+    if (k < 0 || k > steps || k % interval != 0) rd.fail("a step the run does not have");
+    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, written);
+    // The pending control step as it was: the observation and the sensors from the restored robot, the seen
+    // sensors (the noise already drawn) and the reward from the checkpoint.
+    o = robot.observe();
+    robot.sensors(x.data());
+    resumed_at = o.time;
   }
 
   // The pending control step's observation, sensors (with the scene's noise) and reward.
@@ -235,6 +342,7 @@ struct Session::Impl {
     // The next control step's observation, and after the last interval the state the run ends in (what a caller
     // stepping from outside sees last; nothing records it).
     sense();
+    if (checkpoint_steps > 0 && k < steps && s.control_steps % checkpoint_steps == 0) writeCheckpoint();
   }
 
   // The run's record with its provenance and driver; the status and what follows it are the caller's.
@@ -251,6 +359,8 @@ struct Session::Impl {
     record.time = e.time();
     record.quantity = e.quantity();
     writeFileAtomically((dir / store::RunRecord::kDivergedFile).string(), record.toJson().dump(2) + "\n");
+    std::error_code ec;
+    std::filesystem::remove(dir / kCheckpointFile, ec);  // a diverged run is not continued
     result.error = e.what();
     diverged = true;
     trace.reset();  // its temporary file goes
@@ -292,6 +402,8 @@ struct Session::Impl {
       // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
       record.summary_fnv1a64 = fnv1a64Of(s.toJson().dump());
       writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), record.toJson().dump(2) + "\n");
+      std::error_code ec;
+      fs::remove(dir / kCheckpointFile, ec);  // the run is whole
     } catch (...) {
       std::error_code ec;
       fs::remove(dir / "trace.csv", ec);

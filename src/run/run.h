@@ -26,7 +26,14 @@ struct RunOptions {
   // as long as the run is open, and refuse to start when another process holds it. false only for a caller that
   // holds that lock already (a batch).
   bool lock = true;
+  // Continue the run from the checkpoint in out_dir (checkpoint.bin, output.checkpoint_every) instead of starting
+  // it: the run's state and its trace.csv.tmp as far as the checkpoint. Throws UserError naming why when there is
+  // none or it is not this run's (other parameters, another gso), the directory untouched.
+  bool resume = false;
 };
+
+// The file a run's checkpoints are written to, in its directory.
+inline constexpr const char* kCheckpointFile = "checkpoint.bin";
 
 struct RunResult {
   bool ok = false;

@@ -242,6 +242,9 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
            "write every k-th control step to trace.csv");
   t.addReal("output.trace_from", &p.output.trace_from, 0.0, 1e7, "s",
             "no trace.csv rows before this simulated time (the summary still uses every control step)");
+  t.addDuration(
+      "output.checkpoint_every", &p.output.checkpoint_every, 0.0, 1e7,
+      "simulated time between checkpoints (checkpoint.bin), from which a batch resumes a killed run; 0: none");
 }
 
 Scene::Scene(const RobotTypes& robot_types) { registerSceneParams(table, params, robot_types); }

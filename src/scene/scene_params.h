@@ -17,6 +17,9 @@ namespace gso {
 struct OutputParams {
   long long trace_every = 1;  // write every k-th control step to trace.csv
   double trace_from = 0.0;    // [s] simulated time of the first row written (the summary still uses every step)
+  // [s] of simulated time between the run's checkpoints (DIR/checkpoint.bin), from which a batch resumes a run that
+  // was killed; 0: none.
+  double checkpoint_every = 0.0;
 };
 
 // A named set of physics.contact.* values that a scene names instead of writing them out; a key the scene (or

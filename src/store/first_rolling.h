@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 
+#include "core/state_io.h"
 #include "store/metrics.h"
 
 namespace gso::store {
@@ -29,6 +30,21 @@ class FirstRolling {
     if ((window_ + 1) * kRollingWindow <= end_time + 1e-9) close();
     if (first_ < 0) return std::nullopt;
     return first_;
+  }
+
+  void save(StateWriter& w) const {
+    w.tag("first_rolling");
+    w.i64(window_);
+    w.i64(steps_);
+    w.f64(sum_);
+    w.f64(first_);
+  }
+  void load(StateReader& r) {
+    r.tag("first_rolling");
+    window_ = r.i64();
+    steps_ = r.i64();
+    sum_ = r.f64();
+    first_ = r.f64();
   }
 
  private:

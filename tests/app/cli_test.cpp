@@ -1257,6 +1257,30 @@ TEST(Failure, AFullDiskIsReportedAndLeavesNoFinalFile) {
 // signal or an internal error), keeps its complete runs, and resumes without the limit.
 // Where the limit bites depends on the C library's arenas, so a range of limits is tried (about 225 MB for 8 jobs
 // here, since gso maps no video libraries for a batch).
+// A batch killed (SIGKILL) in the middle of a run that writes checkpoints continues the run from its last one, and
+// the run's trace and the batch's summaries are those of the batch never killed, to the byte. Issue 33, item 1: a
+// 60-minute run killed at minute 59 restarted from t = 0.
+TEST(Failure, AKilledRunContinuesFromItsCheckpointToTheSameBytes) {
+  const fs::path d = tempDir("checkpoint_kill");
+  const std::string batch =
+      "batch fig3_speed --runs 1 --set duration=20m --set output.checkpoint_every=60s --jobs 1 --out ";
+  ASSERT_EQ(gso(batch + (d / "whole").string()).status, 0);
+  const fs::path run = d / "killed" / "run-000";
+  const Result killed =
+      shell(std::string(GSO_EXE) + " " + batch + (d / "killed").string() + " > /dev/null 2>&1 & p=$!; while [ ! -e " +
+            (run / "checkpoint.bin").string() + " ]; do sleep 0.01; done; kill -KILL $p; wait $p");
+  EXPECT_EQ(killed.status, 137) << killed.output;
+  ASSERT_TRUE(fs::exists(run / "checkpoint.bin"));
+  EXPECT_FALSE(fs::exists(run / "meta.json")) << "killed before the run ended";
+  const Result resumed = gso(batch + (d / "killed").string());
+  ASSERT_EQ(resumed.status, 0) << resumed.output;
+  EXPECT_THAT(resumed.output, HasSubstr("run-000: continued from its checkpoint"));
+  EXPECT_TRUE(readFile(d / "whole" / "run-000" / "trace.csv") == readFile(run / "trace.csv"));
+  for (const char* f : {"summary.csv", "summary.json"})
+    EXPECT_EQ(readFile(d / "whole" / f), readFile(d / "killed" / f));
+  EXPECT_FALSE(fs::exists(run / "checkpoint.bin")) << "a whole run keeps no checkpoint";
+}
+
 TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
   const fs::path d = tempDir("ulimit");
   int out_of_memory = 0;

@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
 
@@ -75,6 +77,94 @@ TEST(SceneSource, OpensTheSceneAsTheFileWasWhenRead) {
   fs::remove(file);
   EXPECT_EQ(source.open()->params.seed, 3) << "nor its removal";
   EXPECT_THROW(run::SceneSource(file, {}), UserError) << "a missing file is refused when the source is made";
+}
+
+}  // namespace
+}  // namespace gso
+
+namespace gso {
+namespace {
+
+// Issue 33, item 1: a run killed after a checkpoint and continued from it writes the trace and the summary of the
+// run never stopped, to the byte, and the checkpoints change nothing of the run. The kill is a copy of the run's
+// directory while it runs past its second checkpoint (the trace.csv.tmp written further than the checkpoint
+// recorded, as a killed run leaves it); for both robots, with the homeokinetic controller and sensor noise.
+TEST(RunCheckpoint, ARunContinuedFromItsCheckpointIsTheRunNeverStopped) {
+  for (const std::string robot : {"sphere", "barrel"}) {
+    const fs::path d = freshDir("checkpoint_", robot);
+    const std::string text = "robot: {type: " + robot +
+                             ", initial: {orientation: random}}\ncontroller: {type: homeokinetic}\n"
+                             "noise: {strength: 0.05}\nduration: 90s\noutput: {checkpoint_every: 20s}\n";
+    const auto scene = run::openScene(writeScene(d, text), {});
+    run::RunOptions ro;
+    ro.out_dir = (d / "whole").string();
+    {
+      run::Session session(*scene, ro, run::Driver::Scene);
+      bool copied = false;
+      while (!session.done()) {
+        session.step(nullptr);
+        if (!copied && session.time() > 47.0) {  // past the checkpoint at 40 s
+          fs::copy(d / "whole", d / "killed", fs::copy_options::recursive);
+          copied = true;
+        }
+      }
+      ASSERT_TRUE(session.finish().ok);
+    }
+    EXPECT_FALSE(fs::exists(d / "whole" / run::kCheckpointFile)) << "a whole run keeps no checkpoint";
+    ASSERT_TRUE(fs::exists(d / "killed" / run::kCheckpointFile));
+    ASSERT_TRUE(fs::exists(d / "killed" / "trace.csv.tmp"));
+
+    ro.out_dir = (d / "killed").string();
+    ro.resume = true;
+    const run::RunResult continued = run::runScene(*scene, ro);
+    ASSERT_TRUE(continued.ok) << continued.error;
+    EXPECT_TRUE(readFile(d / "whole" / "trace.csv") == readFile(d / "killed" / "trace.csv")) << robot;
+    nlohmann::json whole = nlohmann::json::parse(readFile(d / "whole" / "meta.json"))["summary"];
+    nlohmann::json killed = nlohmann::json::parse(readFile(d / "killed" / "meta.json"))["summary"];
+    whole.erase("real_time_factor");
+    killed.erase("real_time_factor");
+    EXPECT_EQ(whole, killed) << robot;
+
+    const auto plain = run::openScene(writeScene(d, text), {"output.checkpoint_every=0"});
+    ro.out_dir = (d / "plain").string();
+    ro.resume = false;
+    ASSERT_TRUE(run::runScene(*plain, ro).ok);
+    EXPECT_TRUE(readFile(d / "whole" / "trace.csv") == readFile(d / "plain" / "trace.csv"))
+        << robot << ": checkpoints changed the run";
+  }
+}
+
+// A checkpoint continues only its own run: of other parameters, or none at all, it is refused by name and the
+// directory is left as it was; a trace that is not the one it recorded is refused too.
+TEST(RunCheckpoint, OnlyItsOwnRunContinuesFromACheckpoint) {
+  const fs::path d = freshDir("checkpoint_", "refused");
+  const std::string text =
+      "controller: {type: homeokinetic}\nduration: 30s\noutput: {checkpoint_every: 10s}\nphysics: {dt: 0.01}\n";
+  const auto scene = run::openScene(writeScene(d, text), {});
+  run::RunOptions ro;
+  ro.out_dir = (d / "run").string();
+  {
+    run::Session session(*scene, ro, run::Driver::Scene);
+    while (session.time() < 15.0) session.step(nullptr);
+    fs::copy(d / "run", d / "killed", fs::copy_options::recursive);
+  }
+  const std::string checkpoint = readFile(d / "killed" / run::kCheckpointFile);
+  const std::string trace = readFile(d / "killed" / "trace.csv.tmp");
+  ro.out_dir = (d / "killed").string();
+  ro.resume = true;
+  const auto other = run::openScene(writeScene(d, text), {"seed=5"});
+  const std::string message = testing_support::errorOf<UserError>([&] { run::runScene(*other, ro); });
+  EXPECT_NE(message.find("is of another run (other parameters, or another gso): it cannot be continued"),
+            std::string::npos)
+      << message;
+  EXPECT_EQ(readFile(d / "killed" / run::kCheckpointFile), checkpoint);
+  EXPECT_TRUE(readFile(d / "killed" / "trace.csv.tmp") == trace);
+  std::ofstream(d / "killed" / "trace.csv.tmp", std::ios::binary) << "t,x0\n";
+  const std::string cut = testing_support::errorOf<UserError>([&] { run::runScene(*scene, ro); });
+  EXPECT_NE(cut.find("are not the ones its checkpoint recorded"), std::string::npos) << cut;
+  ro.out_dir = (d / "none").string();
+  const std::string none = testing_support::errorOf<UserError>([&] { run::runScene(*scene, ro); });
+  EXPECT_NE(none.find("there is none to continue from"), std::string::npos) << none;
 }
 
 }  // namespace
