@@ -540,6 +540,24 @@ class Simulation {
   // Ends the run without recording it (the trace's temporary file goes).
   void abort() { session_.reset(); }
 
+  // The run's whole state at the pending control step (run::Session::snapshot), as bytes.
+  py::bytes state() {
+    requireOpen();
+    const Busy busy(busy_);
+    return py::bytes(session_->snapshot());
+  }
+
+  // Back to a state this run gave (run::Session::restore); gso.Error for another run's, or a later one undone.
+  void restore(const py::object& state) {
+    requireOpen();
+    if (!py::isinstance<py::bytes>(state)) {
+      throw gso::UserError("gso.Simulation.restore: expects the bytes Simulation.state() gave, got " +
+                           std::string(py::str(py::type::of(state).attr("__name__"))));
+    }
+    const Busy busy(busy_);
+    session_->restore(std::string(state.cast<py::bytes>()));
+  }
+
   // Writes meta.json; returns the run directory.
   std::string close() {
     requireOpen();
@@ -666,7 +684,9 @@ PYBIND11_MODULE(_gso, m) {
       .def("step", &Simulation::step, py::arg("motors"))
       .def("render", &Simulation::render)
       .def("close", &Simulation::close)
-      .def("abort", &Simulation::abort);
+      .def("abort", &Simulation::abort)
+      .def("state", &Simulation::state)
+      .def("restore", &Simulation::restore, py::arg("state"));
 
   // gso's random number generator (core/rng.h), so that a Python controller can draw what a C++ one would: a run's
   // streams are Rng(seed).split() for the robot, then the controller, then the sensor noise (run/loop.cpp).

@@ -263,6 +263,17 @@ class Simulation:
         raises gso.VideoError when it cannot be loaded or the renderer fails."""
         return self._sim.render()
 
+    def state(self) -> bytes:
+        """The run's whole state at the pending control step: the robot, the sensor noise, the reward's step, the
+        summary so far and the trace's rows so far (by their size and hash). restore() goes back to it."""
+        return self._sim.state()
+
+    def restore(self, state: bytes) -> None:
+        """Takes the run back to a state() of this run: the steps after it are the steps after the state was taken,
+        to the bit, and the trace loses the rows recorded since. Raises gso.Error for another run's state, or one
+        of a step since undone; the run is unchanged then."""
+        self._sim.restore(state)
+
     def close(self) -> Run:
         """Writes meta.json and returns the run."""
         if self.run is None:

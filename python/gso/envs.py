@@ -86,8 +86,11 @@ class RobotEnv(_Base):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """A new episode, seeded by `seed` (an int or numpy integer; else the scene's seed for the first, then one
         more for each). A refused seed raises gso.Error and changes nothing: the episode in progress runs on, and
-        the next reset() continues the sequence as before."""
+        the next reset() continues the sequence as before. options={"state": s}, s from state(), goes back to s in
+        the episode running instead of starting one."""
         self._require_open("reset()")
+        if options is not None and "state" in options:
+            return self._reset_to_state(options["state"])
         if seed is not None:
             seed_now = _gso.seed_value(seed)
         else:
@@ -104,6 +107,23 @@ class RobotEnv(_Base):
             raise
         self._sim, self._seed, self._ended = sim, seed_now, None
         self.episode += 1
+        o = self._sim.observe()
+        return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
+
+    def state(self) -> bytes:
+        """The episode's whole state now (gso.Simulation.state): reset(options={"state": s}) goes back to it."""
+        self._require_open("state()")
+        if self._sim is None:
+            raise Error(f"gso env: state() {self._ended or 'before reset()'}: no episode is running")
+        return self._sim.state()
+
+    def _reset_to_state(self, state):
+        """Back to a state() of the episode running: the same episode (its seed, its directory), its trace losing the
+        rows since; the steps after it are those after the state was taken, to the bit."""
+        if self._sim is None:
+            raise Error("gso env: reset(options={'state': ...}) goes back within the episode the state was taken in, "
+                        f"and none is running ({self._ended or 'before reset()'})")
+        self._sim.restore(state)
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 

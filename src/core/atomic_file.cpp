@@ -10,6 +10,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <optional>
 #include <vector>
 
 #include "core/error.h"
@@ -22,34 +23,54 @@ AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + 
   if (::unlink(tmp_.c_str()) != 0 && errno != ENOENT) {
     throw UserError("cannot remove the old temporary file '" + tmp_ + "': " + std::strerror(errno));
   }
-  fd_ = ::open(tmp_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  fd_ = ::open(tmp_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);  // read too: rewind() checks
   if (fd_ < 0) throw UserError("cannot write '" + tmp_ + "': " + std::strerror(errno));
 }
+
+namespace {
+
+// The digest of the first `bytes` bytes of the file open as fd, read with pread (the file offset stays), or nothing
+// when the file is shorter.
+std::optional<Digester> prefixDigest(int fd, std::uint64_t bytes) {
+  Digester d;
+  std::vector<char> block(1 << 16);
+  std::uint64_t done = 0;
+  while (done < bytes) {
+    const ssize_t n =
+        ::pread(fd, block.data(), static_cast<size_t>(std::min<std::uint64_t>(block.size(), bytes - done)),
+                static_cast<off_t>(done));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) return std::nullopt;
+    d.add(block.data(), static_cast<size_t>(n));
+    done += static_cast<std::uint64_t>(n);
+  }
+  return d;
+}
+
+}  // namespace
 
 AtomicFile::AtomicFile(std::string path, const FileDigest& prefix) : path_(std::move(path)), tmp_(path_ + ".tmp") {
   fd_ = ::open(tmp_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd_ < 0) throw UserError("cannot continue '" + tmp_ + "': " + std::strerror(errno));
-  std::vector<char> block(1 << 16);
-  std::uint64_t done = 0;
-  while (done < prefix.bytes) {
-    const ssize_t n =
-        ::read(fd_, block.data(), static_cast<size_t>(std::min<std::uint64_t>(block.size(), prefix.bytes - done)));
-    if (n < 0 && errno == EINTR) continue;
-    if (n <= 0) break;
-    digester_.add(block.data(), static_cast<size_t>(n));
-    done += static_cast<std::uint64_t>(n);
-  }
-  if (done != prefix.bytes || digester_.digest().fnv1a64 != prefix.fnv1a64) {
+  try {
+    rewind(prefix);
+  } catch (...) {
     ::close(fd_);  // (a constructor that throws runs no destructor: the file stays as it was)
+    throw;
+  }
+}
+
+void AtomicFile::rewind(const FileDigest& prefix) {
+  const std::optional<Digester> d = prefixDigest(fd_, prefix.bytes);
+  if (!d || d->digest().fnv1a64 != prefix.fnv1a64) {
     throw UserError("cannot continue '" + tmp_ + "': its first " + std::to_string(prefix.bytes) +
                     " bytes are not the ones its checkpoint recorded");
   }
   if (::ftruncate(fd_, static_cast<off_t>(prefix.bytes)) != 0 ||
       ::lseek(fd_, static_cast<off_t>(prefix.bytes), SEEK_SET) < 0) {
-    const std::string why = std::strerror(errno);
-    ::close(fd_);
-    throw UserError("cannot continue '" + tmp_ + "': " + why);
+    throw UserError("cannot continue '" + tmp_ + "': " + std::strerror(errno));
   }
+  digester_ = *d;
 }
 
 AtomicFile::~AtomicFile() {

@@ -26,6 +26,9 @@ class AtomicFile {
   void write(const char* data, size_t size);
   // Closes and renames to the final path; throws UserError on any I/O failure.
   void commit();
+  // Goes back to the first prefix.bytes bytes written, which must have the hash prefix.fnv1a64 (what digest() gave
+  // then): what followed them goes. Throws UserError when they are not those bytes; the file is unchanged then.
+  void rewind(const FileDigest& prefix);
   // The size and hash of everything written so far.
   FileDigest digest() const { return digester_.digest(); }
   const std::string& path() const { return path_; }

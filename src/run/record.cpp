@@ -151,6 +151,11 @@ FileDigest CsvSink::sync() {
   return file_.digest();
 }
 
+void CsvSink::rewind(const FileDigest& prefix) {
+  sync();
+  file_.rewind(prefix);
+}
+
 void CsvSink::stopThread(bool discard) {
   if (!thread_.joinable()) return;
   {

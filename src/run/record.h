@@ -111,6 +111,8 @@ class CsvSink final : public RecordSink {
   FileDigest digest() const { return file_.digest(); }
   // Writes every row given so far to the temporary file and returns its size and hash (what a checkpoint records).
   FileDigest sync();
+  // Back to the rows written when sync() returned `prefix` (AtomicFile::rewind); the rows after them go.
+  void rewind(const FileDigest& prefix);
 
  private:
   void format(const double* rows, size_t count);

@@ -143,6 +143,7 @@ struct Session::Impl {
   std::chrono::steady_clock::time_point t0;
   bool diverged = false, finished = false;
   long long checkpoint_steps = 0;  // control steps between checkpoints; 0: none
+  bool broken = false;             // a restore failed after it had begun
   double resumed_at = -1.0;        // [s] the checkpoint's time when continued from one
 
   Impl(const Scene& sc, const RunOptions& options, Driver d)
@@ -209,13 +210,16 @@ struct Session::Impl {
     return scene.table.toJson().dump() + "\n" + store::Program::current().toJson().dump();
   }
 
-  // Writes the run's state at the pending control step (after its sense()) to checkpoint.bin, atomically, with the
-  // trace as far as it goes: what resume() continues from.
-  void writeCheckpoint() {
+  // The run's state at the pending control step (after its sense()), with the trace synced as far as it goes: what
+  // a checkpoint holds and Session::snapshot() gives.
+  std::string snapshotBytes() {
     const FileDigest written = trace->sync();
     StateWriter w;
     w.tag(kCheckpointFormat);
     w.text(identity());
+    w.tag("trace");
+    w.i64(static_cast<long long>(written.bytes));
+    w.text(written.fnv1a64);
     w.tag("loop");
     for (const long long v : {k, rows, s.control_steps, s.physics_steps, airborne, slipping, contact_samples, spinning})
       w.i64(v);
@@ -227,29 +231,31 @@ struct Session::Impl {
     omega_z.save(w);
     first_rolling.save(w);
     w.text(started_utc);
-    w.tag("trace");
-    w.i64(static_cast<long long>(written.bytes));
-    w.text(written.fnv1a64);
     w.bytes(robot.state().toBytes());
     w.bytes(controller ? controller->state() : std::string());
     noise.save(w);
-    writeFileAtomically((dir / kCheckpointFile).string(), w.data());
+    return w.data();
   }
 
-  void resume(Formatting formatting) {
-    const std::string file = (dir / kCheckpointFile).string();
-    const std::string what = fmt::format("the checkpoint {}", quoteValue(file));
-    std::string bytes;
-    {
-      std::ifstream in(file, std::ios::binary);
-      if (!in) throw UserError(what + ": there is none to continue from");
-      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    }
-    StateReader rd(bytes, what);
+  void writeCheckpoint() { writeFileAtomically((dir / kCheckpointFile).string(), snapshotBytes()); }
+
+  // The trace's part of a snapshot: the reader is left at the rest, which load() reads.
+  FileDigest traceOf(StateReader& rd) const {
     rd.tag(kCheckpointFormat);
     if (rd.text() != identity()) {
-      throw UserError(what + " is of another run (other parameters, or another gso): it cannot be continued");
+      rd.fail("it is of another run (other parameters, or another gso): it cannot be continued");
     }
+    rd.tag("trace");
+    FileDigest written;
+    written.bytes = static_cast<std::uint64_t>(rd.i64());
+    written.fnv1a64 = rd.text();
+    return written;
+  }
+
+  // The rest of a snapshot: the loop, the accumulators, the robot, the controller and the noise; then the pending
+  // control step as it was (the observation and the sensors from the restored robot, the seen sensors, whose
+  // noise was drawn, and the reward from the snapshot).
+  void load(StateReader& rd) {
     rd.tag("loop");
     for (long long* v :
          {&k, &rows, &s.control_steps, &s.physics_steps, &airborne, &slipping, &contact_samples, &spinning})
@@ -264,26 +270,48 @@ struct Session::Impl {
     omega_z.load(rd);
     first_rolling.load(rd);
     started_utc = rd.text();
-    rd.tag("trace");
-    FileDigest written;
-    written.bytes = static_cast<std::uint64_t>(rd.i64());
-    written.fnv1a64 = rd.text();
-    robot.restore(physics::RobotState::fromBytes(rd.bytes(), what));
+    robot.restore(physics::RobotState::fromBytes(rd.bytes(), "the robot's state in it"));
     const std::string controller_state = rd.bytes();
     if (controller) {
-      controller->restore(controller_state, what);
+      controller->restore(controller_state, "the controller's state in it");
     } else if (!controller_state.empty()) {
       rd.fail("a controller's state, for a run driven from outside");
     }
     noise.load(rd);
     rd.end();
     if (k < 0 || k > steps || k % interval != 0) rd.fail("a step the run does not have");
-    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, written);
-    // The pending control step as it was: the observation and the sensors from the restored robot, the seen
-    // sensors (the noise already drawn) and the reward from the checkpoint.
     o = robot.observe();
     robot.sensors(x.data());
+  }
+
+  void resume(Formatting formatting) {
+    const std::string file = (dir / kCheckpointFile).string();
+    const std::string what = fmt::format("the checkpoint {}", quoteValue(file));
+    std::string bytes;
+    {
+      std::ifstream in(file, std::ios::binary);
+      if (!in) throw UserError(what + ": there is none to continue from");
+      bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    }
+    StateReader rd(bytes, what);
+    const FileDigest written = traceOf(rd);
+    load(rd);
+    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, written);
     resumed_at = o.time;
+  }
+
+  // Back to a snapshot of this run: the trace goes back to its rows then (checked by their hash first, so a
+  // snapshot of another run, or of a later step that was undone, changes nothing), then the state.
+  void restore(std::string_view bytes) {
+    StateReader rd(bytes, "gso.Simulation.restore: the state");
+    const FileDigest written = traceOf(rd);
+    trace->rewind(written);
+    try {
+      load(rd);
+    } catch (...) {
+      broken = true;  // the trace went back but the state did not: nothing more can be recorded
+      throw;
+    }
   }
 
   // The pending control step's observation, sensors (with the scene's noise) and reward.
@@ -432,14 +460,29 @@ const std::vector<double>& Session::seenSensors() const { return impl_->xn; }
 const physics::Observation& Session::observation() const { return impl_->o; }
 const physics::RobotDefinition& Session::robot() const { return impl_->robot.definition(); }
 
+std::string Session::snapshot() {
+  GSO_CHECK(!impl_->finished, "a snapshot of a finished session");
+  if (impl_->diverged) throw UserError("the run diverged: it has no state to take");
+  return impl_->snapshotBytes();
+}
+
+void Session::restore(std::string_view bytes) {
+  GSO_CHECK(!impl_->finished, "a restore into a finished session");
+  if (impl_->diverged) throw UserError("the run diverged: its trace is gone, nothing can be restored into it");
+  if (impl_->broken) throw UserError("a restore into this run failed half-way: abort it");
+  impl_->restore(bytes);
+}
+
 void Session::step(const double* motors) {
   GSO_CHECK(!done() && !impl_->finished, "a step of a session that is done");
+  if (impl_->broken) throw UserError("a restore into this run failed half-way: abort it");
   GSO_CHECK(motors != nullptr || impl_->controller != nullptr, "an external session's step without motors");
   impl_->step(motors);
 }
 
 RunResult Session::finish() {
   GSO_CHECK(!impl_->finished, "a session finished twice");
+  if (impl_->broken) throw UserError("a restore into this run failed half-way: it cannot be recorded; abort it");
   return impl_->finish();
 }
 

@@ -5,6 +5,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "run/record.h"
@@ -81,6 +82,13 @@ class Session {
   void step(const double* motors);
   // Writes meta.json (or returns the divergence) and ends the session; a session may finish before it is done.
   RunResult finish();
+  // The run's whole state at the pending control step, as a checkpoint holds it (output.checkpoint_every), and the
+  // way back to it: restore() takes the run back to a snapshot of this run (its trace to the rows then, its summary's
+  // accumulators, the robot, the controller, the noise), so the steps after it are the steps after the snapshot
+  // was taken, to the bit. A snapshot of another run or of a step since undone is refused (UserError) and changes
+  // nothing.
+  std::string snapshot();
+  void restore(std::string_view bytes);
 
  private:
   struct Impl;

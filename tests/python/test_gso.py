@@ -773,3 +773,69 @@ class TestFuzzPythonValues:
         env.close()
         with pytest.raises(RuntimeError, match="the environment is closed"):
             env.reset()
+
+
+def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
+    """Issue 33, item 1: Simulation.state() and restore(), and the environments' reset to a state."""
+    sim = gso.Simulation("sphere_homeokinetic", duration="20s", set={"noise.strength": 0.05}, out=str(tmp_path / "a"))
+    motors = lambda k: np.tanh(np.array([np.sin(0.05 * k), np.cos(0.03 * k), np.sin(0.02 * k + 1)]))
+    for k in range(300):
+        sim.step(motors(k))
+    state = sim.state()
+    assert isinstance(state, bytes)
+    seen = []
+    for k in range(300, 600):
+        sim.step(motors(k))
+        seen.append(sim.observe())
+    sim.restore(state)
+    for k in range(300, 600):
+        sim.step(motors(k))
+        again = sim.observe()
+        for key in ("sensors", "seen_sensors", "position", "quaternion", "velocity", "omega", "sliders"):
+            assert np.array_equal(again[key], seen[k - 300][key]), (k, key)
+        assert again["reward"] == seen[k - 300]["reward"]
+    while not sim.done:
+        sim.step(motors(0))
+    run = sim.close()
+    straight = gso.Simulation("sphere_homeokinetic", duration="20s", set={"noise.strength": 0.05},
+                              out=str(tmp_path / "b"))
+    k = 0
+    while not straight.done:
+        straight.step(motors(k) if k < 600 else motors(0))
+        k += 1
+    straight_run = straight.close()
+    assert (tmp_path / "a" / "trace.csv").read_bytes() == (tmp_path / "b" / "trace.csv").read_bytes()
+    assert run.summary["mean_speed"] == straight_run.summary["mean_speed"]
+
+    other = gso.Simulation(SINE, duration="5s", out=str(tmp_path / "c"))
+    with pytest.raises(gso.Error, match="it is of another run"):
+        other.restore(state)
+    with pytest.raises(gso.Error, match="expects the bytes Simulation.state"):
+        other.restore("not bytes")
+    later = None
+    for k in range(10):
+        other.step(np.zeros(3))
+        if k == 5:
+            later = other.state()
+    early = other.state()
+    other.restore(later)  # back 4 steps
+    with pytest.raises(gso.Error, match="are not the ones its checkpoint recorded"):
+        other.restore(early)  # a state of steps since undone
+    other.step(np.zeros(3))
+    other.abort()
+
+    from gso.envs import SphereEnv
+
+    env = SphereEnv(duration="5s", out=str(tmp_path / "env"))
+    with pytest.raises(gso.Error, match="none is running"):
+        env.reset(options={"state": state})
+    env.reset(seed=3)
+    for _ in range(20):
+        env.step(np.full(3, 0.5))
+    s = env.state()
+    after = [env.step(np.full(3, -0.5))[0] for _ in range(20)]
+    first, info = env.reset(options={"state": s})
+    assert info["seed"] == 3
+    again = [env.step(np.full(3, -0.5))[0] for _ in range(20)]
+    assert all(np.array_equal(a, b) for a, b in zip(after, again))
+    env.close()

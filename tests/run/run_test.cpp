@@ -154,7 +154,7 @@ TEST(RunCheckpoint, OnlyItsOwnRunContinuesFromACheckpoint) {
   ro.resume = true;
   const auto other = run::openScene(writeScene(d, text), {"seed=5"});
   const std::string message = testing_support::errorOf<UserError>([&] { run::runScene(*other, ro); });
-  EXPECT_NE(message.find("is of another run (other parameters, or another gso): it cannot be continued"),
+  EXPECT_NE(message.find("it is of another run (other parameters, or another gso): it cannot be continued"),
             std::string::npos)
       << message;
   EXPECT_EQ(readFile(d / "killed" / run::kCheckpointFile), checkpoint);
