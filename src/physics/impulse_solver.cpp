@@ -5,7 +5,7 @@
 
 namespace gso::physics {
 
-int solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, double tolerance) {
+ImpulseSolve solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, double tolerance) {
   const int n = static_cast<int>(p.v.size());
   lambda.setZero(n);
   int sweep = 0;
@@ -43,9 +43,9 @@ int solveImpulses(const ImpulseProblem& p, RowVector& lambda, int max_sweeps, do
         change = std::max(change, std::abs(next - old));
       }
     }
-    if (change <= tolerance) return sweep + 1;
+    if (change <= tolerance) return {sweep + 1, true};
   }
-  return sweep;
+  return {sweep, false};
 }
 
 }  // namespace gso::physics

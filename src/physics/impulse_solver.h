@@ -40,7 +40,15 @@ struct ImpulseProblem {
   ImpulseBlock blocks[kMaxImpulseRows];
 };
 
-// Returns the number of sweeps used. lambda is resized to the problem's rows.
-int solveImpulses(const ImpulseProblem& problem, RowVector& lambda, int max_sweeps = 50, double tolerance = 1e-12);
+// What a solve did: its sweeps, and whether the last changed no impulse by more than the tolerance (else it stopped
+// at max_sweeps, the impulses as far as they went).
+struct ImpulseSolve {
+  int sweeps = 0;
+  bool converged = true;
+};
+
+// lambda is resized to the problem's rows.
+ImpulseSolve solveImpulses(const ImpulseProblem& problem, RowVector& lambda, int max_sweeps = 50,
+                           double tolerance = 1e-12);
 
 }  // namespace gso::physics

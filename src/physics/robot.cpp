@@ -99,6 +99,8 @@ struct Robot::Impl {
   ContactObservation contact_state;  // of the last step's impulse solve
   bool momentum_valid = false;       // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
   long long step_count = 0;
+  int step_sweeps = 0;         // the impulse solves' sweeps in the step being taken
+  bool step_converged = true;  // ... and whether each converged
   double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
 
   void build(Rng& rng);
@@ -450,7 +452,9 @@ void Robot::Impl::solveImpulses() {
       if (slider_row[i] >= 0) problem.v[slider_row[i]] = u_free[slider_u[i]];
     }
     problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
-    gso::physics::solveImpulses(problem, lambda);
+    const ImpulseSolve solve = gso::physics::solveImpulses(problem, lambda);
+    step_sweeps += solve.sweeps;
+    step_converged = step_converged && solve.converged;
 
     // u+ = u* + M^-1 J^T lambda; impulse = J^T lambda.
     impulse = 0;
@@ -805,6 +809,8 @@ void Robot::step() {
   // would invalidate every cached stage, so that each step would realise its positions and velocities twice.
   m.time = static_cast<double>(m.step_count + 1) * m.pp.dt;
   m.h = m.pp.dt;
+  m.step_sweeps = 0;
+  m.step_converged = true;
   if (m.pp.integrator == Integrator::Momentum) {
     m.momentumStep();  // leaves the state at Stage::Position: observe() realises the velocities when asked
   } else {
@@ -818,6 +824,8 @@ void Robot::step() {
     m.h = m.pp.dt / substeps;
     for (int k = 0; k < substeps; ++k) m.substep();
   }
+  m.contact_state.solver_sweeps = m.step_sweeps;
+  m.contact_state.solver_converged = m.step_converged;
   if (++m.step_count % 16 == 0) {
     m.system.realize(m.state, Stage::Velocity);
     const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
@@ -864,7 +872,8 @@ Observation Robot::observe() const {
 
 bool ContactObservation::operator==(const ContactObservation& o) const {
   return points == o.points && normal_force == o.normal_force && friction_force == o.friction_force &&
-         slip_speed == o.slip_speed && slip_power == o.slip_power && sliding == o.sliding && max_depth == o.max_depth;
+         slip_speed == o.slip_speed && slip_power == o.slip_power && sliding == o.sliding && max_depth == o.max_depth &&
+         solver_sweeps == o.solver_sweeps && solver_converged == o.solver_converged;
 }
 
 bool RobotState::operator==(const RobotState& o) const {
@@ -902,6 +911,8 @@ std::string RobotState::toBytes() const {
                          contact.slip_power, contact.max_depth})
     w.f64(x);
   w.boolean(contact.sliding);
+  w.i64(contact.solver_sweeps);
+  w.boolean(contact.solver_converged);
   w.tag("steps");
   w.i64(step_count);
   return w.data();
@@ -939,6 +950,8 @@ RobotState RobotState::fromBytes(std::string_view bytes, const std::string& what
                     &s.contact.slip_speed, &s.contact.slip_power, &s.contact.max_depth})
     *x = r.f64();
   s.contact.sliding = r.boolean();
+  s.contact.solver_sweeps = static_cast<int>(r.i64());
+  s.contact.solver_converged = r.boolean();
   r.tag("steps");
   s.step_count = r.i64();
   r.end();

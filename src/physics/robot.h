@@ -38,6 +38,10 @@ struct ContactObservation {
   double slip_power = 0.0;                 // [W] taken out by friction: -F_t . v_t summed over the points
   bool sliding = false;                    // a point's friction is at its Coulomb bound
   double max_depth = 0.0;                  // [m] the deepest touching point's compression at the step's start
+  // The step's impulse solves (contacts, friction, stops): their sweeps summed, and whether every one converged
+  // (impulse_solver.h); 0 and true for a step with nothing to solve.
+  int solver_sweeps = 0;
+  bool solver_converged = true;
   bool operator==(const ContactObservation& o) const;
 };
 

@@ -134,7 +134,8 @@ struct Session::Impl {
   store::RunSummary s;
   store::FirstRolling first_rolling;
   long long airborne = 0, slipping = 0, contact_samples = 0, spinning = 0;
-  double max_depth = 0.0;         // [m]
+  double max_depth = 0.0;                               // [m]
+  long long solver_sweeps = 0, solver_unconverged = 0;  // over the physics steps
   double slip_energy = 0.0;       // [W] the friction's power summed over the control steps after the first
   physics::Observation start, o;  // o: the observation of the pending control step
   double r = 0.0;                 // ... its reward
@@ -221,7 +222,8 @@ struct Session::Impl {
     w.i64(static_cast<long long>(written.bytes));
     w.text(written.fnv1a64);
     w.tag("loop");
-    for (const long long v : {k, rows, s.control_steps, s.physics_steps, airborne, slipping, contact_samples, spinning})
+    for (const long long v : {k, rows, s.control_steps, s.physics_steps, airborne, slipping, contact_samples, spinning,
+                              solver_sweeps, solver_unconverged})
       w.i64(v);
     for (const double v :
          {s.distance, max_depth, slip_energy, last_xy[0], last_xy[1], start.position[0], start.position[1], r})
@@ -257,8 +259,8 @@ struct Session::Impl {
   // noise was drawn, and the reward from the snapshot).
   void load(StateReader& rd) {
     rd.tag("loop");
-    for (long long* v :
-         {&k, &rows, &s.control_steps, &s.physics_steps, &airborne, &slipping, &contact_samples, &spinning})
+    for (long long* v : {&k, &rows, &s.control_steps, &s.physics_steps, &airborne, &slipping, &contact_samples,
+                         &spinning, &solver_sweeps, &solver_unconverged})
       *v = rd.i64();
     for (double* v :
          {&s.distance, &max_depth, &slip_energy, &last_xy[0], &last_xy[1], &start.position[0], &start.position[1], &r})
@@ -360,6 +362,8 @@ struct Session::Impl {
       do {
         robot.step();
         max_depth = std::max(max_depth, robot.contact().max_depth);
+        solver_sweeps += robot.contact().solver_sweeps;
+        if (!robot.contact().solver_converged) ++solver_unconverged;
         ++s.physics_steps;
         ++k;
       } while (k < steps && k % interval != 0);
@@ -413,6 +417,9 @@ struct Session::Impl {
     s.mean_slip_power = slip_energy / samples;
     s.spin_fraction = static_cast<double>(spinning) / static_cast<double>(std::max(s.control_steps, 1LL));
     s.max_contact_depth = max_depth;
+    const double physics_steps = static_cast<double>(std::max(s.physics_steps, 1LL));
+    s.mean_solver_sweeps = static_cast<double>(solver_sweeps) / physics_steps;
+    s.solver_unconverged_fraction = static_cast<double>(solver_unconverged) / physics_steps;
     s.first_rolling_s = first_rolling.result(end.time);
     s.real_time_factor = wall_time > 0 ? s.simulated_time / wall_time : 0.0;
 

@@ -45,6 +45,11 @@ const std::vector<MetricInfo>& table() {
        fmt::format("fraction of the control steps with |ω_z| above {} rad/s", kSpinningSpeed)},
       {M::MaxContactDepth, "max_contact_depth", "m", "δ_max", "deepest contact compression [m]",
        "the deepest a contact point was pressed into the ground over the run"},
+      {M::SolverSweeps, "mean_solver_sweeps", "1", "sweeps", "impulse-solver sweeps per physics step",
+       "mean over the physics steps of the sweeps their impulse solves (contacts, friction, stops) took"},
+      {M::SolverUnconverged, "solver_unconverged_fraction", "1", "unconverged",
+       "fraction of physics steps whose impulse solve did not converge",
+       "fraction of the physics steps with an impulse solve stopped at its sweep limit before its tolerance"},
       {M::FirstSustainedRolling, "first_sustained_rolling_s", "s", "t_sustained",
        "time to the first sustained rolling [s]",
        "start of the first sustained rolling (|smoothed roll rate| >= 2 rad/s for 10 s); the run's duration when "
@@ -83,10 +88,11 @@ std::optional<Metric> metricNamed(std::string_view name) {
 }
 
 const std::vector<Metric>& runSummaryMetrics() {
-  static const std::vector<Metric> metrics{M::MeanSpeed,     M::StdSpeed,     M::MeanAbsOmegaZ,    M::StdAbsOmegaZ,
-                                           M::Distance,      M::Displacement, M::SimulatedTime,    M::RealTimeFactor,
-                                           M::PhysicsSteps,  M::ControlSteps, M::AirborneFraction, M::SlipFraction,
-                                           M::MeanSlipPower, M::FirstRolling, M::SpinFraction,     M::MaxContactDepth};
+  static const std::vector<Metric> metrics{
+      M::MeanSpeed,        M::StdSpeed,      M::MeanAbsOmegaZ,    M::StdAbsOmegaZ, M::Distance,
+      M::Displacement,     M::SimulatedTime, M::RealTimeFactor,   M::PhysicsSteps, M::ControlSteps,
+      M::AirborneFraction, M::SlipFraction,  M::MeanSlipPower,    M::FirstRolling, M::SpinFraction,
+      M::MaxContactDepth,  M::SolverSweeps,  M::SolverUnconverged};
   return metrics;
 }
 

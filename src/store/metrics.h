@@ -29,6 +29,8 @@ enum class Metric {
   FirstRolling,
   SpinFraction,
   MaxContactDepth,
+  SolverSweeps,
+  SolverUnconverged,
   // Of a Barrel run, from its trace (paper/analysis.h, BarrelRule).
   FirstSustainedRolling,
   SustainedReversalRate,

@@ -85,6 +85,10 @@ double RunSummary::value(Metric m) const {
       return spin_fraction.value_or(std::nan(""));
     case Metric::MaxContactDepth:
       return max_contact_depth.value_or(std::nan(""));
+    case Metric::SolverSweeps:
+      return mean_solver_sweeps.value_or(std::nan(""));
+    case Metric::SolverUnconverged:
+      return solver_unconverged_fraction.value_or(std::nan(""));
     default:
       break;
   }
@@ -104,7 +108,8 @@ Json RunSummary::toJson() const {
       j[name] = nullable(first_rolling_s);
     } else if (std::isnan(value(m)) &&
                (m == Metric::AirborneFraction || m == Metric::SlipFraction || m == Metric::MeanSlipPower ||
-                m == Metric::SpinFraction || m == Metric::MaxContactDepth)) {
+                m == Metric::SpinFraction || m == Metric::MaxContactDepth || m == Metric::SolverSweeps ||
+                m == Metric::SolverUnconverged)) {
       continue;  // a record of a gso before these were measured: the keys stay absent
     } else {
       j[name] = value(m);
@@ -134,6 +139,8 @@ RunSummary RunSummary::fromJson(const Json& j, const fs::path& file) {
   s.first_rolling_s = f.optionalNumber(metricName(Metric::FirstRolling));
   s.spin_fraction = f.optionalNumber(metricName(Metric::SpinFraction));
   s.max_contact_depth = f.optionalNumber(metricName(Metric::MaxContactDepth));
+  s.mean_solver_sweeps = f.optionalNumber(metricName(Metric::SolverSweeps));
+  s.solver_unconverged_fraction = f.optionalNumber(metricName(Metric::SolverUnconverged));
   return s;
 }
 

@@ -53,6 +53,9 @@ struct RunSummary {
   // None in the records of a gso before they were measured.
   std::optional<double> spin_fraction;
   std::optional<double> max_contact_depth;  // [m]
+  // The impulse solver's work; none in the records of a gso before it was counted.
+  std::optional<double> mean_solver_sweeps;
+  std::optional<double> solver_unconverged_fraction;
 
   // The metric's value (NaN for one the record lacks: FirstRolling when the robot never rolled, the contact's in
   // an older record); GSO_CHECK fails for a metric a run's summary does not hold (the Barrel's).

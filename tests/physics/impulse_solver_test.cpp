@@ -45,9 +45,14 @@ TEST(ImpulseSolver, LimitIsOneSidedAndCoupled) {
   p.blocks[0] = ImpulseBlock{ImpulseBlock::Kind::Friction, 0, 10.0, 0.0};
   p.blocks[1] = ImpulseBlock{ImpulseBlock::Kind::UpperLimit, 2, 0.0, 0.5};
   RowVector lambda;
-  const int sweeps = solveImpulses(p, lambda);
+  const ImpulseSolve solve = solveImpulses(p, lambda);
   const RowVector after = p.v + p.W * lambda;
-  EXPECT_LT(sweeps, 50);
+  EXPECT_LT(solve.sweeps, 50);
+  EXPECT_TRUE(solve.converged);
+  RowVector cut;
+  const ImpulseSolve stopped = solveImpulses(p, cut, 1);
+  EXPECT_EQ(stopped.sweeps, 1);
+  EXPECT_FALSE(stopped.converged) << "one sweep does not reach the tolerance";
   EXPECT_LE(lambda[2], 0.0);
   // Converged to the solver's 1e-12 tolerance on the impulses; the velocities follow within W's norm of that.
   EXPECT_NEAR(after[2], 0.5, 1e-10);

@@ -12,6 +12,7 @@
 
 #include "core/error.h"
 #include "physics/robot.h"
+#include "physics/robot_probe.h"
 
 namespace gso::physics {
 namespace {
@@ -142,6 +143,21 @@ TEST(RobotState, AStateOfAnotherRobotOrOfNoRobotIsRefusedByName) {
       EXPECT_THAT(e.what(), HasSubstr("'x.state': " + message));
     }
   }
+}
+
+// The step counts its impulse solver's work (issue 33: a solve that did not converge was recorded nowhere): a Sphere
+// resting on the ground solves its contact, converged; in the air, with the masses at the centre, nothing is solved.
+TEST(RobotState, AStepCountsItsImpulseSolversSweeps) {
+  Rng rng(1);
+  Robot r(RobotParams(), PhysicsParams(), rng);
+  r.step();
+  EXPECT_GE(r.contact().solver_sweeps, 1);
+  EXPECT_TRUE(r.contact().solver_converged);
+  RobotProbe(r).setShellPosition({0.0, 0.0, 5.0});
+  r.step();
+  EXPECT_EQ(r.contact().points, 0);
+  EXPECT_EQ(r.contact().solver_sweeps, 0);
+  EXPECT_TRUE(r.contact().solver_converged);
 }
 
 }  // namespace

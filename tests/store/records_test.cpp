@@ -47,6 +47,8 @@ RunRecord completeRun() {
   r.summary.first_rolling_s = 120.0;
   r.summary.spin_fraction = 0.0625;
   r.summary.max_contact_depth = 0.0375;
+  r.summary.mean_solver_sweeps = 6.5;
+  r.summary.solver_unconverged_fraction = 0.125;
   r.trace = {"trace.csv", 3000, 123456, "0123456789abcdef"};
   r.summary_fnv1a64 = fnv1a64Of(r.summary.toJson().dump());
   return r;
