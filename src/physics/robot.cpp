@@ -47,6 +47,38 @@ Eigen::Matrix<double, 1, 6> contactRow(const Vec3& r, int axis) {
 
 }  // namespace
 
+// The positions (and speeds) a cached value was computed at, compared bit for bit: the cache is valid exactly while the
+// state is the one it was computed from, whatever changed the state (a step, a restore, a probe), with no flag to
+// reset by hand.
+class StateKey {
+ public:
+  bool matches(const State& s, bool with_u) const {
+    return set_ && same(s.getQ(), q_) && (!with_u || same(s.getU(), u_));
+  }
+  void set(const State& s, bool with_u) {
+    copy(s.getQ(), q_);
+    if (with_u) copy(s.getU(), u_);
+    set_ = true;
+  }
+  void clear() { set_ = false; }
+
+ private:
+  static bool same(const Vector& v, const std::vector<double>& w) {
+    if (static_cast<size_t>(v.size()) != w.size()) return false;
+    for (int k = 0; k < v.size(); ++k) {
+      if (v[k] != w[static_cast<size_t>(k)] || std::signbit(v[k]) != std::signbit(w[static_cast<size_t>(k)]))
+        return false;
+    }
+    return true;
+  }
+  static void copy(const Vector& v, std::vector<double>& w) {
+    w.resize(static_cast<size_t>(v.size()));
+    for (int k = 0; k < v.size(); ++k) w[static_cast<size_t>(k)] = v[k];
+  }
+  bool set_ = false;
+  std::vector<double> q_, u_;
+};
+
 struct ContactPoint {
   Vec3 station;   // on the shell, body frame
   Vec3 offset;    // from the shell origin to the point, ground frame
@@ -92,12 +124,14 @@ struct Robot::Impl {
   std::array<Vector, kMaxSliders> projection_columns;  // projectOntoConstraints' M^-1 e_i for the stopped sliders
   ImpulseProblem problem;
   Eigen::LLT<Eigen::Matrix<double, 6, 6>> shell_abi;  // of the shell's articulated-body inertia P
-  bool shell_abi_valid = false;                       // for the current positions
+  StateKey shell_abi_key;                             // the positions shell_abi is of
   RowVector lambda;
   std::array<ContactPoint, kMaxContacts> contacts{};
   int num_contacts = 0;
   ContactObservation contact_state;  // of the last step's impulse solve
-  bool momentum_valid = false;       // `momentum` holds M(q) u of the current state (the momentum scheme keeps it)
+  // The state `momentum` is the generalized momentum of, as the momentum scheme carries it (M(q) u of that state
+  // up to round-off); a state it is not of (after a velocity step, a restore without it, a probe) has its M(q) u.
+  StateKey momentum_key;
   long long step_count = 0;
   int step_sweeps = 0;         // the impulse solves' sweeps in the step being taken
   bool step_converged = true;  // ... and whether each converged
@@ -290,7 +324,7 @@ void Robot::Impl::applyForces() {
 // (sub)step. The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is P^-1
 // (the first solve of the articulated-body algorithm).
 void Robot::Impl::factorShellInertia() {
-  if (shell_abi_valid) return;
+  if (shell_abi_key.matches(state, false)) return;
   matter.realizeArticulatedBodyInertias(state);
   const SpatialMat P = matter.getArticulatedBodyInertia(state, shell.getMobilizedBodyIndex()).toSpatialMat();
   Eigen::Matrix<double, 6, 6> Pe;
@@ -298,7 +332,7 @@ void Robot::Impl::factorShellInertia() {
     for (int j = 0; j < 6; ++j) Pe(i, j) = P(i / 3, j / 3)(i % 3, j % 3);
   }
   shell_abi.compute(Pe);
-  shell_abi_valid = true;
+  shell_abi_key.set(state, false);
 }
 
 // u += M^-1 F for a generalized force F (impulse) on the shell's speeds alone, given dV = P^-1 F: the
@@ -531,7 +565,6 @@ void Robot::Impl::integratePositions() {
 
 // q += h N(q) u, the quaternion renormalised.
 void Robot::Impl::drift(const Vector& u) {
-  shell_abi_valid = false;
   matter.multiplyByN(state, false, u, qdot);
   Vector& q_vector = state.updQ();
   const int nq = q_vector.size();
@@ -588,7 +621,6 @@ void Robot::setMotors(const double* y) {
 }
 
 void Robot::Impl::substep() {
-  momentum_valid = false;  // the velocity scheme does not keep M(q) u
   applyForces();
   system.realize(state, Stage::Dynamics);
   matter.calcAccelerationIgnoringConstraints(state, mobility_forces, body_forces, udot, body_accelerations);
@@ -744,7 +776,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
 // rolling shell keeps its contact point still), as the step's own will be (docs/model.md §4).
 void Robot::Impl::momentumStep() {
   // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
-  if (!momentum_valid) matter.multiplyByM(state, state.getU(), momentum);
+  if (!momentum_key.matches(state, true)) matter.multiplyByM(state, state.getU(), momentum);
   u_start = state.getU();
   const Vec3 offset = centreOfMassOffset();
   const int k0 = first_quaternion_q;
@@ -761,7 +793,6 @@ void Robot::Impl::momentumStep() {
   const Vec4 q_new = (quaternion + h * quaternion_rate).normalize();
   Vector& q = state.updQ();
   for (int k = 0; k < 4; ++k) q[k0 + k] = q_new[k];
-  shell_abi_valid = false;
   system.realize(state, Stage::Position);
   Eigen::Matrix<double, 6, 1> shift;
   transportMomentum(offset, u_free, &shift);
@@ -792,7 +823,7 @@ void Robot::Impl::momentumStep() {
     const double* j = elements(impulse);
     for (int k = 0; k < nu; ++k) p[k] += f[k] + j[k];
   }
-  momentum_valid = true;
+  momentum_key.set(state, true);
   checkFinite();
 }
 
@@ -971,8 +1002,8 @@ RobotState Robot::state() const {
   for (const Servo& servo : m.servos) s.servos.push_back(servo.state());
   s.targets = m.targets;
   s.servo_force = m.servo_force;
-  s.momentum_valid = m.momentum_valid;
-  if (m.momentum_valid) {
+  s.momentum_valid = m.momentum_key.matches(m.state, true);
+  if (s.momentum_valid) {
     s.momentum.assign(m.momentum.size(), 0.0);
     for (int k = 0; k < m.momentum.size(); ++k) s.momentum[k] = m.momentum[k];
   }
@@ -1003,14 +1034,15 @@ void Robot::restore(const RobotState& s) {
   for (int i = 0; i < m.num_sliders; ++i) m.servos[i].restore(s.servos[i]);
   m.targets = s.targets;
   m.servo_force = s.servo_force;
-  m.momentum_valid = s.momentum_valid;
   if (s.momentum_valid) {
     for (int k = 0; k < nu; ++k) m.momentum[k] = s.momentum[k];
+    m.momentum_key.set(m.state, true);
+  } else {
+    m.momentum_key.clear();
   }
   m.contact_state = s.contact;
   m.step_count = s.step_count;
   m.time = static_cast<double>(m.step_count) * m.pp.dt;
-  m.shell_abi_valid = false;
   m.system.realize(m.state, Stage::Velocity);
 }
 
@@ -1018,7 +1050,6 @@ double RobotProbe::stopPosition() const { return robot_.impl_->stop; }
 
 void RobotProbe::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
   Robot::Impl& m = *robot_.impl_;
-  m.momentum_valid = false;  // (the articulated-body inertia depends on the positions only)
   m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
   m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
   m.system.realize(m.state, Stage::Velocity);
@@ -1026,8 +1057,6 @@ void RobotProbe::setShellVelocity(const std::array<double, 3>& v, const std::arr
 
 void RobotProbe::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
   Robot::Impl& m = *robot_.impl_;
-  m.momentum_valid = false;
-  m.shell_abi_valid = false;
   // As Observation::sliders counts them: shell minus mass, Simbody's q and u with the opposite sign.
   for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, -q[i]);
   for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, -u[i]);
@@ -1036,16 +1065,12 @@ void RobotProbe::setSliders(const std::vector<double>& q, const std::vector<doub
 
 void RobotProbe::setShellPosition(const std::array<double, 3>& p) {
   Robot::Impl& m = *robot_.impl_;
-  m.momentum_valid = false;
-  m.shell_abi_valid = false;
   m.carrier.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
   m.system.realize(m.state, Stage::Velocity);
 }
 
 void RobotProbe::setShellOrientation(const std::array<double, 4>& q) {
   Robot::Impl& m = *robot_.impl_;
-  m.momentum_valid = false;
-  m.shell_abi_valid = false;
   m.shell.setQToFitRotation(m.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));
   m.system.realize(m.state, Stage::Velocity);
 }
