@@ -1,6 +1,7 @@
 #include "physics/robot_definition.h"
 
 #include <Eigen/Geometry>
+#include <array>
 
 #include <mutex>
 #include <sstream>
@@ -105,6 +106,25 @@ RobotDefinition defineRobot(const RobotParams& params) {
   }
   for (int a : d.slider_axes) {
     if (a < 0 || a > 2) throw std::logic_error("robot '" + d.type + "': slider axis out of 0..2");
+  }
+  // What the step assumes of the topology (robot.cpp): a free shell with its centre of mass at its centre, and
+  // sliders through that centre along distinct body axes, so the sliders are orthogonal and a mass on its slider
+  // keeps its speed along it under an impulse on the shell (the closed-form response, addShellResponse).
+  for (size_t i = 0; i < d.slider_axes.size(); ++i) {
+    for (size_t j = 0; j < i; ++j) {
+      if (d.slider_axes[i] == d.slider_axes[j]) {
+        throw std::logic_error("robot '" + d.type + "': two sliders on body axis " + std::to_string(d.slider_axes[i]) +
+                               " (the step assumes orthogonal sliders)");
+      }
+    }
+  }
+  const std::array<double, 3>& I = d.shell_unit_inertia;
+  if (!(I[0] > 0 && I[1] > 0 && I[2] > 0) || I[0] > I[1] + I[2] || I[1] > I[0] + I[2] || I[2] > I[0] + I[1]) {
+    throw std::logic_error("robot '" + d.type + "': the shell's principal moments are not those of a body");
+  }
+  if (!(d.radius > 0) || !(d.shell_mass > 0) || !(d.mass > 0) || d.half_length < 0 ||
+      (d.shape == ShellShape::Cylinder) != (d.half_length > 0)) {
+    throw std::logic_error("robot '" + d.type + "': a shell without size or mass, or a cylinder without length");
   }
   for (int a : d.sensor_axes) {
     if (a < 0 || a > 2) throw std::logic_error("robot '" + d.type + "': sensor axis out of 0..2");

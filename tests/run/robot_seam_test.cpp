@@ -83,6 +83,42 @@ TEST(RobotSeam, ATestRobotIsListedAndBuilt) {
   EXPECT_THROW(physics::registerRobot("sphere2", defineTwoSliderSphere), std::logic_error);
 }
 
+// A definition the step cannot take (two sliders on one axis, a shell whose moments no body has, a cylinder without
+// length) is refused where it is built, not stepped wrongly (issue 33: the step's topology assumptions checked).
+TEST(RobotSeam, ADefinitionTheStepCannotTakeIsRefusedWhereItIsBuilt) {
+  static std::once_flag once;
+  std::call_once(once, [] {
+    physics::registerRobot("test_twin_sliders", [](const physics::RobotParams& p) {
+      physics::RobotDefinition d = defineTwoSliderSphere(p);
+      d.slider_axes = {0, 0};
+      return d;
+    });
+    physics::registerRobot("test_bad_inertia", [](const physics::RobotParams& p) {
+      physics::RobotDefinition d = defineTwoSliderSphere(p);
+      d.shell_unit_inertia = {1.0, 0.1, 0.1};
+      return d;
+    });
+    physics::registerRobot("test_flat_cylinder", [](const physics::RobotParams& p) {
+      physics::RobotDefinition d = defineTwoSliderSphere(p);
+      d.shape = physics::ShellShape::Cylinder;
+      return d;
+    });
+  });
+  for (const auto& [type, message] : std::vector<std::pair<std::string, std::string>>{
+           {"test_twin_sliders", "two sliders on body axis 0 (the step assumes orthogonal sliders)"},
+           {"test_bad_inertia", "the shell's principal moments are not those of a body"},
+           {"test_flat_cylinder", "a cylinder without length"}}) {
+    physics::RobotParams p;
+    p.type = type;
+    try {
+      physics::defineRobot(p);
+      ADD_FAILURE() << type;
+    } catch (const std::logic_error& e) {
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(RobotSeam, ATestRobotRunsRecordsAndRenders) {
   registerTestRobot();
   const fs::path d = freshDir("seam", "run");
