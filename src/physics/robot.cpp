@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 #include "core/error.h"
@@ -63,17 +64,18 @@ class StateKey {
   void clear() { set_ = false; }
 
  private:
+  // The elements as they are stored (Simbody's operator[] is an out-of-line call per element), compared as bits.
+  static const double* data(const Vector& v) {
+    GSO_CHECK(v.size() == 0 || v.hasContiguousData(), "a Simbody vector without contiguous elements");
+    return v.size() == 0 ? nullptr : v.getContiguousScalarData();
+  }
   static bool same(const Vector& v, const std::vector<double>& w) {
-    if (static_cast<size_t>(v.size()) != w.size()) return false;
-    for (int k = 0; k < v.size(); ++k) {
-      if (v[k] != w[static_cast<size_t>(k)] || std::signbit(v[k]) != std::signbit(w[static_cast<size_t>(k)]))
-        return false;
-    }
-    return true;
+    return static_cast<size_t>(v.size()) == w.size() &&
+           (w.empty() || std::memcmp(data(v), w.data(), w.size() * 8) == 0);
   }
   static void copy(const Vector& v, std::vector<double>& w) {
-    w.resize(static_cast<size_t>(v.size()));
-    for (int k = 0; k < v.size(); ++k) w[static_cast<size_t>(k)] = v[k];
+    const double* d = data(v);
+    w.assign(d, d + v.size());
   }
   bool set_ = false;
   std::vector<double> q_, u_;
