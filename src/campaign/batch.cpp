@@ -263,27 +263,27 @@ RunReport doRun(const Prepared& p, long long index, F&& before_running) {
   run::RunOptions ro;
   ro.out_dir = dir.string();
   ro.lock = false;  // held above
-  // A run killed after a checkpoint (output.checkpoint_every) continues from it; one whose checkpoint is not this
-  // run's, or whose trace is not the one it recorded, is run again from the start, and the batch says why.
+  // A run killed after a checkpoint (output.checkpoint_every) continues from it; one whose checkpoint cannot be
+  // opened (not this run's, or its trace not the one it recorded) is run again from the start, and the batch says
+  // why. Only the opening falls back: an error of the continued run itself is the run's.
   std::error_code ec;
-  run::RunResult r;
-  bool resumed = false;
+  std::unique_ptr<run::Session> session;
   if (!check.had_complete_record && fs::is_regular_file(dir / run::kCheckpointFile, ec)) {
     ro.resume = true;
     try {
-      r = run::runScene(*scene, ro);
-      resumed = true;
+      session = std::make_unique<run::Session>(*scene, ro, run::Driver::Scene);
       report.note = "continued from its checkpoint";
     } catch (const UserError& e) {
       report.note = std::string(e.what()) + "; running it again from the start";
     }
     ro.resume = false;
   }
-  if (!resumed) {
+  if (!session) {
     // Whatever is left (a partial trace, *.tmp, an old error.json) belongs to an unfinished or stale run.
     fs::remove_all(dir);
-    r = run::runScene(*scene, ro);
+    session = std::make_unique<run::Session>(*scene, ro, run::Driver::Scene);
   }
+  const run::RunResult r = run::runToEnd(*session, *scene, ro);
   report.outcome = r.ok ? Outcome::Complete : Outcome::Failed;
   report.error = r.error;
   report.wall_time = r.wall_time;

@@ -3,6 +3,7 @@
 #include <atomic>
 #include <csignal>
 #include <cstring>
+#include <exception>
 
 #include <signal.h>
 
@@ -42,6 +43,13 @@ InterruptScope::~InterruptScope() {
   if (--depth > 0) return;
   sigaction(SIGINT, &previous_int, nullptr);
   sigaction(SIGTERM, &previous_term, nullptr);
+  // A signal that came after the work's last poll (while its file was being finished) is not lost: with the
+  // handlers restored it is raised again, to end the process as it would have, unless an Interrupted (or another
+  // error) is on its way out already and will end it.
+  if (const int s = requested; s != 0 && std::uncaught_exceptions() == 0) {
+    requested = 0;
+    std::raise(s);
+  }
 }
 
 int interruptRequested() { return requested; }

@@ -2,7 +2,8 @@
 // leave a file half-written: while an InterruptScope lives, either signal only sets a flag, which the work polls
 // (interruptRequested) and answers by throwing Interrupted; the unwinding removes what it was writing, and the
 // program exits with 128 + the signal, as a shell reports a process the signal ended. Outside a scope the signals
-// keep their default action. SIGKILL cannot be caught: what it leaves the next run removes and names.
+// keep their default action; one that came after the work's last poll is raised again when the scope ends. SIGKILL
+// cannot be caught: what it leaves the next run removes and names.
 #pragma once
 
 #include <stdexcept>

@@ -13,9 +13,10 @@ namespace gso {
 bool hasControlCharacter(std::string_view text);
 
 // A name that can name a file or directory on every system gso runs on: not empty, no '/', not '.' or '..', no
-// control character, at most kMaxNameBytes bytes (file systems allow 255; a cell's name joins several).
-inline constexpr std::string_view::size_type kMaxNameBytes = 200;
-inline constexpr const char* kPlainNameRule = "no '/', not '.' or '..', no control characters, at most 200 bytes";
+// control character, at most kMaxNameBytes bytes: what a file system takes as one name (Linux's NAME_MAX), so every
+// name an earlier gso made (a sweep's cell joins several values) is still one.
+inline constexpr std::string_view::size_type kMaxNameBytes = 255;
+inline constexpr const char* kPlainNameRule = "no '/', not '.' or '..', no control characters, at most 255 bytes";
 bool isPlainName(std::string_view name);
 
 }  // namespace gso

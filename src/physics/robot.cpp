@@ -1014,8 +1014,8 @@ RobotState Robot::state() const {
   return s;
 }
 
-void Robot::restore(const RobotState& s) {
-  Impl& m = *impl_;
+void Robot::check(const RobotState& s) const {
+  const Impl& m = *impl_;
   const int nq = m.state.getNQ(), nu = m.state.getNU();
   const auto refuse = [&](const std::string& why) {
     throw UserError("a robot state of " + why + " cannot be restored into this " + m.def.type);
@@ -1029,6 +1029,12 @@ void Robot::restore(const RobotState& s) {
            std::to_string(nu) + ", " + std::to_string(m.num_sliders) + ")");
   }
   if (s.step_count < 0) refuse("a negative step count");
+}
+
+void Robot::restore(const RobotState& s) {
+  check(s);
+  Impl& m = *impl_;
+  const int nq = m.state.getNQ(), nu = m.state.getNU();
   Vector& q = m.state.updQ();
   for (int k = 0; k < nq; ++k) q[k] = s.q[k];
   Vector& u = m.state.updU();

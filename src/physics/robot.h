@@ -114,8 +114,10 @@ class Robot {
 
   RobotState state() const;
   // Puts the robot into `s` (taken from this robot or one of the same model). Throws UserError for a state of
-  // another robot type or shape; the robot is unchanged then.
+  // another robot type or shape (check()); the robot is unchanged then.
   void restore(const RobotState& s);
+  // Throws what restore() would for `s`, changing nothing.
+  void check(const RobotState& s) const;
 
  private:
   friend class RobotProbe;  // robot_probe.h

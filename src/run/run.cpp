@@ -1,6 +1,7 @@
 #include "run/run.h"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <ctime>
@@ -8,6 +9,7 @@
 #include <fstream>
 #include <iterator>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -96,6 +98,20 @@ std::unique_ptr<FileLock> lockRunDirectory(const std::string& out_dir) {
   return lock;
 }
 
+// The temporaries of a checkpoint write a killed run left (writeFileAtomically's checkpoint.bin.PID.N.tmp): gso's
+// own, removed without a word.
+void removeCheckpointLeftovers(const std::filesystem::path& dir) {
+  std::error_code ec;
+  const std::string prefix = std::string(kCheckpointFile) + ".";
+  for (std::filesystem::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    const std::string name = it->path().filename().string();
+    if (name.rfind(prefix, 0) == 0 && name.size() > 4 && name.compare(name.size() - 4, 4, ".tmp") == 0) {
+      std::error_code remove_ec;
+      std::filesystem::remove(it->path(), remove_ec);
+    }
+  }
+}
+
 }  // namespace
 
 RecordSchema traceSchema(const Scene& scene, Driver driver) {
@@ -144,8 +160,6 @@ struct Session::Impl {
   std::chrono::steady_clock::time_point t0;
   bool diverged = false, finished = false;
   long long checkpoint_steps = 0;  // control steps between checkpoints; 0: none
-  bool broken = false;             // a restore failed after it had begun
-  double resumed_at = -1.0;        // [s] the checkpoint's time when continued from one
 
   Impl(const Scene& sc, const RunOptions& options, Driver d)
       : scene(sc),
@@ -197,6 +211,7 @@ struct Session::Impl {
       removeOldFile((dir / stale).string());
       result.removed.push_back(stale);
     }
+    removeCheckpointLeftovers(dir);
     trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);
     start = robot.observe();
     last_xy[0] = start.position[0];
@@ -228,6 +243,7 @@ struct Session::Impl {
     for (const double v :
          {s.distance, max_depth, slip_energy, last_xy[0], last_xy[1], start.position[0], start.position[1], r})
       w.f64(v);
+    w.f64(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());  // the wall time so far
     w.f64s(xn);
     speed.save(w);
     omega_z.save(w);
@@ -241,47 +257,86 @@ struct Session::Impl {
 
   void writeCheckpoint() { writeFileAtomically((dir / kCheckpointFile).string(), snapshotBytes()); }
 
-  // The trace's part of a snapshot: the reader is left at the rest, which load() reads.
-  FileDigest traceOf(StateReader& rd) const {
+  // A snapshot read whole, and checked, before anything of the run is changed: restore() and resume() either take
+  // all of it or none.
+  struct Snapshot {
+    FileDigest trace;
+    std::array<long long, 10> counts{};
+    std::array<double, 8> values{};
+    double wall_time = 0.0;
+    std::vector<double> xn;
+    Moments speed, omega_z;
+    store::FirstRolling first_rolling;
+    std::string started_utc;
+    physics::RobotState robot;
+    std::string controller;
+    std::optional<control::ColoredUniformNoise> noise;
+  };
+
+  Snapshot read(std::string_view bytes, const std::string& what) const {
+    StateReader rd(bytes, what);
+    Snapshot n;
     rd.tag(kCheckpointFormat);
     if (rd.text() != identity()) {
       rd.fail("it is of another run (other parameters, or another gso): it cannot be continued");
     }
     rd.tag("trace");
-    FileDigest written;
-    written.bytes = static_cast<std::uint64_t>(rd.i64());
-    written.fnv1a64 = rd.text();
-    return written;
+    n.trace.bytes = static_cast<std::uint64_t>(rd.i64());
+    n.trace.fnv1a64 = rd.text();
+    rd.tag("loop");
+    for (long long& v : n.counts) v = rd.i64();
+    for (double& v : n.values) v = rd.f64();
+    n.wall_time = rd.f64();
+    n.xn = rd.f64s();
+    if (n.xn.size() != xn.size()) rd.fail("another number of sensors");
+    n.speed.load(rd);
+    n.omega_z.load(rd);
+    n.first_rolling.load(rd);
+    n.started_utc = rd.text();
+    n.robot = physics::RobotState::fromBytes(rd.bytes(), what + " (its robot)");
+    n.controller = rd.bytes();
+    if (!controller && !n.controller.empty()) rd.fail("a controller's state, for a run driven from outside");
+    n.noise = noise;
+    n.noise->load(rd);
+    rd.end();
+    const long long steps_done = n.counts[0];
+    // Taken between control steps (a multiple of the interval) or at the end of the run.
+    if (steps_done < 0 || steps_done > steps || (steps_done % interval != 0 && steps_done != steps)) {
+      rd.fail("a step the run does not have");
+    }
+    // The robot's state checked as restore() checks it; the controller's tried on a new controller of the scene's
+    // (a damaged one is refused here, before anything of the run changes).
+    robot.check(n.robot);
+    if (controller) makeController(p, this->n, m, Rng(0))->restore(n.controller, what + " (its controller)");
+    return n;
   }
 
-  // The rest of a snapshot: the loop, the accumulators, the robot, the controller and the noise; then the pending
-  // control step as it was (the observation and the sensors from the restored robot, the seen sensors, whose
-  // noise was drawn, and the reward from the snapshot).
-  void load(StateReader& rd) {
-    rd.tag("loop");
-    for (long long* v : {&k, &rows, &s.control_steps, &s.physics_steps, &airborne, &slipping, &contact_samples,
-                         &spinning, &solver_sweeps, &solver_unconverged})
-      *v = rd.i64();
-    for (double* v :
-         {&s.distance, &max_depth, &slip_energy, &last_xy[0], &last_xy[1], &start.position[0], &start.position[1], &r})
-      *v = rd.f64();
-    std::vector<double> seen = rd.f64s();
-    if (seen.size() != xn.size()) rd.fail("another number of sensors");
-    xn = std::move(seen);
-    speed.load(rd);
-    omega_z.load(rd);
-    first_rolling.load(rd);
-    started_utc = rd.text();
-    robot.restore(physics::RobotState::fromBytes(rd.bytes(), "the robot's state in it"));
-    const std::string controller_state = rd.bytes();
-    if (controller) {
-      controller->restore(controller_state, "the controller's state in it");
-    } else if (!controller_state.empty()) {
-      rd.fail("a controller's state, for a run driven from outside");
-    }
-    noise.load(rd);
-    rd.end();
-    if (k < 0 || k > steps || k % interval != 0) rd.fail("a step the run does not have");
+  // Puts a snapshot read by read() into the run: nothing here can fail.
+  void apply(Snapshot&& n) {
+    for (auto [v, from] : {std::pair{&k, n.counts[0]},
+                           {&rows, n.counts[1]},
+                           {&s.control_steps, n.counts[2]},
+                           {&s.physics_steps, n.counts[3]},
+                           {&airborne, n.counts[4]},
+                           {&slipping, n.counts[5]},
+                           {&contact_samples, n.counts[6]},
+                           {&spinning, n.counts[7]},
+                           {&solver_sweeps, n.counts[8]},
+                           {&solver_unconverged, n.counts[9]}})
+      *v = from;
+    double* values[] = {&s.distance, &max_depth,         &slip_energy,       &last_xy[0],
+                        &last_xy[1], &start.position[0], &start.position[1], &r};
+    for (size_t i = 0; i < n.values.size(); ++i) *values[i] = n.values[i];
+    xn = std::move(n.xn);
+    speed = n.speed;
+    omega_z = n.omega_z;
+    first_rolling = n.first_rolling;
+    started_utc = std::move(n.started_utc);
+    robot.restore(n.robot);
+    if (controller) controller->restore(n.controller, "the run's own controller state");
+    noise = std::move(*n.noise);
+    // The pending control step as it was: the observation and the sensors from the restored robot, the seen sensors
+    // (their noise drawn) and the reward from the snapshot.
     o = robot.observe();
     robot.sensors(x.data());
   }
@@ -295,25 +350,21 @@ struct Session::Impl {
       if (!in) throw UserError(what + ": there is none to continue from");
       bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
-    StateReader rd(bytes, what);
-    const FileDigest written = traceOf(rd);
-    load(rd);
-    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, written);
-    resumed_at = o.time;
+    Snapshot n = read(bytes, what);
+    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, n.trace);
+    // The wall time goes on from the checkpoint's, so that the record's real-time factor is of the whole run.
+    t0 = std::chrono::steady_clock::now() -
+         std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(n.wall_time));
+    apply(std::move(n));
+    removeCheckpointLeftovers(dir);
   }
 
-  // Back to a snapshot of this run: the trace goes back to its rows then (checked by their hash first, so a
-  // snapshot of another run, or of a later step that was undone, changes nothing), then the state.
+  // Back to a snapshot of this run: read and checked whole, then the trace back to its rows then (checked by their
+  // hash, so a snapshot of another run, or of steps since undone, changes nothing), then the state.
   void restore(std::string_view bytes) {
-    StateReader rd(bytes, "gso.Simulation.restore: the state");
-    const FileDigest written = traceOf(rd);
-    trace->rewind(written);
-    try {
-      load(rd);
-    } catch (...) {
-      broken = true;  // the trace went back but the state did not: nothing more can be recorded
-      throw;
-    }
+    Snapshot n = read(bytes, "gso.Simulation.restore: the state");
+    trace->rewind(n.trace);
+    apply(std::move(n));
   }
 
   // The pending control step's observation, sensors (with the scene's noise) and reward.
@@ -476,25 +527,26 @@ std::string Session::snapshot() {
 void Session::restore(std::string_view bytes) {
   GSO_CHECK(!impl_->finished, "a restore into a finished session");
   if (impl_->diverged) throw UserError("the run diverged: its trace is gone, nothing can be restored into it");
-  if (impl_->broken) throw UserError("a restore into this run failed half-way: abort it");
   impl_->restore(bytes);
 }
 
 void Session::step(const double* motors) {
   GSO_CHECK(!done() && !impl_->finished, "a step of a session that is done");
-  if (impl_->broken) throw UserError("a restore into this run failed half-way: abort it");
   GSO_CHECK(motors != nullptr || impl_->controller != nullptr, "an external session's step without motors");
   impl_->step(motors);
 }
 
 RunResult Session::finish() {
   GSO_CHECK(!impl_->finished, "a session finished twice");
-  if (impl_->broken) throw UserError("a restore into this run failed half-way: it cannot be recorded; abort it");
   return impl_->finish();
 }
 
 RunResult runScene(const Scene& scene, const RunOptions& options) {
   Session session(scene, options, Driver::Scene);
+  return runToEnd(session, scene, options);
+}
+
+RunResult runToEnd(Session& session, const Scene& scene, const RunOptions& options) {
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), scene.params.duration / 60.0, "min");
   long long control_steps = 0;
   while (!session.done()) {

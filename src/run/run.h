@@ -100,5 +100,7 @@ class Session {
 // out_dir/error.json with the time and quantity and returns ok = false. Bad parameters throw UserError
 // before anything is written.
 RunResult runScene(const Scene& scene, const RunOptions& options);
+// The scene's controller stepping an open session (of `scene`, opened with `options`) to its end, then finish().
+RunResult runToEnd(Session& session, const Scene& scene, const RunOptions& options);
 
 }  // namespace gso::run

@@ -200,6 +200,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   auto renderer = api.make_renderer(rp, v.renderer == render::RendererKind::Null);
   VideoResult result;
   result.file = options.out_file.empty() ? (dir / "video.mp4").string() : options.out_file;
+  // SIGINT or SIGTERM stops the film between frames: the encoder, unwound unfinished, removes its *.mp4.tmp. The
+  // scope outlives the encoder, so a signal during its clean-up waits for it too.
+  const InterruptScope interrupt_scope;
   const std::unique_ptr<render::VideoWriter> encoder =
       api.open_video(result.file, v.fps, rp.width, rp.height, v.encoder);
   result.codec = encoder->codec();
@@ -215,8 +218,6 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const size_t max_points = 400;
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;
-  // SIGINT or SIGTERM stops the film between frames: the encoder, unwound unfinished, removes its *.mp4.tmp.
-  const InterruptScope interrupt_scope;
   for (long long k = 0; k < frames; ++k) {
     stopIfInterrupted();
     const double t = t_start + static_cast<double>(k) * v.playback_speed / v.fps;
@@ -294,6 +295,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
     encoder->submit(frame);
     if ((k & 7) == 0) bar.update(static_cast<double>(k));
   }
+  stopIfInterrupted();  // a signal during the last frame
   encoder->finish();
   bar.finish();
   result.frames = frames;

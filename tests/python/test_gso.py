@@ -824,6 +824,24 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
     other.step(np.zeros(3))
     other.abort()
 
+    # The state at the run's end (its last interval need not be whole) restores; a damaged one is refused and
+    # changes nothing: the run still records whole.
+    short = gso.Simulation("fig3_speed", duration="0.05s", out=str(tmp_path / "short"))
+    while not short.done:
+        short.step(np.zeros(3))
+    end = short.state()
+    short.restore(end)
+    with pytest.raises(gso.Error):
+        short.restore(end[:-9])
+    with pytest.raises(gso.Error):
+        short.restore(end[:-9] + b"\x00" * 9)
+    short.close()
+    plain = gso.Simulation("fig3_speed", duration="0.05s", out=str(tmp_path / "plain"))
+    while not plain.done:
+        plain.step(np.zeros(3))
+    plain.close()
+    assert (tmp_path / "short" / "trace.csv").read_bytes() == (tmp_path / "plain" / "trace.csv").read_bytes()
+
     from gso.envs import SphereEnv
 
     env = SphereEnv(duration="5s", out=str(tmp_path / "env"))

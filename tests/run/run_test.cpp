@@ -116,7 +116,11 @@ TEST(RunCheckpoint, ARunContinuedFromItsCheckpointIsTheRunNeverStopped) {
 
     ro.out_dir = (d / "killed").string();
     ro.resume = true;
+    std::ofstream(d / "killed" / (std::string(run::kCheckpointFile) + ".4242.0.tmp"))
+        << "a checkpoint write cut by a kill";
     const run::RunResult continued = run::runScene(*scene, ro);
+    EXPECT_FALSE(fs::exists(d / "killed" / (std::string(run::kCheckpointFile) + ".4242.0.tmp")))
+        << "a killed checkpoint write's temporary goes";
     ASSERT_TRUE(continued.ok) << continued.error;
     EXPECT_TRUE(readFile(d / "whole" / "trace.csv") == readFile(d / "killed" / "trace.csv")) << robot;
     nlohmann::json whole = nlohmann::json::parse(readFile(d / "whole" / "meta.json"))["summary"];
