@@ -41,6 +41,7 @@ class StateReader {
   std::string bytes() { return text(); }
   // Throws UserError when anything is left.
   void end() const;
+  size_t position() const { return at_; }  // bytes read so far
   [[noreturn]] void fail(const std::string& why) const;
 
  private:

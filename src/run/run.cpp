@@ -252,6 +252,11 @@ struct Session::Impl {
     w.bytes(robot.state().toBytes());
     w.bytes(controller ? controller->state() : std::string());
     noise.save(w);
+    // The hash of all the above: a byte changed on the disk would otherwise pass every tag and length, and the run
+    // continue from a state it never had.
+    const std::string hash = fnv1a64Of(w.data());
+    w.tag("fnv1a64");
+    w.text(hash);
     return w.data();
   }
 
@@ -274,6 +279,15 @@ struct Session::Impl {
   };
 
   Snapshot read(std::string_view bytes, const std::string& what) const {
+    // First the hash at its end (the tag, then 16 hex digits, each with its length): of everything before it.
+    constexpr size_t kTrailer = 8 + 7 + 8 + 16;
+    {
+      StateReader tail(bytes.size() >= kTrailer ? bytes.substr(bytes.size() - kTrailer) : bytes, what);
+      tail.tag("fnv1a64");
+      if (tail.text() != fnv1a64Of(std::string(bytes.substr(0, bytes.size() - kTrailer)))) {
+        tail.fail("damaged: its content has another hash than it records");
+      }
+    }
     StateReader rd(bytes, what);
     Snapshot n;
     rd.tag(kCheckpointFormat);
@@ -298,6 +312,8 @@ struct Session::Impl {
     if (!controller && !n.controller.empty()) rd.fail("a controller's state, for a run driven from outside");
     n.noise = noise;
     n.noise->load(rd);
+    rd.tag("fnv1a64");
+    rd.text();  // checked first, below
     rd.end();
     const long long steps_done = n.counts[0];
     // Taken between control steps (a multiple of the interval) or at the end of the run.

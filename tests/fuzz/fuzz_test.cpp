@@ -648,4 +648,55 @@ TEST(Fuzz, RenderTargets) {
   }
 }
 
+// A killed run's checkpoint damaged (cut, bytes changed or added, swapped for garbage or for another run's): the
+// batch that finds it either continues from it or, refusing it by name, runs the run again from the start; either
+// way to the bytes of the batch never killed, never a crash or a different trace.
+TEST(Fuzz, DamagedCheckpoints) {
+  Fuzzer f(818);
+  const fs::path root = gso::testing_support::freshDir("gso_fuzz_", "checkpoints");
+  const std::string batch = std::string(GSO_EXE) + " batch fig3_speed --runs 1 --jobs 1 --set duration=8m " +
+                            "--set output.checkpoint_every=60s --out ";
+  ASSERT_EQ(gso::testing_support::runCommand(batch + quote((root / "whole").string()) + " 2>&1").status, 0);
+  const fs::path killed = root / "killed";
+  const fs::path run = killed / "run-000";
+  const gso::testing_support::CommandResult k = gso::testing_support::runCommand(
+      batch + quote(killed.string()) + " > /dev/null 2>&1 & p=$!; while [ ! -e " +
+      quote((run / "checkpoint.bin").string()) + " ]; do sleep 0.01; done; kill -KILL $p; wait $p");
+  ASSERT_EQ(k.status, 137) << k.output;
+  ASSERT_EQ(gso::testing_support::runCommand(batch + quote((root / "other").string()) +
+                                             " --seed0 1 > /dev/null 2>&1 & p=$!; while [ ! -e " +
+                                             quote((root / "other" / "run-000" / "checkpoint.bin").string()) +
+                                             " ]; do sleep 0.01; done; kill -KILL $p; wait $p")
+                .status,
+            137);
+  const std::string good = readFile(run / "checkpoint.bin");
+  const std::string other = readFile(root / "other" / "run-000" / "checkpoint.bin");
+  const std::string trace = readFile(root / "whole" / "run-000" / "trace.csv");
+  for (int i = 0; i < 16; ++i) {
+    const fs::path d = root / ("case" + std::to_string(i));
+    fs::copy(killed, d, fs::copy_options::recursive);
+    std::string text = good;
+    switch (f.below(4)) {
+      case 0:
+        text = other;
+        break;
+      case 1: {  // a few bytes changed
+        for (size_t n = f.below(4) + 1; n > 0; --n) text[f.below(text.size())] ^= static_cast<char>(1 + f.below(255));
+        break;
+      }
+      default:
+        for (size_t n = f.below(2) + 1; n > 0; --n) text = f.mutate(text);
+    }
+    std::ofstream(d / "run-000" / "checkpoint.bin", std::ios::binary) << text;
+    const std::string what = "checkpoint case " + std::to_string(i);
+    const Outcome o = check(d,
+                            "batch fig3_speed --runs 1 --jobs 1 --set duration=8m --set output.checkpoint_every=60s "
+                            "--out .",
+                            what, {0});
+    EXPECT_TRUE(readFile(d / "run-000" / "trace.csv") == trace) << what << "\n" << o.output;
+    EXPECT_EQ(readFile(d / "summary.csv"), readFile(root / "whole" / "summary.csv")) << what;
+    EXPECT_FALSE(fs::exists(d / "run-000" / "checkpoint.bin")) << what;
+  }
+}
+
 }  // namespace

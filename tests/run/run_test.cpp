@@ -163,6 +163,13 @@ TEST(RunCheckpoint, OnlyItsOwnRunContinuesFromACheckpoint) {
       << message;
   EXPECT_EQ(readFile(d / "killed" / run::kCheckpointFile), checkpoint);
   EXPECT_TRUE(readFile(d / "killed" / "trace.csv.tmp") == trace);
+  std::string flipped = checkpoint;
+  flipped[flipped.size() / 2] ^= 0x10;  // a byte in the middle (a double's bit: every tag and length would read)
+  std::ofstream(d / "killed" / run::kCheckpointFile, std::ios::binary) << flipped;
+  const std::string damaged = testing_support::errorOf<UserError>([&] { run::runScene(*scene, ro); });
+  EXPECT_NE(damaged.find("damaged: its content has another hash than it records"), std::string::npos) << damaged;
+  EXPECT_TRUE(readFile(d / "killed" / "trace.csv.tmp") == trace);
+  std::ofstream(d / "killed" / run::kCheckpointFile, std::ios::binary) << checkpoint;
   std::ofstream(d / "killed" / "trace.csv.tmp", std::ios::binary) << "t,x0\n";
   const std::string cut = testing_support::errorOf<UserError>([&] { run::runScene(*scene, ro); });
   EXPECT_NE(cut.find("are not the ones its checkpoint recorded"), std::string::npos) << cut;
