@@ -532,10 +532,16 @@ TEST(Fuzz, ConcurrentRunsAndCampaigns) {
       EXPECT_TRUE(status == 0 || status == 2 || status == 3) << what << ": " << name << " exit " << status << "\n"
                                                              << log;
       EXPECT_THAT(log, ::testing::Not(::testing::HasSubstr("internal error"))) << what;
-      if (status != 0) EXPECT_FALSE(log.empty()) << what << ": " << name << " failed without a message";
+      if (status != 0) {
+        EXPECT_FALSE(log.empty()) << what << ": " << name << " failed without a message";
+      }
       const std::string& cmd = name[0] == 'a' ? a : b;
-      if (status == 0 && cmd.rfind("batch", 0) == 0) EXPECT_TRUE(fs::exists(d / "out" / "summary.json")) << what;
-      if (status == 0 && cmd.rfind("sweep", 0) == 0) EXPECT_TRUE(fs::exists(d / "out" / "cells.csv")) << what;
+      if (status == 0 && cmd.rfind("batch", 0) == 0) {
+        EXPECT_TRUE(fs::exists(d / "out" / "summary.json")) << what;
+      }
+      if (status == 0 && cmd.rfind("sweep", 0) == 0) {
+        EXPECT_TRUE(fs::exists(d / "out" / "cells.csv")) << what;
+      }
     }
     expectEveryRecordVouchesForItsTrace(d / "out", what);
   }
@@ -641,7 +647,9 @@ TEST(Fuzz, RenderTargets) {
     }
     for (const std::string& p : listing(d)) {
       EXPECT_FALSE(p.size() > 4 && p.substr(p.size() - 4) == ".tmp" && !before.count(p)) << what << ": left " << p;
-      if (o.status != 0) EXPECT_TRUE(before.count(p)) << what << ": refused but wrote " << p;
+      if (o.status != 0) {
+        EXPECT_TRUE(before.count(p)) << what << ": refused but wrote " << p;
+      }
     }
     EXPECT_TRUE(readFile(d / "run" / "trace.csv") == readFile(good / "run" / "trace.csv")) << what;
     EXPECT_TRUE(readFile(d / "run" / "meta.json") == readFile(good / "run" / "meta.json")) << what;
