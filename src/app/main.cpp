@@ -145,7 +145,7 @@ void reportVideo(const gso::run::VideoResult& v) {
                v.renderer.c_str(), shown(v.file).c_str());
 }
 
-int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
+int cmdRun(const SceneFlags& f, const std::string& out, bool video, bool resume) {
   const auto scene_ptr = load(f);
   const gso::Scene& scene = *scene_ptr;
   // Every video.* setting is checked before the run, which would otherwise be simulated and left without its video.
@@ -161,7 +161,9 @@ int cmdRun(const SceneFlags& f, const std::string& out, bool video) {
   opt.out_dir = out.empty() ? "outputs/" + scene.params.name : out;
   opt.progress = true;
   opt.background_trace = true;
+  opt.resume = resume;
   const auto r = gso::run::runScene(scene, opt);
+  if (resume) std::fprintf(stderr, "gso: %s: continued from its checkpoint\n", shown(opt.out_dir).c_str());
   if (!r.removed.empty()) {
     std::fprintf(stderr, "gso: %s held an earlier run: removed its %s first\n", shown(opt.out_dir).c_str(),
                  fmt::format("{}", fmt::join(r.removed, ", ")).c_str());
@@ -530,12 +532,14 @@ int main(int argc, char** argv) {
 
   SceneFlags run_flags, params_flags;
   std::string run_out;
-  bool run_video = false;
+  bool run_video = false, run_resume = false;
   bool params_json = false;
   CLI::App* run = app.add_subcommand("run", "simulate a scene and write trace.csv and meta.json");
   addSceneFlags(run, run_flags);
   run->add_option("--out", run_out, "run directory (default: outputs/<scene name>)");
   run->add_flag("--video", run_video, "also write RUN_DIR/video.mp4 (settings: video.* keys)");
+  run->add_flag("--resume", run_resume,
+                "continue a killed run from its checkpoint (output.checkpoint_every) in the run directory");
   CLI::App* params = app.add_subcommand("params", "list every parameter with the value in force");
   addSceneFlags(params, params_flags);
   params->add_flag("--json", params_json, "as JSON");
@@ -668,7 +672,7 @@ int main(int argc, char** argv) {
   }
 
   try {
-    if (*run) return cmdRun(run_flags, run_out, run_video);
+    if (*run) return cmdRun(run_flags, run_out, run_video, run_resume);
     if (*render) return cmdRender(render_dir, render_camera, render_out, render_sets);
     if (*reproduce) {
       return cmdReproduce(repro, !repro_no_video);

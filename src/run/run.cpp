@@ -188,6 +188,11 @@ struct Session::Impl {
     namespace fs = std::filesystem;
     // Everything that can be refused is checked before the first byte is written.
     control::validate(p.reward);
+    std::error_code resume_ec;
+    if (options.resume && !fs::is_regular_file(dir / kCheckpointFile, resume_ec)) {  // refused before anything is made
+      throw UserError(fmt::format("the checkpoint {}: there is none to continue from",
+                                  quoteValue((dir / kCheckpointFile).string())));
+    }
     ensureWritableDirectory(options.out_dir);
     if (options.lock) lock = lockRunDirectory(options.out_dir);
     checkpoint_steps =

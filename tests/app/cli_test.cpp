@@ -1281,6 +1281,32 @@ TEST(Failure, AKilledRunContinuesFromItsCheckpointToTheSameBytes) {
   EXPECT_FALSE(fs::exists(run / "checkpoint.bin")) << "a whole run keeps no checkpoint";
 }
 
+// gso run --resume continues a killed run from its checkpoint to the run never killed; without a checkpoint, or with
+// another scene, it is refused (exit 2) and the directory left as it was.
+TEST(Failure, GsoRunResumeContinuesAKilledRun) {
+  const fs::path d = tempDir("run_resume");
+  const std::string run = "run fig3_speed --duration 20m --set output.checkpoint_every=60s --out ";
+  ASSERT_EQ(gso(run + (d / "whole").string()).status, 0);
+  const Result killed =
+      shell(std::string(GSO_EXE) + " " + run + (d / "killed").string() + " > /dev/null 2>&1 & p=$!; while [ ! -e " +
+            (d / "killed" / "checkpoint.bin").string() + " ]; do sleep 0.01; done; kill -KILL $p; wait $p");
+  EXPECT_EQ(killed.status, 137) << killed.output;
+  Result r =
+      gso("run fig4_spin --duration 20m --set output.checkpoint_every=60s --resume --out " + (d / "killed").string());
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("it is of another run (other parameters, or another gso): it cannot be continued"));
+  ASSERT_TRUE(fs::exists(d / "killed" / "checkpoint.bin"));
+  r = gso(run + (d / "killed").string() + " --resume");
+  ASSERT_EQ(r.status, 0) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("continued from its checkpoint"));
+  EXPECT_TRUE(readFile(d / "whole" / "trace.csv") == readFile(d / "killed" / "trace.csv"));
+  EXPECT_FALSE(fs::exists(d / "killed" / "checkpoint.bin"));
+  r = gso(run + (d / "none").string() + " --resume");
+  EXPECT_EQ(r.status, 2) << r.output;
+  EXPECT_THAT(r.output, HasSubstr("there is none to continue from"));
+  EXPECT_FALSE(fs::exists(d / "none")) << "refused before anything is made";
+}
+
 TEST(Failure, AMemoryLimitIsReportedAndTheBatchResumesAfterIt) {
   const fs::path d = tempDir("ulimit");
   int out_of_memory = 0;
