@@ -409,7 +409,9 @@ py::tuple readTraceArray(const std::string& file) {
 
 // For every column of the run's trace: (name, unit, meaning), from the schema its scene gives.
 std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(const std::string& run_dir) {
-  const gso::store::RunRecord record = gso::store::requireCompleteRun(run_dir);
+  // open_run has checked the run against its files (run_record); the record is read, not checked again.
+  const gso::store::RunRecord record =
+      gso::store::RunRecord::read(fs::path(run_dir) / gso::store::RunRecord::kCompleteFile);
   const auto scene = sceneOfRun(record, run_dir);
   const bool external = record.driver == "external";
   std::vector<std::tuple<std::string, std::string, std::string>> out;

@@ -50,8 +50,8 @@ double measure(const BarrelAnalysis& a, store::Metric m, double duration) {
 
 long long writeBarrelStudyTables(const std::string& dir) {
   // An incomplete sweep is refused as gso merge refuses it (exit 3, the missing runs named), not analysed in part.
-  campaign::requireCompleteSweep(campaign::readSweepRecord(dir));
-  const store::SweepRecord o = store::SweepRecord::read(dir);
+  const campaign::SweepOptions o = campaign::readSweepRecord(dir);
+  campaign::requireCompleteSweep(o);
   const std::vector<store::SweepCell> cells = campaign::sweepCells(o.grid);
   const std::vector<store::Metric>& metrics = store::barrelMetrics();
   fmt::memory_buffer runs, stats;
@@ -70,7 +70,8 @@ long long writeBarrelStudyTables(const std::string& dir) {
     std::vector<std::vector<double>> columns(metrics.size());
     for (long long i = 0; i < o.runs; ++i) {
       const fs::path run = fs::path(dir) / cell.dir / store::runDirName(i, o.runs);
-      if (store::checkRunFiles(run).state != store::RunCheck::State::Complete) continue;  // diverged
+      // Every run passed the record check just above (requireCompleteSweep): complete, or diverged with no meta.json.
+      if (!fs::exists(run / store::RunRecord::kCompleteFile)) continue;
       const BarrelAnalysis a = analyseBarrelRun(run.string());
       const double duration = a.roll_smooth.empty() ? 0.0 : a.timing.rowInterval() * (a.roll_smooth.size() - 1);
       fmt::format_to(r, "{}{},{}", prefix, i, o.seed0 + i);

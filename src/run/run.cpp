@@ -233,6 +233,17 @@ struct Session::Impl {
 
   // The run's state at the pending control step (after its sense()), with the trace synced as far as it goes: what
   // a checkpoint holds and Session::snapshot() gives.
+  // The loop's counters and the summary's sums a snapshot holds, in the order it holds them: the one list its writer
+  // and its reader share.
+  std::array<long long*, 10> countFields() {
+    return {&k,        &rows,          &s.control_steps,   &s.physics_steps, &airborne, &slipping, &contact_samples,
+            &spinning, &solver_sweeps, &solver_unconverged};
+  }
+  std::array<double*, 8> valueFields() {
+    return {&s.distance, &max_depth,         &slip_energy,       &last_xy[0],
+            &last_xy[1], &start.position[0], &start.position[1], &r};
+  }
+
   std::string snapshotBytes() {
     const FileDigest written = trace->sync();
     StateWriter w;
@@ -242,12 +253,8 @@ struct Session::Impl {
     w.i64(static_cast<long long>(written.bytes));
     w.text(written.fnv1a64);
     w.tag("loop");
-    for (const long long v : {k, rows, s.control_steps, s.physics_steps, airborne, slipping, contact_samples, spinning,
-                              solver_sweeps, solver_unconverged})
-      w.i64(v);
-    for (const double v :
-         {s.distance, max_depth, slip_energy, last_xy[0], last_xy[1], start.position[0], start.position[1], r})
-      w.f64(v);
+    for (const long long* v : countFields()) w.i64(*v);
+    for (const double* v : valueFields()) w.f64(*v);
     w.f64(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count());  // the wall time so far
     w.f64s(xn);
     speed.save(w);
@@ -271,8 +278,8 @@ struct Session::Impl {
   // all of it or none.
   struct Snapshot {
     FileDigest trace;
-    std::array<long long, 10> counts{};
-    std::array<double, 8> values{};
+    std::array<long long, 10> counts{};  // as countFields() lists them
+    std::array<double, 8> values{};      // as valueFields() lists them
     double wall_time = 0.0;
     std::vector<double> xn;
     Moments speed, omega_z;
@@ -334,20 +341,10 @@ struct Session::Impl {
 
   // Puts a snapshot read by read() into the run: nothing here can fail.
   void apply(Snapshot&& n) {
-    for (auto [v, from] : {std::pair{&k, n.counts[0]},
-                           {&rows, n.counts[1]},
-                           {&s.control_steps, n.counts[2]},
-                           {&s.physics_steps, n.counts[3]},
-                           {&airborne, n.counts[4]},
-                           {&slipping, n.counts[5]},
-                           {&contact_samples, n.counts[6]},
-                           {&spinning, n.counts[7]},
-                           {&solver_sweeps, n.counts[8]},
-                           {&solver_unconverged, n.counts[9]}})
-      *v = from;
-    double* values[] = {&s.distance, &max_depth,         &slip_energy,       &last_xy[0],
-                        &last_xy[1], &start.position[0], &start.position[1], &r};
-    for (size_t i = 0; i < n.values.size(); ++i) *values[i] = n.values[i];
+    const std::array<long long*, 10> counts = countFields();
+    for (size_t i = 0; i < counts.size(); ++i) *counts[i] = n.counts[i];
+    const std::array<double*, 8> values = valueFields();
+    for (size_t i = 0; i < values.size(); ++i) *values[i] = n.values[i];
     xn = std::move(n.xn);
     speed = n.speed;
     omega_z = n.omega_z;
