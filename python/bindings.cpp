@@ -426,9 +426,9 @@ std::vector<std::tuple<std::string, std::string, std::string>> traceColumns(cons
 // The run's record, as the one check of a run's files finds it (a trace cut short or another run's is refused); a
 // diverged run's error.json.
 std::string runRecordJson(const std::string& run_dir) {
-  const gso::store::RunCheck check = gso::store::checkRunFiles(run_dir);
+  gso::store::RunCheck check = gso::store::checkRunFiles(run_dir);
   if (check.state == gso::store::RunCheck::State::Failed) return check.record->toJson().dump();
-  return gso::store::requireCompleteRun(run_dir).toJson().dump();
+  return gso::store::completeRecord(std::move(check), run_dir).toJson().dump();
 }
 
 // What the command line's `gso run` does with --set, --seed and --duration, then the run itself.

@@ -307,8 +307,9 @@ RunCheck checkRun(const fs::path& run_dir, const Json& params) { return check(ru
 
 RunCheck checkRunFiles(const fs::path& run_dir) { return check(run_dir, nullptr); }
 
-RunRecord requireCompleteRun(const fs::path& run_dir) {
-  RunCheck c = checkRunFiles(run_dir);
+RunRecord requireCompleteRun(const fs::path& run_dir) { return completeRecord(checkRunFiles(run_dir), run_dir); }
+
+RunRecord completeRecord(RunCheck c, const fs::path& run_dir) {
   if (c.state == RunCheck::State::Complete) return std::move(*c.record);
   if (c.state == RunCheck::State::Failed) {
     throw UserError(fmt::format("'{}' holds a run that diverged at t = {} s ({}), not a complete run", run_dir.string(),

@@ -123,6 +123,8 @@ RunCheck checkRunFiles(const std::filesystem::path& run_dir);
 RunCheck checkRun(const std::filesystem::path& run_dir, const Json& params);
 // The record of the complete run in run_dir, by checkRunFiles; else UserError naming the directory and why.
 RunRecord requireCompleteRun(const std::filesystem::path& run_dir);
+// The same of a check already made of run_dir.
+RunRecord completeRecord(RunCheck check, const std::filesystem::path& run_dir);
 
 // A statistic over runs, as summary.json and cells.csv hold it: no mean without a run, no std below two.
 struct Statistic {
