@@ -99,6 +99,20 @@ enum class NormalContact {
   SemiImplicit,
 };
 
+// How a step integrates the force-dependent slip's viscous law, the tangential force F = -v / slip inside the friction
+// cone (docs/model.md §3, "The slip's rule").
+enum class SlipRule {
+  // The theta method on the slip velocity, v_theta = theta v+ + (1 - theta) v~ (v~ the velocity the step's kick starts
+  // from) with theta = max(1/2, 1 - tau / h), tau = slip / W the slip's relaxation time on the point's effective mass
+  // 1 / W: the trapezoidal rule, second order, where the step resolves the relaxation (h <= 2 tau), and up to
+  // implicit Euler (theta -> 1, slip 0) where it does not, so that the slip velocity never changes sign from
+  // the rule alone.
+  Trapezoidal,
+  // Implicit Euler, v+ = -slip F: ODE's row (dContactSlip as CFM; gso before 2026-12-22). First order: at dt 0.01
+  // the April-2007 Sphere's sine drive rolls 7 % slower and spins 5 % less than at dt 0.00125.
+  Implicit,
+};
+
 enum class Integrator {
   // Semi-implicit Euler on the generalized momentum p = M(q) u, positions first (robot.cpp, momentumStep):
   //   q+ = q + h N(q) u,   u~ = M(q+)^-1 p~,   M(q+) u+ = p~ + h (f(q+, u~) + g(q+, u~)) + J^T lambda,
@@ -120,6 +134,7 @@ struct ContactParams {
   // cone the contact point slides at slip x the tangential force, a tangential damper of 1/slip N s/m. 0: no
   // slip inside the cone. April 2007: foam 0.1 + plastic 0.01 = 0.11.
   double slip = 0.0;
+  SlipRule slip_rule = SlipRule::Trapezoidal;
   // [N m s] viscous torque -c_r w on the shell while it touches the ground. The 2007 code had none
   // (energy went into soft-contact slip); later lpzrobots scenes use tau = -0.1 w ("rolling friction").
   double rolling_friction = 0.1;

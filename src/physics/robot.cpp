@@ -168,7 +168,8 @@ struct Robot::Impl {
   void applyForces();
   void solveImpulses();
   template <typename Rows>
-  void observeContacts(const Rows& J, int contact_blocks);
+  void observeContacts(const Rows& J, int contact_blocks, const std::array<double, kMaxImpulseRows>& slip_carry,
+                       const Eigen::Matrix<double, 6, 1>& V_start);
   void factorShellInertia();
   void addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
   void integratePositions();
@@ -402,7 +403,8 @@ void Robot::Impl::solveImpulses() {
                             0.0};
       friction.normal_row = normal_row;
       friction.mu = pp.contact.friction;
-      // Force-dependent slip: v + (slip / h) lambda = 0, i.e. the point slides at slip x the force lambda / h.
+      // Force-dependent slip: v + (slip / h) lambda = 0, i.e. the point slides at slip x the force lambda / h (the
+      // row of implicit Euler; the trapezoidal rule's below, once W is known).
       friction.compliance = pp.contact.slip / dt;
       problem.blocks[problem.num_blocks++] = friction;
       addRow(contacts[c].offset, 0);
@@ -436,6 +438,25 @@ void Robot::Impl::solveImpulses() {
       }
     }
   }
+  // The slip's trapezoidal rule (SlipRule::Trapezoidal): the viscous law on v_theta = theta v+ + (1 - theta) v~,
+  // v~ the velocity the kick starts from (the state's), is the row v+ + (slip / (theta h)) lambda = -(1 - theta) /
+  // theta v~. theta = max(1/2, 1 - tau / h) for the slip's relaxation time tau = slip / W_t on the block's
+  // effective mass 1 / W_t (the mean of its two diagonal entries of W): the trapezoidal rule where the step resolves
+  // the relaxation, and nearer implicit Euler (theta 1, the row above) where it does not, so that the rule alone
+  // never reverses the slip velocity (its factor per step, (1 - (1 - theta) h / tau) / (1 + theta h / tau), stays
+  // >= 0). slip_carry[k] is block k's (1 - theta) / theta.
+  std::array<double, kMaxImpulseRows> slip_carry{};
+  if (contact_rows > 0 && pp.contact.slip > 0.0 && pp.contact.slip_rule == SlipRule::Trapezoidal) {
+    for (int k = 0; k < contact_blocks; ++k) {
+      ImpulseBlock& b = problem.blocks[k];
+      if (b.kind != ImpulseBlock::Kind::Friction) continue;
+      const double w_t = 0.5 * (J.row(b.row).dot(X.col(b.row)) + J.row(b.row + 1).dot(X.col(b.row + 1)));
+      const double theta = std::max(0.5, 1.0 - pp.contact.slip / (w_t * dt));
+      b.compliance = pp.contact.slip / (theta * dt);
+      slip_carry[k] = (1.0 - theta) / theta;
+    }
+  }
+  const Eigen::Matrix<double, 6, 1> V_start = shellSpeeds(state.getU());
   u_free = u_star;
   const Eigen::Matrix<double, 6, 1> V_free = shellSpeeds(u_free);
   std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
@@ -471,6 +492,11 @@ void Robot::Impl::solveImpulses() {
     if (contact_rows > 0) {
       problem.W.topLeftCorner(contact_rows, contact_rows) = J * X;
       problem.v.head(contact_rows) = J * V_free;
+      for (int k = 0; k < contact_blocks; ++k) {
+        if (slip_carry[k] == 0.0) continue;
+        const int r = problem.blocks[k].row;
+        problem.v.segment<2>(r) += slip_carry[k] * (J.middleRows<2>(r) * V_start);
+      }
     }
     for (int b = contact_rows; b < rows; ++b) {
       const Vector& col = columns[b];
@@ -529,12 +555,16 @@ void Robot::Impl::solveImpulses() {
     }
     if (!violated) break;
   }
-  observeContacts(J, contact_blocks);
+  observeContacts(J, contact_blocks, slip_carry, V_start);
 }
 
-// What the step's contact did, from the impulses just solved and the velocities they left (u_star).
+// What the step's contact did, from the impulses just solved and the velocities they left (u_star). A slipping
+// point's velocity is the one its force acts on, v_theta of the slip's rule (solveImpulses), so that the slip speed is
+// slip x the force inside the cone and the slip power the work of the step's friction impulse.
 template <typename Rows>
-void Robot::Impl::observeContacts(const Rows& J, int contact_blocks) {
+void Robot::Impl::observeContacts(const Rows& J, int contact_blocks,
+                                  const std::array<double, kMaxImpulseRows>& slip_carry,
+                                  const Eigen::Matrix<double, 6, 1>& V_start) {
   ContactObservation& o = contact_state;
   o = ContactObservation{};
   o.points = num_contacts;
@@ -550,7 +580,11 @@ void Robot::Impl::observeContacts(const Rows& J, int contact_blocks) {
       continue;
     }
     const Eigen::Vector2d force = lambda.segment<2>(b.row) / h;
-    const Eigen::Vector2d v(J.row(b.row).dot(V), J.row(b.row + 1).dot(V));
+    Eigen::Vector2d v(J.row(b.row).dot(V), J.row(b.row + 1).dot(V));
+    if (slip_carry[k] != 0.0) {
+      v = (v + slip_carry[k] * Eigen::Vector2d(J.row(b.row).dot(V_start), J.row(b.row + 1).dot(V_start))) /
+          (1.0 + slip_carry[k]);
+    }
     o.friction_force[0] += force[0];
     o.friction_force[1] += force[1];
     o.slip_speed = std::max(o.slip_speed, v.norm());

@@ -108,8 +108,9 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
                {"foam_2007_04", ContactPreset::Foam2007April}},
               "a named contact: none (the physics.contact keys as they stand), ode_foam_2007_04 (the April-2007 "
               "program's soft foam contact with ODE's rule: 952 N/m, 9.76 N s/m, the normal implicit, "
-              "friction 1.6, slip 0.11, no rolling friction), or foam_2007_04 (the same contact as a continuous-time "
-              "law: the damper 19.29 N s/m that ODE's implicit row has at dt 0.01, the spring semi_implicit); keys "
+              "friction 1.6, slip 0.11 implicit, no rolling friction), or foam_2007_04 (the same contact as a "
+              "continuous-time law: the damper 19.29 N s/m that ODE's implicit row has at dt 0.01, the spring "
+              "semi_implicit, the slip trapezoidal); keys "
               "set explicitly win over the preset");
   t.addReal("physics.contact.stiffness", &c.stiffness, 10.0, 1e6, "N/m",
             "normal penalty spring per contact point (1.6 mm static sinking for the sphere)");
@@ -119,6 +120,12 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
   t.addReal("physics.contact.slip", &c.slip, 0.0, 10.0, "m/(N s)",
             "force-dependent slip (ODE's dContactSlip1/2): inside the friction cone the contact point slides at "
             "slip x tangential force (April 2007: 0.11; 0 = no slip)");
+  t.addChoice("physics.contact.slip_rule", &c.slip_rule,
+              {{"trapezoidal", SlipRule::Trapezoidal}, {"implicit", SlipRule::Implicit}},
+              "how a step integrates the slip's viscous law: trapezoidal (the mean of the slip velocities at the "
+              "kick's start and end, second order, turning to implicit Euler where the step is longer than twice the "
+              "slip's relaxation time) or implicit (the velocity at the step's end, ODE's row: first order; gso "
+              "before 2026-12-22)");
   t.addReal("physics.contact.rolling_friction", &c.rolling_friction, 0.0, 100.0, "N m s",
             "rolling friction: torque -c*w on the shell while in contact (2007 code: none; later lpzrobots: 0.1)");
   t.addChoice("physics.contact.rolling_axes", &c.rolling_axes,
@@ -313,7 +320,8 @@ std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPres
   // ODE takes the spring at the step's end (implicit Euler), which is the spring at its start and a damper of
   // k dt = kp more: foam_2007_04 is that contact as the continuous-time law it is at the program's dt, the damper
   // kd + kp = 19.29 N s/m with the spring at the step's start (semi_implicit), so that it is the same contact at
-  // any step (docs/model.md §3).
+  // any step (docs/model.md §3). ODE's slip is implicit Euler too (its CFM); foam_2007_04 takes the slip's viscous
+  // law by the trapezoidal rule, second order (physics.contact.slip_rule).
   const double kp = 100.0 * 0.1 * 2.0 / 2.1;
   const double kd = 10.0 * (1.0 * 2.0 + 0.5 * 0.1) / 2.1;
   const bool ode = preset == ContactPreset::OdeFoam2007April;
@@ -322,6 +330,7 @@ std::vector<std::pair<std::string, std::string>> contactPresetValues(ContactPres
           {"physics.contact.damping", fmt::format("{}", ode ? kd : kd + kp)},
           {"physics.contact.friction", fmt::format("{}", 2.0 * 0.8)},
           {"physics.contact.slip", fmt::format("{}", 0.1 + 0.01)},
+          {"physics.contact.slip_rule", ode ? "implicit" : "trapezoidal"},
           {"physics.contact.rolling_friction", "0"},
           {"physics.contact.spin_damping", "0"}};
 }

@@ -600,6 +600,42 @@ TEST(Sphere, SlipsAtSlipTimesTheTangentialForce) {
   }
 }
 
+// The slip's viscous law is integrated to second order in the step (physics.contact.slip_rule trapezoidal,
+// docs/model.md §3): a Sphere with its masses welded at the centre, thrown sliding at 2 m/s without spin onto the
+// slipping contact, creeps towards rolling inside the friction cone (F = v / slip: at most 18 N against the 52-N
+// bound) with the relaxation time slip / W, about 15 ms (the point's effective mass 1 / W is small: the light shell
+// turns easily). Its speed after 0.03 s, against the step: the error from a step of 0.0003125 s falls by 4 with each
+// halving of the step under the trapezoidal rule and by 2 under implicit Euler (ODE's row). Measured: 8.5e-4,
+// 2.1e-4, 5.1e-5 m/s at dt 0.01, 0.005, 0.0025 (implicit: 6.5e-3, 3.3e-3, 1.6e-3).
+TEST(Sphere, TheSlipsViscousLawIsSecondOrderInTheStep) {
+  auto speedAfterThrow = [](double dt, SlipRule rule) {
+    Config s = foamContact(dt);
+    s.physics.contact.slip_rule = rule;
+    s.robot.range = 0.0;
+    s.robot.servo.enabled = false;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    run(r, 2.0, {0, 0, 0});  // settled on the soft contact
+    RobotProbe(r).setShellVelocity({2.0, 0, 0}, {0, 0, 0});
+    run(r, 0.03, {0, 0, 0});
+    return norm3(r.observe().velocity);
+  };
+  for (SlipRule rule : {SlipRule::Trapezoidal, SlipRule::Implicit}) {
+    const double reference = speedAfterThrow(0.0003125, rule);
+    std::vector<double> error;
+    for (double dt : {0.01, 0.005, 0.0025}) error.push_back(std::abs(speedAfterThrow(dt, rule) - reference));
+    for (int k = 0; k + 1 < 3; ++k) {
+      const double order = std::log2(error[k] / error[k + 1]);
+      if (rule == SlipRule::Trapezoidal) {
+        EXPECT_LT(error[0], 1.5e-3);
+        EXPECT_GT(order, 1.7) << "halving " << k;
+      } else {
+        EXPECT_LT(order, 1.3) << "halving " << k;
+      }
+    }
+  }
+}
+
 // Slip costs nothing while nothing pushes sideways: a Sphere whose masses are welded at its centre (robot.range 0)
 // coasts at its speed on the slipping contact, as in ODE (bench/ode-check: 1-5 m/s kept to 2e-5 over 60 s), at
 // any step. Measured: energy and speed kept to round-off, the masses at 0 to 1e-17 m.
