@@ -453,9 +453,23 @@ std::string runScene(const py::object& scene_arg, const py::object& set, const p
 // gso.Simulation's native part: a scene and the run session stepping it, its motors set from Python.
 class Simulation {
  public:
+  // `state` and `parent`: a state() of a Simulation of the same scene and arguments, and that Simulation's
+  // directory, to start from (run::RunOptions::start_state); None and None start at t = 0.
   Simulation(const py::object& scene, const py::object& set, const py::object& seed, const py::object& duration,
-             const py::object& out) {
+             const py::object& out, const py::object& state, const py::object& parent) {
     const RunArguments a = runArguments(scene, set, seed, duration, out);
+    if (!state.is_none()) {
+      if (!py::isinstance<py::bytes>(state)) {
+        throw gso::UserError("gso.Simulation: state expects the bytes Simulation.state() gave, got " + typeName(state));
+      }
+      if (parent.is_none()) {
+        throw gso::UserError("gso.Simulation: a state to start from needs parent, the directory of the run it is of");
+      }
+      options_.start_state = std::string(state.cast<py::bytes>());
+      options_.branch_from = pathArgument(parent, "parent");
+    } else if (!parent.is_none()) {
+      throw gso::UserError("gso.Simulation: parent is the directory of the run a state is of; no state was given");
+    }
     scene_ = gso::run::openSceneWithFlags(a.scene, a.sets, a.seed, a.duration);
     options_.out_dir = a.out.empty() ? "outputs/" + scene_->params.name : a.out;
     session_ = std::make_unique<gso::run::Session>(*scene_, options_, gso::run::Driver::External);
@@ -675,8 +689,10 @@ PYBIND11_MODULE(_gso, m) {
   m.def("load_video_module", [] { gso::render::loadVideoModule(videoModulePlaces()); });
 
   py::class_<Simulation>(m, "Simulation")
-      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, const py::object&>(),
-           py::arg("scene"), py::arg("set"), py::arg("seed"), py::arg("duration"), py::arg("out"))
+      .def(py::init<const py::object&, const py::object&, const py::object&, const py::object&, const py::object&,
+                    const py::object&, const py::object&>(),
+           py::arg("scene"), py::arg("set"), py::arg("seed"), py::arg("duration"), py::arg("out"), py::arg("state"),
+           py::arg("parent"))
       .def_property_readonly("seed", &Simulation::seed)
       .def_property_readonly("num_sensors", &Simulation::numSensors)
       .def_property_readonly("num_motors", &Simulation::numMotors)

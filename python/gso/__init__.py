@@ -206,7 +206,11 @@ class Simulation:
     The scene's robot, sensor noise and reward run as in `gso run`; the trace records the given motors (no
     controller internals) and meta.json says "driver": "external". close() (or leaving the with block) writes
     meta.json, also before the duration is reached; a Simulation dropped unclosed leaves no trace. The GIL is
-    released while the physics steps run. A diverged step raises gso.DivergedError (its error.json is written)."""
+    released while the physics steps run. A diverged step raises gso.DivergedError (its error.json is written).
+
+    A Simulation starts from a state() of another of the same scene and arguments when given it and that one's
+    directory (`state`, `parent`): a branch, whose trace holds the parent's rows up to the state and whose steps
+    after it are those the parent takes with the same motors, to the bit. branch() makes one."""
 
     def __init__(
         self,
@@ -216,8 +220,11 @@ class Simulation:
         duration: Optional[object] = None,
         set: Optional[Mapping[str, object]] = None,
         out: Optional[str] = None,
+        state: Optional[bytes] = None,
+        parent: Optional[str] = None,
     ) -> None:
-        self._sim = _gso.Simulation(scene, set, seed, duration, out)
+        self._sim = _gso.Simulation(scene, set, seed, duration, out, state, parent)
+        self._arguments = dict(scene=scene, seed=seed, duration=duration, set=set)
         self.run: Optional[Run] = None
 
     @property
@@ -273,6 +280,11 @@ class Simulation:
         to the bit, and the trace loses the rows recorded since. Raises gso.Error for another run's state, or one
         of a step since undone; the run is unchanged then."""
         self._sim.restore(state)
+
+    def branch(self, out: str, state: Optional[bytes] = None) -> "Simulation":
+        """A new Simulation in `out` starting from `state` (a state() of this one; default: the pending control
+        step's), with this one's scene and arguments. This one goes on unchanged."""
+        return Simulation(**self._arguments, out=out, state=self.state() if state is None else state, parent=self.dir)
 
     def close(self) -> Run:
         """Writes meta.json and returns the run."""

@@ -193,6 +193,13 @@ struct Session::Impl {
       throw UserError(fmt::format("the checkpoint {}: there is none to continue from",
                                   quoteValue((dir / kCheckpointFile).string())));
     }
+    // A branch's snapshot and the rows before it, found and checked before anything is made.
+    std::optional<Snapshot> branch;
+    std::string branch_rows;
+    if (!options.start_state.empty()) {
+      branch = read(options.start_state, "the state to start from");
+      branch_rows = rowsOfSnapshot(options.branch_from, branch->trace);
+    }
     ensureWritableDirectory(options.out_dir);
     if (options.lock) lock = lockRunDirectory(options.out_dir);
     checkpoint_steps =
@@ -217,6 +224,19 @@ struct Session::Impl {
       result.removed.push_back(stale);
     }
     removeCheckpointLeftovers(dir);
+    if (branch) {
+      {
+        const std::string rows_file = (dir / "trace.csv.tmp").string();
+        std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
+        out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
+        if (!out.flush()) throw UserError(fmt::format("cannot write {}", quoteValue(rows_file)));
+      }
+      trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, branch->trace);
+      t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                  std::chrono::duration<double>(branch->wall_time));
+      apply(std::move(*branch));
+      return;
+    }
     trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);
     start = robot.observe();
     last_xy[0] = start.position[0];
@@ -357,6 +377,24 @@ struct Session::Impl {
     // (their noise drawn) and the reward from the snapshot.
     o = robot.observe();
     robot.sensors(x.data());
+  }
+
+  // The rows a snapshot's trace had, from the run directory it was taken in: the first `rows.bytes` bytes of its
+  // trace.csv.tmp (a run still open) or its trace.csv (a finished one), whichever has the snapshot's hash.
+  static std::string rowsOfSnapshot(const std::string& parent, const FileDigest& rows) {
+    namespace fs = std::filesystem;
+    if (parent.empty()) throw UserError("a state to start from needs the directory of the run it was taken in");
+    for (const char* name : {"trace.csv.tmp", "trace.csv"}) {
+      std::ifstream in(fs::path(parent) / name, std::ios::binary);
+      if (!in) continue;
+      std::string bytes(rows.bytes, '\0');
+      in.read(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+      if (static_cast<std::uint64_t>(in.gcount()) == rows.bytes && fnv1a64Of(bytes) == rows.fnv1a64) return bytes;
+    }
+    throw UserError(fmt::format(
+        "the state to start from: the run directory {} holds no trace with its rows (the run's trace.csv or "
+        "trace.csv.tmp, {} bytes of FNV-1a {}): it is not where the state was taken, or its steps were since undone",
+        quoteValue(parent), rows.bytes, rows.fnv1a64));
   }
 
   void resume(Formatting formatting) {

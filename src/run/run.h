@@ -31,6 +31,14 @@ struct RunOptions {
   // it: the run's state and its trace.csv.tmp as far as the checkpoint. Throws UserError naming why when there is
   // none or it is not this run's (other parameters, another gso), the directory untouched.
   bool resume = false;
+  // Start the run from `start_state`, a snapshot (Session::snapshot) of a run of the same scene, seed and parameters
+  // in the directory `branch_from`, instead of from t = 0: a branch. The trace's rows up to the snapshot are copied
+  // from there (the trace.csv.tmp of a run still open, or the trace.csv of a finished one; checked by the
+  // snapshot's size and hash of them), and the run goes on from the snapshot's state. With the same motors after it
+  // the branch is the run never branched, to the bit. Throws UserError naming why when the snapshot is another
+  // run's or that directory holds no trace with its rows, before anything is made.
+  std::string start_state;
+  std::string branch_from;
 };
 
 // The file a run's checkpoints are written to, in its directory.

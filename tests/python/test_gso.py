@@ -857,3 +857,51 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
     again = [env.step(np.full(3, -0.5))[0] for _ in range(20)]
     assert all(np.array_equal(a, b) for a, b in zip(after, again))
     env.close()
+
+
+def test_a_simulation_starts_from_another_ones_state(tmp_path):
+    """Issue 33, item 1: a Simulation started from a state of another (a branch) is that run from there on: with
+    the same motors after it, its trace is the parent's to the bit, whether the parent is still open or closed."""
+    motors = lambda k: np.tanh(np.array([np.sin(0.05 * k), np.cos(0.03 * k), np.sin(0.02 * k + 1)]))
+    args = dict(duration="10s", set={"noise.strength": 0.05})
+    parent = gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "parent"))
+    for k in range(200):
+        parent.step(motors(k))
+    state = parent.state()
+    branches = [parent.branch(str(tmp_path / "open"))]  # from the open parent, at its pending step
+    k = 200
+    while not parent.done:
+        parent.step(motors(k))
+        k += 1
+    parent.close()
+    branches.append(gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "closed"), state=state,
+                                   parent=str(tmp_path / "parent")))
+    for b in branches:
+        assert b.observe()["t"] == pytest.approx(200 * 0.02)
+        k = 200
+        while not b.done:
+            b.step(motors(k))
+            k += 1
+        run = b.close()
+        assert (Path(run.dir) / "trace.csv").read_bytes() == (tmp_path / "parent" / "trace.csv").read_bytes()
+        timeless = lambda summary: {k: v for k, v in summary.items() if k != "real_time_factor"}
+        assert timeless(run.summary) == timeless(gso.open_run(str(tmp_path / "parent")).summary)
+
+    # Another branch goes its own way from the same state; the parent's directory is untouched.
+    other = gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "other"), state=state,
+                           parent=str(tmp_path / "parent"))
+    while not other.done:
+        other.step(np.full(3, -0.7))
+    assert other.close().summary["mean_speed"] != gso.open_run(str(tmp_path / "parent")).summary["mean_speed"]
+
+    # Refused by name, nothing made: another scene's state, no parent, a parent without its rows, not bytes.
+    with pytest.raises(gso.Error, match="it is of another run"):
+        gso.Simulation(SINE, duration="10s", out=str(tmp_path / "x1"), state=state, parent=str(tmp_path / "parent"))
+    with pytest.raises(gso.Error, match="needs parent"):
+        gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "x2"), state=state)
+    with pytest.raises(gso.Error, match="holds no trace with its rows"):
+        gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "x3"), state=state, parent=str(tmp_path))
+    with pytest.raises(gso.Error, match="expects the bytes"):
+        gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "x4"), state="s", parent=str(tmp_path))
+    for name in ("x1", "x2", "x3", "x4"):
+        assert not (tmp_path / name).exists()
