@@ -46,6 +46,31 @@ Eigen::Matrix<double, 1, 6> contactRow(const Vec3& r, int axis) {
   return row;
 }
 
+// The contact rows of one touching point at the offset r from the shell's centre (ground frame), appended to J from
+// row `rows` on, which moves past them: its normal row (when `normal`) and its tangential x and y rows (when
+// `tangential`), the normal first or last. Returns the first row of each (-1: none). The one assembly of the contact
+// rows, for the impulses (solveImpulses: the normal first) and the predictor's projection (projectOntoConstraints:
+// the normal last; each keeps its order, which its solve's round-off depends on).
+struct PointRows {
+  int normal = -1;
+  int tangential = -1;
+};
+template <typename Rows>
+PointRows addContactRows(Rows& J, int& rows, const Vec3& r, bool normal, bool tangential, bool normal_first) {
+  PointRows at;
+  const auto add = [&](int axis) {
+    J.row(rows) = contactRow(r, axis);
+    return rows++;
+  };
+  if (normal && normal_first) at.normal = add(2);
+  if (tangential) {
+    at.tangential = add(0);
+    add(1);
+  }
+  if (normal && !normal_first) at.normal = add(2);
+  return at;
+}
+
 }  // namespace
 
 // The positions (and speeds) a cached value was computed at, compared bit for bit: the cache is valid exactly while the
@@ -88,7 +113,11 @@ struct ContactPoint {
   double normal;  // explicit contact: the normal force [N] applied this step
 };
 
-struct Robot::Impl {
+// The model: the definition, the parameters and the Simbody system with its index tables, built once (build())
+// and never changed. Every Robot of it steps its own state through these, by const operations only: Simbody's
+// System, matter subsystem and mobilized bodies are handles whose realisations and operators write into the
+// State they are given, never into themselves.
+struct RobotModel::Impl {
   RobotParams rp;
   PhysicsParams pp;
   RobotDefinition def;
@@ -105,18 +134,70 @@ struct Robot::Impl {
   MobilizedBody::Ball shell;
   std::vector<MobilizedBody::Slider> sliders;
   std::vector<double> body_mass;  // by MobilizedBodyIndex
+  double total_mass = 0.0;        // [kg]
+  int first_quaternion_q = 0;
+  int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
+  int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
+  std::array<int, kMaxSliders> slider_u{};
+  std::array<int, kMaxSliders> slider_q{};
+  State default_state;  // realised through Stage::Model: what each robot's state starts as
+
+  void build();
+};
+
+struct Robot::Impl {
+  // The model and, as references into it, what the step reads of it (the same names as when they were members).
+  std::shared_ptr<const RobotModel> model_ptr;
+  const RobotModel::Impl& model;
+  const RobotParams& rp;
+  const PhysicsParams& pp;
+  const RobotDefinition& def;
+  const bool cylinder;
+  const int num_sliders;
+  const double radius, half_length, stop, travel;
+  const MultibodySystem& system;
+  const SimbodyMatterSubsystem& matter;
+  const MobilizedBody::Translation& carrier;
+  const MobilizedBody::Ball& shell;
+  const std::vector<MobilizedBody::Slider>& sliders;
+  const std::vector<double>& body_mass;
+  const double total_mass;
+  const int first_quaternion_q, shell_w, shell_v;
+  const std::array<int, kMaxSliders>& slider_u;
+  const std::array<int, kMaxSliders>& slider_q;
+
+  explicit Impl(std::shared_ptr<const RobotModel> m)
+      : model_ptr(std::move(m)),
+        model(*model_ptr->impl_),
+        rp(model.rp),
+        pp(model.pp),
+        def(model.def),
+        cylinder(model.cylinder),
+        num_sliders(model.num_sliders),
+        radius(model.radius),
+        half_length(model.half_length),
+        stop(model.stop),
+        travel(model.travel),
+        system(model.system),
+        matter(model.matter),
+        carrier(model.carrier),
+        shell(model.shell),
+        sliders(model.sliders),
+        body_mass(model.body_mass),
+        total_mass(model.total_mass),
+        first_quaternion_q(model.first_quaternion_q),
+        shell_w(model.shell_w),
+        shell_v(model.shell_v),
+        slider_u(model.slider_u),
+        slider_q(model.slider_q) {}
+
+  // The state: Simbody's (q, u and its caches) and the rest of RobotState's, then the step's work space.
   State state;
 
   std::vector<Servo> servos;
   std::array<double, kMaxSliders> targets{};
   std::array<double, kMaxSliders> servo_force{};  // [N] held over the physics step
   double h = 0.01;                                // [s] the current substep
-  double total_mass = 0.0;                        // [kg]
-  int first_quaternion_q = 0;
-  int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
-  int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
-  std::array<int, kMaxSliders> slider_u{};
-  std::array<int, kMaxSliders> slider_q{};
 
   // Work space, allocated once.
   Vector mobility_forces, udot, u_star, u_free, u_predicted, u_start, qdot, generalized, column, momentum,
@@ -139,7 +220,7 @@ struct Robot::Impl {
   bool step_converged = true;  // ... and whether each converged
   double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
 
-  void build(Rng& rng);
+  void start(Rng& rng);
   // The shell's velocities in the ground frame, straight from the generalized speeds (valid at Stage::Position,
   // before the velocities are realised): the carrier and the ball joint's frames are aligned with the ground.
   Vec3 shellAngularVelocity() const {
@@ -185,15 +266,35 @@ struct Robot::Impl {
   double potentialEnergy() const;
 };
 
-Robot::Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng) : impl_(std::make_unique<Impl>()) {
-  impl_->rp = robot;
-  impl_->pp = physics;
-  impl_->build(rng);
+RobotModel::RobotModel() : impl_(std::make_unique<Impl>()) {}
+RobotModel::~RobotModel() = default;
+
+std::shared_ptr<const RobotModel> RobotModel::build(const RobotParams& robot, const PhysicsParams& physics) {
+  std::shared_ptr<RobotModel> model(new RobotModel());
+  model->impl_->rp = robot;
+  model->impl_->pp = physics;
+  model->impl_->build();
+  return model;
+}
+
+const RobotDefinition& RobotModel::definition() const { return impl_->def; }
+const RobotParams& RobotModel::robotParams() const { return impl_->rp; }
+const PhysicsParams& RobotModel::physicsParams() const { return impl_->pp; }
+
+Robot::Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng)
+    : Robot(RobotModel::build(robot, physics), rng) {}
+
+Robot::Robot(std::shared_ptr<const RobotModel> model, Rng& rng) {
+  GSO_CHECK(model != nullptr, "a robot of no model");
+  impl_ = std::make_unique<Impl>(std::move(model));
+  impl_->start(rng);
 }
 
 Robot::~Robot() = default;
 
-void Robot::Impl::build(Rng& rng) {
+const std::shared_ptr<const RobotModel>& Robot::model() const { return impl_->model_ptr; }
+
+void RobotModel::Impl::build() {
   def = defineRobot(rp);
   if (!(pp.dt > 0)) throw UserError("parameter 'physics.dt' must be positive, got " + std::to_string(pp.dt));
   if (pp.contact.normal == NormalContact::SemiImplicit && !(pp.contact.damping > 0)) {
@@ -221,8 +322,20 @@ void Robot::Impl::build(Rng& rng) {
   for (auto& s : sliders) body_mass[s.getMobilizedBodyIndex()] = def.mass;
   total_mass = def.shell_mass + num_sliders * def.mass;
 
-  state = system.realizeTopology();
-  system.realizeModel(state);
+  default_state = system.realizeTopology();
+  system.realizeModel(default_state);
+  first_quaternion_q = shell.getFirstQIndex(default_state);
+  shell_w = shell.getFirstUIndex(default_state);
+  shell_v = carrier.getFirstUIndex(default_state);
+  for (int i = 0; i < num_sliders; ++i) {
+    slider_u[i] = sliders[i].getFirstUIndex(default_state);
+    slider_q[i] = sliders[i].getFirstQIndex(default_state);
+  }
+}
+
+// The robot at its initial conditions: at rest on the ground at its static sinking depth, in the scene's orientation.
+void Robot::Impl::start(Rng& rng) {
+  state = model.default_state;
 
   // Initial pose: at rest on the ground at its static sinking depth, so that it starts in equilibrium.
   const Rotation3 R =
@@ -235,13 +348,6 @@ void Robot::Impl::build(Rng& rng) {
   carrier.setQToFitTranslation(state, Vec3(x0, y0, radius - sink));
   shell.setQToFitRotation(state, R_GB);
 
-  first_quaternion_q = shell.getFirstQIndex(state);
-  shell_w = shell.getFirstUIndex(state);
-  shell_v = carrier.getFirstUIndex(state);
-  for (int i = 0; i < num_sliders; ++i) {
-    slider_u[i] = sliders[i].getFirstUIndex(state);
-    slider_q[i] = sliders[i].getFirstQIndex(state);
-  }
   for (int i = 0; i < num_sliders; ++i) servos.emplace_back(def.servo, pp.dt);
 
   const int nu = state.getNU();
@@ -381,34 +487,28 @@ void Robot::Impl::solveImpulses() {
   int contact_rows = 0;
   // The contact blocks go first in problem.blocks, the same in every pass; each pass appends its stop blocks.
   problem.num_blocks = 0;
-  auto addRow = [&](const Vec3& r, int axis) {
-    J.row(contact_rows) = contactRow(r, axis);
-    return contact_rows++;
-  };
   for (int c = 0; c < num_contacts; ++c) {
-    int normal_row = -1;
-    if (normal_rows) {
+    const PointRows at =
+        addContactRows(J, contact_rows, contacts[c].offset, normal_rows, pp.contact.friction > 0, true);
+    if (at.normal >= 0) {
       // The spring-damper as a row: the impulse lambda = h (k (d - theta h v+) - c v+) makes
       // v+ + lambda / (h (theta k h + c)) = k d / (theta k h + c), a compliant constraint row. theta = 1 is
       // implicit Euler (ODE's ERP/CFM), whose row holds a damper theta k h of the step's own; theta = 0 takes the
       // spring at the step's start (semi_implicit) and leaves the damper c alone.
       const double kc = spring_at_end * pp.contact.stiffness * dt + pp.contact.damping;
-      ImpulseBlock normal{ImpulseBlock::Kind::Normal, contact_rows, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
+      ImpulseBlock normal{ImpulseBlock::Kind::Normal, at.normal, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
       normal.compliance = 1.0 / (dt * kc);
       problem.blocks[problem.num_blocks++] = normal;
-      normal_row = addRow(contacts[c].offset, 2);
     }
-    if (pp.contact.friction > 0) {
-      ImpulseBlock friction{ImpulseBlock::Kind::Friction, contact_rows, pp.contact.friction * contacts[c].normal * dt,
+    if (at.tangential >= 0) {
+      ImpulseBlock friction{ImpulseBlock::Kind::Friction, at.tangential, pp.contact.friction * contacts[c].normal * dt,
                             0.0};
-      friction.normal_row = normal_row;
+      friction.normal_row = at.normal;
       friction.mu = pp.contact.friction;
       // Force-dependent slip: v + (slip / h) lambda = 0, i.e. the point slides at slip x the force lambda / h (the
       // row of implicit Euler; the trapezoidal rule's below, once W is known).
       friction.compliance = pp.contact.slip / dt;
       problem.blocks[problem.num_blocks++] = friction;
-      addRow(contacts[c].offset, 0);
-      addRow(contacts[c].offset, 1);
     }
   }
   J.conservativeResize(contact_rows, 6);
@@ -742,11 +842,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   const Vec3 centre = shell.getBodyOriginLocation(state);
   for (int c = 0; c < candidates; ++c) {
     if (points[c][2] >= 0.0) continue;
-    const Vec3 r = points[c] - centre;
-    for (int axis = 0; axis < 3; ++axis) {
-      if (axis < 2 ? !tangential : !normal) continue;
-      J.row(contact_rows++) = contactRow(r, axis);
-    }
+    addContactRows(J, contact_rows, points[c] - centre, normal, tangential, false);
   }
   J.conservativeResize(contact_rows, 6);
   std::array<int, kMaxSliders> stopped{};

@@ -85,15 +85,41 @@ struct RobotState {
   static RobotState fromBytes(std::string_view bytes, const std::string& what);
 };
 
+// A robot's model: its definition, its parameters and its Simbody system, built once and never changed after. Robots
+// of one model share it, each stepping its own state (RobotState and Simbody's caches): a copy of a robot is a Robot
+// of its model() restored to its state(), without building the model again.
+class RobotModel {
+ public:
+  // Builds the model of the robot `robot.type` names (robot_definition.h). Throws UserError for an unknown type or
+  // inconsistent parameters, and where the step's assumptions do not hold (defineRobot's checks).
+  static std::shared_ptr<const RobotModel> build(const RobotParams& robot, const PhysicsParams& physics);
+  ~RobotModel();
+  RobotModel(const RobotModel&) = delete;
+  RobotModel& operator=(const RobotModel&) = delete;
+
+  const RobotDefinition& definition() const;
+  const RobotParams& robotParams() const;
+  const PhysicsParams& physicsParams() const;
+
+ private:
+  RobotModel();
+  friend class Robot;
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
 class Robot {
  public:
-  // Builds the robot `robot.type` names (robot_definition.h). Throws UserError for an unknown type or
-  // inconsistent parameters. `rng` is used only for random initial conditions.
+  // Builds the robot `robot.type` names and its model (RobotModel::build, whose errors it throws). `rng` is used
+  // only for random initial conditions.
   Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng);
+  // A robot of `model` at the model's initial conditions.
+  Robot(std::shared_ptr<const RobotModel> model, Rng& rng);
   ~Robot();
   Robot(const Robot&) = delete;
   Robot& operator=(const Robot&) = delete;
 
+  const std::shared_ptr<const RobotModel>& model() const;
   const RobotDefinition& definition() const;
   int numSensors() const;
   int numMotors() const;

@@ -101,6 +101,41 @@ TEST_P(RobotStateTest, ARestoredRobotStepsAsTheOneNeverStopped) {
   EXPECT_EQ(a.state(), b.state());
 }
 
+// Robots of one model (RobotModel) share it and nothing else: stepped in turns, each takes the steps it takes alone,
+// and a copy made from the model and a state steps as the original, without building the model again.
+TEST_P(RobotStateTest, RobotsOfOneModelShareNothingButTheModel) {
+  const std::shared_ptr<const RobotModel> model = RobotModel::build(robot(), physics());
+  Rng rng_a(7), rng_b(8), rng_c(8);
+  Robot a(model, rng_a), b(model, rng_b);
+  EXPECT_EQ(a.model(), model);
+  EXPECT_EQ(&a.definition(), &model->definition());
+  std::vector<std::vector<double>> seen_a, seen_b;
+  for (long long k = 0; k < 500; ++k) {  // in turns
+    drive(a, k);
+    a.step();
+    seen_a.push_back(seen(a));
+    drive(b, k);
+    b.step();
+    seen_b.push_back(seen(b));
+  }
+  Rng rng_alone(7);
+  Robot alone(robot(), physics(), rng_alone);  // its own model, stepped alone
+  const auto alone_seen = run(alone, 0, 500);
+  Robot c(model, rng_c);
+  const auto c_seen = run(c, 0, 500);
+  for (size_t k = 0; k < alone_seen.size(); ++k) {
+    ASSERT_TRUE(sameBits(seen_a[k], alone_seen[k])) << "step " << k;
+    ASSERT_TRUE(sameBits(seen_b[k], c_seen[k])) << "step " << k;
+  }
+  EXPECT_FALSE(sameBits(seen_a.back(), seen_b.back())) << "the two starts differ";
+
+  Robot copy(a.model(), rng_c);
+  copy.restore(a.state());
+  const auto original = run(a, 500, 300);
+  const auto copied = run(copy, 500, 300);
+  for (size_t k = 0; k < original.size(); ++k) ASSERT_TRUE(sameBits(original[k], copied[k])) << "step " << 500 + k;
+}
+
 INSTANTIATE_TEST_SUITE_P(BothRobotsBothIntegrators, RobotStateTest,
                          ::testing::Combine(::testing::Values("sphere", "barrel"),
                                             ::testing::Values(Integrator::Momentum, Integrator::Velocity)),
