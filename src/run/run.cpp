@@ -225,16 +225,16 @@ struct Session::Impl {
     }
     removeCheckpointLeftovers(dir);
     if (branch) {
-      {
-        const std::string rows_file = (dir / "trace.csv.tmp").string();
-        std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
-        out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
-        if (!out.flush()) throw UserError(fmt::format("cannot write {}", quoteValue(rows_file)));
+      const std::string rows_file = (dir / "trace.csv.tmp").string();
+      std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
+      out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
+      if (!out.flush()) {
+        std::error_code ec;
+        fs::remove(rows_file, ec);
+        throw UserError(fmt::format("cannot write {}", quoteValue(rows_file)));
       }
-      trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, branch->trace);
-      t0 = std::chrono::steady_clock::now() - std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-                                                  std::chrono::duration<double>(branch->wall_time));
-      apply(std::move(*branch));
+      out.close();
+      continueFrom(std::move(*branch), formatting);
       return;
     }
     trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);
@@ -406,13 +406,18 @@ struct Session::Impl {
       if (!in) throw UserError(what + ": there is none to continue from");
       bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
     }
-    Snapshot n = read(bytes, what);
+    continueFrom(read(bytes, what), formatting);
+    removeCheckpointLeftovers(dir);
+  }
+
+  // The run from a snapshot on, its trace.csv.tmp holding the snapshot's rows (a checkpoint's run, or a branch's
+  // copied rows).
+  void continueFrom(Snapshot&& n, Formatting formatting) {
     trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, n.trace);
-    // The wall time goes on from the checkpoint's, so that the record's real-time factor is of the whole run.
+    // The wall time goes on from the snapshot's, so that the record's real-time factor is of the whole run.
     t0 = std::chrono::steady_clock::now() -
          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(n.wall_time));
     apply(std::move(n));
-    removeCheckpointLeftovers(dir);
   }
 
   // Back to a snapshot of this run: read and checked whole, then the trace back to its rows then (checked by their
