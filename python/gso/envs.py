@@ -14,6 +14,7 @@ gymnasium.Env subclasses with Box spaces and are registered under those ids; wit
 
 from __future__ import annotations
 
+import hashlib
 import os
 import shutil
 import tempfile
@@ -51,6 +52,7 @@ class RobotEnv(_Base):
         self._ended: Optional[str] = None  # why the episode ended, for a step after it
         self._closed = False
         self._made_out: Optional[str] = None  # our own temporary out, which goes with close()
+        self._taken: dict = {}  # of each state() given: the hash of its bytes -> (its episode's directory, seed)
         given_out = None if out is None else os.fsdecode(_gso.path_argument(out, "out"))
         # The robot's sizes and the scene's seed, from a probe that records nothing (aborted), in a temporary
         # directory of its own that goes with it. It opens the scene with every argument, so a refused one raises
@@ -86,8 +88,9 @@ class RobotEnv(_Base):
     def reset(self, *, seed: Optional[int] = None, options: Optional[dict] = None):
         """A new episode, seeded by `seed` (an int or numpy integer; else the scene's seed for the first, then one
         more for each). A refused seed raises gso.Error and changes nothing: the episode in progress runs on, and
-        the next reset() continues the sequence as before. options={"state": s}, s from state(), goes back to s in
-        the episode running instead of starting one."""
+        the next reset() continues the sequence as before. options={"state": s}, s from state(): back to s within
+        the episode it was taken in while that one runs, else a new episode from s, a branch of that one's run (its
+        seed, its trace's rows up to s), whose steps are those the episode took after s with the same actions."""
         self._require_open("reset()")
         if options is not None and "state" in options:
             return self._reset_to_state(options["state"])
@@ -115,15 +118,35 @@ class RobotEnv(_Base):
         self._require_open("state()")
         if self._sim is None:
             raise Error(f"gso env: state() {self._ended or 'before reset()'}: no episode is running")
-        return self._sim.state()
+        state = self._sim.state()
+        self._taken[hashlib.sha256(state).digest()] = (self._sim.dir, self._seed)
+        return state
 
     def _reset_to_state(self, state):
-        """Back to a state() of the episode running: the same episode (its seed, its directory), its trace losing the
-        rows since; the steps after it are those after the state was taken, to the bit."""
-        if self._sim is None:
-            raise Error("gso env: reset(options={'state': ...}) goes back within the episode the state was taken in, "
-                        f"and none is running ({self._ended or 'before reset()'})")
-        self._sim.restore(state)
+        """Back to a state() of this environment: within the episode running when it is that one's (the same episode,
+        its trace losing the rows since), else a new episode branched from the episode it was taken in. Either way
+        the steps after it are those after the state was taken, to the bit."""
+        if not isinstance(state, bytes):
+            raise Error(f"gso env: reset(options={{'state': ...}}) expects the bytes state() gave, got "
+                        f"{type(state).__name__}")
+        origin = self._taken.get(hashlib.sha256(state).digest())
+        if self._sim is not None and (origin is None or origin[0] == self._sim.dir):
+            self._sim.restore(state)  # refuses, changing nothing, a state of no episode of this environment
+        elif origin is None:
+            raise Error("gso env: reset(options={'state': ...}) takes a state() of this environment, and this one "
+                        f"is none of its episodes' ({self._ended or 'before reset()'})")
+        else:
+            parent, seed = origin
+            episode_dir = tempfile.mkdtemp(prefix=f"episode-{self.episode + 1:04d}-", dir=self.out)
+            try:
+                sim = Simulation(self.scene, seed=seed, duration=self.duration, set=self.settings, out=episode_dir,
+                                 state=state, parent=parent)
+            except BaseException:
+                shutil.rmtree(episode_dir, ignore_errors=True)
+                raise
+            self._close()
+            self._sim, self._seed, self._ended = sim, seed, None
+            self.episode += 1
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 

@@ -845,7 +845,7 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
     from gso.envs import SphereEnv
 
     env = SphereEnv(duration="5s", out=str(tmp_path / "env"))
-    with pytest.raises(gso.Error, match="none is running"):
+    with pytest.raises(gso.Error, match="is none of its episodes'"):
         env.reset(options={"state": state})
     env.reset(seed=3)
     for _ in range(20):
@@ -856,6 +856,15 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
     assert info["seed"] == 3
     again = [env.step(np.full(3, -0.5))[0] for _ in range(20)]
     assert all(np.array_equal(a, b) for a, b in zip(after, again))
+    # From a later episode, the state of an earlier one starts a new episode, a branch of that one's run.
+    episode_dir = info["dir"]
+    env.reset(seed=4)
+    branched, info = env.reset(options={"state": s})
+    assert info["seed"] == 3 and info["dir"] != episode_dir and env.episode == 2
+    assert np.array_equal(branched, first)
+    assert all(np.array_equal(a, env.step(np.full(3, -0.5))[0]) for a in after)
+    with pytest.raises(gso.Error, match="expects the bytes"):
+        env.reset(options={"state": "s"})
     env.close()
 
 
