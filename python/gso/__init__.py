@@ -224,7 +224,7 @@ class Simulation:
         parent: Optional[str] = None,
     ) -> None:
         self._sim = _gso.Simulation(scene, set, seed, duration, out, state, parent)
-        self._arguments = dict(scene=scene, seed=seed, duration=duration, set=set)
+        self._arguments = dict(scene=scene, seed=seed, duration=duration, set=None if set is None else dict(set))
         self.run: Optional[Run] = None
 
     @property

@@ -53,6 +53,7 @@ class RobotEnv(_Base):
         self._closed = False
         self._made_out: Optional[str] = None  # our own temporary out, which goes with close()
         self._taken: dict = {}  # of each state() given: the hash of its bytes -> (its episode's directory, seed)
+        self._fresh_seed: Optional[int] = None  # the seed of the last episode reset() started from t = 0
         given_out = None if out is None else os.fsdecode(_gso.path_argument(out, "out"))
         # The robot's sizes and the scene's seed, from a probe that records nothing (aborted), in a temporary
         # directory of its own that goes with it. It opens the scene with every argument, so a refused one raises
@@ -93,12 +94,14 @@ class RobotEnv(_Base):
         seed, its trace's rows up to s), whose steps are those the episode took after s with the same actions."""
         self._require_open("reset()")
         if options is not None and "state" in options:
+            if seed is not None:
+                raise Error("gso env: reset() takes a seed or options={'state': ...}, not both: a state has its seed")
             return self._reset_to_state(options["state"])
         if seed is not None:
             seed_now = _gso.seed_value(seed)
         else:
-            # each episode its own seed, in order, so a sequence of episodes is reproducible
-            seed_now = _gso.seed_value(self._seed + 1 if self.episode >= 0 else self._seed)
+            # each new episode its own seed, in order (a branch's is its origin's), so a sequence is reproducible
+            seed_now = _gso.seed_value(self._seed if self._fresh_seed is None else self._fresh_seed + 1)
         if gymnasium is not None:
             super().reset(seed=None if seed is None else seed_now)
         self._close()
@@ -108,13 +111,14 @@ class RobotEnv(_Base):
         except BaseException:
             shutil.rmtree(episode_dir, ignore_errors=True)
             raise
-        self._sim, self._seed, self._ended = sim, seed_now, None
+        self._sim, self._seed, self._fresh_seed, self._ended = sim, seed_now, seed_now, None
         self.episode += 1
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 
     def state(self) -> bytes:
-        """The episode's whole state now (gso.Simulation.state): reset(options={"state": s}) goes back to it."""
+        """The episode's whole state now (gso.Simulation.state): reset(options={"state": s}) goes back to it. The
+        environment remembers which episode each state is of (32 bytes and a path per call) while it is open."""
         self._require_open("state()")
         if self._sim is None:
             raise Error(f"gso env: state() {self._ended or 'before reset()'}: no episode is running")

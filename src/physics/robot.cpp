@@ -115,8 +115,9 @@ struct ContactPoint {
 
 // The model: the definition, the parameters and the Simbody system with its index tables, built once (build())
 // and never changed. Every Robot of it steps its own state through these, by const operations only: Simbody's
-// System, matter subsystem and mobilized bodies are handles whose realisations and operators write into the
-// State they are given, never into themselves.
+// System, matter subsystem and mobilized bodies are handles whose realisations and operators write their results
+// into the State they are given. They are not free of writes, though: a System counts its realisations in mutable
+// statistics, so robots of one model are for one thread at a time (a batch builds one model per run).
 struct RobotModel::Impl {
   RobotParams rp;
   PhysicsParams pp;
@@ -660,7 +661,7 @@ void Robot::Impl::solveImpulses() {
 
 // What the step's contact did, from the impulses just solved and the velocities they left (u_star). A slipping
 // point's velocity is the one its force acts on, v_theta of the slip's rule (solveImpulses), so that the slip speed is
-// slip x the force inside the cone and the slip power the work of the step's friction impulse.
+// slip x the force inside the cone and the slip power the viscous law's dissipation, slip x |F|^2.
 template <typename Rows>
 void Robot::Impl::observeContacts(const Rows& J, int contact_blocks,
                                   const std::array<double, kMaxImpulseRows>& slip_carry,

@@ -87,7 +87,8 @@ struct RobotState {
 
 // A robot's model: its definition, its parameters and its Simbody system, built once and never changed after. Robots
 // of one model share it, each stepping its own state (RobotState and Simbody's caches): a copy of a robot is a Robot
-// of its model() restored to its state(), without building the model again.
+// of its model() restored to its state(), without building the model again. One thread at a time: Simbody's System
+// keeps mutable realisation statistics, so robots of one model must not step concurrently.
 class RobotModel {
  public:
   // Builds the model of the robot `robot.type` names (robot_definition.h). Throws UserError for an unknown type or

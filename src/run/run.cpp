@@ -197,6 +197,15 @@ struct Session::Impl {
     std::optional<Snapshot> branch;
     std::string branch_rows;
     if (!options.start_state.empty()) {
+      if (options.resume)
+        throw UserError("a run either continues from its checkpoint or starts from a state, not both");
+      std::error_code same_ec;
+      if (fs::equivalent(options.branch_from, options.out_dir, same_ec)) {
+        throw UserError(
+            fmt::format("the state to start from: the run directory {} is the one it was taken in; a "
+                        "branch goes into a directory of its own (the parent's run would be replaced)",
+                        quoteValue(options.out_dir)));
+      }
       branch = read(options.start_state, "the state to start from");
       branch_rows = rowsOfSnapshot(options.branch_from, branch->trace);
     }
@@ -226,15 +235,17 @@ struct Session::Impl {
     removeCheckpointLeftovers(dir);
     if (branch) {
       const std::string rows_file = (dir / "trace.csv.tmp").string();
-      std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
-      out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
-      if (!out.flush()) {
+      try {
+        std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
+        out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
+        out.close();
+        if (!out) throw UserError(fmt::format("cannot write {}", quoteValue(rows_file)));
+        continueFrom(std::move(*branch), formatting);
+      } catch (...) {
         std::error_code ec;
-        fs::remove(rows_file, ec);
-        throw UserError(fmt::format("cannot write {}", quoteValue(rows_file)));
+        fs::remove(rows_file, ec);  // the copied rows go with a branch that does not start
+        throw;
       }
-      out.close();
-      continueFrom(std::move(*branch), formatting);
       return;
     }
     trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);

@@ -136,6 +136,30 @@ TEST_P(RobotStateTest, RobotsOfOneModelShareNothingButTheModel) {
   for (size_t k = 0; k < original.size(); ++k) ASSERT_TRUE(sameBits(original[k], copied[k])) << "step " << 500 + k;
 }
 
+// On the slipping April-2007 contact (the slip's trapezoidal rule reads the velocity each kick starts from) a
+// restored robot steps as the one never stopped, too.
+TEST(RobotState, ARestoredRobotOnTheSlippingContactStepsAsTheOneNeverStopped) {
+  RobotParams robot;
+  robot.initial_orientation = InitialOrientation::Random;
+  PhysicsParams physics;
+  physics.contact.stiffness = 952.38;
+  physics.contact.normal = NormalContact::SemiImplicit;
+  physics.contact.damping = 19.29;
+  physics.contact.slip = 0.11;
+  physics.contact.rolling_friction = 0.0;
+  ASSERT_EQ(physics.contact.slip_rule, SlipRule::Trapezoidal);
+  Rng rng(3), other_rng(4);
+  Robot a(robot, physics, rng);
+  run(a, 0, 700);
+  const RobotState s = a.state();
+  const auto unbroken = run(a, 700, 600);
+  Robot b(robot, physics, other_rng);
+  b.restore(s);
+  const auto restored = run(b, 700, 600);
+  for (size_t k = 0; k < unbroken.size(); ++k) ASSERT_TRUE(sameBits(unbroken[k], restored[k])) << "step " << 700 + k;
+  EXPECT_GT(a.observe().contact.slip_speed, 0.0) << "the contact slips";
+}
+
 INSTANTIATE_TEST_SUITE_P(BothRobotsBothIntegrators, RobotStateTest,
                          ::testing::Combine(::testing::Values("sphere", "barrel"),
                                             ::testing::Values(Integrator::Momentum, Integrator::Velocity)),

@@ -554,8 +554,9 @@ TEST(Sphere, AFastPirouetteGainsNoEnergy) {
 namespace gso::physics {
 namespace {
 
-// The April-2007 contact (physics.contact.preset ode_foam_2007_04, src/scene/scene_params.cpp): soft foam on
-// plastic with force-dependent slip, no rolling friction.
+// The April-2007 contact's values (physics.contact.preset ode_foam_2007_04, src/scene/scene_params.cpp): soft foam
+// on plastic with force-dependent slip, no rolling friction; the normal row ODE's, the slip's rule the default
+// (trapezoidal, where the preset sets ODE's implicit one).
 Config foamContact(double dt) {
   Config s;
   s.physics.dt = dt;
@@ -636,6 +637,32 @@ TEST(Sphere, TheSlipsViscousLawIsSecondOrderInTheStep) {
   }
 }
 
+// Where the step does not resolve the slip's relaxation (slip 0.005 m/(N s): tau about 0.7 ms against dt 0.01), the
+// slip's rule moves towards implicit Euler (theta = 1 - tau / h, about 0.93), so that the slip velocity relaxes
+// without changing sign; the trapezoidal rule itself would reverse it every step (a factor -0.76). The thrown
+// Sphere's contact point (v_x - R w_y) stays >= 0 and is rolling within 0.1 s.
+TEST(Sphere, AStiffSlipRelaxesWithoutReversing) {
+  Config s = foamContact(0.01);
+  s.physics.contact.slip = 0.005;
+  s.robot.range = 0.0;
+  s.robot.servo.enabled = false;
+  Rng rng(1);
+  Robot r(s.robot, s.physics, rng);
+  run(r, 2.0, {0, 0, 0});
+  RobotProbe(r).setShellVelocity({2.0, 0, 0}, {0, 0, 0});
+  double slip = 2.0;
+  for (int k = 0; k < 10; ++k) {
+    r.step();
+    const Observation o = r.observe();
+    // The material point R under the centre (docs/model.md §3: the rolling radius is R, whatever the sinking).
+    const double v = o.velocity[0] - r.definition().radius * o.omega[1];
+    EXPECT_GE(v, -1e-9) << "step " << k << ": the slip velocity reversed";
+    EXPECT_LE(v, slip + 1e-12) << "step " << k;
+    slip = v;
+  }
+  EXPECT_LT(slip, 1e-3);
+}
+
 // Slip costs nothing while nothing pushes sideways: a Sphere whose masses are welded at its centre (robot.range 0)
 // coasts at its speed on the slipping contact, as in ODE (bench/ode-check: 1-5 m/s kept to 2e-5 over 60 s), at
 // any step. Measured: energy and speed kept to round-off, the masses at 0 to 1e-17 m.
@@ -672,10 +699,10 @@ TEST(Sphere, SinksIntoTheFoamContactByItsWeightOverTheStiffness) {
   EXPECT_NEAR(r.observe().contact.normal_force, 3.3 * 9.81, 0.05);
 }
 
-// foam_2007_04 (physics.contact.preset, src/scene/scene_params.cpp) is ODE's implicit row of ode_foam_2007_04 at
-// the program's dt of 0.01 s, written as the spring at the step's start and the damper kd + k x 0.01: at that step
-// the two give the same trajectory to the bit (so that runs at dt 0.01 on either are the same runs), at another
-// they differ by the damper k x dt that only the implicit row changes with the step.
+// foam_2007_04's normal row (physics.contact.preset, src/scene/scene_params.cpp) is ODE's implicit row of
+// ode_foam_2007_04 at the program's dt of 0.01 s, written as the spring at the step's start and the damper kd + k x
+// 0.01: at that step the two normal rows give the same trajectory to the bit (on one slip rule; the presets' slip
+// rules differ), at another they differ by the damper k x dt that only the implicit row changes with the step.
 TEST(Sphere, TheContactLawIsODEsImplicitRowAtTheProgramsStep) {
   auto drive = [](double dt, NormalContact normal, double damping) {
     Config s = foamContact(dt);

@@ -865,6 +865,9 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
     assert all(np.array_equal(a, env.step(np.full(3, -0.5))[0]) for a in after)
     with pytest.raises(gso.Error, match="expects the bytes"):
         env.reset(options={"state": "s"})
+    with pytest.raises(gso.Error, match="a seed or options"):
+        env.reset(seed=5, options={"state": s})
+    assert env.reset()[1]["seed"] == 5, "after a branch the seeds go on from the last fresh episode's (4)"
     env.close()
 
 
@@ -914,3 +917,10 @@ def test_a_simulation_starts_from_another_ones_state(tmp_path):
         gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "x4"), state="s", parent=str(tmp_path))
     for name in ("x1", "x2", "x3", "x4"):
         assert not (tmp_path / name).exists()
+    # Never into the parent's own directory, whose run it would replace.
+    before = (tmp_path / "parent" / "trace.csv").read_bytes()
+    with pytest.raises(gso.Error, match="is the one it was taken in"):
+        gso.Simulation("sphere_homeokinetic", **args, out=str(tmp_path / "parent"), state=state,
+                       parent=str(tmp_path / "parent"))
+    assert (tmp_path / "parent" / "trace.csv").read_bytes() == before
+    assert (tmp_path / "parent" / "meta.json").exists()

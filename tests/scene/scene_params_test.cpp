@@ -196,6 +196,7 @@ TEST(SceneParams, TheContactPresetFillsTheKeysTheSceneLeavesOpen) {
   EXPECT_NEAR(c.stiffness, 952.38, 0.01);  // ODE's erp / (dt cfm) at dt 0.01 s
   EXPECT_NEAR(c.damping, 9.762, 0.001);    // (1 - erp) / cfm
   EXPECT_DOUBLE_EQ(c.slip, 0.11);
+  EXPECT_EQ(c.slip_rule, physics::SlipRule::Implicit) << "ODE's slip row";
   EXPECT_EQ(c.rolling_friction, 0.0);
   EXPECT_EQ(c.friction, 2.0) << "the explicit key wins";
   EXPECT_EQ(s.table.origin("physics.contact.slip"), "physics.contact.preset");
@@ -216,6 +217,7 @@ TEST(SceneParams, TheContactPresetFillsTheKeysTheSceneLeavesOpen) {
   EXPECT_NEAR(l.damping, 9.762 + 9.524, 0.001);
   EXPECT_EQ(l.damping, c.damping + c.stiffness * 0.01) << "to the bit: the implicit row's damper at dt 0.01";
   EXPECT_EQ(l.slip, c.slip);
+  EXPECT_EQ(l.slip_rule, physics::SlipRule::Trapezoidal) << "the slip's law to second order";
   EXPECT_EQ(l.friction, 1.6);
   EXPECT_EQ(l.rolling_friction, 0.0);
 
