@@ -108,7 +108,7 @@ enum class SlipRule {
   // implicit Euler (theta -> 1, slip 0) where it does not, so that the slip velocity never changes sign from
   // the rule alone.
   Trapezoidal,
-  // Implicit Euler, v+ = -slip F: ODE's row (dContactSlip as CFM; gso before 2026-12-22). First order: at dt 0.01
+  // Implicit Euler, v+ = -slip F: ODE's row (dContactSlip as CFM). First order: at dt 0.01
   // the April-2007 Sphere's sine drive rolls 6.5 % slower and spins 4.7 % less than at dt 0.00125 (32 phases).
   Implicit,
 };

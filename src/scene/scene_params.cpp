@@ -125,8 +125,7 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
       {{"trapezoidal", SlipRule::Trapezoidal}, {"implicit", SlipRule::Implicit}},
       "how a step integrates the slip's viscous law: trapezoidal (the mean of the slip velocities at the "
       "kick's start and end, second order, moving towards implicit Euler where the step is longer than twice the "
-      "slip's relaxation time) or implicit (the velocity at the step's end, ODE's row: first order; gso "
-      "before 2026-12-22)");
+      "slip's relaxation time) or implicit (the velocity at the step's end, ODE's row: first order)");
   t.addReal("physics.contact.rolling_friction", &c.rolling_friction, 0.0, 100.0, "N m s",
             "rolling friction: torque -c*w on the shell while in contact (2007 code: none; later lpzrobots: 0.1)");
   t.addChoice("physics.contact.rolling_axes", &c.rolling_axes,
