@@ -105,14 +105,27 @@ class RobotEnv(_Base):
         if gymnasium is not None:
             super().reset(seed=None if seed is None else seed_now)
         self._close()
+        self._enter(self._episode_simulation(seed_now), seed_now)
+        self._fresh_seed = seed_now
+        return self._pending()
+
+    def _episode_simulation(self, seed: int, **start) -> Simulation:
+        """The next episode's Simulation in a directory of its own under `out` (from t = 0, or from `start`'s state
+        and parent); the directory goes again when the Simulation cannot be made."""
         episode_dir = tempfile.mkdtemp(prefix=f"episode-{self.episode + 1:04d}-", dir=self.out)
         try:
-            sim = Simulation(self.scene, seed=seed_now, duration=self.duration, set=self.settings, out=episode_dir)
+            return Simulation(self.scene, seed=seed, duration=self.duration, set=self.settings, out=episode_dir,
+                              **start)
         except BaseException:
             shutil.rmtree(episode_dir, ignore_errors=True)
             raise
-        self._sim, self._seed, self._fresh_seed, self._ended = sim, seed_now, seed_now, None
+
+    def _enter(self, sim: Simulation, seed: int) -> None:
+        self._sim, self._seed, self._ended = sim, seed, None
         self.episode += 1
+
+    def _pending(self):
+        """reset()'s answer: the pending control step's observation and its info."""
         o = self._sim.observe()
         return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
 
@@ -141,18 +154,10 @@ class RobotEnv(_Base):
                         f"is none of its episodes' ({self._ended or 'before reset()'})")
         else:
             parent, seed = origin
-            episode_dir = tempfile.mkdtemp(prefix=f"episode-{self.episode + 1:04d}-", dir=self.out)
-            try:
-                sim = Simulation(self.scene, seed=seed, duration=self.duration, set=self.settings, out=episode_dir,
-                                 state=state, parent=parent)
-            except BaseException:
-                shutil.rmtree(episode_dir, ignore_errors=True)
-                raise
+            sim = self._episode_simulation(seed, state=state, parent=parent)  # the episode running goes on if refused
             self._close()
-            self._sim, self._seed, self._ended = sim, seed, None
-            self.episode += 1
-        o = self._sim.observe()
-        return self._observation(o), {"t": o["t"], "seed": self._seed, "dir": self._sim.dir}
+            self._enter(sim, seed)
+        return self._pending()
 
     def _require_open(self, call: str) -> None:
         if self._closed:
