@@ -113,86 +113,9 @@ struct ContactPoint {
   double normal;  // explicit contact: the normal force [N] applied this step
 };
 
-// The model: the definition, the parameters and the Simbody system with its index tables, built once (build())
-// and never changed. Every Robot of it steps its own state through these, by const operations only: Simbody's
-// System, matter subsystem and mobilized bodies are handles whose realisations and operators write their results
-// into the State they are given. They are not free of writes, though: a System counts its realisations in mutable
-// statistics, so robots of one model are for one thread at a time (a batch builds one model per run).
-struct RobotModel::Impl {
-  RobotParams rp;
-  PhysicsParams pp;
-  RobotDefinition def;
-  bool cylinder = false;
-  int num_sliders = 3;
-  double radius = 0.5, half_length = 0.5, stop = 0.195, travel = 0.15;
-
-  MultibodySystem system;
-  SimbodyMatterSubsystem matter{system};
-  // The shell's six degrees of freedom as a translation (on a massless carrier) and a ball joint rather than
-  // one Free mobilizer: the same motion and speeds, but Simbody then inverts two 3x3 articulated inertias in
-  // closed form instead of a 6x6 one through LAPACK, which was a fifth of the step (docs/model.md §4).
-  MobilizedBody::Translation carrier;
-  MobilizedBody::Ball shell;
-  std::vector<MobilizedBody::Slider> sliders;
-  std::vector<double> body_mass;  // by MobilizedBodyIndex
-  double total_mass = 0.0;        // [kg]
-  int first_quaternion_q = 0;
-  int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
-  int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
-  std::array<int, kMaxSliders> slider_u{};
-  std::array<int, kMaxSliders> slider_q{};
-  State default_state;  // realised through Stage::Model: what each robot's state starts as
-
-  void build();
-};
-
-struct Robot::Impl {
-  // The model and, as references into it, what the step reads of it (the same names as when they were members).
-  std::shared_ptr<const RobotModel> model_ptr;
-  const RobotModel::Impl& model;
-  const RobotParams& rp;
-  const PhysicsParams& pp;
-  const RobotDefinition& def;
-  const bool cylinder;
-  const int num_sliders;
-  const double radius, half_length, stop, travel;
-  const MultibodySystem& system;
-  const SimbodyMatterSubsystem& matter;
-  const MobilizedBody::Translation& carrier;
-  const MobilizedBody::Ball& shell;
-  const std::vector<MobilizedBody::Slider>& sliders;
-  const std::vector<double>& body_mass;
-  const double total_mass;
-  const int first_quaternion_q, shell_w, shell_v;
-  const std::array<int, kMaxSliders>& slider_u;
-  const std::array<int, kMaxSliders>& slider_q;
-
-  explicit Impl(std::shared_ptr<const RobotModel> m)
-      : model_ptr(std::move(m)),
-        model(*model_ptr->impl_),
-        rp(model.rp),
-        pp(model.pp),
-        def(model.def),
-        cylinder(model.cylinder),
-        num_sliders(model.num_sliders),
-        radius(model.radius),
-        half_length(model.half_length),
-        stop(model.stop),
-        travel(model.travel),
-        system(model.system),
-        matter(model.matter),
-        carrier(model.carrier),
-        shell(model.shell),
-        sliders(model.sliders),
-        body_mass(model.body_mass),
-        total_mass(model.total_mass),
-        first_quaternion_q(model.first_quaternion_q),
-        shell_w(model.shell_w),
-        shell_v(model.shell_v),
-        slider_u(model.slider_u),
-        slider_q(model.slider_q) {}
-
-  // The state: Simbody's (q, u and its caches) and the rest of RobotState's, then the step's work space.
+// A robot's data (as MuJoCo's mjData is a model's): its state, Simbody's (q, u and their caches) and the rest of
+// RobotState's, and the step's work space. Only RobotModel::Impl's const stepping functions write it.
+struct RobotData {
   State state;
 
   std::vector<Servo> servos;
@@ -220,16 +143,50 @@ struct Robot::Impl {
   int step_sweeps = 0;         // the impulse solves' sweeps in the step being taken
   bool step_converged = true;  // ... and whether each converged
   double time = 0.0;  // [s] at the end of the step being taken, a multiple of the step (no round-off builds up)
+};
 
-  void start(Rng& rng);
+// The model: the definition, the parameters and the Simbody system with its index tables, built once (build())
+// and never changed; and the step, as its const functions of a robot's data (RobotData). Simbody's System, matter
+// subsystem and mobilized bodies are handles whose realisations and operators write their results into the State
+// they are given. They are not free of writes, though: a System counts its realisations in mutable statistics, so
+// robots of one model are for one thread at a time (a batch builds one model per run).
+struct RobotModel::Impl {
+  RobotParams rp;
+  PhysicsParams pp;
+  RobotDefinition def;
+  bool cylinder = false;
+  int num_sliders = 3;
+  double radius = 0.5, half_length = 0.5, stop = 0.195, travel = 0.15;
+
+  MultibodySystem system;
+  SimbodyMatterSubsystem matter{system};
+  // The shell's six degrees of freedom as a translation (on a massless carrier) and a ball joint rather than
+  // one Free mobilizer: the same motion and speeds, but Simbody then inverts two 3x3 articulated inertias in
+  // closed form instead of a 6x6 one through LAPACK, which was a fifth of the step (docs/model.md §4).
+  MobilizedBody::Translation carrier;
+  MobilizedBody::Ball shell;
+  std::vector<MobilizedBody::Slider> sliders;
+  std::vector<double> body_mass;  // by MobilizedBodyIndex
+  double total_mass = 0.0;        // [kg]
+  int first_quaternion_q = 0;
+  int shell_w = 0;  // the first of the shell's angular-velocity speeds (ground frame)
+  int shell_v = 0;  // the first of its linear-velocity speeds (ground frame)
+  std::array<int, kMaxSliders> slider_u{};
+  std::array<int, kMaxSliders> slider_q{};
+  State default_state;  // realised through Stage::Model: what each robot's state starts as
+
+  void build();
+
+  // The step, on a robot's data.
+  void start(RobotData& d, Rng& rng) const;
   // The shell's velocities in the ground frame, straight from the generalized speeds (valid at Stage::Position,
   // before the velocities are realised): the carrier and the ball joint's frames are aligned with the ground.
-  Vec3 shellAngularVelocity() const {
-    const Vector& u = state.getU();
+  Vec3 shellAngularVelocity(const RobotData& d) const {
+    const Vector& u = d.state.getU();
     return Vec3(u[shell_w], u[shell_w + 1], u[shell_w + 2]);
   }
-  Vec3 shellLinearVelocity() const {
-    const Vector& u = state.getU();
+  Vec3 shellLinearVelocity(const RobotData& d) const {
+    const Vector& u = d.state.getU();
     return Vec3(u[shell_v], u[shell_v + 1], u[shell_v + 2]);
   }
   // The shell's six speeds (angular, then linear) of a vector of generalized speeds.
@@ -243,28 +200,37 @@ struct Robot::Impl {
   }
   // Slider i's axis in the ground frame, given the shell's rotation R (valid at Stage::Position).
   Vec3 sliderAxis(const Rotation& R, int i) const { return R * Vec3(UnitVec3(CoordinateAxis(def.slider_axes[i]))); }
-  Vec3 sliderAxis(int i) const { return sliderAxis(shell.getBodyRotation(state), i); }
   // Slider i's position [m]: its one q, read by index (MobilizedBody::getOneQ looks the index up at every call).
-  double sliderQ(int i) const { return state.getQ()[slider_q[i]]; }
-  int contactCandidates(std::array<Vec3, kMaxContacts>& world_points) const;
-  void applyForces();
-  void solveImpulses();
+  double sliderQ(const RobotData& d, int i) const { return d.state.getQ()[slider_q[i]]; }
+  int contactCandidates(const RobotData& d, std::array<Vec3, kMaxContacts>& world_points) const;
+  void applyForces(RobotData& d) const;
+  void solveImpulses(RobotData& d) const;
   template <typename Rows>
-  void observeContacts(const Rows& J, int contact_blocks, const std::array<double, kMaxImpulseRows>& slip_carry,
-                       const Eigen::Matrix<double, 6, 1>& V_start);
-  void factorShellInertia();
-  void addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
-  void integratePositions();
-  void drift(const Vector& u);
-  void substep();
-  void momentumStep();
-  void stepServos();
-  void calcMomentumForce(Vector& g) const;
-  Vec3 centreOfMassOffset() const;
-  void transportMomentum(const Vec3& offset_before, Vector& u, Eigen::Matrix<double, 6, 1>* shift);
-  void projectOntoConstraints(Vector& u);
-  void checkFinite() const;
-  double potentialEnergy() const;
+  void observeContacts(RobotData& d, const Rows& J, int contact_blocks,
+                       const std::array<double, kMaxImpulseRows>& slip_carry,
+                       const Eigen::Matrix<double, 6, 1>& V_start) const;
+  void factorShellInertia(RobotData& d) const;
+  void addShellResponse(const RobotData& d, const Eigen::Matrix<double, 6, 1>& dV, Vector& u) const;
+  void integratePositions(RobotData& d) const;
+  void drift(RobotData& d, const Vector& u) const;
+  void substep(RobotData& d) const;
+  void momentumStep(RobotData& d) const;
+  void stepServos(RobotData& d) const;
+  void calcMomentumForce(const RobotData& d, Vector& g) const;
+  Vec3 centreOfMassOffset(const RobotData& d) const;
+  void transportMomentum(RobotData& d, const Vec3& offset_before, Vector& u, Eigen::Matrix<double, 6, 1>* shift) const;
+  void projectOntoConstraints(RobotData& d, Vector& u) const;
+  void checkFinite(const RobotData& d) const;
+  double potentialEnergy(const RobotData& d) const;
+};
+
+// A robot: its model, shared, and its own data.
+struct Robot::Impl {
+  std::shared_ptr<const RobotModel> model_ptr;
+  const RobotModel::Impl& model;
+  RobotData data;
+
+  explicit Impl(std::shared_ptr<const RobotModel> m) : model_ptr(std::move(m)), model(*model_ptr->impl_) {}
 };
 
 RobotModel::RobotModel() : impl_(std::make_unique<Impl>()) {}
@@ -288,7 +254,7 @@ Robot::Robot(const RobotParams& robot, const PhysicsParams& physics, Rng& rng)
 Robot::Robot(std::shared_ptr<const RobotModel> model, Rng& rng) {
   GSO_CHECK(model != nullptr, "a robot of no model");
   impl_ = std::make_unique<Impl>(std::move(model));
-  impl_->start(rng);
+  impl_->model.start(impl_->data, rng);
 }
 
 Robot::~Robot() = default;
@@ -335,8 +301,8 @@ void RobotModel::Impl::build() {
 }
 
 // The robot at its initial conditions: at rest on the ground at its static sinking depth, in the scene's orientation.
-void Robot::Impl::start(Rng& rng) {
-  state = model.default_state;
+void RobotModel::Impl::start(RobotData& d, Rng& rng) const {
+  d.state = default_state;
 
   // Initial pose: at rest on the ground at its static sinking depth, so that it starts in equilibrium.
   const Rotation3 R =
@@ -346,33 +312,33 @@ void Robot::Impl::start(Rng& rng) {
   const double sink = total_mass * pp.gravity / (points_down * pp.contact.stiffness);
   const double x0 = rp.initial_position.size() > 0 ? rp.initial_position[0] : 0.0;
   const double y0 = rp.initial_position.size() > 1 ? rp.initial_position[1] : 0.0;
-  carrier.setQToFitTranslation(state, Vec3(x0, y0, radius - sink));
-  shell.setQToFitRotation(state, R_GB);
+  carrier.setQToFitTranslation(d.state, Vec3(x0, y0, radius - sink));
+  shell.setQToFitRotation(d.state, R_GB);
 
-  for (int i = 0; i < num_sliders; ++i) servos.emplace_back(def.servo, pp.dt);
+  for (int i = 0; i < num_sliders; ++i) d.servos.emplace_back(def.servo, pp.dt);
 
-  const int nu = state.getNU();
-  mobility_forces.resize(nu);
-  udot.resize(nu);
-  u_star.resize(nu);
-  u_free.resize(nu);
-  u_predicted.resize(nu);
-  u_start.resize(nu);
-  momentum.resize(nu);
-  momentum_force.resize(nu);
-  impulse.resize(nu);
-  qdot.resize(state.getNQ());
-  generalized.resize(nu);
-  column.resize(nu);
-  body_forces.resize(matter.getNumBodies());
-  body_accelerations.resize(matter.getNumBodies());
-  columns.assign(kMaxImpulseRows, Vector(nu, 0.0));
-  for (Vector& c : projection_columns) c.resize(nu);
-  system.realize(state, Stage::Velocity);
+  const int nu = d.state.getNU();
+  d.mobility_forces.resize(nu);
+  d.udot.resize(nu);
+  d.u_star.resize(nu);
+  d.u_free.resize(nu);
+  d.u_predicted.resize(nu);
+  d.u_start.resize(nu);
+  d.momentum.resize(nu);
+  d.momentum_force.resize(nu);
+  d.impulse.resize(nu);
+  d.qdot.resize(d.state.getNQ());
+  d.generalized.resize(nu);
+  d.column.resize(nu);
+  d.body_forces.resize(matter.getNumBodies());
+  d.body_accelerations.resize(matter.getNumBodies());
+  d.columns.assign(kMaxImpulseRows, Vector(nu, 0.0));
+  for (Vector& c : d.projection_columns) c.resize(nu);
+  system.realize(d.state, Stage::Velocity);
 }
 
-int Robot::Impl::contactCandidates(std::array<Vec3, kMaxContacts>& p) const {
-  const Transform& X = shell.getBodyTransform(state);
+int RobotModel::Impl::contactCandidates(const RobotData& d, std::array<Vec3, kMaxContacts>& p) const {
+  const Transform& X = shell.getBodyTransform(d.state);
   if (!cylinder) {
     p[0] = X.p() - Vec3(0, 0, radius);
     return 1;
@@ -380,100 +346,101 @@ int Robot::Impl::contactCandidates(std::array<Vec3, kMaxContacts>& p) const {
   // The lowest point of each end rim: the downward direction projected onto the end plane.
   const UnitVec3 a = X.R().z();
   const Vec3 down(0, 0, -1);
-  Vec3 d = down - dot(down, a) * a;
-  const double n = d.norm();
-  d = n > 1e-9 ? Vec3(d / n) : Vec3(X.R().x());  // standing on an end cap: any rim point will do
-  p[0] = X.p() + half_length * a + radius * d;
-  p[1] = X.p() - half_length * a + radius * d;
+  Vec3 rim = down - dot(down, a) * a;
+  const double n = rim.norm();
+  rim = n > 1e-9 ? Vec3(rim / n) : Vec3(X.R().x());  // standing on an end cap: any rim point will do
+  p[0] = X.p() + half_length * a + radius * rim;
+  p[1] = X.p() - half_length * a + radius * rim;
   return 2;
 }
 
-void Robot::Impl::applyForces() {
-  body_forces = SpatialVec(Vec3(0), Vec3(0));
-  mobility_forces = 0;
+void RobotModel::Impl::applyForces(RobotData& d) const {
+  d.body_forces = SpatialVec(Vec3(0), Vec3(0));
+  d.mobility_forces = 0;
   for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
-    body_forces[b][1] = Vec3(0, 0, -body_mass[b] * pp.gravity);
+    d.body_forces[b][1] = Vec3(0, 0, -body_mass[b] * pp.gravity);
   }
-  for (int i = 0; i < num_sliders; ++i) mobility_forces[slider_u[i]] += servo_force[i];
+  for (int i = 0; i < num_sliders; ++i) d.mobility_forces[slider_u[i]] += d.servo_force[i];
 
   // Normal contact: a spring-damper per point that penetrates the ground.
   std::array<Vec3, kMaxContacts> points;
-  const int candidates = contactCandidates(points);
-  const Transform& X = shell.getBodyTransform(state);
-  num_contacts = 0;
+  const int candidates = contactCandidates(d, points);
+  const Transform& X = shell.getBodyTransform(d.state);
+  d.num_contacts = 0;
   for (int c = 0; c < candidates; ++c) {
     const double depth = -points[c][2];
     if (depth <= 0) continue;
     const Vec3 station = ~X * points[c];
     if (pp.contact.normal != NormalContact::Explicit) {
-      // The normal impulse comes from the impulse solve (solveImpulses).
-      contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, 0.0};
+      // The normal d.impulse comes from the d.impulse solve (solveImpulses).
+      d.contacts[d.num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, 0.0};
       continue;
     }
-    const Vec3 v = shellLinearVelocity() + cross(shellAngularVelocity(), points[c] - X.p());
+    const Vec3 v = shellLinearVelocity(d) + cross(shellAngularVelocity(d), points[c] - X.p());
     const double normal = pp.contact.stiffness * depth - pp.contact.damping * v[2];
     if (normal <= 0) continue;
-    shell.applyForceToBodyPoint(state, station, Vec3(0, 0, normal), body_forces);
-    contacts[num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, normal};
+    shell.applyForceToBodyPoint(d.state, station, Vec3(0, 0, normal), d.body_forces);
+    d.contacts[d.num_contacts++] = ContactPoint{station, points[c] - X.p(), depth, normal};
   }
 
   // Rolling friction (a viscous torque while touching the ground) and the optional spin damping.
-  const Vec3 w = shellAngularVelocity();
+  const Vec3 w = shellAngularVelocity(d);
   Vec3 torque(0);
-  if (num_contacts > 0 && pp.contact.rolling_friction > 0) {
+  if (d.num_contacts > 0 && pp.contact.rolling_friction > 0) {
     const Vec3 opposed = pp.contact.rolling_axes == RollingAxes::All ? w : Vec3(w[0], w[1], 0);
     torque -= pp.contact.rolling_friction * opposed;
   }
   if (pp.contact.spin_damping > 0 && std::abs(w[2]) > pp.contact.spin_damping_threshold) {
     torque[2] -= pp.contact.spin_damping * w[2];
   }
-  body_forces[shell.getMobilizedBodyIndex()][0] += torque;
+  d.body_forces[shell.getMobilizedBodyIndex()][0] += torque;
 }
 
 // Factors the shell's articulated-body inertia P (about its centre, ground frame; angular rows first) once per
 // (sub)step. The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is P^-1
 // (the first solve of the articulated-body algorithm).
-void Robot::Impl::factorShellInertia() {
-  if (shell_abi_key.matches(state, false)) return;
-  matter.realizeArticulatedBodyInertias(state);
-  const SpatialMat P = matter.getArticulatedBodyInertia(state, shell.getMobilizedBodyIndex()).toSpatialMat();
+void RobotModel::Impl::factorShellInertia(RobotData& d) const {
+  if (d.shell_abi_key.matches(d.state, false)) return;
+  matter.realizeArticulatedBodyInertias(d.state);
+  const SpatialMat P = matter.getArticulatedBodyInertia(d.state, shell.getMobilizedBodyIndex()).toSpatialMat();
   Eigen::Matrix<double, 6, 6> Pe;
   for (int i = 0; i < 6; ++i) {
     for (int j = 0; j < 6; ++j) Pe(i, j) = P(i / 3, j / 3)(i % 3, j % 3);
   }
-  shell_abi.compute(Pe);
-  shell_abi_key.set(state, false);
+  d.shell_abi.compute(Pe);
+  d.shell_abi_key.set(d.state, false);
 }
 
 // u += M^-1 F for a generalized force F (impulse) on the shell's speeds alone, given dV = P^-1 F: the
 // articulated-body algorithm's outward pass in closed form. The shell's speeds change by dV = (dw, dv); a mass on
 // its frictionless slider keeps its velocity along the slider, so that its speed relative to the shell changes
 // by -a_i . (dv + dw x r_i).
-void Robot::Impl::addShellResponse(const Eigen::Matrix<double, 6, 1>& dV, Vector& u_vector) const {
+void RobotModel::Impl::addShellResponse(const RobotData& d, const Eigen::Matrix<double, 6, 1>& dV,
+                                        Vector& u_vector) const {
   const Vec3 dw(dV[0], dV[1], dV[2]), dv(dV[3], dV[4], dV[5]);
   double* u = elements(u_vector);
   for (int k = 0; k < 3; ++k) {
     u[shell_w + k] += dw[k];
     u[shell_v + k] += dv[k];
   }
-  const Rotation& R = shell.getBodyRotation(state);
+  const Rotation& R = shell.getBodyRotation(d.state);
   for (int i = 0; i < num_sliders; ++i) {
     const Vec3 a = sliderAxis(R, i);
     // (The dw x r_i term is zero for a slider through the centre, a_i . (dw x q_i a_i) = 0; kept as the general
     // form, and so that the outputs stay those of docs/results to the bit.)
-    u[slider_u[i]] -= dot(a, dv + cross(dw, sliderQ(i) * a));
+    u[slider_u[i]] -= dot(a, dv + cross(dw, sliderQ(d, i) * a));
   }
 }
 
-void Robot::Impl::solveImpulses() {
-  const double dt = h;
+void RobotModel::Impl::solveImpulses(RobotData& d) const {
+  const double dt = d.h;
   const bool normal_rows = pp.contact.normal != NormalContact::Explicit;
   // The share of the spring taken at the step's end: 1 implicit Euler, 0 the spring at the step's start.
   const double spring_at_end = pp.contact.normal == NormalContact::Implicit ? 1.0 : 0.0;
-  impulse = 0;
+  d.impulse = 0;
   // Rows: per contact point its normal (implicit contact) and tangential x, y (with friction), then the sliders
-  // near a stop. A stop that the solve's other impulses push past is added and the whole problem solved again
-  // from the unconstrained velocities, so that no impulse (least of all the compliant normal one) is applied
+  // near a stop. A stop that the solve's other impulses push past is added and the whole d.problem solved again
+  // from the unconstrained velocities, so that no d.impulse (least of all the compliant normal one) is applied
   // twice.
   //
   // A contact row is a unit force along a world axis e at the contact point, offset r from the shell's origin.
@@ -481,75 +448,76 @@ void Robot::Impl::solveImpulses() {
   // force). The shell is the root of the tree on six degrees of freedom, so M^-1 restricted to its speeds is
   // the inverse of its articulated-body inertia P (the first solve of the articulated-body algorithm), and the
   // contact block of W = J M^-1 J^T is J P^-1 J^T: one 6x6 Cholesky factorisation instead of an O(n) M^-1
-  // solve per row. Only a stop row needs its column M^-1 e_i. The impulses' effect on all speeds is one M^-1
-  // solve of J^T lambda when a stop is in the problem, and the closed form of addShellResponse otherwise.
+  // solve per row. Only a stop row needs its d.column M^-1 e_i. The impulses' effect on all speeds is one M^-1
+  // solve of J^T d.lambda when a stop is in the d.problem, and the closed form of addShellResponse otherwise.
   using ContactRows = Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, 3 * kMaxContacts, 6>;
   ContactRows J(3 * kMaxContacts, 6);
   int contact_rows = 0;
-  // The contact blocks go first in problem.blocks, the same in every pass; each pass appends its stop blocks.
-  problem.num_blocks = 0;
-  for (int c = 0; c < num_contacts; ++c) {
+  // The contact blocks go first in d.problem.blocks, the same in every pass; each pass appends its stop blocks.
+  d.problem.num_blocks = 0;
+  for (int c = 0; c < d.num_contacts; ++c) {
     const PointRows at =
-        addContactRows(J, contact_rows, contacts[c].offset, normal_rows, pp.contact.friction > 0, true);
+        addContactRows(J, contact_rows, d.contacts[c].offset, normal_rows, pp.contact.friction > 0, true);
     if (at.normal >= 0) {
-      // The spring-damper as a row: the impulse lambda = h (k (d - theta h v+) - c v+) makes
-      // v+ + lambda / (h (theta k h + c)) = k d / (theta k h + c), a compliant constraint row. theta = 1 is
-      // implicit Euler (ODE's ERP/CFM), whose row holds a damper theta k h of the step's own; theta = 0 takes the
+      // The spring-damper as a row: the d.impulse d.lambda = d.h (k (d - theta d.h v+) - c v+) makes
+      // v+ + d.lambda / (d.h (theta k d.h + c)) = k d / (theta k d.h + c), a compliant constraint row. theta = 1 is
+      // implicit Euler (ODE's ERP/CFM), whose row holds a damper theta k d.h of the step's own; theta = 0 takes the
       // spring at the step's start (semi_implicit) and leaves the damper c alone.
       const double kc = spring_at_end * pp.contact.stiffness * dt + pp.contact.damping;
-      ImpulseBlock normal{ImpulseBlock::Kind::Normal, at.normal, 0.0, pp.contact.stiffness * contacts[c].depth / kc};
+      ImpulseBlock normal{ImpulseBlock::Kind::Normal, at.normal, 0.0, pp.contact.stiffness * d.contacts[c].depth / kc};
       normal.compliance = 1.0 / (dt * kc);
-      problem.blocks[problem.num_blocks++] = normal;
+      d.problem.blocks[d.problem.num_blocks++] = normal;
     }
     if (at.tangential >= 0) {
-      ImpulseBlock friction{ImpulseBlock::Kind::Friction, at.tangential, pp.contact.friction * contacts[c].normal * dt,
-                            0.0};
+      ImpulseBlock friction{ImpulseBlock::Kind::Friction, at.tangential,
+                            pp.contact.friction * d.contacts[c].normal * dt, 0.0};
       friction.normal_row = at.normal;
       friction.mu = pp.contact.friction;
-      // Force-dependent slip: v + (slip / h) lambda = 0, i.e. the point slides at slip x the force lambda / h (the
-      // row of implicit Euler; the trapezoidal rule's below, once W is known).
+      // Force-dependent slip: v + (slip / d.h) d.lambda = 0, i.e. the point slides at slip x the force d.lambda / d.h
+      // (the row of implicit Euler; the trapezoidal rule's below, once W is known).
       friction.compliance = pp.contact.slip / dt;
-      problem.blocks[problem.num_blocks++] = friction;
+      d.problem.blocks[d.problem.num_blocks++] = friction;
     }
   }
   J.conservativeResize(contact_rows, 6);
-  const int contact_blocks = problem.num_blocks;
+  const int contact_blocks = d.problem.num_blocks;
 
   // P^-1 J^T, from Simbody's articulated-body inertia of the shell.
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, 3 * kMaxContacts> X(6, contact_rows);
   if (contact_rows > 0) {
-    factorShellInertia();
+    factorShellInertia(d);
     for (int r = 0; r < contact_rows; ++r) {
-      X.col(r) = shell_abi.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
+      X.col(r) = d.shell_abi.solve(Eigen::Matrix<double, 6, 1>(J.row(r).transpose()));
     }
-    // The spring taken at the step's start is stable while h omega < 2, omega^2 = k / m for the point's effective
+    // The spring taken at the step's start is stable while d.h omega < 2, omega^2 = k / m for the point's effective
     // mass m = 1 / W_nn on the shell's articulated inertia (the lightest the point can be).
     for (int k = 0; k < contact_blocks && pp.contact.normal == NormalContact::SemiImplicit; ++k) {
-      const ImpulseBlock& b = problem.blocks[k];
+      const ImpulseBlock& b = d.problem.blocks[k];
       if (b.kind != ImpulseBlock::Kind::Normal) continue;
       const double w_nn = J.row(b.row).dot(X.col(b.row));
       const double h_omega = dt * std::sqrt(pp.contact.stiffness * w_nn);
       if (!(h_omega < 2.0)) {
         std::ostringstream what;
         what.precision(3);
-        what << "physics.contact.normal = semi_implicit is unstable at t = " << time << " s: dt sqrt(k/m) = " << h_omega
-             << " >= 2 for physics.contact.stiffness " << pp.contact.stiffness << " N/m on an effective mass of "
-             << 1.0 / w_nn << " kg; use a smaller physics.dt or the implicit contact";
-        throw SimulationError(time, "contact", what.str());
+        what << "physics.contact.normal = semi_implicit is unstable at t = " << d.time
+             << " s: dt sqrt(k/m) = " << h_omega << " >= 2 for physics.contact.stiffness " << pp.contact.stiffness
+             << " N/m on an effective mass of " << 1.0 / w_nn
+             << " kg; use a smaller physics.dt or the implicit contact";
+        throw SimulationError(d.time, "contact", what.str());
       }
     }
   }
   // The slip's trapezoidal rule (SlipRule::Trapezoidal): the viscous law on v_theta = theta v+ + (1 - theta) v~,
-  // v~ the velocity the kick starts from (the state's), is the row v+ + (slip / (theta h)) lambda = -(1 - theta) /
-  // theta v~. theta = max(1/2, 1 - tau / h) for the slip's relaxation time tau = slip / W_t on the block's
+  // v~ the velocity the kick starts from (the d.state's), is the row v+ + (slip / (theta d.h)) d.lambda = -(1 - theta)
+  // / theta v~. theta = max(1/2, 1 - tau / d.h) for the slip's relaxation d.time tau = slip / W_t on the block's
   // effective mass 1 / W_t (the mean of its two diagonal entries of W): the trapezoidal rule where the step resolves
   // the relaxation, and nearer implicit Euler (theta 1, the row above) where it does not, so that the rule alone
-  // never reverses the slip velocity (its factor per step, (1 - (1 - theta) h / tau) / (1 + theta h / tau), stays
+  // never reverses the slip velocity (its factor per step, (1 - (1 - theta) d.h / tau) / (1 + theta d.h / tau), stays
   // >= 0). slip_carry[k] is block k's (1 - theta) / theta.
   std::array<double, kMaxImpulseRows> slip_carry{};
   if (contact_rows > 0 && pp.contact.slip > 0.0 && pp.contact.slip_rule == SlipRule::Trapezoidal) {
     for (int k = 0; k < contact_blocks; ++k) {
-      ImpulseBlock& b = problem.blocks[k];
+      ImpulseBlock& b = d.problem.blocks[k];
       if (b.kind != ImpulseBlock::Kind::Friction) continue;
       const double w_t = 0.5 * (J.row(b.row).dot(X.col(b.row)) + J.row(b.row + 1).dot(X.col(b.row + 1)));
       const double theta = std::max(0.5, 1.0 - pp.contact.slip / (w_t * dt));
@@ -557,20 +525,20 @@ void Robot::Impl::solveImpulses() {
       slip_carry[k] = (1.0 - theta) / theta;
     }
   }
-  const Eigen::Matrix<double, 6, 1> V_start = shellSpeeds(state.getU());
-  u_free = u_star;
-  const Eigen::Matrix<double, 6, 1> V_free = shellSpeeds(u_free);
+  const Eigen::Matrix<double, 6, 1> V_start = shellSpeeds(d.state.getU());
+  d.u_free = d.u_star;
+  const Eigen::Matrix<double, 6, 1> V_free = shellSpeeds(d.u_free);
   std::array<int, kMaxSliders> forced{};  // +1 / -1: the upper / lower stop was pushed past in a pass
   for (int pass = 0; pass < 3; ++pass) {
-    if (pass > 0) u_star = u_free;
-    problem.num_blocks = contact_blocks;
+    if (pass > 0) d.u_star = d.u_free;
+    d.problem.num_blocks = contact_blocks;
     int rows = contact_rows;
     std::array<int, kMaxSliders> slider_row{-1, -1, -1};
     for (int i = 0; i < num_sliders; ++i) {
-      const double qi = sliderQ(i);
-      // Every pass starts from the same u_free, so it takes the stops of the first pass (within 1 mm) and adds
+      const double qi = sliderQ(d, i);
+      // Every pass starts from the same d.u_free, so it takes the stops of the first pass (within 1 mm) and adds
       // those that an earlier pass pushed past.
-      const double predicted = qi + dt * u_free[slider_u[i]];
+      const double predicted = qi + dt * d.u_free[slider_u[i]];
       if (forced[i] == 0 && std::abs(predicted) < stop - 1e-3) continue;
       const bool upper = forced[i] != 0 ? forced[i] > 0 : predicted > 0;
       const double target = ((upper ? stop : -stop) - qi) / dt;
@@ -578,77 +546,77 @@ void Robot::Impl::solveImpulses() {
       const ImpulseBlock::Kind kind = stop <= 0.0 ? ImpulseBlock::Kind::Equality
                                       : upper     ? ImpulseBlock::Kind::UpperLimit
                                                   : ImpulseBlock::Kind::LowerLimit;
-      problem.blocks[problem.num_blocks++] = ImpulseBlock{kind, rows, 0.0, target};
-      column = 0;
-      column[slider_u[i]] = 1;
-      matter.multiplyByMInv(state, column, columns[rows]);
+      d.problem.blocks[d.problem.num_blocks++] = ImpulseBlock{kind, rows, 0.0, target};
+      d.column = 0;
+      d.column[slider_u[i]] = 1;
+      matter.multiplyByMInv(d.state, d.column, d.columns[rows]);
       slider_row[i] = rows;
       ++rows;
     }
     if (rows == 0) break;
 
     // W = J M^-1 J^T and v* = J u*.
-    problem.W.resize(rows, rows);
-    problem.v.resize(rows);
+    d.problem.W.resize(rows, rows);
+    d.problem.v.resize(rows);
     if (contact_rows > 0) {
-      problem.W.topLeftCorner(contact_rows, contact_rows) = J * X;
-      problem.v.head(contact_rows) = J * V_free;
+      d.problem.W.topLeftCorner(contact_rows, contact_rows) = J * X;
+      d.problem.v.head(contact_rows) = J * V_free;
       for (int k = 0; k < contact_blocks; ++k) {
         if (slip_carry[k] == 0.0) continue;
-        const int r = problem.blocks[k].row;
-        problem.v.segment<2>(r) += slip_carry[k] * (J.middleRows<2>(r) * V_start);
+        const int r = d.problem.blocks[k].row;
+        d.problem.v.segment<2>(r) += slip_carry[k] * (J.middleRows<2>(r) * V_start);
       }
     }
     for (int b = contact_rows; b < rows; ++b) {
-      const Vector& col = columns[b];
+      const Vector& col = d.columns[b];
       if (contact_rows > 0) {
         const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxContacts, 1> w = J * shellSpeeds(col);
-        problem.W.block(0, b, contact_rows, 1) = w;
-        problem.W.block(b, 0, 1, contact_rows) = w.transpose();
+        d.problem.W.block(0, b, contact_rows, 1) = w;
+        d.problem.W.block(b, 0, 1, contact_rows) = w.transpose();
       }
       int r = contact_rows;
       for (int i = 0; i < num_sliders; ++i) {
-        if (slider_row[i] >= 0) problem.W(r++, b) = col[slider_u[i]];
+        if (slider_row[i] >= 0) d.problem.W(r++, b) = col[slider_u[i]];
       }
     }
     for (int i = 0; i < num_sliders; ++i) {
-      if (slider_row[i] >= 0) problem.v[slider_row[i]] = u_free[slider_u[i]];
+      if (slider_row[i] >= 0) d.problem.v[slider_row[i]] = d.u_free[slider_u[i]];
     }
-    problem.W = 0.5 * (problem.W + problem.W.transpose()).eval();
-    const ImpulseSolve solve = gso::physics::solveImpulses(problem, lambda);
-    step_sweeps += solve.sweeps;
-    step_converged = step_converged && solve.converged;
+    d.problem.W = 0.5 * (d.problem.W + d.problem.W.transpose()).eval();
+    const ImpulseSolve solve = gso::physics::solveImpulses(d.problem, d.lambda);
+    d.step_sweeps += solve.sweeps;
+    d.step_converged = d.step_converged && solve.converged;
 
-    // u+ = u* + M^-1 J^T lambda; impulse = J^T lambda.
-    impulse = 0;
+    // u+ = u* + M^-1 J^T d.lambda; d.impulse = J^T d.lambda.
+    d.impulse = 0;
     bool any = false, any_stop = false;
     Eigen::Matrix<double, Eigen::Dynamic, 1, 0, 3 * kMaxContacts, 1> contact_lambda(contact_rows);
     for (int r = 0; r < contact_rows; ++r) {
-      const double l = lambda[r];
+      const double l = d.lambda[r];
       contact_lambda[r] = l;
       if (l == 0.0) continue;
       any = true;
       for (int k = 0; k < 3; ++k) {
-        impulse[shell_w + k] += l * J(r, k);
-        impulse[shell_v + k] += l * J(r, 3 + k);
+        d.impulse[shell_w + k] += l * J(r, k);
+        d.impulse[shell_v + k] += l * J(r, 3 + k);
       }
     }
     for (int i = 0; i < num_sliders; ++i) {
-      if (slider_row[i] < 0 || lambda[slider_row[i]] == 0.0) continue;
+      if (slider_row[i] < 0 || d.lambda[slider_row[i]] == 0.0) continue;
       any = any_stop = true;
-      impulse[slider_u[i]] += lambda[slider_row[i]];
+      d.impulse[slider_u[i]] += d.lambda[slider_row[i]];
     }
     if (any_stop) {
-      matter.multiplyByMInv(state, impulse, column);
-      for (int k = 0; k < u_star.size(); ++k) u_star[k] += column[k];
+      matter.multiplyByMInv(d.state, d.impulse, d.column);
+      for (int k = 0; k < d.u_star.size(); ++k) d.u_star[k] += d.column[k];
     } else if (any) {
-      addShellResponse(X * contact_lambda, u_star);
+      addShellResponse(d, X * contact_lambda, d.u_star);
     }
-    // A stop that was not in the problem may have been pushed past by the other impulses: add it and redo.
+    // A stop that was not in the d.problem may have been pushed past by the other impulses: add it and redo.
     bool violated = false;
     for (int i = 0; i < num_sliders; ++i) {
       if (slider_row[i] >= 0) continue;
-      const double predicted = sliderQ(i) + dt * u_star[slider_u[i]];
+      const double predicted = sliderQ(d, i) + dt * d.u_star[slider_u[i]];
       if (std::abs(predicted) > stop) {
         forced[i] = predicted > 0 ? 1 : -1;
         violated = true;
@@ -656,31 +624,31 @@ void Robot::Impl::solveImpulses() {
     }
     if (!violated) break;
   }
-  observeContacts(J, contact_blocks, slip_carry, V_start);
+  observeContacts(d, J, contact_blocks, slip_carry, V_start);
 }
 
 // What the step's contact did, from the impulses just solved and the velocities they left (u_star). A slipping
 // point's velocity is the one its force acts on, v_theta of the slip's rule (solveImpulses), so that the slip speed is
 // slip x the force inside the cone and the slip power the viscous law's dissipation, slip x |F|^2.
 template <typename Rows>
-void Robot::Impl::observeContacts(const Rows& J, int contact_blocks,
-                                  const std::array<double, kMaxImpulseRows>& slip_carry,
-                                  const Eigen::Matrix<double, 6, 1>& V_start) {
-  ContactObservation& o = contact_state;
+void RobotModel::Impl::observeContacts(RobotData& d, const Rows& J, int contact_blocks,
+                                       const std::array<double, kMaxImpulseRows>& slip_carry,
+                                       const Eigen::Matrix<double, 6, 1>& V_start) const {
+  ContactObservation& o = d.contact_state;
   o = ContactObservation{};
-  o.points = num_contacts;
-  for (int c = 0; c < num_contacts; ++c) o.max_depth = std::max(o.max_depth, contacts[c].depth);
-  const Eigen::Matrix<double, 6, 1> V = shellSpeeds(u_star);
+  o.points = d.num_contacts;
+  for (int c = 0; c < d.num_contacts; ++c) o.max_depth = std::max(o.max_depth, d.contacts[c].depth);
+  const Eigen::Matrix<double, 6, 1> V = shellSpeeds(d.u_star);
   if (pp.contact.normal == NormalContact::Explicit) {
-    for (int c = 0; c < num_contacts; ++c) o.normal_force += contacts[c].normal;
+    for (int c = 0; c < d.num_contacts; ++c) o.normal_force += d.contacts[c].normal;
   }
   for (int k = 0; k < contact_blocks; ++k) {
-    const ImpulseBlock& b = problem.blocks[k];
+    const ImpulseBlock& b = d.problem.blocks[k];
     if (b.kind == ImpulseBlock::Kind::Normal) {
-      o.normal_force += lambda[b.row] / h;
+      o.normal_force += d.lambda[b.row] / d.h;
       continue;
     }
-    const Eigen::Vector2d force = lambda.segment<2>(b.row) / h;
+    const Eigen::Vector2d force = d.lambda.segment<2>(b.row) / d.h;
     Eigen::Vector2d v(J.row(b.row).dot(V), J.row(b.row + 1).dot(V));
     if (slip_carry[k] != 0.0) {
       v = (v + slip_carry[k] * Eigen::Vector2d(J.row(b.row).dot(V_start), J.row(b.row + 1).dot(V_start))) /
@@ -690,55 +658,55 @@ void Robot::Impl::observeContacts(const Rows& J, int contact_blocks,
     o.friction_force[1] += force[1];
     o.slip_speed = std::max(o.slip_speed, v.norm());
     o.slip_power -= force.dot(v);
-    const double bound = b.normal_row >= 0 ? b.mu * lambda[b.normal_row] : b.bound;
-    if (bound > 0.0 && lambda.segment<2>(b.row).norm() >= (1.0 - 1e-9) * bound) o.sliding = true;
+    const double bound = b.normal_row >= 0 ? b.mu * d.lambda[b.normal_row] : b.bound;
+    if (bound > 0.0 && d.lambda.segment<2>(b.row).norm() >= (1.0 - 1e-9) * bound) o.sliding = true;
   }
 }
 
-void Robot::Impl::integratePositions() {
-  state.updU() = u_star;
-  drift(u_star);
+void RobotModel::Impl::integratePositions(RobotData& d) const {
+  d.state.updU() = d.u_star;
+  drift(d, d.u_star);
 }
 
 // q += h N(q) u, the quaternion renormalised.
-void Robot::Impl::drift(const Vector& u) {
-  matter.multiplyByN(state, false, u, qdot);
-  Vector& q_vector = state.updQ();
+void RobotModel::Impl::drift(RobotData& d, const Vector& u) const {
+  matter.multiplyByN(d.state, false, u, d.qdot);
+  Vector& q_vector = d.state.updQ();
   const int nq = q_vector.size();
   double* q = elements(q_vector);
-  const double* rate = elements(qdot);
-  for (int k = 0; k < nq; ++k) q[k] += h * rate[k];
+  const double* rate = elements(d.qdot);
+  for (int k = 0; k < nq; ++k) q[k] += d.h * rate[k];
   const int k0 = first_quaternion_q;
   const double norm = std::sqrt(q[k0] * q[k0] + q[k0 + 1] * q[k0 + 1] + q[k0 + 2] * q[k0 + 2] + q[k0 + 3] * q[k0 + 3]);
   for (int k = 0; k < 4; ++k) q[k0 + k] /= norm;
 }
 
-void Robot::Impl::checkFinite() const {
-  const Vector& q = state.getQ();
-  const Vector& u = state.getU();
+void RobotModel::Impl::checkFinite(const RobotData& d) const {
+  const Vector& q = d.state.getQ();
+  const Vector& u = d.state.getU();
   for (int k = 0; k < q.size(); ++k) {
     if (!std::isfinite(q[k])) {
-      throw SimulationError(time, "position",
-                            "simulation diverged at t = " + std::to_string(time) + " s: generalized coordinate q[" +
+      throw SimulationError(d.time, "position",
+                            "simulation diverged at t = " + std::to_string(d.time) + " s: d.generalized coordinate q[" +
                                 std::to_string(k) + "] is not finite");
     }
   }
   for (int k = 0; k < u.size(); ++k) {
     if (!std::isfinite(u[k])) {
-      throw SimulationError(time, "velocity",
-                            "simulation diverged at t = " + std::to_string(time) + " s: generalized speed u[" +
+      throw SimulationError(d.time, "velocity",
+                            "simulation diverged at t = " + std::to_string(d.time) + " s: d.generalized speed u[" +
                                 std::to_string(k) + "] is not finite");
     }
   }
 }
 
-double Robot::Impl::potentialEnergy() const {
+double RobotModel::Impl::potentialEnergy(const RobotData& d) const {
   double e = 0.0;
   for (MobilizedBodyIndex b(1); b < matter.getNumBodies(); ++b) {
-    e += body_mass[b] * pp.gravity * matter.getMobilizedBody(b).getBodyOriginLocation(state)[2];
+    e += body_mass[b] * pp.gravity * matter.getMobilizedBody(b).getBodyOriginLocation(d.state)[2];
   }
   std::array<Vec3, kMaxContacts> points;
-  const int candidates = contactCandidates(points);
+  const int candidates = contactCandidates(d, points);
   for (int c = 0; c < candidates; ++c) {
     const double depth = -points[c][2];
     if (depth > 0) e += 0.5 * pp.contact.stiffness * depth * depth;
@@ -746,27 +714,28 @@ double Robot::Impl::potentialEnergy() const {
   return e;
 }
 
-int Robot::numSensors() const { return impl_->def.numSensors(); }
-const RobotDefinition& Robot::definition() const { return impl_->def; }
-int Robot::numMotors() const { return impl_->num_sliders; }
-double Robot::dt() const { return impl_->pp.dt; }
+int Robot::numSensors() const { return impl_->model.def.numSensors(); }
+const RobotDefinition& Robot::definition() const { return impl_->model.def; }
+int Robot::numMotors() const { return impl_->model.num_sliders; }
+double Robot::dt() const { return impl_->model.pp.dt; }
 void Robot::setMotors(const double* y) {
   // targets[] are in Simbody's slider coordinate q_i, the mass's offset from the centre along body axis i (the servo
   // law is odd in the error and the speed, so driving q_i to d y travel is driving the original's coordinate).
-  const double d = impl_->def.motor_direction;
-  for (int i = 0; i < impl_->num_sliders; ++i) impl_->targets[i] = d * std::clamp(y[i], -1.0, 1.0) * impl_->travel;
+  const RobotModel::Impl& model = impl_->model;
+  const double d = model.def.motor_direction;
+  for (int i = 0; i < model.num_sliders; ++i) impl_->data.targets[i] = d * std::clamp(y[i], -1.0, 1.0) * model.travel;
 }
 
-void Robot::Impl::substep() {
-  applyForces();
-  system.realize(state, Stage::Dynamics);
-  matter.calcAccelerationIgnoringConstraints(state, mobility_forces, body_forces, udot, body_accelerations);
-  const Vector& u = state.getU();
-  for (int k = 0; k < u.size(); ++k) u_star[k] = u[k] + h * udot[k];
-  solveImpulses();
-  integratePositions();
-  checkFinite();
-  system.realize(state, Stage::Velocity);
+void RobotModel::Impl::substep(RobotData& d) const {
+  applyForces(d);
+  system.realize(d.state, Stage::Dynamics);
+  matter.calcAccelerationIgnoringConstraints(d.state, d.mobility_forces, d.body_forces, d.udot, d.body_accelerations);
+  const Vector& u = d.state.getU();
+  for (int k = 0; k < u.size(); ++k) d.u_star[k] = u[k] + d.h * d.udot[k];
+  solveImpulses(d);
+  integratePositions(d);
+  checkFinite(d);
+  system.realize(d.state, Stage::Velocity);
 }
 
 // The momentum scheme's rate g of the generalized momentum p = M u apart from the applied forces and the
@@ -782,20 +751,20 @@ void Robot::Impl::substep() {
 //   slider i: m_i (omega x a_i) . (v_shell + omega x r_i + qdot_i a_i) = m_i (omega x a_i) . v_shell (the rate of
 //     the coupling m_i a_i . v_shell in p_i, which momentumStep also takes exactly over the drift) plus
 //     m_i q_i |omega x a_i|^2, the centrifugal force, which is what g holds.
-void Robot::Impl::calcMomentumForce(Vector& g) const {
+void RobotModel::Impl::calcMomentumForce(const RobotData& d, Vector& g) const {
   g = 0;
-  const Vec3 w = shellAngularVelocity();
-  const Rotation& R = shell.getBodyRotation(state);
+  const Vec3 w = shellAngularVelocity(d);
+  const Rotation& R = shell.getBodyRotation(d.state);
   for (int i = 0; i < num_sliders; ++i) {
-    g[slider_u[i]] = def.mass * sliderQ(i) * cross(w, sliderAxis(R, i)).normSqr();
+    g[slider_u[i]] = def.mass * sliderQ(d, i) * cross(w, sliderAxis(R, i)).normSqr();
   }
 }
 
 // r_G: the offset of the robot's centre of mass from the shell's centre, ground frame (valid at Stage::Position).
-Vec3 Robot::Impl::centreOfMassOffset() const {
+Vec3 RobotModel::Impl::centreOfMassOffset(const RobotData& d) const {
   Vec3 sum(0);
-  const Rotation& R = shell.getBodyRotation(state);
-  for (int i = 0; i < num_sliders; ++i) sum += def.mass * sliderQ(i) * sliderAxis(R, i);
+  const Rotation& R = shell.getBodyRotation(d.state);
+  for (int i = 0; i < num_sliders; ++i) sum += def.mass * sliderQ(d, i) * sliderAxis(R, i);
   return sum / total_mass;
 }
 
@@ -808,18 +777,19 @@ Vec3 Robot::Impl::centreOfMassOffset() const {
 // the turn of the axis a_i. With those rows, u = u_now + M(q+)^-1 (p~ - M(q+) u_now) acts through the shell's
 // speeds alone, in closed form (addShellResponse). `shift`, if given, receives the change of the shell's rows
 // of p, (r_G+ - r_G) x P and 0.
-void Robot::Impl::transportMomentum(const Vec3& offset_before, Vector& u, Eigen::Matrix<double, 6, 1>* shift) {
-  const Vec3 P(momentum[shell_v], momentum[shell_v + 1], momentum[shell_v + 2]);
-  const Vec3 dH = cross(centreOfMassOffset() - offset_before, P);
-  u = state.getU();
-  matter.multiplyByM(state, u, column);
-  factorShellInertia();
+void RobotModel::Impl::transportMomentum(RobotData& d, const Vec3& offset_before, Vector& u,
+                                         Eigen::Matrix<double, 6, 1>* shift) const {
+  const Vec3 P(d.momentum[shell_v], d.momentum[shell_v + 1], d.momentum[shell_v + 2]);
+  const Vec3 dH = cross(centreOfMassOffset(d) - offset_before, P);
+  u = d.state.getU();
+  matter.multiplyByM(d.state, u, d.column);
+  factorShellInertia(d);
   Eigen::Matrix<double, 6, 1> dp;
   for (int k = 0; k < 3; ++k) {
-    dp[k] = momentum[shell_w + k] + dH[k] - column[shell_w + k];
-    dp[3 + k] = momentum[shell_v + k] - column[shell_v + k];
+    dp[k] = d.momentum[shell_w + k] + dH[k] - d.column[shell_w + k];
+    dp[3 + k] = d.momentum[shell_v + k] - d.column[shell_v + k];
   }
-  addShellResponse(shell_abi.solve(dp), u);
+  addShellResponse(d, d.shell_abi.solve(dp), u);
   if (shift) *shift << dH[0], dH[1], dH[2], 0, 0, 0;
 }
 
@@ -828,7 +798,7 @@ void Robot::Impl::transportMomentum(const Vec3& offset_before, Vector& u, Eigen:
 // (normal: the implicit contact; tangential: with friction, without force-dependent slip, and unless the last
 // step slid at the Coulomb bound). Only the momentum step's predictor uses it (momentumStep): the angular
 // velocity a step ends with is that of the constrained motion, and this is its estimate before the forces.
-void Robot::Impl::projectOntoConstraints(Vector& u) {
+void RobotModel::Impl::projectOntoConstraints(RobotData& d, Vector& u) const {
   // Rows: each touching point's tangential x, y (no slip) and normal, as the spatial rows [(r x e)^T, e^T] on the
   // shell's speeds (a unit force e at the offset r), then each slider on its stop. As in solveImpulses, the
   // contact rows' M^-1 J^T is P^-1 J^T from the shell's articulated-body inertia, and only a stop row needs an
@@ -836,11 +806,11 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   constexpr int kMaxContactRows = 3 * kMaxContacts;
   Eigen::Matrix<double, Eigen::Dynamic, 6, Eigen::RowMajor, kMaxContactRows, 6> J(kMaxContactRows, 6);
   int contact_rows = 0;
-  const bool tangential = pp.contact.friction > 0.0 && pp.contact.slip == 0.0 && !contact_state.sliding;
+  const bool tangential = pp.contact.friction > 0.0 && pp.contact.slip == 0.0 && !d.contact_state.sliding;
   const bool normal = pp.contact.normal != NormalContact::Explicit;
   std::array<Vec3, kMaxContacts> points;
-  const int candidates = contactCandidates(points);
-  const Vec3 centre = shell.getBodyOriginLocation(state);
+  const int candidates = contactCandidates(d, points);
+  const Vec3 centre = shell.getBodyOriginLocation(d.state);
   for (int c = 0; c < candidates; ++c) {
     if (points[c][2] >= 0.0) continue;
     addContactRows(J, contact_rows, points[c] - centre, normal, tangential, false);
@@ -849,18 +819,18 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   std::array<int, kMaxSliders> stopped{};
   int stop_rows = 0;
   for (int i = 0; i < num_sliders; ++i) {
-    if (stop > 0.0 && std::abs(sliderQ(i)) < stop - 1e-6) continue;
-    column = 0;
-    column[slider_u[i]] = 1;
-    matter.multiplyByMInv(state, column, projection_columns[stop_rows]);
+    if (stop > 0.0 && std::abs(sliderQ(d, i)) < stop - 1e-6) continue;
+    d.column = 0;
+    d.column[slider_u[i]] = 1;
+    matter.multiplyByMInv(d.state, d.column, d.projection_columns[stop_rows]);
     stopped[stop_rows++] = i;
   }
   const int n = contact_rows + stop_rows;
   if (n == 0) return;
   Eigen::Matrix<double, 6, Eigen::Dynamic, 0, 6, kMaxContactRows> X(6, contact_rows);
   if (contact_rows > 0) {
-    factorShellInertia();
-    X = shell_abi.solve(J.transpose());
+    factorShellInertia(d);
+    X = d.shell_abi.solve(J.transpose());
   }
   constexpr int kMaxRows = kMaxContactRows + kMaxSliders;
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, 0, kMaxRows, kMaxRows> W(n, n);
@@ -868,7 +838,7 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   W.topLeftCorner(contact_rows, contact_rows) = J * X;
   rhs.head(contact_rows) = -(J * shellSpeeds(u));
   for (int b = 0; b < stop_rows; ++b) {
-    const Vector& col = projection_columns[b];
+    const Vector& col = d.projection_columns[b];
     const int row = contact_rows + b;
     if (contact_rows > 0) {
       W.block(0, row, contact_rows, 1) = J * shellSpeeds(col);
@@ -882,9 +852,9 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
   W = 0.5 * (W + W.transpose()).eval();
   W.diagonal().array() += 1e-12 * W.diagonal().cwiseAbs().maxCoeff();
   const Eigen::Matrix<double, Eigen::Dynamic, 1, 0, kMaxRows, 1> mu = W.ldlt().solve(rhs);
-  if (contact_rows > 0) addShellResponse(X * mu.head(contact_rows), u);
+  if (contact_rows > 0) addShellResponse(d, X * mu.head(contact_rows), u);
   for (int b = 0; b < stop_rows; ++b) {
-    const Vector& col = projection_columns[b];
+    const Vector& col = d.projection_columns[b];
     const double m = mu[contact_rows + b];
     for (int k = 0; k < u.size(); ++k) u[k] += m * col[k];
   }
@@ -907,128 +877,131 @@ void Robot::Impl::projectOntoConstraints(Vector& u) {
 // lost 73 % in 60 s at dt 0.01, the rocking Sphere of docs/model.md §4 gained), and with it neither does; the
 // predictor's angular velocity is that of the constrained motion (a mass on its stop turns with the shell, a
 // rolling shell keeps its contact point still), as the step's own will be (docs/model.md §4).
-void Robot::Impl::momentumStep() {
-  // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T lambda.
-  if (!momentum_key.matches(state, true)) matter.multiplyByM(state, state.getU(), momentum);
-  u_start = state.getU();
-  const Vec3 offset = centreOfMassOffset();
+void RobotModel::Impl::momentumStep(RobotData& d) const {
+  // p = M(q) u is what the last step left: M u+ = (the kick's right-hand side) + J^T d.lambda.
+  if (!d.momentum_key.matches(d.state, true)) matter.multiplyByM(d.state, d.state.getU(), d.momentum);
+  d.u_start = d.state.getU();
+  const Vec3 offset = centreOfMassOffset(d);
   const int k0 = first_quaternion_q;
-  const Vec4 quaternion(state.getQ()[k0], state.getQ()[k0 + 1], state.getQ()[k0 + 2], state.getQ()[k0 + 3]);
-  drift(u_start);
-  Vec4 quaternion_rate(qdot[k0], qdot[k0 + 1], qdot[k0 + 2], qdot[k0 + 3]);
-  system.realize(state, Stage::Position);
-  transportMomentum(offset, u_predicted, nullptr);
-  projectOntoConstraints(u_predicted);
+  const Vec4 quaternion(d.state.getQ()[k0], d.state.getQ()[k0 + 1], d.state.getQ()[k0 + 2], d.state.getQ()[k0 + 3]);
+  drift(d, d.u_start);
+  Vec4 quaternion_rate(d.qdot[k0], d.qdot[k0 + 1], d.qdot[k0 + 2], d.qdot[k0 + 3]);
+  system.realize(d.state, Stage::Position);
+  transportMomentum(d, offset, d.u_predicted, nullptr);
+  projectOntoConstraints(d, d.u_predicted);
   // The same drift with the mean angular velocity: only the orientation differs (N(q) is linear in the speeds).
-  const Vec3 dw = 0.5 * (Vec3(u_predicted[shell_w], u_predicted[shell_w + 1], u_predicted[shell_w + 2]) -
-                         Vec3(u_start[shell_w], u_start[shell_w + 1], u_start[shell_w + 2]));
+  const Vec3 dw = 0.5 * (Vec3(d.u_predicted[shell_w], d.u_predicted[shell_w + 1], d.u_predicted[shell_w + 2]) -
+                         Vec3(d.u_start[shell_w], d.u_start[shell_w + 1], d.u_start[shell_w + 2]));
   quaternion_rate += Rotation::calcUnnormalizedNForQuaternion(quaternion) * dw;
-  const Vec4 q_new = (quaternion + h * quaternion_rate).normalize();
-  Vector& q = state.updQ();
+  const Vec4 q_new = (quaternion + d.h * quaternion_rate).normalize();
+  Vector& q = d.state.updQ();
   for (int k = 0; k < 4; ++k) q[k0 + k] = q_new[k];
-  system.realize(state, Stage::Position);
+  system.realize(d.state, Stage::Position);
   Eigen::Matrix<double, 6, 1> shift;
-  transportMomentum(offset, u_free, &shift);
-  for (int k = 0; k < 3; ++k) momentum[shell_w + k] += shift[k];
-  state.updU() = u_free;
-  stepServos();
-  applyForces();
-  calcMomentumForce(momentum_force);
-  matter.multiplyBySystemJacobianTranspose(state, body_forces, generalized);
-  const int nu = generalized.size();
+  transportMomentum(d, offset, d.u_free, &shift);
+  for (int k = 0; k < 3; ++k) d.momentum[shell_w + k] += shift[k];
+  d.state.updU() = d.u_free;
+  stepServos(d);
+  applyForces(d);
+  calcMomentumForce(d, d.momentum_force);
+  matter.multiplyBySystemJacobianTranspose(d.state, d.body_forces, d.generalized);
+  const int nu = d.generalized.size();
   {
-    double* f = elements(generalized);
-    const double* mobility = elements(mobility_forces);
-    const double* coupling = elements(momentum_force);
-    for (int k = 0; k < nu; ++k) f[k] = h * (f[k] + mobility[k] + coupling[k]);
+    double* f = elements(d.generalized);
+    const double* mobility = elements(d.mobility_forces);
+    const double* coupling = elements(d.momentum_force);
+    for (int k = 0; k < nu; ++k) f[k] = d.h * (f[k] + mobility[k] + coupling[k]);
   }
-  matter.multiplyByMInv(state, generalized, u_star);
+  matter.multiplyByMInv(d.state, d.generalized, d.u_star);
   {
-    double* u = elements(u_star);
-    const double* free = elements(u_free);
+    double* u = elements(d.u_star);
+    const double* free = elements(d.u_free);
     for (int k = 0; k < nu; ++k) u[k] += free[k];
   }
-  solveImpulses();
-  state.updU() = u_star;
+  solveImpulses(d);
+  d.state.updU() = d.u_star;
   {
-    double* p = elements(momentum);
-    const double* f = elements(generalized);
-    const double* j = elements(impulse);
+    double* p = elements(d.momentum);
+    const double* f = elements(d.generalized);
+    const double* j = elements(d.impulse);
     for (int k = 0; k < nu; ++k) p[k] += f[k] + j[k];
   }
-  momentum_key.set(state, true);
-  checkFinite();
+  d.momentum_key.set(d.state, true);
+  checkFinite(d);
 }
 
 // The servo forces from the sliders' positions and speeds, held over the physics step.
-void Robot::Impl::stepServos() {
+void RobotModel::Impl::stepServos(RobotData& d) const {
   for (int i = 0; i < num_sliders; ++i) {
-    servo_force[i] = servos[i].step(targets[i], sliderQ(i), state.getU()[slider_u[i]]);
+    d.servo_force[i] = d.servos[i].step(d.targets[i], sliderQ(d, i), d.state.getU()[slider_u[i]]);
   }
 }
 
 void Robot::step() {
-  Impl& m = *impl_;
+  const RobotModel::Impl& model = impl_->model;
+  RobotData& d = impl_->data;
   // The time is kept here, not in the Simbody state: no force depends on it, and changing the state's time
   // would invalidate every cached stage, so that each step would realise its positions and velocities twice.
-  m.time = static_cast<double>(m.step_count + 1) * m.pp.dt;
-  m.h = m.pp.dt;
-  m.step_sweeps = 0;
-  m.step_converged = true;
-  if (m.pp.integrator == Integrator::Momentum) {
-    m.momentumStep();  // leaves the state at Stage::Position: observe() realises the velocities when asked
+  d.time = static_cast<double>(d.step_count + 1) * model.pp.dt;
+  d.h = model.pp.dt;
+  d.step_sweeps = 0;
+  d.step_converged = true;
+  if (model.pp.integrator == Integrator::Momentum) {
+    model.momentumStep(d);  // leaves the state at Stage::Position: observe() realises the velocities when asked
   } else {
-    m.stepServos();  // held over the whole physics step
+    model.stepServos(d);  // held over the whole physics step
     // The velocity scheme's explicit treatment of the velocity-dependent forces loses stability when the shell
     // turns by a sizeable angle per step (a fast pirouette pumped energy into a run at |w| ~ 40 rad/s, 0.4 rad
     // per 0.01-s step). Its step is therefore split so that no substep turns the shell by more than
     // physics.max_rotation_per_step. The split depends only on the state, so runs stay deterministic.
-    const double w = m.shell.getBodyAngularVelocity(m.state).norm();
-    const int substeps = std::clamp(static_cast<int>(std::ceil(w * m.pp.dt / m.pp.max_rotation_per_step)), 1, 1000);
-    m.h = m.pp.dt / substeps;
-    for (int k = 0; k < substeps; ++k) m.substep();
+    const double w = model.shell.getBodyAngularVelocity(d.state).norm();
+    const int substeps =
+        std::clamp(static_cast<int>(std::ceil(w * model.pp.dt / model.pp.max_rotation_per_step)), 1, 1000);
+    d.h = model.pp.dt / substeps;
+    for (int k = 0; k < substeps; ++k) model.substep(d);
   }
-  m.contact_state.solver_sweeps = m.step_sweeps;
-  m.contact_state.solver_converged = m.step_converged;
-  if (++m.step_count % 16 == 0) {
-    m.system.realize(m.state, Stage::Velocity);
-    const double e = m.system.calcKineticEnergy(m.state) + m.potentialEnergy();
-    if (!(e < m.pp.max_energy)) {
-      throw SimulationError(m.time, "energy",
-                            "simulation diverged at t = " + std::to_string(m.time) + " s: mechanical energy " +
+  d.contact_state.solver_sweeps = d.step_sweeps;
+  d.contact_state.solver_converged = d.step_converged;
+  if (++d.step_count % 16 == 0) {
+    model.system.realize(d.state, Stage::Velocity);
+    const double e = model.system.calcKineticEnergy(d.state) + model.potentialEnergy(d);
+    if (!(e < model.pp.max_energy)) {
+      throw SimulationError(d.time, "energy",
+                            "simulation diverged at t = " + std::to_string(d.time) + " s: mechanical energy " +
                                 std::to_string(e) +
-                                " J exceeds physics.max_energy = " + std::to_string(m.pp.max_energy) + " J");
+                                " J exceeds physics.max_energy = " + std::to_string(model.pp.max_energy) + " J");
     }
   }
 }
 
 void Robot::sensors(double* x) const {
-  const Rotation& R = impl_->shell.getBodyRotation(impl_->state);
-  const std::vector<int>& axes = impl_->def.sensor_axes;
+  const Rotation& R = impl_->model.shell.getBodyRotation(impl_->data.state);
+  const std::vector<int>& axes = impl_->model.def.sensor_axes;
   for (size_t i = 0; i < axes.size(); ++i) x[i] = R[2][axes[i]];
 }
 
-const ContactObservation& Robot::contact() const { return impl_->contact_state; }
+const ContactObservation& Robot::contact() const { return impl_->data.contact_state; }
 
 Observation Robot::observe() const {
-  const Impl& m = *impl_;
-  m.system.realize(m.state, Stage::Velocity);  // the cache is mutable; a no-op when already realised
+  const RobotModel::Impl& model = impl_->model;
+  const RobotData& d = impl_->data;
+  model.system.realize(d.state, Stage::Velocity);  // the cache is mutable; a no-op when already realised
   Observation o;
-  o.time = m.time;
-  const Transform& X = m.shell.getBodyTransform(m.state);
+  o.time = d.time;
+  const Transform& X = model.shell.getBodyTransform(d.state);
   const Quaternion quat = X.R().convertRotationToQuaternion();
-  const Vec3 v = m.shell.getBodyOriginVelocity(m.state);
-  const Vec3 w = m.shell.getBodyAngularVelocity(m.state);
+  const Vec3 v = model.shell.getBodyOriginVelocity(d.state);
+  const Vec3 w = model.shell.getBodyAngularVelocity(d.state);
   for (int k = 0; k < 3; ++k) {
     o.position[k] = X.p()[k];
     o.velocity[k] = v[k];
     o.omega[k] = w[k];
   }
   for (int k = 0; k < 4; ++k) o.quaternion[k] = quat[k];
-  for (int i = 0; i < m.num_sliders; ++i) o.sliders[i] = -m.sliderQ(i);  // shell minus mass
-  o.contact = m.contact_state;
-  o.kinetic_energy = m.system.calcKineticEnergy(m.state);
-  o.potential_energy = m.potentialEnergy();
+  for (int i = 0; i < model.num_sliders; ++i) o.sliders[i] = -model.sliderQ(d, i);  // shell minus mass
+  o.contact = d.contact_state;
+  o.kinetic_energy = model.system.calcKineticEnergy(d.state);
+  o.potential_energy = model.potentialEnergy(d);
   return o;
 }
 
@@ -1123,95 +1096,104 @@ RobotState RobotState::fromBytes(std::string_view bytes, const std::string& what
 }
 
 RobotState Robot::state() const {
-  const Impl& m = *impl_;
+  const RobotModel::Impl& model = impl_->model;
+  const RobotData& d = impl_->data;
   RobotState s;
-  s.robot = m.def.type;
-  const Vector& q = m.state.getQ();
-  const Vector& u = m.state.getU();
+  s.robot = model.def.type;
+  const Vector& q = d.state.getQ();
+  const Vector& u = d.state.getU();
   s.q.assign(q.size(), 0.0);
   for (int k = 0; k < q.size(); ++k) s.q[k] = q[k];
   s.u.assign(u.size(), 0.0);
   for (int k = 0; k < u.size(); ++k) s.u[k] = u[k];
-  for (const Servo& servo : m.servos) s.servos.push_back(servo.state());
-  s.targets = m.targets;
-  s.servo_force = m.servo_force;
-  s.momentum_valid = m.momentum_key.matches(m.state, true);
+  for (const Servo& servo : d.servos) s.servos.push_back(servo.state());
+  s.targets = d.targets;
+  s.servo_force = d.servo_force;
+  s.momentum_valid = d.momentum_key.matches(d.state, true);
   if (s.momentum_valid) {
-    s.momentum.assign(m.momentum.size(), 0.0);
-    for (int k = 0; k < m.momentum.size(); ++k) s.momentum[k] = m.momentum[k];
+    s.momentum.assign(d.momentum.size(), 0.0);
+    for (int k = 0; k < d.momentum.size(); ++k) s.momentum[k] = d.momentum[k];
   }
-  s.contact = m.contact_state;
-  s.step_count = m.step_count;
+  s.contact = d.contact_state;
+  s.step_count = d.step_count;
   return s;
 }
 
 void Robot::check(const RobotState& s) const {
-  const Impl& m = *impl_;
-  const int nq = m.state.getNQ(), nu = m.state.getNU();
+  const RobotModel::Impl& model = impl_->model;
+  const RobotData& d = impl_->data;
+  const int nq = d.state.getNQ(), nu = d.state.getNU();
   const auto refuse = [&](const std::string& why) {
-    throw UserError("a robot state of " + why + " cannot be restored into this " + m.def.type);
+    throw UserError("a robot state of " + why + " cannot be restored into this " + model.def.type);
   };
-  if (s.robot != m.def.type) refuse("a " + (s.robot.empty() ? std::string("nameless robot") : s.robot));
+  if (s.robot != model.def.type) refuse("a " + (s.robot.empty() ? std::string("nameless robot") : s.robot));
   if (static_cast<int>(s.q.size()) != nq || static_cast<int>(s.u.size()) != nu ||
-      static_cast<int>(s.servos.size()) != m.num_sliders ||
+      static_cast<int>(s.servos.size()) != model.num_sliders ||
       (s.momentum_valid && static_cast<int>(s.momentum.size()) != nu)) {
     refuse("another shape (" + std::to_string(s.q.size()) + " coordinates, " + std::to_string(s.u.size()) +
            " speeds, " + std::to_string(s.servos.size()) + " servos; this one has " + std::to_string(nq) + ", " +
-           std::to_string(nu) + ", " + std::to_string(m.num_sliders) + ")");
+           std::to_string(nu) + ", " + std::to_string(model.num_sliders) + ")");
   }
   if (s.step_count < 0) refuse("a negative step count");
 }
 
 void Robot::restore(const RobotState& s) {
   check(s);
-  Impl& m = *impl_;
-  const int nq = m.state.getNQ(), nu = m.state.getNU();
-  Vector& q = m.state.updQ();
+  const RobotModel::Impl& model = impl_->model;
+  RobotData& d = impl_->data;
+  const int nq = d.state.getNQ(), nu = d.state.getNU();
+  Vector& q = d.state.updQ();
   for (int k = 0; k < nq; ++k) q[k] = s.q[k];
-  Vector& u = m.state.updU();
+  Vector& u = d.state.updU();
   for (int k = 0; k < nu; ++k) u[k] = s.u[k];
-  for (int i = 0; i < m.num_sliders; ++i) m.servos[i].restore(s.servos[i]);
-  m.targets = s.targets;
-  m.servo_force = s.servo_force;
+  for (int i = 0; i < model.num_sliders; ++i) d.servos[i].restore(s.servos[i]);
+  d.targets = s.targets;
+  d.servo_force = s.servo_force;
   if (s.momentum_valid) {
-    for (int k = 0; k < nu; ++k) m.momentum[k] = s.momentum[k];
-    m.momentum_key.set(m.state, true);
+    for (int k = 0; k < nu; ++k) d.momentum[k] = s.momentum[k];
+    d.momentum_key.set(d.state, true);
   } else {
-    m.momentum_key.clear();
+    d.momentum_key.clear();
   }
-  m.contact_state = s.contact;
-  m.step_count = s.step_count;
-  m.time = static_cast<double>(m.step_count) * m.pp.dt;
-  m.system.realize(m.state, Stage::Velocity);
+  d.contact_state = s.contact;
+  d.step_count = s.step_count;
+  d.time = static_cast<double>(d.step_count) * model.pp.dt;
+  model.system.realize(d.state, Stage::Velocity);
 }
 
-double RobotProbe::stopPosition() const { return robot_.impl_->stop; }
+double RobotProbe::stopPosition() const { return robot_.impl_->model.stop; }
 
 void RobotProbe::setShellVelocity(const std::array<double, 3>& v, const std::array<double, 3>& omega) {
-  Robot::Impl& m = *robot_.impl_;
-  m.shell.setUToFitAngularVelocity(m.state, Vec3(omega[0], omega[1], omega[2]));
-  m.carrier.setUToFitLinearVelocity(m.state, Vec3(v[0], v[1], v[2]));
-  m.system.realize(m.state, Stage::Velocity);
+  const auto& model = robot_.impl_->model;  // RobotModel::Impl, private to RobotModel
+  RobotData& d = robot_.impl_->data;
+  model.shell.setUToFitAngularVelocity(d.state, Vec3(omega[0], omega[1], omega[2]));
+  model.carrier.setUToFitLinearVelocity(d.state, Vec3(v[0], v[1], v[2]));
+  model.system.realize(d.state, Stage::Velocity);
 }
 
 void RobotProbe::setSliders(const std::vector<double>& q, const std::vector<double>& u) {
-  Robot::Impl& m = *robot_.impl_;
+  const auto& model = robot_.impl_->model;  // RobotModel::Impl, private to RobotModel
+  RobotData& d = robot_.impl_->data;
   // As Observation::sliders counts them: shell minus mass, Simbody's q and u with the opposite sign.
-  for (int i = 0; i < m.num_sliders && i < static_cast<int>(q.size()); ++i) m.sliders[i].setOneQ(m.state, 0, -q[i]);
-  for (int i = 0; i < m.num_sliders && i < static_cast<int>(u.size()); ++i) m.sliders[i].setOneU(m.state, 0, -u[i]);
-  m.system.realize(m.state, Stage::Velocity);
+  for (int i = 0; i < model.num_sliders && i < static_cast<int>(q.size()); ++i)
+    model.sliders[i].setOneQ(d.state, 0, -q[i]);
+  for (int i = 0; i < model.num_sliders && i < static_cast<int>(u.size()); ++i)
+    model.sliders[i].setOneU(d.state, 0, -u[i]);
+  model.system.realize(d.state, Stage::Velocity);
 }
 
 void RobotProbe::setShellPosition(const std::array<double, 3>& p) {
-  Robot::Impl& m = *robot_.impl_;
-  m.carrier.setQToFitTranslation(m.state, Vec3(p[0], p[1], p[2]));
-  m.system.realize(m.state, Stage::Velocity);
+  const auto& model = robot_.impl_->model;  // RobotModel::Impl, private to RobotModel
+  RobotData& d = robot_.impl_->data;
+  model.carrier.setQToFitTranslation(d.state, Vec3(p[0], p[1], p[2]));
+  model.system.realize(d.state, Stage::Velocity);
 }
 
 void RobotProbe::setShellOrientation(const std::array<double, 4>& q) {
-  Robot::Impl& m = *robot_.impl_;
-  m.shell.setQToFitRotation(m.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));
-  m.system.realize(m.state, Stage::Velocity);
+  const auto& model = robot_.impl_->model;  // RobotModel::Impl, private to RobotModel
+  RobotData& d = robot_.impl_->data;
+  model.shell.setQToFitRotation(d.state, Rotation(Quaternion(q[0], q[1], q[2], q[3])));
+  model.system.realize(d.state, Stage::Velocity);
 }
 
 }  // namespace gso::physics
