@@ -22,6 +22,15 @@ enum class ServoVariant {
                  // F = clip(kp (e + I + D), +-max_force).
 };
 
+// How the servo's integral takes the error over a physics step (docs/model.md §2, "The integral over the step").
+enum class IntegralRule {
+  // The error linear over the step, from the last position to this one under this step's target (the target is
+  // held between control steps): exact for it, second order in the step.
+  Linear,
+  // The error held at the step's end value over the step: the original's per-step law at dt 0.01, first order.
+  Held,
+};
+
 struct ServoParams {
   ServoVariant variant = ServoVariant::Pid2007April;
   double kp = 150.0;         // [N/m] proportional gain (pendular mass 1 kg x motorpowerfactor 150)
@@ -32,6 +41,7 @@ struct ServoParams {
   // [s] time constant of the leaky integral (Pid2006, Pid2007April). The original leaked by a factor
   // 0.05 per 0.01-s step: tau = -0.01 s / ln(0.95) = 0.19496 s, so that exp(-0.01 / tau) = 0.95.
   double integral_time = 0.19495725746223672;
+  IntegralRule integral_rule = IntegralRule::Linear;
   // [s] derivative time: D = kd de/dt (2007 laws), D = -kd v (Pid2006). The April code's KD = 10 per
   // 0.01-s step is 0.1 s: a damper of kp kd = 15 N s/m at any step.
   double kd = 0.1;

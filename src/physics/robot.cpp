@@ -1030,7 +1030,8 @@ std::string RobotState::toBytes() const {
   w.tag("servos");
   w.i64(static_cast<long long>(servos.size()));
   for (const ServoState& v : servos) {
-    for (const double x : {v.integral, v.last_error, v.last_target, v.derivative_target, v.ramp_rate, v.ramp_left})
+    for (const double x :
+         {v.integral, v.last_error, v.last_target, v.derivative_target, v.ramp_rate, v.ramp_left, v.last_position})
       w.f64(x);
     w.boolean(v.first);
   }
@@ -1069,7 +1070,8 @@ RobotState RobotState::fromBytes(std::string_view bytes, const std::string& what
   if (n < 0 || n > kMaxSliders) r.fail("a robot with " + std::to_string(n) + " servos");
   s.servos.resize(static_cast<size_t>(n));
   for (ServoState& v : s.servos) {
-    for (double* x : {&v.integral, &v.last_error, &v.last_target, &v.derivative_target, &v.ramp_rate, &v.ramp_left})
+    for (double* x : {&v.integral, &v.last_error, &v.last_target, &v.derivative_target, &v.ramp_rate, &v.ramp_left,
+                      &v.last_position})
       *x = r.f64();
     v.first = r.boolean();
   }

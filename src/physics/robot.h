@@ -65,7 +65,7 @@ struct Observation {
 // a value, copied, compared and written whole. Robot::state() takes it and Robot::restore() puts it back, so a run
 // can be checkpointed and branched; the steps after a restore are those after the state was taken, to the bit.
 struct RobotState {
-  static constexpr const char* kFormat = "gso-robot-state-1";
+  static constexpr const char* kFormat = "gso-robot-state-2";
   std::string robot;               // the definition's type, checked by restore()
   std::vector<double> q, u;        // Simbody's generalized coordinates and speeds (the shell, then the sliders)
   std::vector<ServoState> servos;  // one per slider

@@ -68,6 +68,10 @@ void registerSceneParams(ParamTable& t, SceneParams& p, const RobotTypes& robot_
             "integral gain: static gain of the leaky integral (pid_2006, pid_2007_04); rate [1/s] (pid_2007_07)");
   t.addReal("robot.servo.integral_time", &r.servo.integral_time, 1e-4, 1e4, "s",
             "leak time constant of the integral (pid_2006, pid_2007_04; the original's 0.05 per 0.01-s step)");
+  t.addChoice("robot.servo.integral_rule", &r.servo.integral_rule,
+              {{"linear", IntegralRule::Linear}, {"held", IntegralRule::Held}},
+              "how the integral takes the error over a physics step: linear from the last position (second order) or "
+              "held at its end value (the original's per-step law at dt 0.01, first order)");
   t.addReal("robot.servo.kd", &r.servo.kd, 0.0, 100.0, "s",
             "derivative time: D = kd de/dt (2007 laws), D = -kd v (pid_2006); the April code's 10 per step = 0.1 s");
   t.addReal("robot.servo.kick_time", &r.servo.kick_time, 0.0, 1.0, "s",

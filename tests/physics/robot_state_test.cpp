@@ -193,7 +193,7 @@ TEST(RobotState, AStateOfAnotherRobotOrOfNoRobotIsRefusedByName) {
   for (const auto& [damaged, message] : std::vector<std::pair<std::string, std::string>>{
            {bytes.substr(0, bytes.size() - 3), "cut short"},
            {bytes + "x", "1 bytes more than the state holds"},
-           {"gso-robot-state-0" + bytes.substr(17), "expected the field 'gso-robot-state-1'"},
+           {"gso-robot-state-0" + bytes.substr(17), "expected the field 'gso-robot-state-2'"},
            {std::string(), "cut short"}}) {
     try {
       RobotState::fromBytes(damaged, "'x.state'");

@@ -684,6 +684,30 @@ TEST(Sphere, CoastsWithoutLossOnTheSlippingContactWithFixedMasses) {
   }
 }
 
+// The servos' physical effect over the step: a Sphere rolling at 5 m/s with its masses held at the centre by the
+// April servo is slowed towards one speed by the servos' leaky integral (docs/model.md §2), which swings the masses
+// as the shell turns. With the integral's error linear over the step that speed is the same at any step; held at its
+// end value (the original's per-step law) it is 1.5 % slower at dt 0.01 than at 0.0025. Measured after 60 s from 5
+// m/s on the April-2007 contact (`build/bench/gso_bench_ode_check coast 1 physics.dt=DT
+// physics.contact.preset=foam_2007_04 robot.servo.integral_rule=RULE`): 2.5315 and 2.5287 m/s at dt 0.01 and 0.0025
+// linear, 2.4761 and 2.5146 held.
+TEST(Sphere, AServoHeldCoastKeepsItsSpeedAtAnyStep) {
+  const auto coast = [](IntegralRule rule, double dt) {
+    Config s = foamContact(dt);
+    s.robot.servo.integral_rule = rule;
+    Rng rng(1);
+    Robot r(s.robot, s.physics, rng);
+    RobotProbe(r).setShellVelocity({5.0, 0, 0}, {0, 10.0, 0});
+    run(r, 60.0, {0, 0, 0});
+    return norm3(r.observe().velocity);
+  };
+  const double linear = coast(IntegralRule::Linear, 0.01), linear_fine = coast(IntegralRule::Linear, 0.0025);
+  EXPECT_LT(linear, 4.0) << "the integral slows the coast";
+  EXPECT_NEAR(linear / linear_fine, 1.0, 2e-3) << linear << " and " << linear_fine << " m/s";
+  const double held = coast(IntegralRule::Held, 0.01), held_fine = coast(IntegralRule::Held, 0.0025);
+  EXPECT_LT(held / held_fine, 0.99) << held << " and " << held_fine << " m/s";
+}
+
 // The soft contact carries the 3.3-kg Sphere at weight / k = 3.40 cm below its radius at rest (ODE adds its
 // 1-mm surface layer: 3.50 cm), and the Sphere stays there; the rolling radius stays R, as the friction acts on
 // the material point straight under the centre (docs/model.md §3).

@@ -91,6 +91,45 @@ TEST(Servo, TheAprilLawAtTheReferenceStepIsTheOriginalPerStepLaw) {
   // The original: I += 0.05 (KI e - I) and D = 10 (e_k - e_{k-1}) per 0.01-s step.
   EXPECT_NEAR(-std::expm1(-0.01 / p.integral_time), 0.05, 1e-15);
   EXPECT_NEAR(p.kd / 0.01, 10.0, 1e-12);
+  // With the error held over the step, the integral is that recursion, step by step.
+  p.integral_rule = IntegralRule::Held;
+  Servo s(p, 0.01);
+  double integral = 0.0;
+  for (int k = 0; k < 50; ++k) {
+    const double position = 0.1 * std::sin(0.3 * k);
+    s.step(0.05, position, 0.0);
+    integral += 0.05 * (p.ki * (0.05 - position) - integral);
+    EXPECT_NEAR(s.state().integral, integral, 1e-15) << "step " << k;
+  }
+}
+
+// The leaky integral of an error that changes within the step: the slider swinging as A sin(w t) about a target 0
+// (w: a Sphere rolling at 4 m/s, 1.3 turns a second), against the exact solution of dI/dt = (ki e - I) / tau from
+// I(0) = 0. Taking the error linear over the step (the default) is second order in the step; holding it at the
+// step's end value, the original's per-step law, first order. Measured: at 1 s the linear rule errs by 2.3e-5, 5.7e-6
+// and 1.4e-6 m at dt 0.01, 0.005 and 0.0025, the held one by 1.35e-3, 6.8e-4 and 3.4e-4 m.
+TEST(Servo, TheIntegralIsSecondOrderInTheStep) {
+  const double amplitude = 0.1, w = 2 * M_PI * 1.3, t_end = 1.0;
+  const ServoParams defaults;
+  const double tau = defaults.integral_time, wt = w * tau;
+  const double exact = -defaults.ki * amplitude / (1 + wt * wt) *
+                       (std::sin(w * t_end) - wt * std::cos(w * t_end) + wt * std::exp(-t_end / tau));
+  const auto error = [&](IntegralRule rule, double dt) {
+    ServoParams p;
+    p.integral_rule = rule;
+    Servo s(p, dt);
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int k = 0; k <= steps; ++k) s.step(0.0, amplitude * std::sin(w * k * dt), 0.0);
+    return std::abs(s.state().integral - exact);
+  };
+  for (double dt : {0.01, 0.005}) {
+    const double linear = error(IntegralRule::Linear, dt), finer = error(IntegralRule::Linear, dt / 2);
+    EXPECT_GT(linear / finer, 3.5) << "dt " << dt << ": " << linear << " then " << finer;
+    EXPECT_LT(linear, 3e-5) << "dt " << dt;
+    const double held = error(IntegralRule::Held, dt), held_finer = error(IntegralRule::Held, dt / 2);
+    EXPECT_NEAR(held / held_finer, 2.0, 0.1) << "dt " << dt;
+    EXPECT_GT(held, 50 * linear) << "dt " << dt;
+  }
 }
 
 TEST(Servo, DisabledGivesNoForce) {
