@@ -626,13 +626,21 @@ Options campaignOptions(const py::object& scene, const py::object& set, const py
   return o;
 }
 
-py::dict batchResult(const gso::campaign::BatchResult& r) {
-  py::dict d;
-  d["complete"] = r.complete;
-  d["failed"] = r.failed;
-  d["kept"] = r.skipped_existing;
-  d["summarised"] = r.summarised;
-  return d;
+// What `gso batch` and `gso sweep` end with a non-zero status for, raised: runs another gso process holds (gso.Error:
+// their tables are left to it or to gso merge) and runs that diverged (gso.DivergedError: the tables are written,
+// each such run has its error.json).
+void raiseUnfinished(const char* what, const std::string& out, long long busy, long long failed) {
+  const std::string dir = gso::quoteValue(out);
+  if (busy > 0) {
+    throw gso::UserError(
+        fmt::format("gso.{}: {} runs of {} are being run by another gso process; open it once that "
+                    "one is done (or gso merge {})",
+                    what, busy, dir, dir));
+  }
+  if (failed > 0) {
+    throw Diverged(fmt::format("gso.{}: {} runs of {} diverged (each has its error.json; the tables are written)", what,
+                               failed, dir));
+  }
 }
 
 }  // namespace
@@ -749,8 +757,8 @@ PYBIND11_MODULE(_gso, m) {
       py::arg("dir"));
   m.def("metrics", [] {
     std::vector<std::tuple<std::string, std::string, std::string>> out;
-    for (int i = 0; i <= static_cast<int>(gso::store::Metric::ReversalIntervalCv); ++i) {
-      const gso::store::MetricInfo& info = gso::store::metricInfo(static_cast<gso::store::Metric>(i));
+    for (const gso::store::Metric metric : gso::store::allMetrics()) {
+      const gso::store::MetricInfo& info = gso::store::metricInfo(metric);
       out.emplace_back(info.name, info.unit, info.meaning);
     }
     return out;
@@ -767,7 +775,7 @@ PYBIND11_MODULE(_gso, m) {
           py::gil_scoped_release release;
           r = gso::campaign::runBatch(o);
         }
-        return batchResult(r);
+        raiseUnfinished("batch", o.out_dir, r.busy, r.failed);
       },
       py::arg("scene"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("set"), py::arg("out"));
   m.def(
@@ -782,13 +790,7 @@ PYBIND11_MODULE(_gso, m) {
           py::gil_scoped_release release;
           r = gso::campaign::runSweep(o);
         }
-        py::dict d;
-        d["cells"] = r.cells;
-        d["complete"] = r.complete;
-        d["failed"] = r.failed;
-        d["kept"] = r.kept;
-        d["summarised"] = r.summarised;
-        return d;
+        raiseUnfinished("sweep", o.out_dir, r.busy, r.failed);
       },
       py::arg("scene"), py::arg("grid"), py::arg("runs"), py::arg("seed0"), py::arg("jobs"), py::arg("set"),
       py::arg("out"));

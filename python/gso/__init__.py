@@ -331,7 +331,9 @@ def batch(
     set: Optional[Mapping[str, object]] = None,
 ) -> Batch:
     """Runs ``gso batch SCENE --runs N --seed0 S --jobs J --out OUT``; resumes as it does. runs, seed0 and jobs are
-    ints (or numpy integers): a float is refused, even 2.0."""
+    ints (or numpy integers): a float is refused, even 2.0. Where the command line exits non-zero this raises: gso.Error
+    when runs are being run by another gso process, gso.DivergedError when runs diverged (the tables are written;
+    open_batch(out) reads them)."""
     _gso.batch(scene, runs, seed0, jobs, set, out)
     return open_batch(out)
 
@@ -348,6 +350,6 @@ def sweep(
 ) -> Sweep:
     """Runs ``gso sweep SCENE --grid K=V1,V2 ... --runs N --out OUT``; the cells are the grid's product. Each grid
     value is one value (as set= takes it, then a plain number or word as --grid wants it): 'a,b' is refused, not
-    split."""
+    split. Raises as batch() does for runs another process holds and for diverged runs."""
     _gso.sweep(scene, grid, runs, seed0, jobs, set, out)
     return open_sweep(out)

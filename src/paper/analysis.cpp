@@ -16,6 +16,7 @@
 #include "store/json_file.h"
 #include "store/metrics.h"
 #include "store/run_dirs.h"
+#include "store/stats.h"
 
 namespace gso::paper {
 
@@ -205,8 +206,7 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
   }
   a.phi_range = phi_max >= phi_min ? phi_max - phi_min : 0.0;
   a.phi_full_turn = a.phi_range >= 2 * M_PI;
-  std::sort(residual.begin(), residual.end());
-  a.residual_median = residual.empty() ? 0.0 : residual[residual.size() / 2];
+  a.residual_median = store::median(std::move(residual));  // NaN when C never had a rotational part
   return a;
 }
 

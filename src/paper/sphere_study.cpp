@@ -95,14 +95,6 @@ std::vector<double> column(const Group& g, double RunMeasures::*field) {
   return v;
 }
 
-// The median, with a run that never rolled counted at its duration (so it is an upper bound on the start).
-double median(std::vector<double> v) {
-  if (v.empty()) return std::nan("");
-  std::sort(v.begin(), v.end());
-  const size_t n = v.size();
-  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 std::string number(double v) { return std::isfinite(v) ? fmt::format("{}", v) : ""; }
 
 // A guided group's target: mean |v| for speed_*, mean |w_z| for spin_*; nullptr for the unguided ones.
@@ -173,7 +165,7 @@ long long writeSphereStudyTables(const std::string& dir) {
                      number(store::describe(column(g, &RunMeasures::airborne_fraction)).mean),
                      number(store::describe(column(g, &RunMeasures::mean_slip_power)).mean),
                      number(store::describe(column(g, &RunMeasures::spin_fraction)).mean),
-                     number(median(column(g, &RunMeasures::first_rolling_s))), never);
+                     number(store::median(column(g, &RunMeasures::first_rolling_s))), never);
     }
   }
   writeFileAtomically((fs::path(dir) / "sphere_runs.csv").string(), fmt::to_string(runs_csv));

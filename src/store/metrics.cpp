@@ -87,6 +87,15 @@ std::optional<Metric> metricNamed(std::string_view name) {
   return std::nullopt;
 }
 
+const std::vector<Metric>& allMetrics() {
+  static const std::vector<Metric> metrics = [] {
+    std::vector<Metric> all;
+    for (const MetricInfo& info : table()) all.push_back(metricInfo(info.metric).metric);
+    return all;
+  }();
+  return metrics;
+}
+
 const std::vector<Metric>& runSummaryMetrics() {
   static const std::vector<Metric> metrics{
       M::MeanSpeed,        M::StdSpeed,      M::MeanAbsOmegaZ,    M::StdAbsOmegaZ, M::Distance,

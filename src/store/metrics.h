@@ -54,6 +54,8 @@ inline const char* metricName(Metric m) { return metricInfo(m).name; }
 // The metric of that name, or nothing.
 std::optional<Metric> metricNamed(std::string_view name);
 
+// Every metric, in the table's (and the enum's) order: what `gso metrics` and Python's gso.metrics() list.
+const std::vector<Metric>& allMetrics();
 // meta.json's "summary", in the table's order.
 const std::vector<Metric>& runSummaryMetrics();
 // The columns of a batch's summary.csv and a sweep's runs.csv, after run, seed and status.

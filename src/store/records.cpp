@@ -89,10 +89,14 @@ double RunSummary::value(Metric m) const {
       return mean_solver_sweeps.value_or(std::nan(""));
     case Metric::SolverUnconverged:
       return solver_unconverged_fraction.value_or(std::nan(""));
-    default:
-      break;
+    case Metric::FirstSustainedRolling:
+    case Metric::SustainedReversalRate:
+    case Metric::PhiResidualMedian:
+    case Metric::PhiRange:
+    case Metric::ReversalIntervalCv:
+      break;  // a Barrel study's, of the trace (paper/analysis.h), not of a run's summary
   }
-  GSO_CHECK(false, "a metric of a run's summary");
+  GSO_CHECK(false, (std::string("the metric '") + metricName(m) + "' is not in a run's summary").c_str());
   return 0.0;
 }
 
@@ -173,6 +177,7 @@ Json RunRecord::toJson() const {
 
 RunRecord RunRecord::fromJson(const Json& j, const fs::path& file) {
   const Fields f(j, file, "the run's record");
+  f.format(kFormat);
   RunRecord r;
   const Fields scene(f.object("scene"), file, "the scene");
   r.scene_name = scene.string("name");
@@ -252,6 +257,15 @@ std::optional<Json> recordIn(const fs::path& file, std::string& problem) {
   }
 }
 
+// Why a record is not a run's (another format: a replay's meta.json, a batch's), or "".
+std::string notARunRecord(const Json& record) {
+  const Json format = record.value("format", Json());
+  if (format == RunRecord::kFormat) return "";
+  const std::string replay = format == "gso-replay-1" ? " (a replay's, which gso replay writes)" : "";
+  return fmt::format("its meta.json is not a run's record: format {}{}, not \"{}\"",
+                     format.is_null() ? "missing" : format.dump(), replay, RunRecord::kFormat);
+}
+
 RunCheck check(const fs::path& run_dir, const Json* params) {
   RunCheck c;
   const fs::path meta_file = run_dir / RunRecord::kCompleteFile;
@@ -261,6 +275,9 @@ RunCheck check(const fs::path& run_dir, const Json* params) {
     c.had_complete_record = true;
     if (!meta) {
       c.reason = std::move(problem);
+    } else if (std::string p = notARunRecord(*meta); !p.empty()) {
+      c.reason = std::move(p);
+      c.not_a_run = true;
     } else if (meta->value("status", Json()) != "complete") {
       c.reason = fmt::format("its meta.json is damaged: status {}, not \"complete\"",
                              meta->value("status", Json()).is_null() ? "missing" : meta->at("status").dump());
@@ -315,6 +332,7 @@ RunRecord completeRecord(RunCheck c, const fs::path& run_dir) {
     throw UserError(fmt::format("'{}' holds a run that diverged at t = {} s ({}), not a complete run", run_dir.string(),
                                 c.record->time, c.record->error));
   }
+  if (c.not_a_run) throw UserError(fmt::format("'{}' is not a run: {}", run_dir.string(), c.reason));
   throw UserError(fmt::format("'{}' holds no complete run: {}{}", run_dir.string(), c.reason,
                               c.had_complete_record ? "; run it again" : " (run it with gso run first)"));
 }

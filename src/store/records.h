@@ -117,6 +117,8 @@ struct RunCheck {
   std::string reason;               // when Missing
   // Only for Missing: there is a meta.json, but stale or damaged (a batch says why it runs the run again).
   bool had_complete_record = false;
+  // Only for Missing: its meta.json is another record than a run's (a replay's, say).
+  bool not_a_run = false;
 };
 RunCheck checkRunFiles(const std::filesystem::path& run_dir);
 // checkRunFiles, and the record's parameters must be `params` (what a batch or sweep should have run).

@@ -1,11 +1,19 @@
 #include "store/stats.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include <boost/math/distributions/students_t.hpp>
 
 namespace gso::store {
+
+double median(std::vector<double> x) {
+  if (x.empty()) return std::nan("");
+  std::sort(x.begin(), x.end());
+  const size_t n = x.size();
+  return n % 2 == 1 ? x[n / 2] : 0.5 * (x[n / 2 - 1] + x[n / 2]);
+}
 
 SampleStats describe(const std::vector<double>& x) {
   SampleStats s;

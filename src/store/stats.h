@@ -11,6 +11,8 @@ struct SampleStats {
   double std = 0.0;  // sample standard deviation (n - 1)
 };
 SampleStats describe(const std::vector<double>& x);
+// The median: the middle value, the mean of the two middle ones for an even count; NaN for none.
+double median(std::vector<double> x);
 
 struct Comparison {
   SampleStats a, b;                  // a: guided, b: unguided

@@ -595,6 +595,12 @@ TEST(Replay, ReproducesTheControllerColumnsOfTheRunThatRecordedIt) {
     ++compared;
   }
   EXPECT_GT(compared, 40) << "y, reward, C, h, A, b, S_D, xi, E, phi columns";
+
+  // A replay's directory is not a run: gso render says so at once, naming its record's format.
+  r = gso("render " + (d / "replay").string() + " --out " + (d / "replay.mp4").string());
+  EXPECT_NE(r.status, 0);
+  EXPECT_THAT(r.output, HasSubstr("is not a run: its meta.json is not a run's record: format \"gso-replay-1\""));
+  EXPECT_FALSE(fs::exists(d / "replay.mp4"));
 }
 
 TEST(Replay, RefusesBadSensorFiles) {

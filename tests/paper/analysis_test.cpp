@@ -100,6 +100,24 @@ TEST(Analysis, FindsTheBarrelsReversalsAtTheirTimesAtAnyRowRate) {
   }
 }
 
+// phi_residual is NaN while C has no rotational part; a run whose every row is NaN has no residual median (NaN, not
+// 0, which would mean a perfect rotation), and an even count's median is the mean of the two middle values.
+TEST(Analysis, TheResidualMedianIsNaNWithoutResidualsAndTheMiddleOfAnEvenCount) {
+  BarrelTrace trace;
+  for (int k = 0; k < 4; ++k) {
+    trace.t.push_back(0.02 * k);
+    for (auto* column :
+         {&trace.omega_x, &trace.omega_y, &trace.omega_z, &trace.quat_x, &trace.quat_y, &trace.quat_z, &trace.phi})
+      column->push_back(0.0);
+    trace.quat_w.push_back(1.0);
+    trace.phi_residual.push_back(std::nan(""));
+  }
+  const TraceTiming timing;  // 0.02 s a row
+  EXPECT_TRUE(std::isnan(analyseBarrel(trace, timing).residual_median));
+  trace.phi_residual = {0.4, 0.1, 0.3, 0.2};
+  EXPECT_DOUBLE_EQ(analyseBarrel(trace, timing).residual_median, 0.25);
+}
+
 // A made-up roll rate, sampled at 5 rows per second, as phases of (end time, rate).
 std::vector<double> piecewise(const std::vector<std::pair<double, double>>& pieces, std::vector<double>& t) {
   std::vector<double> v;

@@ -103,6 +103,20 @@ def test_a_diverged_run_raises_with_its_error_json(tmp_path):
     assert isinstance(e.value, gso.Error)
 
 
+def test_a_batch_or_sweep_with_diverged_runs_raises_as_the_command_line_exits(tmp_path):
+    # gso batch and gso sweep exit 3 when runs diverged; gso.batch and gso.sweep raise, after writing the tables.
+    with pytest.raises(gso.DivergedError, match="2 runs of .* diverged") as e:
+        gso.batch(SINE, runs=2, set={"duration": "2s", "physics.max_energy": 1}, out=str(tmp_path / "b"))
+    assert isinstance(e.value, gso.Error)
+    assert (tmp_path / "b" / "summary.csv").exists()
+    assert json.loads((tmp_path / "b" / "run-001" / "error.json").read_text())["status"] == "diverged"
+    with pytest.raises(gso.DivergedError, match="2 runs of .* diverged"):
+        gso.sweep(SINE, grid={"physics.max_energy": [1]}, runs=2, set={"duration": "2s"}, out=str(tmp_path / "s"))
+    assert (tmp_path / "s" / "cells.csv").exists()
+    # Runs that do not diverge return the study.
+    assert len(gso.batch(SINE, runs=1, set={"duration": "1s"}, out=str(tmp_path / "ok")).runs) == 1
+
+
 def test_a_damaged_record_raises_what_the_readers_say(tmp_path):
     gso.run(SINE, duration="1s", out=str(tmp_path / "run"))
     meta = tmp_path / "run" / "meta.json"

@@ -1,5 +1,6 @@
 #include "store/records.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -54,11 +55,14 @@ RunRecord completeRun() {
   return r;
 }
 
-// Every metric is in the table once, in the enum's order, under a name that finds it again.
+// Every metric is in the table once, in the enum's order, under a name that finds it again; allMetrics() lists
+// them all (what gso.metrics() and `gso metrics` print), and every list of metrics draws on it.
 TEST(Metrics, TheTableNamesEachMetricOnce) {
   std::set<std::string> names;
-  for (int i = 0; i <= static_cast<int>(Metric::ReversalIntervalCv); ++i) {
-    const Metric m = static_cast<Metric>(i);
+  const std::vector<Metric>& all = allMetrics();
+  for (size_t i = 0; i < all.size(); ++i) {
+    const Metric m = all[i];
+    EXPECT_EQ(static_cast<size_t>(m), i) << "in the enum's order";
     const MetricInfo& info = metricInfo(m);
     EXPECT_EQ(info.metric, m);
     EXPECT_TRUE(names.insert(info.name).second) << info.name;
@@ -67,6 +71,12 @@ TEST(Metrics, TheTableNamesEachMetricOnce) {
     EXPECT_FALSE(std::string(info.label).empty()) << info.name;
     EXPECT_FALSE(info.meaning.empty()) << info.name;
   }
+  EXPECT_EQ(all.back(), Metric::ReversalIntervalCv) << "the enum's last";
+  for (const auto* list : {&runSummaryMetrics(), &batchCsvMetrics(), &batchStatisticMetrics(), &barrelMetrics()}) {
+    for (const Metric m : *list) EXPECT_NE(std::find(all.begin(), all.end(), m), all.end()) << metricName(m);
+  }
+  const std::string listing = metricsTable(false);
+  EXPECT_EQ(std::count(listing.begin(), listing.end(), '\n'), static_cast<long>(all.size()));
   EXPECT_FALSE(metricNamed("mean_sped").has_value());
   EXPECT_EQ(metricNames(batchStatisticMetrics()), "mean_speed, mean_abs_omega_z, distance");
   // No name holds a window the parameters may change: the counting window is BarrelRule::counting_s.

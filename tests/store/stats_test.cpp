@@ -21,6 +21,12 @@ TEST(Stats, WelchMatchesAWorkedExample) {
   EXPECT_GT(c.g_high, c.hedges_g);
 }
 
+TEST(Stats, TheMedianOfAnEvenCountIsTheMeanOfItsMiddleTwo) {
+  EXPECT_DOUBLE_EQ(median({3.0, 1.0, 2.0}), 2.0);
+  EXPECT_DOUBLE_EQ(median({4.0, 1.0, 3.0, 2.0}), 2.5);
+  EXPECT_TRUE(std::isnan(median({})));
+}
+
 TEST(Stats, DescribeUsesTheSampleStd) {
   const SampleStats s = describe({1.0, 2.0, 3.0, 4.0});
   EXPECT_EQ(s.n, 4);
