@@ -8,7 +8,8 @@
 
 # The interface's fingerprint (cmake/video_interface.cmake), regenerated whenever one of its headers changes.
 set(gso_video_interface_headers video_api.h frame_renderer.h video_writer.h image.h overlay_data.h render_params.h)
-set(gso_video_interface_files ${PROJECT_SOURCE_DIR}/src/core/scene_description.h)
+# core/error.h too: the module throws its exceptions across the boundary (UserError from a refused setting).
+set(gso_video_interface_files ${PROJECT_SOURCE_DIR}/src/core/scene_description.h ${PROJECT_SOURCE_DIR}/src/core/error.h)
 foreach(h ${gso_video_interface_headers})
   list(APPEND gso_video_interface_files ${CMAKE_CURRENT_SOURCE_DIR}/${h})
 endforeach()

@@ -213,8 +213,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const std::string controller_name = names["controller"]["type"].get<std::string>();
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), static_cast<double>(frames), "frames");
   render::TrailPoints trail;
-  const char* sensor_names[] = {"x_1", "x_2", "x_3"};
-  const std::array<std::array<uint8_t, 3>, 3> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
+  // One colour per sensor: sized by physics::kMaxSensors, so that a robot with more sensors fails to compile here
+  // rather than reading past the palette.
+  const std::array<std::array<uint8_t, 3>, physics::kMaxSensors> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
   const size_t max_points = 400;
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;
@@ -237,9 +238,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
         (1 - a) * rec.qy[row] + a * sign * rec.qy[next], (1 - a) * rec.qz[row] + a * sign * rec.qz[next]};
     const double qn = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (int i = 0; i < 4; ++i) pose.q[i] = q[i] / qn;
-    double slider[3] = {0, 0, 0};
+    std::array<double, physics::kMaxSliders> slider{};
     for (int i = 0; i < sliders; ++i) slider[i] = lerp(rec.slider[i]);
-    const SceneDescription scene_now = physics::describe(robot, pose, slider, t);
+    const SceneDescription scene_now = physics::describe(robot, pose, slider.data(), t);
 
     trail.clear();
     if (rp.trail) {
@@ -276,7 +277,8 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
       sensors.y_max = 1.0;
       sensors.series.resize(static_cast<size_t>(robot.numSensors()));
       for (int i = 0; i < robot.numSensors(); ++i) {
-        fillSeries(sensors.series[i], sensor_names[i], colors[i], rec.t, rec.x[i], first, row, max_points);
+        fillSeries(sensors.series[i], fmt::format("x_{}", i + 1).c_str(), colors.at(static_cast<size_t>(i)), rec.t,
+                   rec.x[i], first, row, max_points);
       }
       if (rec.has_phi) {
         render::Chart& phi = od.charts[1];
