@@ -11,8 +11,8 @@ find_package(pybind11 CONFIG REQUIRED)
 include(GNUInstallDirs)
 pybind11_add_module(gso_python MODULE bindings.cpp)
 set_target_properties(gso_python PROPERTIES OUTPUT_NAME _gso LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/python/gso)
-target_link_libraries(gso_python PRIVATE gso_paper gso_campaign gso_run gso_physics gso_render_api gso_store gso_scene
-                                         gso_core)
+target_link_libraries(gso_python PRIVATE gso_paper gso_campaign gso_run gso_control gso_physics gso_render_api gso_store
+                                         gso_scene gso_core)
 add_dependencies(gso_python gso_video)  # Simulation.render() loads it
 file(GLOB gso_python_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/gso/*.py)
 foreach(f ${gso_python_sources})

@@ -22,6 +22,7 @@
 
 #include "campaign/batch.h"
 #include "campaign/sweep.h"
+#include "control/noise.h"
 #include "core/error.h"
 #include "core/quote.h"
 #include "core/rng.h"
@@ -476,6 +477,11 @@ class Simulation {
   }
 
   long long seed() const { return scene_->params.seed; }
+  // What every seen sensor stays within, +- this: the sensor's own bound and the scene's noise's.
+  double seenSensorBound() const {
+    const gso::control::NoiseParams& n = scene_->params.noise;
+    return gso::physics::kSensorBound + gso::control::ColoredUniformNoise::bound(n.strength, n.tau);
+  }
   int numSensors() const { return session_->numSensors(); }
   int numMotors() const { return session_->numMotors(); }
   bool done() const { return !session_ || session_->done(); }
@@ -703,6 +709,7 @@ PYBIND11_MODULE(_gso, m) {
            py::arg("parent"))
       .def_property_readonly("seed", &Simulation::seed)
       .def_property_readonly("num_sensors", &Simulation::numSensors)
+      .def_property_readonly("seen_sensor_bound", &Simulation::seenSensorBound)
       .def_property_readonly("num_motors", &Simulation::numMotors)
       .def_property_readonly("done", &Simulation::done)
       .def_property_readonly("dir", &Simulation::dir)

@@ -241,6 +241,12 @@ class Simulation:
         return self._sim.num_motors
 
     @property
+    def seen_sensor_bound(self) -> float:
+        """What every sensor the controller sees stays within, +- this: 1 (a component of a unit axis) plus the
+        scene's noise bound, noise.strength / sqrt(noise.tau)."""
+        return self._sim.seen_sensor_bound
+
+    @property
     def done(self) -> bool:
         """Simulated to the scene's duration (or closed)."""
         return self._sim.done

@@ -3,7 +3,10 @@
 observation: the robot's sensors (what the paper's controller sees: with the scene's sensor noise), optionally
 followed by the observables (position, quaternion, velocity, angular velocity, slider positions); action: the
 motors in [-1, 1]; reward: the scene's reward at the step reached (speed or spin, as `reward.type` says; 0 for
-none); an episode ends by time (truncated) at the scene's duration, or when the run diverges (terminated).
+none); an episode ends by time (truncated) at the scene's duration, or when the run diverges (terminated). The
+observation space bounds the seen sensors by 1 plus the noise's bound (gso.Simulation.seen_sensor_bound) and the
+quaternion by 1. reset()'s info holds the time, the seed and the episode's run directory (also episode_dir); step()'s
+the time alone, the same for two episodes of one seed and one action sequence.
 `render_mode="rgb_array"` draws the current step with gso's off-screen renderer at the scene's video size.
 
 Every episode is recorded as a gso run (trace.csv and meta.json, "driver": "external") in `out` (a temporary
@@ -48,6 +51,7 @@ class RobotEnv(_Base):
         if render_mode == "rgb_array":
             _gso.load_video_module()  # gso.VideoError now, not at an episode's end, when it cannot be loaded
         self.episode = -1
+        self.episode_dir: Optional[str] = None  # the running (or last) episode's run directory
         self._sim: Optional[Simulation] = None
         self._ended: Optional[str] = None  # why the episode ended, for a step after it
         self._closed = False
@@ -62,6 +66,7 @@ class RobotEnv(_Base):
         try:
             probe = Simulation(scene, duration=duration, set=set, out=os.path.join(probe_dir, "probe"))
             self.num_sensors, self.num_motors, self._seed = probe.num_sensors, probe.num_motors, probe.seed
+            sensor_bound = probe.seen_sensor_bound
             self._sliders = len(probe.observe()["sliders"])
             probe.abort()
         finally:
@@ -76,10 +81,18 @@ class RobotEnv(_Base):
                 os.makedirs(self.out, exist_ok=True)
             except OSError as e:  # a file in its place, no permission: refused input, as gso run refuses it
                 raise Error(f"out '{given_out}': cannot be made a directory ({e.strerror})") from None
-        size = self.num_sensors + (3 + 4 + 3 + 3 + self._sliders if observables else 0)
+        # The bounds of each part of the observation: the seen sensors within the sensors' and the noise's bound, the
+        # quaternion's components within 1; the position, the velocities and the sliders (hit to round-off at their
+        # stops) unbounded.
+        high = [np.full(self.num_sensors, sensor_bound)]
+        if observables:
+            high += [np.full(3, np.inf), np.ones(4), np.full(3 + 3 + self._sliders, np.inf)]
+        self.observation_high = np.concatenate(high)
+        self.observation_low = -self.observation_high
+        size = len(self.observation_high)
         self.observation_shape, self.action_shape = (size,), (self.num_motors,)
         if spaces is not None:
-            self.observation_space = spaces.Box(-np.inf, np.inf, shape=(size,), dtype=np.float64)
+            self.observation_space = spaces.Box(self.observation_low, self.observation_high, dtype=np.float64)
             self.action_space = spaces.Box(-1.0, 1.0, shape=(self.num_motors,), dtype=np.float64)
 
     def _observation(self, o: dict) -> np.ndarray:
@@ -123,6 +136,7 @@ class RobotEnv(_Base):
     def _enter(self, sim: Simulation, seed: int) -> None:
         self._sim, self._seed, self._ended = sim, seed, None
         self.episode += 1
+        self.episode_dir = sim.dir
 
     def _pending(self):
         """reset()'s answer: the pending control step's observation and its info."""
@@ -177,7 +191,9 @@ class RobotEnv(_Base):
             self._sim, self._ended = None, "after the episode diverged"
             return np.zeros(self.observation_shape), 0.0, True, False, {"diverged": str(e)}
         o = self._sim.observe()  # once done, the state the run ends in
-        observation, reward, info = self._observation(o), float(o["reward"]), {"t": o["t"], "dir": self._sim.dir}
+        # The step's info is of the step alone, so that two episodes of one seed and one action sequence give the same
+        # (Gymnasium's determinism check); the episode's directory is reset()'s info and episode_dir.
+        observation, reward, info = self._observation(o), float(o["reward"]), {"t": o["t"]}
         if self._sim.done:  # the scene's duration: a time limit, not an end of the task
             try:
                 self._frame = self.render()

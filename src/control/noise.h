@@ -8,6 +8,7 @@
 // Sphere (s = 0.05, tau = 0.25): std 0.0218. Dec-2006 barrel (s = 0.03, tau = 0.05): std 0.0124.
 #pragma once
 
+#include <cmath>
 #include <string>
 #include <utility>
 #include <vector>
@@ -31,6 +32,9 @@ class ColoredUniformNoise {
   const std::vector<double>& state() const { return state_; }
   // The stationary standard deviation s / sqrt(3 (2 - tau)) of each channel.
   double stationaryStd() const;
+  // What |m_i| stays below at every step, for strength s and colour tau: s / sqrt(tau), the sum of sqrt(tau) s
+  // (1 - tau)^k over all steps, approached only by a run of draws at the bound.
+  static double bound(double strength, double tau) { return strength / std::sqrt(tau); }
   // The channels' values and the generator, for a run's checkpoint (core/state_io.h).
   void save(StateWriter& w) const {
     w.tag("noise");

@@ -29,6 +29,8 @@ using Rotation3 = std::array<double, 9>;
 // At most this many sliders (motors) and sensors per robot: every fixed-size array of them is this long.
 inline constexpr int kMaxSliders = 3;
 inline constexpr int kMaxSensors = 3;
+// |x_i| <= 1: each sensor is the world z-component of a unit body axis.
+inline constexpr double kSensorBound = 1.0;
 
 struct RobotDefinition {
   std::string type;  // the registered name

@@ -360,18 +360,36 @@ def test_the_environments_follow_the_gymnasium_api(tmp_path):
     assert frames[0].shape == (48, 64, 3) and frames[0].dtype == np.uint8 and frames[0].std() > 0
     b, *_ = episode(5)
     assert np.array_equal(a, b), "the same seed gives the same episode"
+    # Gymnasium's checks, made here: the observations in their bounds (the sensors within 1 + 0.05 / sqrt(0.25)),
+    # and one seed and one action sequence give the same observations, rewards, flags and infos.
+    assert np.all(env.observation_high == 1.1) and np.all(env.observation_low == -1.1)
+    assert np.all(a <= env.observation_high) and np.all(a >= env.observation_low) and np.abs(a).max() > 0.9
+
+    def steps(seed):
+        env.reset(seed=seed)
+        return [env.step([0.4, -0.2, 0.9]) for _ in range(5)]
+
+    first, second = steps(11), steps(11)
+    for one, other in zip(first, second):
+        assert np.array_equal(one[0], other[0]) and one[1:] == other[1:]
     c, _, _, _, info = episode(6)
     assert not np.array_equal(a, c), "another seed another episode (the sensor noise)"
-    run = gso.open_run(info["dir"])
+    assert info == {"t": pytest.approx(0.5)}, "a step's info is of the step alone"
+    run = gso.open_run(env.episode_dir)
     assert run.record["driver"] == "external" and run.provenance["seed"] == 6
     assert run.trace["y0"].max() == 1.0, "the action was clipped to [-1, 1]"
     env.close()
 
-    barrel = BarrelEnv(duration="0.2s", observables=True, out=str(tmp_path / "barrel"))
+    noise = {"noise.strength": 0.03, "noise.tau": 0.05}  # the Dec-2006 Barrel's
+    barrel = BarrelEnv(duration="0.2s", observables=True, set=noise, out=str(tmp_path / "barrel"))
     obs, reset_info = barrel.reset()
     assert obs.shape == (2 + 3 + 4 + 3 + 3 + 2,) and barrel.action_shape == (2,)
     obs, reward, terminated, truncated, info = barrel.step([0.5, -0.5])
     assert obs.shape == (17,) and not terminated and not truncated
+    # The sensors' bound follows the scene's noise, 0.03 / sqrt(0.05); the quaternion within 1, the rest unbounded.
+    assert barrel.observation_high[:2] == pytest.approx(1 + 0.03 / 0.05**0.5)
+    assert np.array_equal(barrel.observation_high[5:9], np.ones(4)) and np.all(np.isinf(barrel.observation_high[2:5]))
+    assert np.all(obs <= barrel.observation_high) and np.all(obs >= barrel.observation_low)
     barrel.close()  # an episode cut short is recorded as far as it went
     assert gso.open_run(reset_info["dir"]).summary["simulated_time"] == pytest.approx(0.02)
     # Besides the episodes only the run locks' directory (.locks, beside every run gso writes).
