@@ -71,7 +71,7 @@ endif()
 
 # Each module exposes only its own headers: its include root is a directory under build/include holding one
 # link, named after the module, to the module's source directory. A target sees a module's headers only by
-# linking it, so the dependency table of GUIDE.md is what CMake allows; tests/include_rules.sh checks the
+# linking it, so the dependency table of CONTRIBUTING.md is what CMake allows; tests/include_rules/check.sh checks the
 # rest (the third-party libraries each module may include).
 set(GSO_INCLUDE_ROOT ${CMAKE_BINARY_DIR}/include)
 function(gso_module_headers target module dir)

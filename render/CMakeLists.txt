@@ -1,5 +1,5 @@
 # render/: everything that turns a GL-free SceneDescription into pixels, overlays and video.
-# Never depends on Simbody or the controller (GUIDE.md, "Modules and who may include whom").
+# Never depends on Simbody or the controller (CONTRIBUTING.md, "Modules and who may include whom").
 #
 # Three targets. gso_render_api is what the program links: the interface (video_api.h and the plain types it
 # passes), the parameters' checks and the loader of the video module, without GL, OpenCV or FFmpeg. gso_render is

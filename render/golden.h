@@ -1,4 +1,4 @@
-// The renderer's side of the golden images (GUIDE.md habit 6): image comparison and PNG I/O. What the goldens
+// The renderer's side of the golden images (CONTRIBUTING.md, habit 6): image comparison and PNG I/O. What the goldens
 // draw is in golden_data.h; the robots in the golden scenes come from the physics module's robot descriptions
 // (src/run/golden_scenes.h, which also regenerates tests/golden/).
 #pragma once

@@ -1,4 +1,4 @@
-# One test executable per module; each test file mirrors a source file (GUIDE.md habit 7).
+# One test executable per module; each test file mirrors a source file (CONTRIBUTING.md, habit 7).
 # Every test carries one ctest label: LABEL (unit, physics or render) for the executable's tests, and `slow`
 # for those matched by the gtest filter SLOW (patterns joined by ':'), so `ctest -L unit` stays under a
 # minute. tests/install adds the label `install`.
@@ -33,7 +33,7 @@ add_subdirectory(app)
 add_subdirectory(fuzz)
 add_subdirectory(install)
 
-# The include rules of GUIDE.md on the real tree, and proof that the check catches a violation.
+# The include rules of CONTRIBUTING.md on the real tree, and proof that the check catches a violation.
 add_test(NAME include_rules COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${PROJECT_SOURCE_DIR})
 add_test(NAME include_rules_catch_a_violation
          COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/check.sh ${CMAKE_CURRENT_SOURCE_DIR}/include_rules/fixture)

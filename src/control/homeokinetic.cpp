@@ -488,9 +488,4 @@ void Homeokinetic::setB(const Eigen::VectorXd& b) {
   b_ = b;
 }
 
-void Homeokinetic::setS(const Eigen::MatrixXd& S) {
-  GSO_CHECK(S.rows() == S_.rows() && S.cols() == S_.cols(), "S must match the model's S term (n x n or n x 2n)");
-  S_ = S;
-}
-
 }  // namespace gso::control

@@ -80,7 +80,6 @@ class Homeokinetic final : public Controller {
   void setH(const Eigen::VectorXd& h);
   void setA(const Eigen::MatrixXd& A);
   void setB(const Eigen::VectorXd& b);
-  void setS(const Eigen::MatrixXd& S);
 
  private:
   void computeXi(const Eigen::Ref<const Eigen::VectorXd>& x_t, const Eigen::Ref<const Eigen::VectorXd>& y_prev,

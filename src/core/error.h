@@ -1,4 +1,4 @@
-// Error tiers (see GUIDE.md, habit 3):
+// Error tiers (CONTRIBUTING.md, habit 3):
 //  - GSO_CHECK: an internal invariant; failing it is a bug, so it aborts with file and line.
 //  - UserError: bad user input (scene file, flag, path); the message names file, field and value.
 //    The program's edge catches it, prints it and exits with status 2.

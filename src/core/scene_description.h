@@ -1,5 +1,5 @@
 // A GL-free description of what to draw at one instant: the physics fills it, the renderer draws it.
-// Neither side includes the other's headers (see GUIDE.md, "Modules and who may include whom").
+// Neither side includes the other's headers (CONTRIBUTING.md, "Modules and who may include whom").
 // World frame: z up, SI units.
 #pragma once
 

@@ -49,7 +49,7 @@ struct ServoParams {
   // was KD times the target's jump for one 0.01-s step, clipped at max_force. The derivative sees a target
   // jump as a ramp over kick_time, so that the kick has the same force and duration at any physics step (a
   // jump within one step would give a force ~ 1/dt, clipped ever harder as dt shrinks). 0.01 s: the original
-  // per-step kick at dt 0.01, to the bit; 0: the jump within one step at any dt (gso before this key).
+  // per-step kick at dt 0.01, to the bit; 0: the jump within one step at any dt.
   double kick_time = 0.01;
   bool enabled = true;
 };
@@ -101,7 +101,7 @@ enum class NormalContact {
   // The spring-damper integrated implicitly, as a compliant constraint in the same impulse solve as friction
   // and the stops (ODE's ERP/CFM form): stable at any step and stiffness, and its impulse bounds the friction.
   Implicit,
-  // The spring-damper's force at the start of the step, applied explicitly (gso before issue 9).
+  // The spring-damper's force at the start of the step, applied explicitly.
   Explicit,
   // The spring at the step's start depth, the damper implicit, as a compliant row of the same impulse solve:
   // symplectic Euler on the spring, so the step adds no damping of its own (the implicit row adds a damper of
@@ -131,7 +131,7 @@ enum class Integrator {
   // about it is exchanged between shell and masses exactly.
   Momentum,
   // Semi-implicit Euler on the velocities: u+ = u + h M(q)^-1 (f - c(q, u)) + impulses, q+ = q + h N(q) u+
-  // (gso before issue 9's integrator change). Loses spin in proportion to the step when the masses move.
+  // (ODE's form). Loses spin in proportion to the step when the masses move.
   Velocity,
 };
 

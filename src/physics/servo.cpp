@@ -30,13 +30,6 @@ double Servo::leakyIntegral(double e0, double e) const {
   return (1.0 - leak_) * s_.integral + ki_ * (w_end_ * e + w_start_ * e0);
 }
 
-void Servo::reset() {
-  s_.integral = 0.0;
-  s_.last_error = 0.0;
-  s_.first = true;
-  s_.ramp_left = 0.0;
-}
-
 bool ServoState::operator==(const ServoState& o) const {
   return integral == o.integral && last_error == o.last_error && first == o.first && last_target == o.last_target &&
          derivative_target == o.derivative_target && ramp_rate == o.ramp_rate && ramp_left == o.ramp_left &&

@@ -29,7 +29,6 @@ class Servo {
   Servo(const ServoParams& params, double dt);
   // Force [N] along the slider for target and current position [m] and velocity [m/s].
   double step(double target, double position, double velocity);
-  void reset();
   const ServoState& state() const { return s_; }
   void restore(const ServoState& s) { s_ = s; }
 

@@ -149,7 +149,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"", "--seed -1", "--seed: key 'seed' = -1 is out of range"},
         BadInput{"", "--duration 5x", "--duration: key 'duration'"},
         BadInput{"", "--bogus", "The following argument was not expected: --bogus"},
-        // Issue 12: input that used to be misread or to escape the output directory.
+        // Input that used to be misread or to escape the output directory.
         BadInput{"", "--set name=../../escaped", "key 'name' = '../../escaped' is not a plain name"},
         BadInput{"", "--set name=..", "key 'name' = '..' is not a plain name"},
         BadInput{"name: caf\xE9\n", "", "key 'name' is not valid UTF-8 text"},
@@ -157,7 +157,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadInput{"", "--duration ''", "--duration: key 'duration' expects a duration"},
         BadInput{"", "--set \"$(printf 'duration=1\\n---\\n2')\"", "holds 2 YAML documents, expects one"},
         BadInput{"robot:\n  type: sphere\n  range: 0.45\n", "", "scene.yaml:3: robot.range x robot.stop_factor"},
-        // Issue 32, items 11 and 15: DEL and a C1 control named a directory; a byte order mark in a key was not shown.
+        // DEL and a C1 control named a directory; a byte order mark in a key was not shown.
         BadInput{"name: \"a\\x7fb\"\n", "", "key 'name' = 'a\\x7fb' is not a plain name"},
         BadInput{"name: \"a\\u0085b\"\n", "", "key 'name' = 'a\\u0085b' is not a plain name"},
         BadInput{"physics:\n  \xEF\xBB\xBF"
@@ -198,7 +198,7 @@ TEST(Cli, AFigureOfDamagedRunsSaysWhatIsWrong) {
   EXPECT_FALSE(fs::exists(d / "f2.png"));
 }
 
-// Issue 25, items 3 and 4: every figure reads its traces through one checked reader, so Figs. 2, 3 and 4 refuse
+// Every figure reads its traces through one checked reader, so Figs. 2, 3 and 4 refuse
 // the same damage with the same message, file and line (Fig. 3 drew a header-only trace as a missing curve, Fig. 2
 // drew a nan time), and nothing of the figure is left (BASE.gp stood alone when gnuplot failed).
 TEST(Cli, EveryFigureRefusesTheSameDamagedTraces) {
@@ -254,7 +254,7 @@ TEST(Cli, EveryFigureRefusesTheSameDamagedTraces) {
   }
 }
 
-// --out names the figure's files: a directory would give hidden DIR/.png, .svg, .pdf and .gp (issue 25, item 5).
+// --out names the figure's files: a directory would give hidden DIR/.png, .svg, .pdf and .gp.
 TEST(Cli, AFigureOutThatNamesADirectoryIsRefused) {
   const fs::path d = tempDir("figure_out_dir");
   fs::create_directories(d / "figs");
@@ -268,8 +268,8 @@ TEST(Cli, AFigureOutThatNamesADirectoryIsRefused) {
   EXPECT_TRUE(fs::is_empty(d / "figs"));
 }
 
-// Issue 25, item 6: `gso run --video` checks every video.* setting before it simulates (it exited 2 after the
-// run, leaving trace.csv and meta.json under their final names).
+// `gso run --video` checks every video.* setting before it simulates, not after the run, which would leave
+// trace.csv and meta.json under their final names.
 TEST(Cli, RunVideoRefusesBadVideoSettingsBeforeSimulating) {
   const fs::path d = tempDir("video_settings");
   for (const auto& [set, message] : std::vector<std::pair<std::string, std::string>>{
@@ -286,7 +286,7 @@ TEST(Cli, RunVideoRefusesBadVideoSettingsBeforeSimulating) {
   }
 }
 
-// Issue 25, item 7: two different batches started at once into one directory: one runs, the other is refused at
+// Two different batches started at once into one directory: one runs, the other is refused at
 // once (both ran, splitting the runs between them). Whichever wins, every run is of one scene.
 TEST(Cli, TwoBatchesStartedTogetherNeverBothRun) {
   const fs::path d = tempDir("two_batches");
@@ -381,7 +381,7 @@ TEST(Cli, TwoRunsIntoOneDirectoryNeverBothRun) {
   EXPECT_TRUE(fs::exists(d / "ro" / "c" / ".lock"));
 }
 
-// Issue 25, item 8: messages name what was given, whole but at most about 80 characters of it, and say what is
+// Messages name what was given, whole but at most about 80 characters of it, and say what is
 // wrong with it.
 TEST(Cli, MessagesNameWhatWasGivenInFewWords) {
   const fs::path d = tempDir("messages");
@@ -413,7 +413,7 @@ TEST(Cli, MessagesNameWhatWasGivenInFewWords) {
   EXPECT_LT(r.output.size(), 400u);
 }
 
-// Issue 32, item 15: a --out holding a newline was printed raw (a line break in the report line), and gso merge of a
+// A --out holding a newline was printed raw (a line break in the report line), and gso merge of a
 // batch.json holding runs 0 named a --runs flag merge does not have.
 TEST(Cli, ReportLinesEscapePathsAndRecordsAreNamedByTheirFields) {
   const fs::path d = tempDir("messages_paths");
@@ -442,7 +442,7 @@ TEST(Cli, NumbersOutOfReasonAreRefusedNotClampedOrIgnored) {
            {"reproduce --barrel-duration nan --no-video", "--barrel-duration 'nan' is not a number above 0"},
            {"reproduce --runs -3 --no-video", "--runs '-3' is not an integer from 2 to 10000"},
            {"reproduce --runs 0 --no-video", "--runs '0' is not an integer from 2 to 10000"},
-           // Issue 25, item 2: the text as typed, never a clamped or shifted number.
+           // The text as typed, never a clamped or shifted number.
            {"batch sphere_sine --runs 99999999999999999999",
             "--runs '99999999999999999999' is not an integer from 1 to 1000000"},
            {"batch sphere_sine --runs 2000000", "--runs '2000000' is not an integer from 1 to 1000000"},
@@ -715,7 +715,7 @@ TEST(Video, ATraceThatStartsLateIsFilmedFromItsFirstRow) {
 
 // A trace edited by hand or damaged: gso render says which row is wrong, and films nothing.
 // A trace that is not the one its meta.json records (cut short, a row dropped, another run's) is refused before a
-// frame is drawn: the one check of a run's files against its record (store::checkRunFiles). Issue 32, item 4.
+// frame is drawn: the one check of a run's files against its record (store::checkRunFiles).
 TEST(Video, RenderRefusesATraceItsRecordDoesNotVouchFor) {
   const fs::path d = tempDir("render_record");
   ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 2s --out " + (d / "run").string()).status, 0);
@@ -934,7 +934,7 @@ TEST(Video, BadInputIsRefused) {
 }
 
 // gso render --out that is not an MP4 file (another extension, the run's own trace, a directory) is refused input
-// naming --out, before the video module is loaded: no FFmpeg message, no file. Issue 32, item 12.
+// naming --out, before the video module is loaded: no FFmpeg message, no file.
 TEST(Video, RenderRefusesAnOutThatIsNotAnMp4File) {
   const fs::path d = tempDir("video_out");
   ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 1s --out " + (d / "run").string()).status, 0);
@@ -959,7 +959,7 @@ TEST(Video, RenderRefusesAnOutThatIsNotAnMp4File) {
 
 // A render stopped by SIGTERM or SIGINT removes its partial file and exits 128 + the signal; one killed (SIGKILL,
 // which cannot be caught) leaves only video.mp4.tmp, which the next gso run into the directory removes and names.
-// Issue 32, item 5: a stopped render left video.partial.mp4, kept without a word.
+// A stopped render left video.partial.mp4, kept without a word.
 TEST(Video, AStoppedRenderLeavesNoPartialVideo) {
   const fs::path d = tempDir("video_stopped");
   ASSERT_EQ(gso("run " + kScenes + "sphere_sine.yaml --duration 60s --out " + (d / "run").string()).status, 0);
@@ -1264,8 +1264,8 @@ TEST(Failure, AFullDiskIsReportedAndLeavesNoFinalFile) {
 // Where the limit bites depends on the C library's arenas, so a range of limits is tried (about 225 MB for 8 jobs
 // here, since gso maps no video libraries for a batch).
 // A batch killed (SIGKILL) in the middle of a run that writes checkpoints continues the run from its last one, and
-// the run's trace and the batch's summaries are those of the batch never killed, to the byte. Issue 33, item 1: a
-// 60-minute run killed at minute 59 restarted from t = 0.
+// the run's trace and the batch's summaries are those of the batch never killed, to the byte: a 60-minute run
+// killed at minute 59 does not start again from t = 0.
 TEST(Failure, AKilledRunContinuesFromItsCheckpointToTheSameBytes) {
   const fs::path d = tempDir("checkpoint_kill");
   const std::string batch =

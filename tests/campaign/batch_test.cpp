@@ -492,7 +492,7 @@ TEST(Batch, ARunWhoseSummaryWasEditedLaterIsRunAgain) {
 }
 
 // A meta.json that is not JSON any more (cut short, as a full disk leaves one) is named as damaged, by resume and by
-// merge, and the run is run again; it was taken for a run never finished, unnamed. Issue 32, item 14.
+// merge, and the run is run again; it was taken for a run never finished, unnamed.
 TEST(Batch, ARunWhoseMetaJsonIsDamagedIsNamedAndRunAgain) {
   const fs::path d = tempDir("damaged_meta");
   const std::string scene = writeScene(d, kShortScene);
@@ -513,7 +513,7 @@ TEST(Batch, ARunWhoseMetaJsonIsDamagedIsNamedAndRunAgain) {
 }
 
 // A file where a run's directory goes is refused before any run is run (it was refused after the runs before it, and
-// the file was never the user's to lose). Issue 32, item 16.
+// the file was never the user's to lose).
 TEST(Batch, AFileWhereARunGoesIsRefusedBeforeAnyRun) {
   const fs::path d = tempDir("file_in_place");
   const std::string scene = writeScene(d, kShortScene);

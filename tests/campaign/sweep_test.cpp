@@ -198,7 +198,7 @@ TEST(Sweep, AnIncompleteSweepIsNotMergedAndAChangedOneIsRefused) {
 
 // A cell holding a batch of other parameters (run there by hand, into the cell's directory) is not taken for the
 // cell: gso merge refuses it, naming the difference, as gso sweep refuses the directory, instead of labelling its
-// runs with the cell's grid value. Issue 32, item 3.
+// runs with the cell's grid value.
 TEST(Sweep, AMergeRefusesACellHoldingAnotherBatch) {
   const fs::path d = tempDir("foreign_cell");
   const std::string scene = writeScene(d, kShortScene);

@@ -1,7 +1,6 @@
 #include "control/homeokinetic.h"
 
 #include <atomic>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -389,7 +388,7 @@ TEST(HomeokineticDeterminism, SameSeedSameInputsBitIdentical) {
   EXPECT_NE(a.b(), c.b());
 }
 
-// The controller's state as bytes (issue 33, item 0): restored into a controller of the same parameters built with
+// The controller's state as bytes: restored into a controller of the same parameters built with
 // another seed, the steps after it are those after the state was taken, motors and every internal to the bit; the
 // b noise's generator is part of it. A state of another shape or kind is refused by name, the controller unchanged.
 TEST(HomeokineticState, ARestoredControllerStepsAsTheOneNeverStopped) {
@@ -553,7 +552,7 @@ TEST(HomeokineticHeap, StepAllocatesNothing) {
 
 // --- closed loop -------------------------------------------------------------------------------------------
 
-void closedLoopSmoke(int n, int m, ModelSTerm s, int steps_count, double* ns_per_step) {
+void closedLoopSmoke(int n, int m, ModelSTerm s, int steps_count) {
   HomeokineticParams p;
   p.model_s = s;
   Homeokinetic ctl(n, m, p, Rng(21));
@@ -562,15 +561,12 @@ void closedLoopSmoke(int n, int m, ModelSTerm s, int steps_count, double* ns_per
   VectorXd y(m);
   std::vector<double> internals(static_cast<size_t>(ctl.numInternals()));
   bool bounded = true, finite = true;
-  const auto start = std::chrono::steady_clock::now();
   for (int t = 0; t < steps_count; ++t) {
     ctl.step(0.02 * t, robot.x.data(), 0.0, y.data());
     bounded = bounded && y.cwiseAbs().maxCoeff() <= 1.0;
     finite = finite && y.allFinite();
     robot.respond(y);
   }
-  const auto stop = std::chrono::steady_clock::now();
-  *ns_per_step = std::chrono::duration<double, std::nano>(stop - start).count() / steps_count;
   ctl.internals(internals.data());
   for (double v : internals) finite = finite && std::isfinite(v);
   EXPECT_TRUE(bounded);
@@ -581,28 +577,9 @@ void closedLoopSmoke(int n, int m, ModelSTerm s, int steps_count, double* ns_per
 }
 
 TEST(HomeokineticClosedLoop, ToyRobotStaysFiniteAndCLearns) {
-  double ns = 0;
-  closedLoopSmoke(2, 2, ModelSTerm::None, 100000, &ns);
-  std::printf("[ timing ] n = m = 2, no S: %.0f ns per step (incl. toy robot and noise)\n", ns);
-  closedLoopSmoke(3, 3, ModelSTerm::CodeSD, 100000, &ns);
-  std::printf("[ timing ] n = m = 3, S_D: %.0f ns per step (incl. toy robot and noise)\n", ns);
-  closedLoopSmoke(4, 2, ModelSTerm::None, 100000, &ns);
-}
-
-TEST(HomeokineticClosedLoop, StepTimingPrint) {
-  // Controller only, fixed input stream; printed for information, the benchmarks live in bench/.
-  const int n = 3, m = 3;
-  Homeokinetic ctl(n, m, HomeokineticParams{}, Rng(1));
-  Rng rng(2);
-  const int N = 200000;
-  MatrixXd xs = randomMatrix(rng, n, 1000, -0.5, 0.5);
-  VectorXd y(m);
-  const auto start = std::chrono::steady_clock::now();
-  for (int t = 0; t < N; ++t) ctl.step(0, xs.col(t % 1000).data(), 0.0, y.data());
-  const auto stop = std::chrono::steady_clock::now();
-  std::printf("[ timing ] Homeokinetic::step n = m = 3, S_D, steps 1: %.0f ns\n",
-              std::chrono::duration<double, std::nano>(stop - start).count() / N);
-  EXPECT_TRUE(ctl.C().allFinite());
+  closedLoopSmoke(2, 2, ModelSTerm::None, 100000);
+  closedLoopSmoke(3, 3, ModelSTerm::CodeSD, 100000);
+  closedLoopSmoke(4, 2, ModelSTerm::None, 100000);
 }
 
 }  // namespace

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The include rules of GUIDE.md ("Modules and who may include whom"), checked on every #include of every
+# The include rules of CONTRIBUTING.md ("Modules and who may include whom"), checked on every #include of every
 # source file of a module. The build already hides the headers of modules a target does not link
 # (build/include/<module>); this adds the rules on third-party libraries and the params-only exceptions.
 #   tests/include_rules/check.sh [SOURCE_ROOT]     exit 0: no violation; 1: violations listed

@@ -111,7 +111,7 @@ TEST(Report, StatesTheCriterionTheSummarySaysWasChecked) {
       << "a summary without the criterion it was checked by is refused, not reported as n/a";
 }
 
-// The scale is stated in the unit that shows it (issue 25, item 9: a 20-s quick run was "0 simulated minutes",
+// The scale is stated in the unit that shows it (a 20-s quick run was "0 simulated minutes",
 // a 60-s Barrel run "1 minutes").
 TEST(Report, StatesTheScaleInTheUnitThatShowsIt) {
   json s = summaryJson();

@@ -1,4 +1,4 @@
-// The robot's state as a value (issue 33, item 0): taken, put back into the same robot or another of the same model,
+// The robot's state as a value: taken, put back into the same robot or another of the same model,
 // written to bytes and read back, the steps after it are the steps after the state was taken, to the bit, for both
 // robots and both integrators, while the masses move, the shell rolls and slips and the sliders hit their stops.
 #include <gmock/gmock.h>
@@ -204,7 +204,7 @@ TEST(RobotState, AStateOfAnotherRobotOrOfNoRobotIsRefusedByName) {
   }
 }
 
-// The step counts its impulse solver's work (issue 33: a solve that did not converge was recorded nowhere): a Sphere
+// The step counts its impulse solver's work (a solve that did not converge was recorded nowhere): a Sphere
 // resting on the ground solves its contact, converged; in the air, with the masses at the centre, nothing is solved.
 TEST(RobotState, AStepCountsItsImpulseSolversSweeps) {
   Rng rng(1);

@@ -134,7 +134,7 @@ def test_a_damaged_record_raises_what_the_readers_say(tmp_path):
 
 
 def test_open_run_refuses_a_trace_its_record_does_not_vouch_for(tmp_path):
-    """Issue 32, item 4: a trace cut short, with a row dropped or another run's was read as the run."""
+    """A trace cut short, with a row dropped or another run's was read as the run."""
     gso.run(SINE, duration="1s", out=str(tmp_path / "run"))
     gso.run("sphere_homeokinetic", duration="1s", out=str(tmp_path / "other"))
     trace = tmp_path / "run" / "trace.csv"
@@ -411,7 +411,7 @@ def test_gymnasiums_own_checker_passes_where_gymnasium_is_installed():
         check_env(gymnasium.make(env_id, duration="1s").unwrapped)
 
 
-# ---- Python values as the command line takes them (issue 32, items 7 to 10)
+# ---- Python values as the command line takes them
 
 
 def nothing_under(path):
@@ -808,7 +808,7 @@ class TestFuzzPythonValues:
 
 
 def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
-    """Issue 33, item 1: Simulation.state() and restore(), and the environments' reset to a state."""
+    """Simulation.state() and restore(), and the environments' reset to a state."""
     sim = gso.Simulation("sphere_homeokinetic", duration="20s", set={"noise.strength": 0.05}, out=str(tmp_path / "a"))
     motors = lambda k: np.tanh(np.array([np.sin(0.05 * k), np.cos(0.03 * k), np.sin(0.02 * k + 1)]))
     for k in range(300):
@@ -904,7 +904,7 @@ def test_a_simulation_goes_back_to_a_state_and_steps_as_before(tmp_path):
 
 
 def test_a_simulation_starts_from_another_ones_state(tmp_path):
-    """Issue 33, item 1: a Simulation started from a state of another (a branch) is that run from there on: with
+    """A Simulation started from a state of another (a branch) is that run from there on: with
     the same motors after it, its trace is the parent's to the bit, whether the parent is still open or closed."""
     motors = lambda k: np.tanh(np.array([np.sin(0.05 * k), np.cos(0.03 * k), np.sin(0.02 * k + 1)]))
     args = dict(duration="10s", set={"noise.strength": 0.05})

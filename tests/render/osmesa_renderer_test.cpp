@@ -251,8 +251,14 @@ TEST_F(BrokenShader, FailedConstructionFreesTheContextAndTheNextRendererWorks) {
   EXPECT_EQ(OsmesaRenderer::liveContexts(), before);
 }
 
+// GSO_SHADER_DIR is where the renderer reads its shaders: the unmodified copy builds, and with one of the copy's
+// files gone the construction fails naming that file in the copy.
 TEST_F(BrokenShader, OverrideIsUsed) {
-  EXPECT_EQ(errorOfConstruction(), "");  // the unmodified copy works
+  EXPECT_EQ(errorOfConstruction(), "");
+  fs::remove(dir_ / "sky.frag.glsl");
+  const std::string error = errorOfConstruction();
+  EXPECT_NE(error.find("sky.frag.glsl"), std::string::npos) << error;
+  EXPECT_NE(error.find(dir_.filename().string()), std::string::npos) << error;
 }
 
 }  // namespace

@@ -84,7 +84,7 @@ TEST(RobotSeam, ATestRobotIsListedAndBuilt) {
 }
 
 // A definition the step cannot take (two sliders on one axis, a shell whose moments no body has, a cylinder without
-// length) is refused where it is built, not stepped wrongly (issue 33: the step's topology assumptions checked).
+// length) is refused where it is built, not stepped wrongly (the step's topology assumptions checked).
 TEST(RobotSeam, ADefinitionTheStepCannotTakeIsRefusedWhereItIsBuilt) {
   static std::once_flag once;
   std::call_once(once, [] {

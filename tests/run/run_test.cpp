@@ -85,7 +85,7 @@ TEST(SceneSource, OpensTheSceneAsTheFileWasWhenRead) {
 namespace gso {
 namespace {
 
-// Issue 33, item 1: a run killed after a checkpoint and continued from it writes the trace and the summary of the
+// A run killed after a checkpoint and continued from it writes the trace and the summary of the
 // run never stopped, to the byte, and the checkpoints change nothing of the run. The kill is a copy of the run's
 // directory while it runs past its second checkpoint (the trace.csv.tmp written further than the checkpoint
 // recorded, as a killed run leaves it); for both robots, with the homeokinetic controller and sensor noise.

@@ -9,16 +9,17 @@ namespace {
 
 TEST(Stats, WelchMatchesAWorkedExample) {
   // Reference values computed independently in Python from the formulas, with the p-value by Simpson
-  // integration of the t density (200000 panels): t = 2.455356, df = 24.988529, p = 0.0213780.
+  // integration of the t density (200000 panels): t = 2.455356, df = 24.988529, p = 0.0213780; Hedges' g (Cohen's
+  // d on the pooled std, times 1 - 3 / (4 (na + nb) - 9)) 0.872338 with the 95 % interval [0.123395, 1.621281].
   const std::vector<double> a{27.5, 21.0, 19.0, 23.6, 17.0, 17.9, 16.9, 20.1, 21.9, 22.6, 23.1, 19.6, 19.0, 21.7, 21.4};
   const std::vector<double> b{27.1, 22.0, 20.8, 23.4, 23.4, 23.5, 25.8, 22.0, 24.8, 20.2, 21.9, 22.1, 22.9, 20.5, 24.4};
   const Comparison c = compare(b, a);
   EXPECT_NEAR(c.t, 2.455356398286006, 1e-12);
   EXPECT_NEAR(c.df, 24.98852929023142, 1e-10);
   EXPECT_NEAR(c.p, 0.02137800146288835, 1e-8);  // the quadrature is good to ~1e-10
-  EXPECT_GT(c.hedges_g, 0.0);
-  EXPECT_LT(c.g_low, c.hedges_g);
-  EXPECT_GT(c.g_high, c.hedges_g);
+  EXPECT_NEAR(c.hedges_g, 0.8723377855497632, 1e-12);
+  EXPECT_NEAR(c.g_low, 0.12339499931174125, 1e-12);
+  EXPECT_NEAR(c.g_high, 1.6212805717877852, 1e-12);
 }
 
 TEST(Stats, TheMedianOfAnEvenCountIsTheMeanOfItsMiddleTwo) {
