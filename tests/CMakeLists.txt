@@ -3,6 +3,13 @@
 # for those matched by the gtest filter SLOW (patterns joined by ':'), so `ctest -L unit` stays under a
 # minute. tests/install adds the label `install`.
 include(GoogleTest)
+# Each label's timeout, about five times its slowest test here with the 2 cores busy (2026-12-22: unit 20 s, physics
+# 0.8 s, render 1.3 s, fuzz 34 s, slow 57 s), so that a hung test fails in minutes, not in ten.
+set(GSO_TEST_TIMEOUT_unit 120)
+set(GSO_TEST_TIMEOUT_physics 60)
+set(GSO_TEST_TIMEOUT_render 60)
+set(GSO_TEST_TIMEOUT_fuzz 240)
+set(GSO_TEST_TIMEOUT_slow 300)
 function(gso_test name)
   cmake_parse_arguments(T "" "LABEL;SLOW" "SOURCES;LIBS" ${ARGN})
   if(NOT T_LABEL MATCHES "^(unit|physics|render|fuzz)$")
@@ -15,11 +22,11 @@ function(gso_test name)
                                              GSO_BINARY_DIR="${PROJECT_BINARY_DIR}")
   if(T_SLOW)
     gtest_discover_tests(${name} TEST_FILTER "-${T_SLOW}" DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+                         PROPERTIES TIMEOUT ${GSO_TEST_TIMEOUT_${T_LABEL}} LABELS ${T_LABEL})
     gtest_discover_tests(${name} TEST_FILTER "${T_SLOW}" DISCOVERY_TIMEOUT 60
-                         PROPERTIES TIMEOUT 600 LABELS slow)
+                         PROPERTIES TIMEOUT ${GSO_TEST_TIMEOUT_slow} LABELS slow)
   else()
-    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600 LABELS ${T_LABEL})
+    gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${GSO_TEST_TIMEOUT_${T_LABEL}} LABELS ${T_LABEL})
   endif()
 endfunction()
 

@@ -13,4 +13,4 @@ add_library(gso_store STATIC
 gso_module_headers(gso_store store ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(gso_store
   PUBLIC gso_scene gso_core nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt)
+  PRIVATE fmt::fmt Boost::headers)
