@@ -654,6 +654,7 @@ void raiseUnfinished(const char* what, const std::string& out, long long busy, l
 PYBIND11_MODULE(_gso, m) {
   m.doc() = "gso's native part: its readers and runners (use the gso package)";
   m.attr("version") = std::string(gso::kVersion) + " (" + gso::kGitDescribe + ")";
+  m.attr("trace_file") = gso::store::kTraceFile;  // a run directory's trace, as the store names it
   static py::exception<gso::UserError> error(m, "Error", PyExc_ValueError);
   static py::exception<Diverged> diverged(m, "DivergedError", error.ptr());
   static py::exception<gso::render::VideoModuleError> video_error(m, "VideoError", PyExc_RuntimeError);

@@ -143,7 +143,7 @@ def open_run(dir: str) -> Run:
     """The run in ``dir`` (written by ``gso run``, ``gso.run`` or a batch)."""
     dir = _path(dir)
     record = json.loads(_gso.run_record(dir))
-    header, values = _gso.read_trace(os.path.join(dir, "trace.csv"))
+    header, values = _gso.read_trace(os.path.join(dir, _gso.trace_file))
     trace = pd.DataFrame(values, columns=header)
     columns = _gso.trace_columns(dir)
     trace.attrs["units"] = {name: unit for name, unit, _ in columns}

@@ -17,7 +17,7 @@
 
 namespace gso {
 
-AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+AtomicFile::AtomicFile(std::string path) : path_(std::move(path)), tmp_(temporaryPath(path_)) {
   // A left-over temporary (a killed run's) is removed, not written through: if it is a symbolic link, the
   // link goes and its target stays untouched. The new one is created exclusively.
   if (::unlink(tmp_.c_str()) != 0 && errno != ENOENT) {
@@ -49,7 +49,8 @@ std::optional<Digester> prefixDigest(int fd, std::uint64_t bytes) {
 
 }  // namespace
 
-AtomicFile::AtomicFile(std::string path, const FileDigest& prefix) : path_(std::move(path)), tmp_(path_ + ".tmp") {
+AtomicFile::AtomicFile(std::string path, const FileDigest& prefix)
+    : path_(std::move(path)), tmp_(temporaryPath(path_)) {
   fd_ = ::open(tmp_.c_str(), O_RDWR | O_CLOEXEC | O_NOFOLLOW);
   if (fd_ < 0) throw UserError("cannot continue '" + tmp_ + "': " + std::strerror(errno));
   try {

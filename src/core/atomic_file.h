@@ -11,6 +11,8 @@ namespace gso {
 
 class AtomicFile {
  public:
+  // Where the file at `path` is written until it is complete.
+  static std::string temporaryPath(const std::string& path) { return path + ".tmp"; }
   // Opens `path`.tmp for writing; throws UserError naming the path if that fails.
   explicit AtomicFile(std::string path);
   // Continues `path`.tmp as a killed writer left it, from its first prefix.bytes bytes, which must have the hash

@@ -34,7 +34,7 @@ double number(const json& j, const std::string& path, const fs::path& file, cons
 }  // namespace
 
 TraceTiming readTraceTiming(const std::string& run_dir) {
-  const fs::path file = fs::path(run_dir) / "meta.json";
+  const fs::path file = fs::path(run_dir) / store::RunRecord::kCompleteFile;
   const json meta = store::readJsonFile(file);
   if (!meta.contains("params") || !meta["params"].is_object()) {
     throw UserError(file.string() + ": no 'params' object (not the metadata of a gso run)");
@@ -212,7 +212,7 @@ BarrelAnalysis analyseBarrel(const BarrelTrace& b, const TraceTiming& timing, co
 
 BarrelAnalysis analyseBarrelRun(const std::string& run_dir, const BarrelRule& rule) {
   const TraceTiming timing = readTraceTiming(run_dir);
-  const std::string file = (fs::path(run_dir) / "trace.csv").string();
+  const std::string file = (fs::path(run_dir) / store::kTraceFile).string();
   const BarrelTrace trace = readBarrelTrace(file);
   if (trace.t.empty()) throw UserError(file + ": no rows");
   if (trace.t.size() >= 2) {

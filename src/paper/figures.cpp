@@ -36,7 +36,7 @@ void traceOf(const fs::path& run_dir, const std::string& name, bool absolute, st
   store::TraceRequest request;
   request.time_column = run::column::kTime;
   request.columns = {name};
-  auto cols = store::readTrace((run_dir / "trace.csv").string(), request);
+  auto cols = store::readTrace((run_dir / store::kTraceFile).string(), request);
   t_min.clear();
   v.clear();
   const std::vector<double>& t = cols[run::column::kTime];
@@ -243,7 +243,7 @@ void plotBarrelFigure(const std::string& run_dir, const BarrelAnalysis& a, const
   store::TraceRequest request;
   request.time_column = run::column::kTime;
   request.columns = {"x0", "h_0", "C_0_0", "C_0_1", "C_1_0", "C_1_1", run::column::kPhi};
-  auto c = store::readTrace((fs::path(run_dir) / "trace.csv").string(), request);
+  auto c = store::readTrace((fs::path(run_dir) / store::kTraceFile).string(), request);
   const std::vector<double>& t = c["t"];
   const size_t n = t.size();
   GSO_CHECK(a.roll_smooth.size() == n, "the Barrel's analysis is of another trace");

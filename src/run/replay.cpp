@@ -52,8 +52,8 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   const RecordSchema schema = RecordSchema::replay(n, m, controller->internalColumns());
   ensureWritableDirectory(out_dir);
   const std::filesystem::path dir(out_dir);
-  removeOldFile((dir / "meta.json").string());
-  CsvSink trace((dir / "trace.csv").string(), schema);
+  removeOldFile((dir / store::RunRecord::kCompleteFile).string());
+  CsvSink trace((dir / store::kTraceFile).string(), schema);
 
   const double control_dt = p.physics.dt * static_cast<double>(p.physics.control_interval);
   std::vector<double> x(n), y(m), internals(controller->internalNames().size()), row(schema.size());
@@ -83,7 +83,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   j["input"] = {{"file", file}, {"columns", result.input_columns}, {"sensors", n}, {"rows", result.steps}};
   j.update(store::sceneProvenance(scene));
   j["program"] = store::programProvenance();
-  writeFileAtomically((dir / "meta.json").string(), j.dump(2) + "\n");
+  writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), j.dump(2) + "\n");
   return result;
 }
 

@@ -225,7 +225,7 @@ struct Session::Impl {
     // (A killed gso render leaves video.mp4.tmp.)
     for (const std::string& stale :
          {std::string(store::RunRecord::kCompleteFile), std::string(store::RunRecord::kDivergedFile),
-          std::string("trace.csv"), std::string("trace.csv.tmp"), std::string(kCheckpointFile),
+          std::string(store::kTraceFile), AtomicFile::temporaryPath(store::kTraceFile), std::string(kCheckpointFile),
           std::string("video.mp4"), render::partialVideoPath("video.mp4")}) {
       std::error_code ec;
       if (fs::symlink_status(dir / stale, ec).type() == fs::file_type::not_found) continue;
@@ -234,7 +234,7 @@ struct Session::Impl {
     }
     removeCheckpointLeftovers(dir);
     if (branch) {
-      const std::string rows_file = (dir / "trace.csv.tmp").string();
+      const std::string rows_file = (dir / AtomicFile::temporaryPath(store::kTraceFile)).string();
       try {
         std::ofstream out(rows_file, std::ios::binary | std::ios::trunc);
         out.write(branch_rows.data(), static_cast<std::streamsize>(branch_rows.size()));
@@ -248,7 +248,7 @@ struct Session::Impl {
       }
       return;
     }
-    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting);
+    trace = std::make_unique<CsvSink>((dir / store::kTraceFile).string(), schema, formatting);
     start = robot.observe();
     last_xy[0] = start.position[0];
     last_xy[1] = start.position[1];
@@ -395,7 +395,7 @@ struct Session::Impl {
   static std::string rowsOfSnapshot(const std::string& parent, const FileDigest& rows) {
     namespace fs = std::filesystem;
     if (parent.empty()) throw UserError("a state to start from needs the directory of the run it was taken in");
-    for (const char* name : {"trace.csv.tmp", "trace.csv"}) {
+    for (const std::string& name : {AtomicFile::temporaryPath(store::kTraceFile), std::string(store::kTraceFile)}) {
       std::ifstream in(fs::path(parent) / name, std::ios::binary);
       if (!in) continue;
       std::string bytes(rows.bytes, '\0');
@@ -424,7 +424,7 @@ struct Session::Impl {
   // The run from a snapshot on, its trace.csv.tmp holding the snapshot's rows (a checkpoint's run, or a branch's
   // copied rows).
   void continueFrom(Snapshot&& n, Formatting formatting) {
-    trace = std::make_unique<CsvSink>((dir / "trace.csv").string(), schema, formatting, n.trace);
+    trace = std::make_unique<CsvSink>((dir / store::kTraceFile).string(), schema, formatting, n.trace);
     // The wall time goes on from the snapshot's, so that the record's real-time factor is of the whole run.
     t0 = std::chrono::steady_clock::now() -
          std::chrono::duration_cast<std::chrono::steady_clock::duration>(std::chrono::duration<double>(n.wall_time));
@@ -556,7 +556,7 @@ struct Session::Impl {
       record.summary = s;
       // What a complete run's trace must be, checked before a batch keeps the run (store::checkRun) ...
       const FileDigest digest = trace->digest();
-      record.trace = {"trace.csv", rows, digest.bytes, digest.fnv1a64};
+      record.trace = {store::kTraceFile, rows, digest.bytes, digest.fnv1a64};
       // ... and of the summary, which a batch's summaries are made from: the hash of its compact JSON text.
       record.summary_fnv1a64 = fnv1a64Of(s.toJson().dump());
       writeFileAtomically((dir / store::RunRecord::kCompleteFile).string(), record.toJson().dump(2) + "\n");
@@ -564,7 +564,7 @@ struct Session::Impl {
       fs::remove(dir / kCheckpointFile, ec);  // the run is whole
     } catch (...) {
       std::error_code ec;
-      fs::remove(dir / "trace.csv", ec);
+      fs::remove(dir / store::kTraceFile, ec);
       throw;
     }
     result.ok = true;

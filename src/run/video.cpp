@@ -188,7 +188,7 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const int sliders = robot.numSliders();
   GSO_CHECK(robot.numSensors() <= physics::kMaxSensors && sliders <= physics::kMaxSliders,
             "a robot with more sensors or sliders than physics::kMaxSensors, kMaxSliders");
-  const Recording rec = readTrace(dir / "trace.csv", robot.numSensors(), sliders);
+  const Recording rec = readTrace(dir / store::kTraceFile, robot.numSensors(), sliders);
 
   const render::RenderParams& rp = v.render;
   const FilmingWindow window =

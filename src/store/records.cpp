@@ -234,7 +234,7 @@ std::string completeProblem(const fs::path& run_dir, const Json& meta) {
     return "its meta.json records no trace size and hash (written by an older gso)";
   }
   std::error_code ec;
-  const fs::path file = run_dir / "trace.csv";
+  const fs::path file = run_dir / kTraceFile;
   if (!fs::is_regular_file(file, ec)) return "its trace.csv is missing";
   if (fs::file_size(file, ec) != trace["bytes"].get<std::uint64_t>()) {
     return "its trace.csv has another size than its meta.json records (damaged?)";

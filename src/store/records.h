@@ -64,9 +64,12 @@ struct RunSummary {
   static RunSummary fromJson(const Json& j, const std::filesystem::path& file);
 };
 
+// A run directory's files, named once: the trace, and (RunRecord) the records of a complete and a diverged run.
+inline constexpr const char* kTraceFile = "trace.csv";
+
 // The trace a complete run's meta.json vouches for.
 struct TraceDigest {
-  std::string file = "trace.csv";
+  std::string file = kTraceFile;
   long long rows = 0;
   std::uint64_t bytes = 0;
   std::string fnv1a64;
