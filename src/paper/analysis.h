@@ -78,15 +78,15 @@ struct BarrelAnalysis {
   double window_start_s = 0.0, window_end_s = 0.0;  // of the figure
   double phi_range = 0.0;                           // [rad] max - min of the unwrapped phi up to counting_s
   bool phi_full_turn = false;                       // phi_range >= 2 pi
-  double residual_median = 0.0;      // median of phi_residual up to counting_s (nan values left out); NaN for none
-  std::vector<RollingPhase> phases;  // sustained rolling over the whole run
-  double first_sustained_rolling_s = -1.0;       // start of the first phase; -1: none
-  std::vector<double> sustained_reversal_times;  // [s] over the whole run
-  double sustained_reversal_rate = 0.0;          // per store::kReversalRatePeriod, over the whole run
-  double reversal_interval_cv = NAN;             // std / mean of the intervals between sustained reversals
-                                                 // (how regularly the sweep repeats); NaN below 3
-  std::string window_rule;                       // how the figure's window was chosen, for the caption
-  bool window_holds_sustained_reversal = false;  // a sustained reversal lies in [window_start_s, window_end_s]
+  double residual_median = 0.0;                     // median of phi_residual up to counting_s, nan left out (NaN: none)
+  std::vector<RollingPhase> phases;                 // sustained rolling over the whole run
+  double first_sustained_rolling_s = -1.0;          // start of the first phase; -1: none
+  std::vector<double> sustained_reversal_times;     // [s] over the whole run
+  double sustained_reversal_rate = 0.0;             // per store::kReversalRatePeriod, over the whole run
+  double reversal_interval_cv = NAN;                // std / mean of the intervals between sustained reversals
+                                                    // (how regularly the sweep repeats); NaN below 3
+  std::string window_rule;                          // how the figure's window was chosen, for the caption
+  bool window_holds_sustained_reversal = false;     // a sustained reversal lies in [window_start_s, window_end_s]
 };
 // Throws UserError for a trace without rows.
 BarrelAnalysis analyseBarrel(const BarrelTrace& trace, const TraceTiming& timing, const BarrelRule& rule = {});

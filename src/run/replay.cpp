@@ -78,7 +78,7 @@ ReplayResult replaySensors(const Scene& scene, const std::string& file, const st
   trace.commit();
 
   nlohmann::json j;
-  j["format"] = "gso-replay-1";
+  j["format"] = store::kReplayFormat;
   j["status"] = "complete";
   j["input"] = {{"file", file}, {"columns", result.input_columns}, {"sensors", n}, {"rows", result.steps}};
   j.update(store::sceneProvenance(scene));

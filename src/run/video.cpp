@@ -213,9 +213,9 @@ VideoResult renderRunVideo(const std::string& run_dir, const VideoOptions& optio
   const std::string controller_name = names["controller"]["type"].get<std::string>();
   ProgressBar bar(options.progress && ProgressBar::stderrIsTerminal(), static_cast<double>(frames), "frames");
   render::TrailPoints trail;
-  // One colour per sensor: sized by physics::kMaxSensors, so that a robot with more sensors fails to compile here
-  // rather than reading past the palette.
-  const std::array<std::array<uint8_t, 3>, physics::kMaxSensors> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
+  // One colour per sensor: raising physics::kMaxSensors fails to compile here until the palette has as many.
+  const std::array<std::array<uint8_t, 3>, 3> colors{{{230, 70, 60}, {70, 190, 90}, {80, 130, 240}}};
+  static_assert(colors.size() >= physics::kMaxSensors, "a colour for every sensor a robot may have");
   const size_t max_points = 400;
   const auto t0 = std::chrono::steady_clock::now();
   size_t row = 0;

@@ -90,7 +90,7 @@ std::optional<Metric> metricNamed(std::string_view name) {
 const std::vector<Metric>& allMetrics() {
   static const std::vector<Metric> metrics = [] {
     std::vector<Metric> all;
-    for (const MetricInfo& info : table()) all.push_back(metricInfo(info.metric).metric);
+    for (const MetricInfo& info : table()) all.push_back(info.metric);
     return all;
   }();
   return metrics;

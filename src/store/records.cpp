@@ -261,7 +261,7 @@ std::optional<Json> recordIn(const fs::path& file, std::string& problem) {
 std::string notARunRecord(const Json& record) {
   const Json format = record.value("format", Json());
   if (format == RunRecord::kFormat) return "";
-  const std::string replay = format == "gso-replay-1" ? " (a replay's, which gso replay writes)" : "";
+  const std::string replay = format == kReplayFormat ? " (a replay's, which gso replay writes)" : "";
   return fmt::format("its meta.json is not a run's record: format {}{}, not \"{}\"",
                      format.is_null() ? "missing" : format.dump(), replay, RunRecord::kFormat);
 }

@@ -66,6 +66,8 @@ struct RunSummary {
 
 // A run directory's files, named once: the trace, and (RunRecord) the records of a complete and a diverged run.
 inline constexpr const char* kTraceFile = "trace.csv";
+// The format of the meta.json that gso replay writes beside its trace: a replay's record, not a run's.
+inline constexpr const char* kReplayFormat = "gso-replay-1";
 
 // The trace a complete run's meta.json vouches for.
 struct TraceDigest {
